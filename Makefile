@@ -1,0 +1,46 @@
+# burnish: front end over CMake (as neovim's Makefile is). Every target sets
+# up the Debian dependencies first (scripts/setup-deps.sh, idempotent).
+#
+#   make demo    set up, build (release) and run the demo
+#   make test    set up, build with ASan + UBSan and -Werror, run ctest
+#   make bench   set up, build (release) and run every benchmark (tests/bench)
+#   make clean   remove build/
+
+BUILD      ?= build
+JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
+CMAKE_GEN  ?= Ninja
+TEST_DIR   := $(BUILD)/test
+REL_DIR    := $(BUILD)/release
+BURNISH    := $(REL_DIR)/cli/burnish
+
+.PHONY: all deps demo test bench build-test build-release clean
+
+all: build-release
+
+deps:
+	@BURNISH_DEPS_QUIET=1 scripts/setup-deps.sh
+
+build-release: deps
+	@cmake -S . -B $(REL_DIR) -G $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Release -DBN_TESTS=ON >/dev/null
+	@cmake --build $(REL_DIR) -j $(JOBS)
+
+build-test: deps
+	@cmake -S . -B $(TEST_DIR) -G $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Debug -DBN_SANITIZE=ON -DBN_WERROR=ON >/dev/null
+	@cmake --build $(TEST_DIR) -j $(JOBS)
+
+test: build-test
+	@cd $(TEST_DIR) && ctest --output-on-failure -j $(JOBS)
+
+demo: build-release
+	@mkdir -p $(BUILD)/demo
+	@$(BURNISH) metals
+	@echo
+	@$(BURNISH) bench fresnel --plot $(BUILD)/demo/fresnel.png --csv $(BUILD)/demo/fresnel.csv
+	@echo
+	@echo "demo: Fresnel plot written to $(BUILD)/demo/fresnel.png (table: $(BUILD)/demo/fresnel.csv)"
+
+bench: build-release
+	@tests/bench/run.sh $(REL_DIR)
+
+clean:
+	rm -rf $(BUILD)

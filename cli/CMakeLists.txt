@@ -1,0 +1,12 @@
+# burnish: the command-line tool (argument parsing and printing only).
+add_executable(burnish
+  main.c
+  cli_util.c
+  fresnel_study.c
+  cmd_metals.c
+  cmd_bench.c
+  bench_fresnel.c
+)
+target_link_libraries(burnish PRIVATE bn_core)
+target_compile_definitions(burnish PRIVATE BN_SOURCE_DATA_DIR="${BN_SOURCE_DATA_DIR}")
+install(TARGETS burnish RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

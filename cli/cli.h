@@ -1,0 +1,50 @@
+/* cli.h: the burnish command's shared pieces: exit codes, data directory,
+ * small option helpers, plots. Only the CLI prints. */
+#ifndef BN_CLI_H
+#define BN_CLI_H
+
+#include <stdio.h>
+
+#include "bn/bn_error.h"
+
+/* Exit codes (the same for every subcommand; documented in `burnish --help`). */
+enum {
+    BN_EXIT_OK = 0,
+    BN_EXIT_USAGE = 1,    /* bad command line */
+    BN_EXIT_INPUT = 2,    /* an input cannot be read or parsed */
+    BN_EXIT_INVALID = 3,  /* an input is readable but invalid (validate: has errors) */
+    BN_EXIT_OUTPUT = 4,   /* an output cannot be written */
+    BN_EXIT_INTERNAL = 5, /* out of memory or an internal error */
+};
+
+extern const char *bn_cli_prog; /* "burnish" */
+
+/* Map a library result to the exit code of its class. */
+int bn_cli_exit_code(bn_result r);
+
+/* Print "burnish <cmd>: <message>" to stderr. */
+void bn_cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Resolve the data directory: explicit (--data-dir), $BURNISH_DATA_DIR, the
+ * installed <prefix>/share/burnish next to the executable, the build's
+ * source tree. Returns NULL if none holds metals/Ag.csv. */
+const char *bn_cli_data_dir(const char *explicit_dir);
+
+/* Parse a number option strictly; prints an error and returns 0 on failure. */
+int bn_cli_parse_double(const char *cmd, const char *opt, const char *s, double lo, double hi, double *out);
+int bn_cli_parse_int(const char *cmd, const char *opt, const char *s, long lo, long hi, int *out);
+
+/* Run gnuplot on a script file; returns 0 on success. */
+int bn_cli_gnuplot(const char *script_path, bn_error *err);
+
+/* Make a private temporary directory (mkdtemp); returns 0 on success. */
+int bn_cli_tempdir(char *out, size_t cap);
+/* Remove a directory made by bn_cli_tempdir and the plain files in it. */
+void bn_cli_rmtree(const char *dir);
+
+/* Subcommands. */
+int bn_cmd_metals(int argc, char **argv);
+int bn_cmd_bench(int argc, char **argv);
+int bn_bench_fresnel(int argc, char **argv);
+
+#endif

@@ -1,0 +1,28 @@
+/* cmd_bench.c: `burnish bench <study>`: dispatch to the benchmarks. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char help[] =
+    "usage: burnish bench <study> [options]\n"
+    "\n"
+    "studies:\n"
+    "  fresnel   error of every Fresnel model against the spectral truth of the 16\n"
+    "            measured metals, and its CPU cost (see burnish bench fresnel --help)\n";
+
+int bn_cmd_bench(int argc, char **argv)
+{
+    if (argc < 2) {
+        fputs(help, stderr);
+        return BN_EXIT_USAGE;
+    }
+    if (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
+        fputs(help, stdout);
+        return BN_EXIT_OK;
+    }
+    if (strcmp(argv[1], "fresnel") == 0)
+        return bn_bench_fresnel(argc - 1, argv + 1);
+    bn_cli_error("bench", "unknown study \"%s\" (see burnish bench --help)", argv[1]);
+    return BN_EXIT_USAGE;
+}

@@ -1,0 +1,230 @@
+/* bn_csv.c: strict numeric CSV reader with line/column diagnostics. */
+#include "bn/bn_csv.h"
+
+#include <errno.h>
+#include <locale.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bn/bn_checked.h"
+
+bn_result bn_read_file(const char *path, size_t max_bytes, char **data, size_t *len, bn_error *err)
+{
+    *data = NULL;
+    *len = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return bn_error_set(err, BN_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    size_t cap = 4096, n = 0;
+    char *buf = malloc(cap);
+    if (!buf) {
+        fclose(f);
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", path);
+    }
+    for (;;) {
+        if (n + 1 >= cap) {
+            if (cap > max_bytes) {
+                free(buf);
+                fclose(f);
+                return bn_error_set(err, BN_ERR_INVALID, "%s: larger than the limit of %zu bytes", path, max_bytes);
+            }
+            size_t ncap;
+            char *nb = bn_size_mul(cap, 2, &ncap) ? realloc(buf, ncap) : NULL;
+            if (!nb) {
+                free(buf);
+                fclose(f);
+                return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", path);
+            }
+            buf = nb;
+            cap = ncap;
+        }
+        size_t got = fread(buf + n, 1, cap - 1 - n, f);
+        n += got;
+        if (got == 0)
+            break;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(buf);
+        return bn_error_set(err, BN_ERR_IO, "%s: read error", path);
+    }
+    if (n > max_bytes) {
+        free(buf);
+        return bn_error_set(err, BN_ERR_INVALID, "%s: larger than the limit of %zu bytes", path, max_bytes);
+    }
+    buf[n] = '\0';
+    *data = buf;
+    *len = n;
+    return BN_OK;
+}
+
+/* Parse one decimal number in the C locale from [p, end); returns the end
+ * of the number or NULL. strtod is locale dependent, so we accept only the
+ * characters of a plain decimal/exponent number and convert a copy. */
+static const char *parse_number(const char *p, const char *end, double *out)
+{
+    char tmp[64];
+    size_t n = 0;
+    const char *q = p;
+    if (q < end && (*q == '+' || *q == '-'))
+        q++;
+    int digits = 0;
+    while (q < end && *q >= '0' && *q <= '9') { q++; digits++; }
+    if (q < end && *q == '.') {
+        q++;
+        while (q < end && *q >= '0' && *q <= '9') { q++; digits++; }
+    }
+    if (!digits)
+        return NULL;
+    if (q < end && (*q == 'e' || *q == 'E')) {
+        const char *e = q + 1;
+        if (e < end && (*e == '+' || *e == '-'))
+            e++;
+        int ed = 0;
+        while (e < end && *e >= '0' && *e <= '9') { e++; ed++; }
+        if (!ed)
+            return NULL;
+        q = e;
+    }
+    n = (size_t)(q - p);
+    if (n >= sizeof tmp)
+        return NULL;
+    memcpy(tmp, p, n);
+    tmp[n] = '\0';
+    /* The decimal point of the current locale: replace '.' if it differs. */
+    const char *dp = localeconv()->decimal_point;
+    if (dp && dp[0] && dp[0] != '.') {
+        char *dot = strchr(tmp, '.');
+        if (dot)
+            *dot = dp[0];
+    }
+    errno = 0;
+    char *e;
+    double v = strtod(tmp, &e);
+    if (*e != '\0' || errno == ERANGE || !isfinite(v))
+        return NULL;
+    *out = v;
+    return q;
+}
+
+static size_t count_header_cols(const char *p, const char *end)
+{
+    size_t c = 1;
+    for (; p < end; p++)
+        if (*p == ',')
+            c++;
+    return c;
+}
+
+bn_result bn_csv_parse(const char *text, size_t len, const char *name, const char *header,
+                       bn_csv_table *out, bn_error *err)
+{
+    memset(out, 0, sizeof *out);
+    const char *p = text, *end = text + len;
+    int line = 0;
+    int have_header = 0;
+    size_t cap = 0;
+
+    while (p < end) {
+        const char *eol = memchr(p, '\n', (size_t)(end - p));
+        const char *lend = eol ? eol : end;
+        const char *next = eol ? eol + 1 : end;
+        line++;
+        if (lend > p && lend[-1] == '\r')
+            lend--;
+        if (lend == p || *p == '#') {
+            p = next;
+            continue;
+        }
+        if (!have_header) {
+            size_t hl = (size_t)(lend - p);
+            if (header && (hl != strlen(header) || memcmp(p, header, hl) != 0)) {
+                bn_csv_free(out);
+                return bn_error_set(err, BN_ERR_PARSE, "%s:%d:1: expected the header \"%s\"", name, line, header);
+            }
+            out->cols = count_header_cols(p, lend);
+            have_header = 1;
+            p = next;
+            continue;
+        }
+        if (out->rows == cap) {
+            size_t ncap = cap ? cap * 2 : 64;
+            double *nv = bn_realloc_array(out->values, ncap, out->cols * sizeof(double));
+            if (!nv) {
+                bn_csv_free(out);
+                return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", name);
+            }
+            out->values = nv;
+            int *nl = bn_realloc_array(out->lines, ncap, sizeof(int));
+            if (!nl) {
+                bn_csv_free(out);
+                return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", name);
+            }
+            out->lines = nl;
+            cap = ncap;
+        }
+        double *row = out->values + out->rows * out->cols;
+        const char *q = p;
+        for (size_t c = 0; c < out->cols; c++) {
+            while (q < lend && (*q == ' ' || *q == '\t'))
+                q++;
+            const char *e = parse_number(q, lend, &row[c]);
+            if (!e) {
+                bn_csv_free(out);
+                return bn_error_set(err, BN_ERR_PARSE, "%s:%d:%d: column %zu: expected a finite number",
+                                    name, line, (int)(q - p) + 1, c + 1);
+            }
+            q = e;
+            while (q < lend && (*q == ' ' || *q == '\t'))
+                q++;
+            if (c + 1 < out->cols) {
+                if (q >= lend || *q != ',') {
+                    bn_csv_free(out);
+                    return bn_error_set(err, BN_ERR_PARSE, "%s:%d:%d: expected ',' after column %zu (a row has %zu columns)",
+                                        name, line, (int)(q - p) + 1, c + 1, out->cols);
+                }
+                q++;
+            }
+        }
+        if (q != lend) {
+            bn_csv_free(out);
+            return bn_error_set(err, BN_ERR_PARSE, "%s:%d:%d: unexpected text after column %zu",
+                                name, line, (int)(q - p) + 1, out->cols);
+        }
+        out->lines[out->rows] = line;
+        out->rows++;
+        p = next;
+    }
+    if (!have_header) {
+        bn_csv_free(out);
+        return bn_error_set(err, BN_ERR_PARSE, "%s:1:1: empty file, expected the header \"%s\"", name,
+                            header ? header : "");
+    }
+    return BN_OK;
+}
+
+bn_result bn_csv_load(const char *path, const char *header, bn_csv_table *out, bn_error *err)
+{
+    char *data;
+    size_t len;
+    bn_result r = bn_read_file(path, (size_t)64 << 20, &data, &len, err);
+    if (r != BN_OK) {
+        memset(out, 0, sizeof *out);
+        return r;
+    }
+    r = bn_csv_parse(data, len, path, header, out, err);
+    free(data);
+    return r;
+}
+
+void bn_csv_free(bn_csv_table *t)
+{
+    if (!t)
+        return;
+    free(t->values);
+    free(t->lines);
+    memset(t, 0, sizeof *t);
+}

@@ -1,0 +1,164 @@
+/* unit_fresnel.c: the exact conductor Fresnel and the approximations:
+ * agreement of the two exact forms, limits, Gulbrandsen's mapping, and the
+ * error anchors of docs METHODS.md 1.5 (pbrt-v4 n, k, monochromatic). */
+#include "bn/bn_fresnel.h"
+#include "bn/bn_fresnel_fit.h"
+#include "bn/bn_math.h"
+#include "bn_test.h"
+
+static void check_exact_forms_agree(void)
+{
+    static const double ns[] = {0.01, 0.05, 0.2, 0.5, 0.9, 1.0, 1.1, 1.5, 3.0, 10.0, 50.0};
+    static const double ks[] = {0.0, 1e-3, 0.01, 0.5, 1.0, 3.0, 10.0, 100.0};
+    double worst = 0.0;
+    for (size_t a = 0; a < sizeof ns / sizeof ns[0]; a++)
+        for (size_t b = 0; b < sizeof ks / sizeof ks[0]; b++)
+            for (int i = 0; i <= 1000; i++) {
+                double mu = i / 1000.0;
+                double r = bn_fresnel_conductor_d(ns[a], ks[b], mu);
+                double c = bn_fresnel_conductor_complex_d(ns[a], ks[b], mu);
+                double d = fabs(r - c);
+                if (d > worst)
+                    worst = d;
+                if (!(d <= 1e-12))
+                    CHECK_MSG(0, "n=%g k=%g mu=%g: real %.17g complex %.17g", ns[a], ks[b], mu, r, c);
+            }
+    printf("real vs complex form: max |diff| %.3g over the grid\n", worst);
+}
+
+static void check_limits(void)
+{
+    static const double ns[] = {0.05, 0.5, 1.0, 1.5, 3.0, 20.0};
+    static const double ks[] = {0.0, 0.5, 3.0, 50.0};
+    for (size_t a = 0; a < 6; a++)
+        for (size_t b = 0; b < 4; b++) {
+            double n = ns[a], k = ks[b], f0 = bn_fresnel_f0_d(n, k);
+            CHECK_NEAR(bn_fresnel_conductor_d(n, k, 1.0), f0, 1e-12);
+            CHECK_NEAR(bn_fresnel_conductor_d(n, k, 0.0), 1.0, 1e-15);
+            CHECK_NEAR(bn_fresnel_schlick_d(f0, 1.0), f0, 1e-15);
+            CHECK_NEAR(bn_fresnel_schlick_d(f0, 0.0), 1.0, 1e-15);
+            CHECK_NEAR(bn_fresnel_lazanyi_d(f0, 2.0, 6.0, 1.0), f0, 1e-15);
+            CHECK_NEAR(bn_fresnel_lazanyi_d(f0, 2.0, 6.0, 0.0), 1.0, 1e-15);
+            CHECK_NEAR(bn_fresnel_rational_d(f0, 20.0, 0.05, 1.0), f0, 1e-12);
+            CHECK_NEAR(bn_fresnel_rational_d(f0, 20.0, 0.05, 0.0), 1.0, 1e-12);
+            CHECK_NEAR(bn_fresnel_f82tint_d(f0, 0.9, 1.0), f0, 1e-12);
+            CHECK_NEAR(bn_fresnel_f82tint_d(f0, 0.9, 0.0), 1.0, 1e-12);
+        }
+    /* k = 0, n = 1: no interface, F = 0 except at exactly grazing incidence. */
+    CHECK_NEAR(bn_fresnel_conductor_d(1.0, 0.0, 0.5), 0.0, 1e-15);
+    /* Dielectric from inside (n < 1): total internal reflection past the
+     * critical angle, sin(theta_c) = n. */
+    CHECK_NEAR(bn_fresnel_conductor_d(0.5, 0.0, cos(asin(0.5) + 0.01)), 1.0, 1e-12);
+    /* Glass n = 1.5 at normal incidence: 4 %. */
+    CHECK_NEAR(bn_fresnel_conductor_d(1.5, 0.0, 1.0), 0.04, 1e-12);
+    /* F82-tint with tint 1 is Schlick; with a physical tint it is Lazanyi's
+     * alpha = 6 form (METHODS.md 1.4). */
+    CHECK_NEAR(bn_fresnel_f82tint_d(0.6, 1.0, 0.3), bn_fresnel_schlick_d(0.6, 0.3), 1e-15);
+    double mb = 1.0 / 7.0, sb = bn_fresnel_schlick_d(0.6, mb), fb = 0.5;
+    double b = (sb - fb) / (mb * pow(1 - mb, 6));
+    for (int i = 0; i <= 10; i++)
+        CHECK_NEAR(bn_fresnel_f82tint_d(0.6, fb / sb, i / 10.0), bn_fresnel_lazanyi_d(0.6, b, 6.0, i / 10.0), 1e-12);
+}
+
+static void check_gulbrandsen(void)
+{
+    for (int i = 1; i < 99; i++)
+        for (int j = 0; j <= 20; j++) {
+            double r = i / 100.0, g = j / 20.0, n, k, r2, g2;
+            bn_gulbrandsen_to_nk(r, g, &n, &k);
+            CHECK(n > 0 && k >= 0);
+            bn_gulbrandsen_from_nk(n, k, &r2, &g2);
+            CHECK_NEAR(r2, r, 1e-9);
+            CHECK_NEAR(g2, g, 1e-7);
+            CHECK_NEAR(bn_fresnel_f0_d(n, k), r, 1e-9);
+        }
+    /* base colour -> n, k keeps F0 */
+    double bc[3] = {0.95, 0.64, 0.54}, n[3], k[3];
+    bn_fresnel_nk_from_base_color(bc, BN_GULBRANDSEN_DEFAULT_EDGE_TINT, n, k);
+    for (int c = 0; c < 3; c++)
+        CHECK_NEAR(bn_fresnel_f0_d(n[c], k[c]), bc[c], 1e-9);
+}
+
+/* METHODS.md 1.5: monochromatic curves for pbrt-v4's n, k, errors over theta
+ * uniform in [0, 90 deg], 901 samples. An anchor printed with d decimals
+ * matches when our value rounds to it at d decimals, either directly or after
+ * a first rounding at d + 1 decimals (Cr G: we compute LS6 = 0.02045, which
+ * rounds to 0.020 directly but to 0.021 through 0.0205, the printed value).
+ * The inputs are printed to 3 decimals, so n and k may also move by half a
+ * unit of that digit (5e-4). */
+typedef struct anchor_errs { double v[3]; } anchor_errs; /* Schlick max, Schlick mean, LS6 max */
+
+static anchor_errs anchor_errors(double n, double k)
+{
+    anchor_errs r = {{0, 0, 0}};
+    double n3[3] = {n, n, n}, k3[3] = {k, k, k};
+    bn_fresnel_truth t;
+    bn_error err;
+    if (bn_fresnel_truth_nk(n3, k3, 1001, &t, &err) != BN_OK)
+        return r;
+    bn_fresnel_model m6;
+    bn_fresnel_fit(&t, BN_FIT_LAZANYI_ALPHA6, &m6);
+    double ssum = 0;
+    for (int i = 0; i <= 900; i++) {
+        double mu = cos((BN_PI / 2.0) * i / 900.0);
+        double F = bn_fresnel_conductor_d(n, k, mu);
+        double es = fabs(bn_fresnel_schlick_d(t.f0[0], mu) - F);
+        r.v[0] = fmax(r.v[0], es);
+        ssum += es;
+        r.v[2] = fmax(r.v[2], fabs(bn_fresnel_model_eval_d(&m6, 0, mu) - F));
+    }
+    r.v[1] = ssum / 901;
+    bn_fresnel_truth_free(&t);
+    return r;
+}
+
+static int rounds_to(double v, double anchor, int d)
+{
+    double s = pow(10.0, d);
+    long a = lround(anchor * s);
+    return lround(v * s) == a || lround(round(v * s * 10.0) / 10.0) == a;
+}
+
+static void check_methods_anchors(void)
+{
+    /* anchor < 0: not in the table. dec: decimals printed. */
+    struct { const char *what; double n, k, a[3]; int dec[3]; } rows[] = {
+        {"Al 630", 1.357, 7.588, {0.117, 0.0237, 0.0179}, {3, 4, 4}},
+        {"Al 532", 0.884, 6.470, {0.086, 0.0187, 0.0062}, {3, 4, 4}},
+        {"Al 465", 0.660, 5.654, {0.069, 0.0158, 0.0057}, {3, 4, 4}},
+        {"Cu 630", 0.246, 3.378, {0.023, 0.0066, 0.0078}, {3, 4, 4}},
+        {"Cu 532", 1.072, 2.591, {0.043, 0.0103, 0.0055}, {3, 4, 4}},
+        {"Cu 465", 1.157, 2.457, {0.039, 0.0085, 0.0027}, {3, 4, 4}},
+        {"Au 630", 0.184, 3.066, {0.015, 0.0045, 0.0065}, {3, 4, 4}},
+        {"Au 532", 0.457, 2.408, {0.0077, 0.0023, 0.0052}, {4, 4, 4}},
+        {"Au 465", 1.372, 1.825, {0.018, 0.0066, 0.0205}, {3, 4, 4}},
+        {"Ag 630", 0.134, 3.963, {0.015, 0.0041, 0.0037}, {3, 4, 4}},
+        {"Ag 532", 0.130, 3.194, {0.012, 0.0035, 0.0049}, {3, 4, 4}},
+        {"Cr R", 3.118, 3.319, {0.194, -1, 0.022}, {3, 0, 3}},
+        {"Cr G", 3.025, 3.332, {0.190, -1, 0.021}, {3, 0, 3}},
+        {"Cr B", 2.442, 3.203, {0.154, -1, 0.009}, {3, 0, 3}},
+    };
+    static const char *names[3] = {"Schlick max", "Schlick mean", "LS6 max"};
+    for (size_t r = 0; r < sizeof rows / sizeof rows[0]; r++) {
+        anchor_errs e[9];
+        for (int i = 0; i < 9; i++)
+            e[i] = anchor_errors(rows[r].n + 5e-4 * (i / 3 - 1), rows[r].k + 5e-4 * (i % 3 - 1));
+        for (int q = 0; q < 3; q++) {
+            if (rows[r].a[q] < 0)
+                continue;
+            int ok = 0;
+            for (int i = 0; i < 9; i++)
+                ok |= rounds_to(e[i].v[q], rows[r].a[q], rows[r].dec[q]);
+            CHECK_MSG(ok, "%s: %s %.5f, METHODS %.*f", rows[r].what, names[q], e[4].v[q], rows[r].dec[q], rows[r].a[q]);
+        }
+    }
+}
+
+int main(void)
+{
+    check_exact_forms_agree();
+    check_limits();
+    check_gulbrandsen();
+    check_methods_anchors();
+    return bn_test_report("unit_fresnel");
+}
