@@ -10,6 +10,7 @@ add_library(bn_core STATIC
   src/bn_fresnel_fit.c
   src/bn_timer.c
   src/bn_atomic.c
+  src/bn_uri.c
 )
 target_include_directories(bn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(bn_core PUBLIC m)

@@ -1,13 +1,18 @@
 # Tests: ctest labels unit (fast, no data), data (read data/), stress.
 set(BN_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
+# The project's shared test data (scenes, environments), next to the checkout.
+get_filename_component(BN_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
+# bn_add_test(name LABELS l1;l2 [SOURCES extra.c] [LIBS lib ...]): tests/<name>.c
 function(bn_add_test name)
-  cmake_parse_arguments(T "" "" "LABELS;SOURCES" ${ARGN})
+  cmake_parse_arguments(T "" "" "LABELS;SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${name}.c ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE bn_core)
-  target_compile_definitions(${name} PRIVATE BN_TEST_DATA_DIR="${BN_TEST_DATA_DIR}")
+  target_link_libraries(${name} PRIVATE bn_core ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE BN_TEST_DATA_DIR="${BN_TEST_DATA_DIR}"
+    BN_SHARED_DATA_DIR="${BN_SHARED_DATA_DIR}" BN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT 600)
+  # exit code 77: skipped (e.g. ../shared/data is not present)
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT 600 SKIP_RETURN_CODE 77)
 endfunction()
 
 bn_add_test(unit_cubemap LABELS unit)

@@ -1,0 +1,277 @@
+/* bn_gltf.h: glTF 2.0 load and save for C, through tinygltf 2.7.0 compiled in
+ * the project's own C++ translation unit (TINYGLTF_IMPLEMENTATION +
+ * TINYGLTF_ENABLE_DRACO; core/gltf/), behind this plain C API.
+ *
+ * FEATURES
+ *  - .gltf and .glb (chosen by the file's magic, not its name), from a file or memory;
+ *  - KHR_draco_mesh_compression decoded; a decode failure is an error naming
+ *    the primitive (tinygltf 2.7.0 ignores it silently; the shim checks);
+ *  - images: an EXR or undecodable image never aborts a load (a warning; the
+ *    image keeps its uri/bufferView); load_images = 0 skips pixel decoding;
+ *  - URIs resolved with bn_uri (no escape from the asset's folder unless
+ *    allowed, data: URIs bounded);
+ *  - KHR_lights_punctual, KHR_materials_emissive_strength, cameras, animations;
+ *  - every object's "extensions" member is kept as its raw JSON text, so the
+ *    caller parses the extensions it knows (bn_json) with nothing lost
+ *    (tinygltf's own Value drops empty objects and truncates integers).
+ * SAVING
+ *  - bn_gltf_save writes the loaded document plus a bn_gltf_edit (extension
+ *    JSON for root, materials and nodes; base colour overrides; new float
+ *    accessors appended in a new buffer); .gltf (+ .bin, images copied next to
+ *    the output) or .glb (one BIN chunk, images embedded), by the output's
+ *    extension;
+ *  - "BURNISH_metals" is added to extensionsUsed by the writer whenever an
+ *    extension JSON is given, and never to extensionsRequired;
+ *  - numbers are written locale-independently; a NaN or infinity anywhere in
+ *    an edit is refused (BN_ERR_INVALID) instead of being written as null;
+ *  - Draco-decoded primitives are written from the decoded data (and the
+ *    buffer view targets tinygltf swaps are repaired); optional Draco encoding
+ *    of every triangle mesh, with or without an uncompressed fallback;
+ *  - the write is atomic (temp file + rename); the input is never the output.
+ * RESTRICTIONS
+ *  - sparse accessors are read (bn_gltf_accessor_read_*) but written dense;
+ *  - morph targets and skins are kept but not interpreted.
+ */
+#ifndef BN_GLTF_H
+#define BN_GLTF_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "bn/bn_error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* glTF enums used below (the glTF/GL numeric values). */
+enum {
+    BN_GLTF_BYTE = 5120, BN_GLTF_UNSIGNED_BYTE = 5121, BN_GLTF_SHORT = 5122, BN_GLTF_UNSIGNED_SHORT = 5123,
+    BN_GLTF_UNSIGNED_INT = 5125, BN_GLTF_FLOAT = 5126,
+    BN_GLTF_MODE_POINTS = 0, BN_GLTF_MODE_LINES = 1, BN_GLTF_MODE_TRIANGLES = 4,
+    BN_GLTF_MODE_TRIANGLE_STRIP = 5, BN_GLTF_MODE_TRIANGLE_FAN = 6,
+};
+
+typedef enum bn_gltf_alpha_mode { BN_ALPHA_OPAQUE = 0, BN_ALPHA_MASK, BN_ALPHA_BLEND } bn_gltf_alpha_mode;
+typedef enum bn_gltf_light_type { BN_LIGHT_POINT = 1, BN_LIGHT_SPOT, BN_LIGHT_DIRECTIONAL } bn_gltf_light_type;
+typedef enum bn_gltf_anim_path {
+    BN_ANIM_TRANSLATION = 1, BN_ANIM_ROTATION, BN_ANIM_SCALE, BN_ANIM_WEIGHTS
+} bn_gltf_anim_path;
+typedef enum bn_gltf_interp { BN_INTERP_LINEAR = 0, BN_INTERP_STEP, BN_INTERP_CUBICSPLINE } bn_gltf_interp;
+
+/* Every index below is -1 when absent. Strings are never NULL ("" if absent)
+ * except the *_json members, which are NULL when the object has no
+ * "extensions" member. */
+
+typedef struct bn_gltf_buffer {
+    const uint8_t *data;
+    size_t size;
+    const char *uri;
+} bn_gltf_buffer;
+
+typedef struct bn_gltf_buffer_view {
+    int buffer;
+    size_t offset, length, stride; /* stride 0 = tightly packed */
+    int target;                    /* 0, 34962 (ARRAY_BUFFER) or 34963 (ELEMENT_ARRAY_BUFFER) */
+} bn_gltf_buffer_view;
+
+typedef struct bn_gltf_accessor {
+    int buffer_view;  /* -1: all zeros (or sparse only) */
+    size_t offset;
+    size_t count;
+    int component_type;  /* BN_GLTF_FLOAT ... */
+    int components;      /* 1 (SCALAR) .. 16 (MAT4) */
+    int normalized;
+    int has_min_max;
+    double min[16], max[16];
+    int sparse;          /* 1 if the accessor has sparse storage */
+    const char *name;
+} bn_gltf_accessor;
+
+typedef struct bn_gltf_primitive {
+    int mode;
+    int indices;
+    int position, normal, tangent, texcoord0, texcoord1, color0;
+    int material;
+    int was_draco;        /* 1 if decoded from KHR_draco_mesh_compression */
+} bn_gltf_primitive;
+
+typedef struct bn_gltf_mesh {
+    const char *name;
+    const bn_gltf_primitive *primitives;
+    size_t primitive_count;
+} bn_gltf_mesh;
+
+typedef struct bn_gltf_texture_ref {
+    int texture;   /* index into textures, -1 when absent */
+    int texcoord;  /* TEXCOORD_n */
+    double scale;  /* normalTexture.scale or occlusionTexture.strength (1 default) */
+} bn_gltf_texture_ref;
+
+typedef struct bn_gltf_material {
+    const char *name;
+    double base_color[4];        /* baseColorFactor, default 1 */
+    double metallic, roughness;  /* factors, default 1 */
+    bn_gltf_texture_ref base_color_texture, metallic_roughness_texture, normal_texture, occlusion_texture,
+        emissive_texture;
+    double emissive[3];          /* emissiveFactor */
+    double emissive_strength;    /* KHR_materials_emissive_strength, 1 default */
+    bn_gltf_alpha_mode alpha_mode;
+    double alpha_cutoff;
+    int double_sided;
+    const char *extensions_json; /* the raw "extensions" object, or NULL */
+} bn_gltf_material;
+
+typedef struct bn_gltf_node {
+    const char *name;
+    int mesh, camera, light, skin; /* light: KHR_lights_punctual */
+    const int *children;
+    size_t child_count;
+    int has_matrix;
+    double matrix[16];             /* column-major, when has_matrix */
+    double translation[3], rotation[4], scale[3]; /* TRS (defaults 0; 0,0,0,1; 1) */
+    const char *extensions_json;
+} bn_gltf_node;
+
+typedef struct bn_gltf_scene {
+    const char *name;
+    const int *nodes;
+    size_t node_count;
+} bn_gltf_scene;
+
+typedef struct bn_gltf_light {
+    const char *name;
+    bn_gltf_light_type type;
+    double color[3], intensity;
+    double range;                  /* 0 = infinite */
+    double inner_cone, outer_cone; /* radians (spot) */
+} bn_gltf_light;
+
+typedef struct bn_gltf_camera {
+    const char *name;
+    int perspective;               /* 1 perspective, 0 orthographic */
+    double yfov, aspect, znear, zfar; /* perspective; aspect/zfar 0 when absent */
+    double xmag, ymag;             /* orthographic */
+} bn_gltf_camera;
+
+typedef struct bn_gltf_image {
+    const char *name, *uri, *mime_type;
+    int buffer_view;
+    int width, height;             /* 0 when not decoded */
+    const uint8_t *rgba8;          /* width * height * 4 when decoded, else NULL */
+} bn_gltf_image;
+
+typedef struct bn_gltf_sampler {
+    int mag_filter, min_filter;    /* GL enums, 0 when absent */
+    int wrap_s, wrap_t;            /* GL enums, default 10497 (REPEAT) */
+} bn_gltf_sampler;
+
+typedef struct bn_gltf_texture {
+    int source, sampler;
+} bn_gltf_texture;
+
+typedef struct bn_gltf_anim_channel {
+    int sampler;                   /* index into the animation's samplers */
+    int node;
+    bn_gltf_anim_path path;
+} bn_gltf_anim_channel;
+
+typedef struct bn_gltf_anim_sampler {
+    int input, output;             /* accessors */
+    bn_gltf_interp interpolation;
+} bn_gltf_anim_sampler;
+
+typedef struct bn_gltf_animation {
+    const char *name;
+    const bn_gltf_anim_channel *channels;
+    size_t channel_count;
+    const bn_gltf_anim_sampler *samplers;
+    size_t sampler_count;
+} bn_gltf_animation;
+
+/* The whole document, as plain arrays. Owned by the bn_gltf_doc. */
+typedef struct bn_gltf_view {
+    const bn_gltf_buffer *buffers; size_t buffer_count;
+    const bn_gltf_buffer_view *buffer_views; size_t buffer_view_count;
+    const bn_gltf_accessor *accessors; size_t accessor_count;
+    const bn_gltf_mesh *meshes; size_t mesh_count;
+    const bn_gltf_material *materials; size_t material_count;
+    const bn_gltf_node *nodes; size_t node_count;
+    const bn_gltf_scene *scenes; size_t scene_count;
+    const bn_gltf_light *lights; size_t light_count;
+    const bn_gltf_camera *cameras; size_t camera_count;
+    const bn_gltf_image *images; size_t image_count;
+    const bn_gltf_sampler *samplers; size_t sampler_count;
+    const bn_gltf_texture *textures; size_t texture_count;
+    const bn_gltf_animation *animations; size_t animation_count;
+    int default_scene;                         /* "scene", or -1 */
+    const char *const *extensions_used; size_t extensions_used_count;
+    const char *const *extensions_required; size_t extensions_required_count;
+    const char *generator;
+    const char *extensions_json;               /* root "extensions", or NULL */
+    const char *base_dir;                      /* folder the URIs were resolved against */
+    int is_binary;                             /* loaded from .glb */
+} bn_gltf_view;
+
+typedef struct bn_gltf_doc bn_gltf_doc;
+
+typedef struct bn_gltf_load_options {
+    int allow_outside_uris;   /* 0: URIs may not leave the asset's folder */
+    int skip_images;          /* 1: do not decode image pixels */
+    size_t max_file_bytes;    /* 0 = 2 GiB */
+    size_t max_data_uri_bytes;/* 0 = BN_DATA_URI_MAX */
+    /* Warnings (images that did not decode, ...) are passed here, one line each. */
+    void (*warn)(void *user, const char *message);
+    void *warn_user;
+} bn_gltf_load_options;
+
+/* Load a .gltf or .glb file (NULL options = defaults). */
+bn_result bn_gltf_load(const char *path, const bn_gltf_load_options *opt, bn_gltf_doc **out, bn_error *err);
+/* Load from memory; base_dir resolves external URIs ("" = none allowed). */
+bn_result bn_gltf_load_memory(const void *data, size_t size, const char *base_dir, const bn_gltf_load_options *opt,
+                              bn_gltf_doc **out, bn_error *err);
+void bn_gltf_free(bn_gltf_doc *doc);
+
+const bn_gltf_view *bn_gltf_get_view(const bn_gltf_doc *doc);
+
+/* Read an accessor as floats: out receives count * components values
+ * (normalized integers are mapped to [0,1] / [-1,1], other integers
+ * converted; sparse applied). out_capacity is in floats. Bounds of the
+ * accessor within its buffer view and buffer are checked (overflow-checked
+ * arithmetic): BN_ERR_INVALID if out of range. */
+bn_result bn_gltf_accessor_read_float(const bn_gltf_doc *doc, int accessor, float *out, size_t out_capacity,
+                                      bn_error *err);
+/* Read an index accessor (UNSIGNED_BYTE/SHORT/INT) as uint32. */
+bn_result bn_gltf_accessor_read_index(const bn_gltf_doc *doc, int accessor, uint32_t *out, size_t out_capacity,
+                                      bn_error *err);
+
+/* A new float accessor for bn_gltf_save: count * components floats. */
+typedef struct bn_gltf_new_accessor {
+    const float *data;
+    size_t count;
+    int components;           /* 1, 2, 3 or 4 */
+    const char *name;         /* may be NULL */
+} bn_gltf_new_accessor;
+
+typedef struct bn_gltf_edit {
+    const char *root_extension_json;        /* BURNISH_metals root object (JSON text) or NULL */
+    const char *const *material_extension_json; /* material_count entries (each may be NULL), or NULL */
+    const double (*base_color)[4];          /* material_count overrides, or NULL */
+    const int *base_color_set;              /* material_count flags for base_color */
+    const char *const *node_extension_json; /* node_count entries, or NULL */
+    const bn_gltf_new_accessor *new_accessors; /* appended in order: their indices are
+                                               bn_gltf_get_view(doc)->accessor_count + i */
+    size_t new_accessor_count;
+    int draco;                              /* 1: Draco-encode every triangle mesh */
+    int draco_fallback;                     /* with draco: keep an uncompressed fallback */
+    const char *generator;                  /* asset.generator, or NULL to keep */
+} bn_gltf_edit;
+
+/* Write the document with the edit to path (.gltf or .glb by extension).
+ * Refuses to overwrite the file the document was loaded from. */
+bn_result bn_gltf_save(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const char *path, bn_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
