@@ -11,6 +11,9 @@ add_library(bn_core STATIC
   src/bn_timer.c
   src/bn_atomic.c
   src/bn_uri.c
+  src/bn_json.c
+  src/bn_diag.c
+  src/bn_ext.c
 )
 target_include_directories(bn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(bn_core PUBLIC m)

@@ -21,6 +21,7 @@ bn_add_test(unit_metals LABELS "unit;data")
 bn_add_test(unit_fresnel LABELS unit)
 bn_add_test(unit_fresnel_fit LABELS "unit;data")
 bn_add_test(stress_fresnel LABELS stress)
+bn_add_test(unit_json LABELS unit)
 
 # The CLI end to end: help, version, errors and exit codes, outputs.
 add_test(NAME cli_fresnel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_fresnel.sh $<TARGET_FILE:burnish>)

@@ -2,13 +2,13 @@
 #include "bn/bn_csv.h"
 
 #include <errno.h>
-#include <locale.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "bn/bn_checked.h"
+#include "bn/bn_json.h"
 
 bn_result bn_read_file(const char *path, size_t max_bytes, char **data, size_t *len, bn_error *err)
 {
@@ -61,13 +61,10 @@ bn_result bn_read_file(const char *path, size_t max_bytes, char **data, size_t *
     return BN_OK;
 }
 
-/* Parse one decimal number in the C locale from [p, end); returns the end
- * of the number or NULL. strtod is locale dependent, so we accept only the
- * characters of a plain decimal/exponent number and convert a copy. */
+/* Parse one decimal number (optional sign, digits, fraction, exponent) from
+ * [p, end); returns the end of the number or NULL. Finite values only. */
 static const char *parse_number(const char *p, const char *end, double *out)
 {
-    char tmp[64];
-    size_t n = 0;
     const char *q = p;
     if (q < end && (*q == '+' || *q == '-'))
         q++;
@@ -89,24 +86,9 @@ static const char *parse_number(const char *p, const char *end, double *out)
             return NULL;
         q = e;
     }
-    n = (size_t)(q - p);
-    if (n >= sizeof tmp)
+    int overflow;
+    if (!bn_parse_double_c(p, (size_t)(q - p), out, &overflow) || overflow || !isfinite(*out))
         return NULL;
-    memcpy(tmp, p, n);
-    tmp[n] = '\0';
-    /* The decimal point of the current locale: replace '.' if it differs. */
-    const char *dp = localeconv()->decimal_point;
-    if (dp && dp[0] && dp[0] != '.') {
-        char *dot = strchr(tmp, '.');
-        if (dot)
-            *dot = dp[0];
-    }
-    errno = 0;
-    char *e;
-    double v = strtod(tmp, &e);
-    if (*e != '\0' || errno == ERANGE || !isfinite(v))
-        return NULL;
-    *out = v;
     return q;
 }
 
