@@ -46,6 +46,7 @@ set(BN_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/burnish")
 set(BN_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 add_subdirectory(core)
+add_subdirectory(validator)
 add_subdirectory(cli)
 
 if(BN_TESTS)

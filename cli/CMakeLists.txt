@@ -6,7 +6,8 @@ add_executable(burnish
   cmd_metals.c
   cmd_bench.c
   bench_fresnel.c
+  cmd_validate.c
 )
-target_link_libraries(burnish PRIVATE bn_core)
+target_link_libraries(burnish PRIVATE bn_core bn_validate)
 target_compile_definitions(burnish PRIVATE BN_SOURCE_DATA_DIR="${BN_SOURCE_DATA_DIR}")
 install(TARGETS burnish RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -46,5 +46,6 @@ void bn_cli_rmtree(const char *dir);
 int bn_cmd_metals(int argc, char **argv);
 int bn_cmd_bench(int argc, char **argv);
 int bn_bench_fresnel(int argc, char **argv);
+int bn_cmd_validate(int argc, char **argv);
 
 #endif

@@ -9,7 +9,8 @@ function(bn_add_test name)
   add_executable(${name} ${name}.c ${T_SOURCES})
   target_link_libraries(${name} PRIVATE bn_core ${T_LIBS})
   target_compile_definitions(${name} PRIVATE BN_TEST_DATA_DIR="${BN_TEST_DATA_DIR}"
-    BN_SHARED_DATA_DIR="${BN_SHARED_DATA_DIR}" BN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+    BN_SHARED_DATA_DIR="${BN_SHARED_DATA_DIR}" BN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+    BN_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
   # exit code 77: skipped (e.g. ../shared/data is not present)
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT 600 SKIP_RETURN_CODE 77)
@@ -22,8 +23,12 @@ bn_add_test(unit_fresnel LABELS unit)
 bn_add_test(unit_fresnel_fit LABELS "unit;data")
 bn_add_test(stress_fresnel LABELS stress)
 bn_add_test(unit_json LABELS unit)
+bn_add_test(test_validator LABELS "validator" LIBS bn_validate)
 
 # The CLI end to end: help, version, errors and exit codes, outputs.
 add_test(NAME cli_fresnel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_fresnel.sh $<TARGET_FILE:burnish>)
 set_tests_properties(cli_fresnel PROPERTIES LABELS "cli" TIMEOUT 600)
 add_subdirectory(bench)
+add_subdirectory(tools)
+add_test(NAME cli_validate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_validate.sh $<TARGET_FILE:burnish>)
+set_tests_properties(cli_validate PROPERTIES LABELS "cli;validator" TIMEOUT 300)

@@ -438,8 +438,8 @@ int bn_ext_parse_material(const bn_ext_parse_ctx *ctx, const bn_json *v, bn_ext_
         return p.errors;
     out->present = 1;
     check_members(&p, v, material_members);
-    get_vec(&p, v, "ior", 1, 3, 0.0, 1, INFINITY, BN_DIAG_NONPHYSICAL_IOR, out->ior);
-    get_vec(&p, v, "extinction", 1, 3, 0.0, 0, INFINITY, BN_DIAG_NONPHYSICAL_IOR, out->extinction);
+    out->nk_valid = get_vec(&p, v, "ior", 1, 3, 0.0, 1, INFINITY, BN_DIAG_NONPHYSICAL_IOR, out->ior);
+    out->nk_valid &= get_vec(&p, v, "extinction", 1, 3, 0.0, 0, INFINITY, BN_DIAG_NONPHYSICAL_IOR, out->extinction);
     const char *metal = get_string(&p, v, "metal", 0);
     if (metal) {
         if (bn_metal_find(metal) < 0)
@@ -482,6 +482,8 @@ int bn_ext_parse_material(const bn_ext_parse_ctx *ctx, const bn_json *v, bn_ext_
         else
             out->lut_accessor = get_index(&p, f, "lut", 0, ctx->counts.accessors, "accessors");
     }
+    if (kind == BN_FRESNEL_CONDUCTOR && !out->nk_valid)
+        m->kind = BN_FRESNEL_INVALID;
     if (kind == BN_FRESNEL_CONDUCTOR)
         for (int c = 0; c < 3; c++) {
             m->n[c] = out->ior[c];

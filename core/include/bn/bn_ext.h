@@ -82,6 +82,7 @@ typedef struct bn_ext_material {
     int present;
     char metal[8];              /* "" when absent */
     double ior[3], extinction[3];
+    int nk_valid;               /* ior and extinction were read and are physical */
     bn_fresnel_model fresnel;   /* kind BN_FRESNEL_INVALID when unusable */
     int lut_accessor;           /* lut model: the accessor (values loaded by the caller) */
     double max_error;           /* -1 when absent */

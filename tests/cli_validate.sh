@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# cli_validate.sh BURNISH: `burnish validate` end to end: exit codes, text and
+# JSON reports (Khronos glTF-Validator shape), --max-issues.
+set -u
+bin=$1
+fx="$(cd "$(dirname "$0")" && pwd)/validator"
+fail=0
+check() { if [ "$2" != "$3" ]; then echo "FAIL: $1: exit $3, expected $2"; fail=1; else echo "ok: $1"; fi; }
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+
+"$bin" validate "$fx/good_base.gltf" >"$tmp/out"; check "valid file" 0 $?
+grep -q "0 errors" "$tmp/out" || { echo "FAIL: summary line"; fail=1; }
+"$bin" validate "$fx/PROBE_UNUSED.gltf" >/dev/null; check "warnings only" 0 $?
+"$bin" validate "$fx/FRESNEL_INCONSISTENT.gltf" >"$tmp/out"; check "has errors" 3 $?
+grep -q "FRESNEL_INCONSISTENT" "$tmp/out" || { echo "FAIL: code in text report"; fail=1; }
+"$bin" validate "$fx/JSON_SYNTAX.gltf" >/dev/null; check "cannot parse" 2 $?
+"$bin" validate "$fx/GLB_CONTAINER.glb" >/dev/null; check "bad GLB" 2 $?
+"$bin" validate "$tmp/none.gltf" >/dev/null; check "missing file" 2 $?
+"$bin" validate >/dev/null 2>&1; check "no file" 1 $?
+"$bin" validate --max-issues x "$fx/good_base.gltf" >/dev/null 2>&1; check "bad option" 1 $?
+"$bin" validate "$fx/good_base.gltf" "$fx/METALLIC_NOT_ONE.gltf" "$fx/ONE_OF.gltf" >/dev/null; check "worst of several" 3 $?
+"$bin" validate --json "$fx/ACCESSOR_TYPE.gltf" >"$tmp/r.json"; check "--json" 3 $?
+node -e 'const r=JSON.parse(require("fs").readFileSync(process.argv[1]));
+  if (r.issues.numErrors!==1||r.issues.messages.length!==1) throw new Error("counts");
+  const m=r.issues.messages[0];
+  if (m.code!=="ACCESSOR_TYPE"||m.severity!==0||m.pointer!=="/extensions/BURNISH_metals/virtualLights/flux") throw new Error(JSON.stringify(m));
+  if (typeof r.info.probeCount!=="number"||r.issues.truncated!==false) throw new Error("info");' "$tmp/r.json"
+check "--json report shape" 0 $?
+"$bin" validate --json "$fx/good_base.gltf" "$fx/ONE_OF.gltf" >"$tmp/a.json"
+node -e 'const a=JSON.parse(require("fs").readFileSync(process.argv[1])); if(!Array.isArray(a)||a.length!==2) throw 1' "$tmp/a.json"
+check "--json with several files is an array" 0 $?
+"$bin" validate --json --max-issues 1 "$fx/DYNAMIC_WITHOUT_PROBE.gltf" >"$tmp/t.json"
+node -e 'const r=JSON.parse(require("fs").readFileSync(process.argv[1])); if(r.issues.messages.length!==1) throw 1' "$tmp/t.json"
+check "--max-issues keeps N" 0 $?
+exit $fail

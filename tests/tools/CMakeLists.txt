@@ -1,0 +1,3 @@
+# Developer tools that (re)generate committed test fixtures; not run by ctest.
+add_executable(make_probe_fixtures make_probe_fixtures.c)
+target_link_libraries(make_probe_fixtures PRIVATE bn_core bn_openexr)

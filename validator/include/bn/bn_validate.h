@@ -1,0 +1,67 @@
+/* bn_validate.h: check a glTF asset against the BURNISH_metals spec
+ * (spec/BURNISH_metals/README.md, "Validation rules"), plus enough of core
+ * glTF that a runtime can trust what passes: indices, buffer and accessor
+ * bounds, the node hierarchy, URIs.
+ *
+ * Every issue is collected (the check never stops at the first); each has a
+ * stable id (bn_diag.h), a severity and a JSON pointer. The validator reads
+ * the JSON itself (bn_json) and the GLB container, loads buffers (files
+ * relative to the asset, data: URIs, the GLB BIN chunk) and probe images
+ * (bn_exr); it does not decode core images or Draco data.
+ */
+#ifndef BN_VALIDATE_H
+#define BN_VALIDATE_H
+
+#include <stddef.h>
+
+#include "bn/bn_diag.h"
+#include "bn/bn_error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct bn_validate_options {
+    int max_issues;          /* 0 = unlimited; more are counted but not kept */
+    int allow_outside_uris;  /* accept URIs that leave the asset's folder */
+    size_t max_file_bytes;   /* 0 = 1 GiB: the asset and each external file */
+} bn_validate_options;
+
+typedef struct bn_validate_info {
+    char generator[128];
+    char version[16];        /* the extension's version, "" if absent */
+    int extension_used;      /* BURNISH_metals in extensionsUsed */
+    size_t nodes, meshes, materials, metal_materials, probes, resources, virtual_lights, buffers;
+    int is_glb;
+} bn_validate_info;
+
+typedef struct bn_validate_report {
+    bn_diag *issues;         /* kept issues in the order found */
+    size_t count, cap;
+    size_t total;            /* all issues, kept or not */
+    int truncated;
+    size_t num[4];           /* by severity (all issues) */
+    int unreadable;          /* IO_ERROR, JSON_SYNTAX or GLB_CONTAINER: the file could not be parsed */
+    bn_validate_info info;
+} bn_validate_report;
+
+/* Validate a file. Returns BN_OK when validation ran (look at the report),
+ * BN_ERR_OUT_OF_MEMORY otherwise. */
+bn_result bn_validate_file(const char *path, const bn_validate_options *opt, bn_validate_report *out);
+
+/* Validate bytes (.gltf JSON or .glb). base_dir resolves relative URIs
+ * (NULL: external URIs are reported unreadable). `name` is for messages. */
+bn_result bn_validate_memory(const void *data, size_t size, const char *name, const char *base_dir,
+                             const bn_validate_options *opt, bn_validate_report *out);
+
+void bn_validate_report_free(bn_validate_report *r);
+
+/* The report as JSON shaped like the Khronos glTF-Validator's
+ * ({uri, validatorVersion, issues: {numErrors, numWarnings, numInfos,
+ * numHints, messages: [{code, severity, pointer, message}], truncated}, info}). */
+bn_result bn_validate_report_json(const bn_validate_report *r, const char *uri, char **out, bn_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
