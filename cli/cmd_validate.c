@@ -62,8 +62,7 @@ int bn_cmd_validate(int argc, char **argv)
             return BN_EXIT_INTERNAL;
         }
         int code = rep.unreadable ? BN_EXIT_INPUT : (rep.num[BN_SEV_ERROR] ? BN_EXIT_INVALID : BN_EXIT_OK);
-        /* "worst": unreadable (2) beats invalid (3) as the class of the run? no:
-         * report the most severe outcome, errors in a readable file included */
+        /* the worst outcome over the files: an unreadable file (2) before errors (3) */
         if (code == BN_EXIT_INPUT || (code == BN_EXIT_INVALID && worst != BN_EXIT_INPUT))
             worst = code;
         if (json) {
@@ -74,7 +73,7 @@ int bn_cmd_validate(int argc, char **argv)
                 bn_validate_report_free(&rep);
                 return BN_EXIT_INTERNAL;
             }
-            printf("%s%s\n", text, (json && files > 1 && f + 1 < argc) ? "," : "");
+            printf("%s%s\n", text, (files > 1 && f + 1 < argc) ? "," : "");
             free(text);
         } else {
             printf("%s: %zu error%s, %zu warning%s, %zu info%s%s\n", argv[f], rep.num[BN_SEV_ERROR],

@@ -18,9 +18,12 @@ typedef struct expect {
 static expect rows[256];
 static int nrows;
 
-static void load_expected(void)
+static void load_expected(const char *dir)
 {
-    FILE *f = fopen(FIXTURES "/expected.txt", "r");
+    nrows = 0;
+    char path[512];
+    snprintf(path, sizeof path, "%s/expected.txt", dir);
+    FILE *f = fopen(path, "r");
     CHECK(f != NULL);
     if (!f)
         return;
@@ -38,10 +41,10 @@ static void load_expected(void)
     fclose(f);
 }
 
-static void check_fixture(const char *file)
+static void check_fixture(const char *dir, const char *file)
 {
     char path[512];
-    snprintf(path, sizeof path, "%s/%s", FIXTURES, file);
+    snprintf(path, sizeof path, "%s/%s", dir, file);
     bn_validate_report r;
     CHECK(bn_validate_file(path, NULL, &r) == BN_OK);
     /* every expected pair is reported ... */
@@ -164,29 +167,37 @@ static void check_truncation(void)
     }
 }
 
-int main(void)
+/* Every asset in dir reports exactly what dir/expected.txt lists. */
+static int check_listed_dir(const char *dir)
 {
-    load_expected();
-    CHECK(nrows > 40);
-    check_every_id_has_a_fixture();
-    DIR *d = opendir(FIXTURES);
+    load_expected(dir);
+    DIR *d = opendir(dir);
     int files = 0;
     struct dirent *e;
     while (d && (e = readdir(d)) != NULL) {
         size_t l = strlen(e->d_name);
         if ((l > 5 && strcmp(e->d_name + l - 5, ".gltf") == 0) || (l > 4 && strcmp(e->d_name + l - 4, ".glb") == 0)) {
-            check_fixture(e->d_name);
+            check_fixture(dir, e->d_name);
             files++;
         }
     }
     if (d)
         closedir(d);
+    return files;
+}
+
+int main(void)
+{
+    int files = check_listed_dir(FIXTURES);
+    CHECK(nrows > 40);
+    check_every_id_has_a_fixture();
     printf("validator fixtures: %d files\n", files);
     check_max_issues_and_json();
     check_truncation();
     int shared = check_good_dir(BN_SHARED_DATA_DIR "/scenes", 2);
     printf("shared scenes validated: %d\n", shared);
-    int examples = check_good_dir(BN_TEST_SOURCE_DIR "/../spec/BURNISH_metals/examples", 0);
+    int examples = check_listed_dir(BN_TEST_SOURCE_DIR "/../spec/BURNISH_metals/examples");
+    CHECK(examples >= 4);
     printf("spec examples validated: %d\n", examples);
     return bn_test_report("test_validator");
 }

@@ -117,11 +117,13 @@ for (const file of extFiles) {
 function errorsOf(validate) {
     return (validate.errors || []).map((e) => `${e.instancePath || "/"} ${e.message}`).join("; ");
 }
-function check(schemaFile, data, what) {
+// expectValid = false: the object must be rejected (the invalid_* examples).
+function check(schemaFile, data, what, expectValid = true) {
     const validate = validators[schemaFile];
     if (!validate) return report(false, what, `no validator for ${schemaFile}`);
     const ok = validate(data);
-    report(ok, what, ok ? "" : errorsOf(validate));
+    if (expectValid) report(ok, what, ok ? "" : errorsOf(validate));
+    else report(!ok, `${what} is rejected`, ok ? "accepted" : "");
 }
 
 // ---- the examples ----
@@ -137,17 +139,23 @@ for (const file of exampleFiles) {
         report(false, `${where} parses`, e.message);
         continue;
     }
+    // invalid_*.gltf carry planted errors (examples/expected.txt): their planted
+    // schema violations must be rejected; the objects without one still validate.
+    const invalid = file.startsWith("invalid_");
     const usedList = gltf.extensionsUsed || [];
     const required = gltf.extensionsRequired || [];
-    report(usedList.includes(EXT) && !required.includes(EXT), `${where} lists ${EXT} in extensionsUsed only`);
+    if (!invalid)
+        report(usedList.includes(EXT) && !required.includes(EXT), `${where} lists ${EXT} in extensionsUsed only`);
+    const planted = invalid ? new Set(["/extensions", "/materials/1", "/materials/2"]) : new Set();
     if (gltf.extensions?.[EXT]) {
         used.root++;
-        check("glTF.BURNISH_metals.schema.json", gltf.extensions[EXT], `${where} /extensions/${EXT}`);
+        check("glTF.BURNISH_metals.schema.json", gltf.extensions[EXT], `${where} /extensions/${EXT}`, !planted.has("/extensions"));
     }
     (gltf.materials || []).forEach((m, i) => {
         if (!m.extensions?.[EXT]) return;
         used.material++;
-        check("material.BURNISH_metals.schema.json", m.extensions[EXT], `${where} /materials/${i}/extensions/${EXT}`);
+        check("material.BURNISH_metals.schema.json", m.extensions[EXT], `${where} /materials/${i}/extensions/${EXT}`,
+            !planted.has(`/materials/${i}`));
     });
     (gltf.nodes || []).forEach((n, i) => {
         if (!n.extensions?.[EXT]) return;

@@ -714,25 +714,16 @@ static int subtree_has_mesh(vctx *v, size_t n, int depth)
     return 0;
 }
 
-static int subtree_has_probe(vctx *v, size_t n, int depth)
-{
-    if (n >= v->n_nodes || depth > 256)
-        return 0;
-    if (v->nodes[n].probe >= 0)
-        return 1;
-    const bn_json *ch = bn_json_get(item(v->doc, "nodes", n), "children");
-    for (size_t k = 0; k < bn_json_count(ch); k++)
-        if (is_index(ch->items[k]) && subtree_has_probe(v, (size_t)ch->items[k]->number, depth + 1))
-            return 1;
-    return 0;
-}
-
-/* Rule 40: max over mu of |model - exact(ior, extinction)| <= 0.05 per channel. */
+/* Rule 40: per channel, max over mu_m = m / 2048 of |model - exact(ior, extinction)|
+ * <= 0.05 + maxError (maxError 0 when absent). A LUT is read whole (up to 256
+ * entries) and evaluated from its own table. */
 static void check_fresnel_consistency(vctx *v, size_t i, const bn_json *mj, bn_ext_material *m)
 {
     if (m->fresnel.kind == BN_FRESNEL_INVALID || m->fresnel.kind == BN_FRESNEL_CONDUCTOR || !m->nk_valid)
         return;
     const bn_json *fj = bn_json_get(mj, "fresnel");
+    double lut[3][BN_EXT_LUT_MAX];
+    int lut_n = 0;
     if (m->fresnel.kind == BN_FRESNEL_LUT) {
         if (m->lut_accessor < 0)
             return;
@@ -746,41 +737,89 @@ static void check_fresnel_consistency(vctx *v, size_t i, const bn_json *mj, bn_e
                   BN_EXT_LUT_MAX, m->lut_accessor, n);
             return;
         }
-        if (n > BN_FRESNEL_LUT_SIZE) {
-            /* longer tables than the in-memory model holds are checked at their own nodes */
-            n = BN_FRESNEL_LUT_SIZE;
-        }
-        m->fresnel.lut_size = (int)n;
         for (size_t e = 0; e < n; e++) {
             float f[3];
             memcpy(f, d + e * st, 12);
             for (int c = 0; c < 3; c++) {
-                if (!isfinite(f[c])) {
-                    issue(v, BN_DIAG_VALUE_OUT_OF_RANGE, lj, "LUT entry %zu is not finite", e);
+                double hi = m->fresnel.f0[c] > 1.0 ? m->fresnel.f0[c] : 1.0;
+                if (!(f[c] >= 0.0f && f[c] <= hi)) {
+                    issue(v, BN_DIAG_VALUE_OUT_OF_RANGE, lj, "LUT entry %zu channel %d = %g is outside [0, max(1, F0)]", e, c,
+                          f[c]);
                     return;
                 }
-                m->fresnel.lut[c][e] = f[c];
+                lut[c][e] = f[c];
             }
         }
+        lut_n = (int)n;
     }
+    double tol = BN_EXT_FRESNEL_CONSISTENCY + (m->max_error > 0 ? m->max_error : 0.0);
     for (int c = 0; c < 3; c++) {
         double worst = 0, at = 0;
-        for (int s = 0; s <= 1000; s++) {
-            double mu = s / 1000.0;
-            double d = fabs(bn_fresnel_model_eval_d(&m->fresnel, c, mu) - bn_fresnel_conductor_d(m->ior[c], m->extinction[c], mu));
+        for (int s = 0; s <= 2048; s++) {
+            double mu = s / 2048.0;
+            double F = lut_n ? bn_fresnel_lut_d(lut[c], lut_n, mu) : bn_fresnel_model_eval_d(&m->fresnel, c, mu);
+            double d = fabs(F - bn_fresnel_conductor_d(m->ior[c], m->extinction[c], mu));
             if (!(d <= worst)) {
                 worst = isnan(d) ? INFINITY : d;
                 at = mu;
             }
         }
-        if (worst > BN_EXT_FRESNEL_CONSISTENCY) {
+        if (worst > tol) {
             issue(v, BN_DIAG_FRESNEL_INCONSISTENT, fj,
-                  "material %zu channel %d: the %s model differs from the exact Fresnel of ior %g, extinction %g by %.4f at mu = %.3f (> %.2f)",
-                  i, c, bn_fresnel_kind_name(m->fresnel.kind), m->ior[c], m->extinction[c], worst, at,
-                  BN_EXT_FRESNEL_CONSISTENCY);
+                  "material %zu channel %d: the %s model differs from the exact Fresnel of ior %g, extinction %g by %.4f at mu = %.4f (> %.4f)",
+                  i, c, bn_fresnel_kind_name(m->fresnel.kind), m->ior[c], m->extinction[c], worst, at, tol);
             break;
         }
     }
+}
+
+/* Rules 44 and 45. Dynamic: a node marked dynamic, a node an animation
+ * targets, and their subtrees. A dynamic node with a mesh that no probe covers
+ * (a probe on the node itself or an ancestor) renders with core PBR. */
+static void check_dynamic_coverage(vctx *v)
+{
+    size_t n = v->n_nodes;
+    int *parent = bn_calloc_array(n ? n : 1, sizeof(int));
+    char *animated = bn_calloc_array(n ? n : 1, 1);
+    if (!parent || !animated) {
+        free(parent);
+        free(animated);
+        return;
+    }
+    for (size_t i = 0; i < n; i++)
+        parent[i] = -1;
+    for (size_t i = 0; i < n; i++) {
+        const bn_json *ch = bn_json_get(item(v->doc, "nodes", i), "children");
+        for (size_t k = 0; k < bn_json_count(ch); k++)
+            if (is_index(ch->items[k]) && (size_t)ch->items[k]->number < n && parent[(size_t)ch->items[k]->number] < 0 &&
+                (size_t)ch->items[k]->number != i)
+                parent[(size_t)ch->items[k]->number] = (int)i;
+    }
+    for (size_t a = 0; a < v->n_animations; a++) {
+        const bn_json *channels = bn_json_get(item(v->doc, "animations", a), "channels");
+        for (size_t k = 0; k < bn_json_count(channels); k++) {
+            const bn_json *node = bn_json_get(bn_json_get(channels->items[k], "target"), "node");
+            if (is_index(node) && (size_t)node->number < n)
+                animated[(size_t)node->number] = 1;
+        }
+    }
+    for (size_t i = 0; i < n; i++) {
+        const bn_json *node = item(v->doc, "nodes", i), *e = ext_of(node);
+        if (v->nodes[i].probe >= 0 && !subtree_has_mesh(v, i, 0))
+            issue(v, BN_DIAG_NODE_PROBE_NO_MESH, bn_json_get(e, "probe"), "node %zu has a probe but no mesh in its subtree", i);
+        if (!bn_json_get(node, "mesh"))
+            continue;
+        int dynamic = 0, covered = 0;
+        size_t steps = 0;
+        for (int p = (int)i; p >= 0 && steps++ <= n; p = parent[p]) {
+            dynamic |= v->nodes[p].dynamic || animated[p];
+            covered |= v->nodes[p].probe >= 0;
+        }
+        if (dynamic && !covered)
+            issue(v, BN_DIAG_DYNAMIC_WITHOUT_PROBE, e ? e : node, "dynamic node %zu has a mesh but no probe covers it: it renders with core PBR", i);
+    }
+    free(parent);
+    free(animated);
 }
 
 static void check_extension(vctx *v)
@@ -836,14 +875,7 @@ static void check_extension(vctx *v)
             v->probe_used[v->nodes[i].probe] = 1;
     }
     check_declaration(v, used_anywhere);
-    for (size_t i = 0; i < v->n_nodes; i++) {
-        const bn_ext_node *n = &v->nodes[i];
-        const bn_json *e = ext_of(item(v->doc, "nodes", i));
-        if (n->probe >= 0 && !subtree_has_mesh(v, i, 0))
-            issue(v, BN_DIAG_NODE_PROBE_NO_MESH, bn_json_get(e, "probe"), "node %zu has a probe but no mesh in its subtree", i);
-        if (n->dynamic && n->probe < 0 && subtree_has_mesh(v, i, 0) && !subtree_has_probe(v, i, 0))
-            issue(v, BN_DIAG_DYNAMIC_WITHOUT_PROBE, e, "dynamic node %zu has no probe: it renders with core PBR", i);
-    }
+    check_dynamic_coverage(v);
     const bn_json *probes = bn_json_get(root_ext, "probes");
     for (size_t p = 0; p < v->root.probe_count; p++)
         if (!v->probe_used[p])
@@ -1021,8 +1053,9 @@ bn_result bn_validate_report_json(const bn_validate_report *r, const char *uri, 
         ok &= bn_json_set(m, "code", bn_json_new_string(bn_diag_code(d->id)));
         ok &= bn_json_set(m, "message", bn_json_new_string(d->message));
         ok &= bn_json_set(m, "severity", bn_json_new_number(bn_diag_severity(d->id)));
-        if (d->pointer[0] || d->id > BN_DIAG_GLB_CONTAINER)
-            ok &= bn_json_set(m, "pointer", bn_json_new_string(d->pointer[0] ? d->pointer : "/"));
+        /* RFC 6901: "" is the whole document; issues about the file itself have none */
+        if (d->id > BN_DIAG_GLB_CONTAINER)
+            ok &= bn_json_set(m, "pointer", bn_json_new_string(d->pointer));
         ok &= bn_json_push(msgs, m);
     }
     ok &= bn_json_set(is, "messages", msgs);
