@@ -24,7 +24,7 @@ include(GNUInstallDirs)
 # Warnings for every target of the project (not for third-party headers).
 # -Wformat-truncation is off: paths and messages are built with snprintf into
 # fixed buffers on purpose; a truncated path fails to open and is reported.
-set(BN_WARN -Wall -Wextra -Wshadow -Wpointer-arith -Wformat=2 -Wvla -Wno-format-truncation)
+set(BN_WARN -Wall -Wextra -Wshadow -Wpointer-arith -Wformat=2 -Wvla "$<$<COMPILE_LANG_AND_ID:C,GNU>:-Wno-format-truncation>" "$<$<COMPILE_LANG_AND_ID:CXX,GNU>:-Wno-format-truncation>")
 set(BN_WARN_C -Wstrict-prototypes -Wmissing-prototypes)
 if(BN_WERROR)
   list(APPEND BN_WARN -Werror)

@@ -186,8 +186,32 @@ static int check_listed_dir(const char *dir)
     return files;
 }
 
+/* Inputs the fuzzer found crashing (tests/fuzz/regressions/validate/): each
+ * must now validate without a crash or sanitizer report (any outcome). */
+static int check_regressions(void)
+{
+    const char *dir = BN_TEST_SOURCE_DIR "/fuzz/regressions/validate";
+    DIR *d = opendir(dir);
+    int n = 0;
+    struct dirent *e;
+    while (d && (e = readdir(d)) != NULL) {
+        if (e->d_name[0] == '.')
+            continue;
+        char path[1024];
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        bn_validate_report r;
+        CHECK(bn_validate_file(path, NULL, &r) == BN_OK);
+        bn_validate_report_free(&r);
+        n++;
+    }
+    if (d)
+        closedir(d);
+    return n;
+}
+
 int main(void)
 {
+    printf("fuzz regressions: %d\n", check_regressions());
     int files = check_listed_dir(FIXTURES);
     CHECK(nrows > 40);
     check_every_id_has_a_fixture();

@@ -171,6 +171,29 @@ static double num_or(const bn_json *obj, const char *key, double def)
     return (j && j->type == BN_JSON_NUMBER && !j->non_finite) ? j->number : def;
 }
 
+/* An optional non-negative integer member (below 2^53) as a size; def when
+ * absent; -1 when present but not such an integer. Never converts a value
+ * that does not fit (untrusted input). */
+static int size_member(const bn_json *obj, const char *key, size_t def, size_t *out)
+{
+    const bn_json *j = bn_json_get(obj, key);
+    if (!j) {
+        *out = def;
+        return 0;
+    }
+    if (j->type != BN_JSON_NUMBER || j->non_finite || !(j->number >= 0) || j->number != floor(j->number) ||
+        j->number > 9007199254740992.0)
+        return -1;
+    *out = (size_t)j->number;
+    return 0;
+}
+
+static int index_member(const bn_json *obj, const char *key)
+{
+    const bn_json *j = bn_json_get(obj, key);
+    return is_index(j) ? (int)j->number : -1;
+}
+
 static const bn_json *ext_of(const bn_json *obj)
 {
     return bn_json_get(bn_json_get(obj, "extensions"), BN_EXT_NAME);
@@ -353,8 +376,11 @@ static void check_accessors(vctx *v)
             continue;
         }
         size_t elem = cs * (size_t)comps;
-        double st = num_or(bv, "byteStride", 0);
-        size_t stride = st > 0 ? (size_t)st : elem;
+        size_t stride;
+        if (size_member(bv, "byteStride", 0, &stride) != 0)
+            continue; /* reported by check_buffer_views */
+        if (stride == 0)
+            stride = elem;
         size_t count = (size_t)cj->number, end = 0;
         double vlen = num_or(bv, "byteLength", 0);
         int overflow = !bn_size_mul_add(stride, count - 1, elem, &end) || !bn_size_add(end, (size_t)bo, &end);
@@ -382,16 +408,21 @@ static const uint8_t *vec3f_data(vctx *v, int acc, const bn_json *at, size_t *co
         issue(v, BN_DIAG_ACCESSOR_TYPE, at, "accessor %d must not be sparse", acc);
         return NULL;
     }
-    int bvi = (int)num_or(a, "bufferView", -1);
-    const bn_json *bv = item(v->doc, "bufferViews", (size_t)(bvi < 0 ? 0 : bvi));
-    if (bvi < 0 || (size_t)bvi >= v->n_views || !bv)
+    int bvi = index_member(a, "bufferView");
+    const bn_json *bv = bvi >= 0 ? item(v->doc, "bufferViews", (size_t)bvi) : NULL;
+    if (!bv)
         return NULL;
-    int b = (int)num_or(bv, "buffer", -1);
+    int b = index_member(bv, "buffer");
     if (b < 0 || (size_t)b >= v->buffer_count || !v->buffers[b].ok)
         return NULL;
-    size_t n = (size_t)num_or(a, "count", 0), st = (size_t)num_or(bv, "byteStride", 12), end;
-    size_t off = (size_t)num_or(bv, "byteOffset", 0) + (size_t)num_or(a, "byteOffset", 0);
-    if (n == 0 || !bn_size_mul_add(st, n - 1, 12, &end) || !bn_size_add(end, off, &end) || end > v->buffers[b].size)
+    size_t n, st, off_v, off_a, off, end;
+    if (size_member(a, "count", 0, &n) || size_member(bv, "byteStride", 12, &st) ||
+        size_member(bv, "byteOffset", 0, &off_v) || size_member(a, "byteOffset", 0, &off_a))
+        return NULL; /* reported by the core checks */
+    if (st < 12)
+        st = 12;
+    if (n == 0 || !bn_size_add(off_v, off_a, &off) || !bn_size_mul_add(st, n - 1, 12, &end) ||
+        !bn_size_add(end, off, &end) || end > v->buffers[b].size)
         return NULL; /* ACCESSOR_OUT_OF_BOUNDS was reported */
     *count = n;
     *stride = st;
@@ -618,10 +649,10 @@ static int read_resource(vctx *v, size_t r, bn_cube_chain *chain, bn_exr_read_in
         owned = 1;
     } else if (er->buffer_view >= 0) {
         const bn_json *bv = item(v->doc, "bufferViews", (size_t)er->buffer_view);
-        int b = (int)num_or(bv, "buffer", -1);
-        size_t off = (size_t)num_or(bv, "byteOffset", 0), len = (size_t)num_or(bv, "byteLength", 0), end;
-        if (b < 0 || (size_t)b >= v->buffer_count || !v->buffers[b].ok || !bn_size_add(off, len, &end) ||
-            end > v->buffers[b].size) {
+        int b = index_member(bv, "buffer");
+        size_t off, len, end;
+        if (b < 0 || (size_t)b >= v->buffer_count || !v->buffers[b].ok || size_member(bv, "byteOffset", 0, &off) ||
+            size_member(bv, "byteLength", 0, &len) || !bn_size_add(off, len, &end) || end > v->buffers[b].size) {
             issue(v, BN_DIAG_RESOURCE_UNREADABLE, res, "resource %zu: its bufferView cannot be read", r);
             return -1;
         }
