@@ -14,7 +14,17 @@ add_library(bn_core STATIC
   src/bn_json.c
   src/bn_diag.c
   src/bn_ext.c
+  src/bn_exr.c
 )
 target_include_directories(bn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(bn_core PUBLIC m)
+# OpenEXR 3.1 C core for bn_exr.c: openexr.h and libOpenEXRCore only (no C++,
+# no Imath). An imported target, so that targets that compile bn_core's
+# sources themselves (tests/bench) can link it too.
+find_path(BN_OPENEXR_INCLUDE_DIR openexr.h PATH_SUFFIXES OpenEXR REQUIRED)
+find_library(BN_OPENEXR_CORE_LIBRARY NAMES OpenEXRCore-3_1 OpenEXRCore REQUIRED)
+add_library(bn_openexr INTERFACE IMPORTED GLOBAL)
+target_include_directories(bn_openexr INTERFACE ${BN_OPENEXR_INCLUDE_DIR})
+target_link_libraries(bn_openexr INTERFACE ${BN_OPENEXR_CORE_LIBRARY})
+target_link_libraries(bn_core PRIVATE bn_openexr)
 target_compile_definitions(bn_core PUBLIC BN_VERSION_STRING="${PROJECT_VERSION}")

@@ -4,7 +4,7 @@ list(TRANSFORM BN_CORE_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/core/")
 foreach(d 1 2 3 4 5 6)
   add_executable(fresnel_dip_sweep_${d} fresnel_dip_sweep.c ${BN_CORE_SOURCES})
   target_include_directories(fresnel_dip_sweep_${d} PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
-  target_link_libraries(fresnel_dip_sweep_${d} PRIVATE m)
+  target_link_libraries(fresnel_dip_sweep_${d} PRIVATE m bn_openexr)
   target_compile_definitions(fresnel_dip_sweep_${d} PRIVATE BN_RATIONAL_DIP_EXP=${d}
     BN_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data" BN_VERSION_STRING="${PROJECT_VERSION}")
 endforeach()

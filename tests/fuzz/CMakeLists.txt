@@ -1,0 +1,27 @@
+# libFuzzer targets, built only with BN_FUZZ=ON (configure with CC=clang):
+#   CC=clang cmake -S . -B build/fuzz -G Ninja -DBN_FUZZ=ON -DBN_SANITIZE=OFF
+#   ninja -C build/fuzz fuzz_exr make_exr_seeds
+#   build/fuzz/tests/fuzz/make_exr_seeds corpus-exr
+#   build/fuzz/tests/fuzz/fuzz_exr -dict=tests/fuzz/exr.dict -max_total_time=600 corpus-exr
+# Crashing inputs go to tests/fuzz/regressions/<target>/, which the unit tests
+# read back (unit_exr reads regressions/exr/).
+if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "BN_FUZZ=ON needs clang: configure with CC=clang")
+endif()
+
+# The code under test is compiled into each target with coverage
+# instrumentation, ASan and UBSan (bn_core itself is not instrumented).
+set(BN_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+
+add_executable(fuzz_exr fuzz_exr.c
+  ${PROJECT_SOURCE_DIR}/core/src/bn_exr.c
+  ${PROJECT_SOURCE_DIR}/core/src/bn_atomic.c
+  ${PROJECT_SOURCE_DIR}/core/src/bn_error.c)
+target_include_directories(fuzz_exr PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+target_compile_options(fuzz_exr PRIVATE ${BN_FUZZ_FLAGS})
+target_link_options(fuzz_exr PRIVATE ${BN_FUZZ_FLAGS})
+target_link_libraries(fuzz_exr PRIVATE bn_openexr m)
+
+# Seed corpus for fuzz_exr: a few small valid chains.
+add_executable(make_exr_seeds make_exr_seeds.c)
+target_link_libraries(make_exr_seeds PRIVATE bn_core)
