@@ -1,0 +1,106 @@
+/* bn_bake.h: the BURNISH_metals baker as a library: a glTF 2.0 level in, the
+ * same level plus probes, radiance mips and virtual point lights out.
+ *
+ *   bn_bake_desc d;
+ *   bn_bake_desc_defaults(&d);
+ *   d.input = "level.gltf"; d.output = "baked/level.gltf";
+ *   bn_bake_stats stats;
+ *   bn_result r = bn_bake(&d, &stats, &err);
+ *
+ * The library never prints: progress and log lines go to the callbacks.
+ * Deterministic: the same input, options and seed give byte-identical output
+ * at any thread count. Never modifies the input; refuses to overwrite it;
+ * every output is written atomically (temp + rename), and a failed or
+ * interrupted bake (bn_bake_cancel from a signal handler) leaves none.
+ */
+#ifndef BN_BAKE_H
+#define BN_BAKE_H
+
+#include <stddef.h>
+
+#include "bn/bn_error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum bn_bake_visibility {
+    BN_VIS_WARD = 0,      /* Ward 1991 adaptive shadow testing: trace the largest unshadowed
+                             contributions until the untested rest is below tau x the tested
+                             total; scale the rest by the tested visibility ratio (biased, bounded) */
+    BN_VIS_RUSSIAN_ROULETTE, /* trace VPL j with probability min(1, c_j / (tau C)), weight 1/p (unbiased) */
+    BN_VIS_FULL           /* a shadow ray for every VPL (the reference) */
+} bn_bake_visibility;
+
+typedef enum bn_bake_stage {
+    BN_STAGE_LOAD = 0, BN_STAGE_ANALYSE, BN_STAGE_VPL, BN_STAGE_RADIANCE, BN_STAGE_PROBE, BN_STAGE_WRITE,
+    BN_STAGE_COUNT
+} bn_bake_stage;
+
+/* Names: "load", "analyse", "vpl", "radiance", "probe", "write". */
+const char *bn_bake_stage_name(bn_bake_stage s);
+
+typedef struct bn_bake_desc {
+    const char *input;                 /* .gltf or .glb */
+    const char *output;                /* .gltf or .glb; probe EXRs go next to it */
+    const char *report;                /* -r report.json, or NULL */
+    const char *sky;                   /* --sky lat-long EXR for rays that leave the level, or NULL */
+    double sky_scale;                  /* multiplies the sky's values (default 1) */
+    const char *const *dynamic;        /* --dynamic NAME globs (node names) */
+    size_t dynamic_count;
+    const char *const *metal;          /* --metal 'MATERIAL=Au' (material name or index, metal symbol) */
+    size_t metal_count;
+    const char *const *probe_at;       /* --probe-at 'NODE=x,y,z' */
+    size_t probe_at_count;
+    int default_material;              /* 1: primitives without a material get default_base_color, ... */
+    double default_base_color[3];      /* (default 0.5 grey) */
+    double default_metallic, default_roughness; /* (default 0, 1) */
+    double fresnel_error;              /* budget of the fitted Fresnel (default 0.005) */
+    long vpl_paths;                    /* light paths traced (default 20000) */
+    int vpl_depth;                     /* maximum diffuse bounces of a path (default 4) */
+    int vpl_out;                       /* VPLs written after clustering (default 1024; 0 = all) */
+    double vpl_clamp;                  /* geometry-term clamp distance in scene units (0 = 1% of the level's diagonal) */
+    double vpl_threshold;              /* tau of the priority scheme (default 0.1) */
+    bn_bake_visibility visibility;     /* default BN_VIS_WARD */
+    int probe_size;                    /* face size of level 0 (0 = from the needs analysis) */
+    int probe_spp;                     /* rays per level-0 texel (default 4, >= 4) */
+    int specular;                      /* -1 auto (default), 0 never, 1 always write the GGX chain */
+    int draco, draco_fallback;         /* Draco-encode output meshes (with an uncompressed fallback) */
+    unsigned long seed;                /* default 1 */
+    int threads;                       /* 0 = all cores */
+    int allow_outside_uris;
+    /* progress: called from the baking thread with done <= total per stage */
+    void (*progress)(void *user, bn_bake_stage stage, double done, double total);
+    /* log: one line per call (the -v stage lines, warnings) */
+    void (*log)(void *user, int verbose, const char *line);
+    void *user;
+} bn_bake_desc;
+
+void bn_bake_desc_defaults(bn_bake_desc *d);
+
+typedef struct bn_bake_stage_stats {
+    double seconds;
+    double rays;                       /* rays traced in the stage */
+} bn_bake_stage_stats;
+
+typedef struct bn_bake_stats {
+    bn_bake_stage_stats stage[BN_STAGE_COUNT];
+    size_t static_triangles, dynamic_objects, probes, metal_materials;
+    size_t vpls_baked, vpls_written;
+    double shadow_rays_traced, shadow_rays_skipped; /* VPL visibility in the radiance stage */
+    double peak_rss_mb;
+    size_t output_bytes;               /* every file written */
+    int files_written;
+} bn_bake_stats;
+
+/* Run the whole pipeline. */
+bn_result bn_bake(const bn_bake_desc *d, bn_bake_stats *stats, bn_error *err);
+
+/* Ask a running bake to stop (async-signal-safe); it then returns
+ * BN_ERR_INTERRUPTED after removing its temp files. */
+void bn_bake_cancel(void);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,142 @@
+/* bake_surface.c: resolving a ray hit into shading data; texture and sky
+ * lookups. */
+#include <math.h>
+#include <string.h>
+
+#include "bake.h"
+#include "bn/bn_math.h"
+
+static float wrap_coord(float x, int size, int mode, int *i0, int *i1, float *t)
+{
+    /* texel centres at (i + 0.5) / size */
+    float p = x * (float)size - 0.5f;
+    float fl = floorf(p);
+    *t = p - fl;
+    int a = (int)fl, b = a + 1;
+    if (mode == 33071) { /* CLAMP_TO_EDGE */
+        a = a < 0 ? 0 : (a >= size ? size - 1 : a);
+        b = b < 0 ? 0 : (b >= size ? size - 1 : b);
+    } else if (mode == 33648) { /* MIRRORED_REPEAT: period 2 size, mirrored half */
+        int period = 2 * size;
+        a = ((a % period) + period) % period;
+        b = ((b % period) + period) % period;
+        a = a >= size ? period - 1 - a : a;
+        b = b >= size ? period - 1 - b : b;
+    } else { /* REPEAT */
+        a = ((a % size) + size) % size;
+        b = ((b % size) + size) % size;
+    }
+    *i0 = a;
+    *i1 = b;
+    return p;
+}
+
+void bake_texture_sample(const bake_texture *tex, float u, float v, float out[4])
+{
+    if (!tex || !tex->rgba || tex->width <= 0 || tex->height <= 0 || !isfinite(u) || !isfinite(v)) {
+        out[0] = out[1] = out[2] = out[3] = 1.0f;
+        return;
+    }
+    int x0, x1, y0, y1;
+    float tx, ty;
+    wrap_coord(u, tex->width, tex->wrap_s, &x0, &x1, &tx);
+    wrap_coord(v, tex->height, tex->wrap_t, &y0, &y1, &ty);
+    const float *p00 = tex->rgba + 4 * ((size_t)y0 * tex->width + x0);
+    const float *p10 = tex->rgba + 4 * ((size_t)y0 * tex->width + x1);
+    const float *p01 = tex->rgba + 4 * ((size_t)y1 * tex->width + x0);
+    const float *p11 = tex->rgba + 4 * ((size_t)y1 * tex->width + x1);
+    for (int c = 0; c < 4; c++) {
+        float a = p00[c] + (p10[c] - p00[c]) * tx;
+        float b = p01[c] + (p11[c] - p01[c]) * tx;
+        out[c] = a + (b - a) * ty;
+    }
+}
+
+void bake_surface_at(const bake_scene *s, const bake_hit *h, const float dir[3], bake_surface *o)
+{
+    memset(o, 0, sizeof *o);
+    size_t t = h->tri;
+    const float *p = s->position + 9 * t, *n = s->normal + 9 * t;
+    float w = 1.0f - h->u - h->v;
+    for (int k = 0; k < 3; k++)
+        o->p[k] = w * p[k] + h->u * p[3 + k] + h->v * p[6 + k];
+    bn_vec3f e1 = bn_v3f(p[3] - p[0], p[4] - p[1], p[5] - p[2]);
+    bn_vec3f e2 = bn_v3f(p[6] - p[0], p[7] - p[1], p[8] - p[2]);
+    bn_vec3f ng = bn_norm3f(bn_cross3f(e1, e2));
+    bn_vec3f d = bn_v3f(dir[0], dir[1], dir[2]);
+    if (bn_dot3f(ng, d) > 0.0f)
+        ng = bn_neg3f(ng);
+    bn_vec3f ns = bn_norm3f(bn_v3f(w * n[0] + h->u * n[3] + h->v * n[6], w * n[1] + h->u * n[4] + h->v * n[7],
+                                   w * n[2] + h->u * n[5] + h->v * n[8]));
+    if (!(bn_dot3f(ns, ns) > 0.5f))
+        ns = ng;
+    if (bn_dot3f(ns, ng) < 0.0f)
+        ns = bn_neg3f(ns);
+    o->ng[0] = ng.x, o->ng[1] = ng.y, o->ng[2] = ng.z;
+    o->ns[0] = ns.x, o->ns[1] = ns.y, o->ns[2] = ns.z;
+    int mi = s->material[t];
+    o->material = mi;
+    const bake_material *m = &s->materials[mi];
+    const float *uvs = s->uv0 + 6 * t;
+    o->uv[0] = w * uvs[0] + h->u * uvs[2] + h->v * uvs[4];
+    o->uv[1] = w * uvs[1] + h->u * uvs[3] + h->v * uvs[5];
+    const float *uv1s = s->uv1 ? s->uv1 + 6 * t : uvs;
+    float uv1[2] = {w * uv1s[0] + h->u * uv1s[2] + h->v * uv1s[4], w * uv1s[1] + h->u * uv1s[3] + h->v * uv1s[5]};
+    float tex[4] = {1, 1, 1, 1};
+    const float *uvb = m->base_uv == 1 ? uv1 : o->uv;
+    if (m->base_tex >= 0)
+        bake_texture_sample(&s->textures[m->base_tex], uvb[0], uvb[1], tex);
+    float metallic = m->metallic;
+    if (m->mr_tex >= 0) {
+        float mr[4];
+        const float *uvm = m->mr_uv == 1 ? uv1 : o->uv;
+        bake_texture_sample(&s->textures[m->mr_tex], uvm[0], uvm[1], mr);
+        metallic *= mr[2];
+    }
+    for (int c = 0; c < 3; c++)
+        o->albedo[c] = m->base_color[c] * tex[c] * (1.0f - metallic);
+    /* emission is one-sided (the side the geometric normal faces) unless double-sided */
+    int front = bn_dot3f(bn_norm3f(bn_cross3f(e1, e2)), d) < 0.0f;
+    if (front || m->double_sided) {
+        float et[4] = {1, 1, 1, 1};
+        if (m->emissive_tex >= 0) {
+            const float *uve = m->emissive_uv == 1 ? uv1 : o->uv;
+            bake_texture_sample(&s->textures[m->emissive_tex], uve[0], uve[1], et);
+        }
+        for (int c = 0; c < 3; c++)
+            o->emission[c] = m->emission[c] * et[c];
+    }
+}
+
+/* The sky follows OpenEXR's latitude-longitude convention (ImfEnvmap
+ * LatLongMap, +Y up): latitude = asin(y), longitude = atan2(x, z); pixel
+ * x = (longitude / (-2 pi) + 0.5) (w - 1), y = (latitude / -pi + 0.5) (h - 1). */
+void bake_sky_radiance(const bake_scene *s, const float dir[3], float out[3])
+{
+    out[0] = out[1] = out[2] = 0.0f;
+    if (!s->has_sky || !s->sky.rgb)
+        return;
+    float len = sqrtf(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    if (!(len > 0.0f))
+        return;
+    float y = dir[1] / len;
+    y = y < -1.0f ? -1.0f : (y > 1.0f ? 1.0f : y);
+    float lat = asinf(y);
+    float lon = (dir[0] == 0.0f && dir[2] == 0.0f) ? 0.0f : atan2f(dir[0], dir[2]);
+    int w = s->sky.width, h = s->sky.height;
+    float px = (lon / (-2.0f * BN_PIf) + 0.5f) * (float)(w - 1);
+    float py = (lat / -BN_PIf + 0.5f) * (float)(h - 1);
+    int x0 = (int)floorf(px), y0 = (int)floorf(py);
+    float tx = px - (float)x0, ty = py - (float)y0;
+    int x1 = x0 + 1, y1 = y0 + 1;
+    x0 = ((x0 % w) + w) % w;
+    x1 = ((x1 % w) + w) % w;
+    y0 = y0 < 0 ? 0 : (y0 >= h ? h - 1 : y0);
+    y1 = y1 < 0 ? 0 : (y1 >= h ? h - 1 : y1);
+    const float *a = s->sky.rgb + 3 * ((size_t)y0 * w + x0), *b = s->sky.rgb + 3 * ((size_t)y0 * w + x1);
+    const float *c = s->sky.rgb + 3 * ((size_t)y1 * w + x0), *e = s->sky.rgb + 3 * ((size_t)y1 * w + x1);
+    for (int k = 0; k < 3; k++) {
+        float top = a[k] + (b[k] - a[k]) * tx, bot = c[k] + (e[k] - c[k]) * tx;
+        out[k] = (top + (bot - top) * ty) * s->sky_scale;
+    }
+}
