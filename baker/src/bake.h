@@ -58,8 +58,10 @@ int bake_thread_count(int requested); /* 0 -> online cores */
 
 typedef struct bake_texture {
     int width, height;
-    float *rgba;          /* linear RGBA (sRGB-decoded for colour textures), row 0 = v 0 */
+    const uint8_t *rgba8; /* 8-bit RGBA (owned by the glTF document), row 0 = v 0 */
+    int srgb;             /* 1: colour data, decoded from sRGB to linear at lookup */
     int wrap_s, wrap_t;   /* GL enums: 10497 REPEAT, 33071 CLAMP_TO_EDGE, 33648 MIRRORED_REPEAT */
+    float mean[4];        /* linear mean over the texture (emissive power estimates) */
 } bake_texture;
 
 typedef struct bake_material {
@@ -209,6 +211,7 @@ typedef struct bake_surface {
 void bake_surface_at(const bake_scene *s, const bake_hit *h, const float dir[3], bake_surface *out);
 /* Bilinear texture lookup with the texture's wrap modes (linear RGBA). */
 void bake_texture_sample(const bake_texture *t, float u, float v, float out[4]);
+void bake_texture_init(void); /* build the sRGB table before threads start */
 /* Sky radiance in a world direction (0 without a sky). */
 void bake_sky_radiance(const bake_scene *s, const float dir[3], float out[3]);
 

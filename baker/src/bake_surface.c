@@ -31,25 +31,56 @@ static float wrap_coord(float x, int size, int mode, int *i0, int *i1, float *t)
     return p;
 }
 
+/* sRGB transfer function (IEC 61966-2-1) inverse, for the 256 byte values. */
+static float srgb_lut[256];
+static int srgb_ready;
+
+static void srgb_init(void)
+{
+    for (int i = 0; i < 256; i++) {
+        double c = i / 255.0;
+        srgb_lut[i] = (float)(c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4));
+    }
+    srgb_ready = 1;
+}
+
+static void texel(const bake_texture *t, int x, int y, float out[4])
+{
+    const uint8_t *p = t->rgba8 + 4 * ((size_t)y * t->width + x);
+    for (int c = 0; c < 3; c++)
+        out[c] = t->srgb ? srgb_lut[p[c]] : p[c] * (1.0f / 255.0f);
+    out[3] = p[3] * (1.0f / 255.0f);
+}
+
 void bake_texture_sample(const bake_texture *tex, float u, float v, float out[4])
 {
-    if (!tex || !tex->rgba || tex->width <= 0 || tex->height <= 0 || !isfinite(u) || !isfinite(v)) {
+    if (!tex || !tex->rgba8 || tex->width <= 0 || tex->height <= 0 || !isfinite(u) || !isfinite(v)) {
         out[0] = out[1] = out[2] = out[3] = 1.0f;
         return;
     }
+    if (!srgb_ready)
+        srgb_init(); /* idempotent: every thread writes the same values */
     int x0, x1, y0, y1;
     float tx, ty;
     wrap_coord(u, tex->width, tex->wrap_s, &x0, &x1, &tx);
     wrap_coord(v, tex->height, tex->wrap_t, &y0, &y1, &ty);
-    const float *p00 = tex->rgba + 4 * ((size_t)y0 * tex->width + x0);
-    const float *p10 = tex->rgba + 4 * ((size_t)y0 * tex->width + x1);
-    const float *p01 = tex->rgba + 4 * ((size_t)y1 * tex->width + x0);
-    const float *p11 = tex->rgba + 4 * ((size_t)y1 * tex->width + x1);
+    float p00[4], p10[4], p01[4], p11[4];
+    texel(tex, x0, y0, p00);
+    texel(tex, x1, y0, p10);
+    texel(tex, x0, y1, p01);
+    texel(tex, x1, y1, p11);
     for (int c = 0; c < 4; c++) {
         float a = p00[c] + (p10[c] - p00[c]) * tx;
         float b = p01[c] + (p11[c] - p01[c]) * tx;
         out[c] = a + (b - a) * ty;
     }
+}
+
+/* Make the lookup table before threads start (called by the loader). */
+void bake_texture_init(void)
+{
+    if (!srgb_ready)
+        srgb_init();
 }
 
 void bake_surface_at(const bake_scene *s, const bake_hit *h, const float dir[3], bake_surface *o)
