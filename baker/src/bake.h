@@ -177,6 +177,8 @@ typedef struct bake_ctx {
     double vpl_clamp;        /* resolved clamp distance */
     char **skipped;          /* analysis notes for the report */
     size_t skipped_count;
+    char **outputs;          /* files written (for the summary and cleanup) */
+    size_t output_count;
 } bake_ctx;
 
 /* ---- ray queries (bake_trace.c) ---- */
@@ -253,6 +255,10 @@ bn_result bake_prefilter_ggx(const bn_cube_chain *radiance, int size, const doub
                              int samples, int threads, bn_cube_chain *out, bn_error *err);
 bn_result bake_write(bake_ctx *c, bn_error *err);            /* bake_write.c */
 bn_result bake_report_write(const bake_ctx *c, bn_error *err); /* bake_report.c */
+/* The settings and per-stage statistics as JSON: the extension's "bake"
+ * object (full = 0) or the whole -r report (full = 1: also what was baked or
+ * skipped and why, per object and material, and the outputs). */
+bn_json *bake_report_json(const bake_ctx *c, int full);
 
 void bake_ctx_free(bake_ctx *c);
 

@@ -42,6 +42,7 @@ const char *bn_bake_stage_name(bn_bake_stage s);
 
 typedef struct bn_bake_desc {
     const char *input;                 /* .gltf or .glb */
+    const char *data_dir;              /* measured metals and CIE tables (data/) */
     const char *output;                /* .gltf or .glb; probe EXRs go next to it */
     const char *report;                /* -r report.json, or NULL */
     const char *sky;                   /* --sky lat-long EXR for rays that leave the level, or NULL */
@@ -65,6 +66,7 @@ typedef struct bn_bake_desc {
     int probe_size;                    /* face size of level 0 (0 = from the needs analysis) */
     int probe_spp;                     /* rays per level-0 texel (default 4, >= 4) */
     int specular;                      /* -1 auto (default), 0 never, 1 always write the GGX chain */
+    int static_gi;                     /* 1: write the VPL set for the static scene's indirect light too */
     int draco, draco_fallback;         /* Draco-encode output meshes (with an uncompressed fallback) */
     unsigned long seed;                /* default 1 */
     int threads;                       /* 0 = all cores */

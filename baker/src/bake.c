@@ -1,0 +1,182 @@
+/* bake.c: bn_bake(): the pipeline of bake.h, in order, with timing, progress,
+ * cancellation and cleanup. */
+#define _XOPEN_SOURCE 700 /* realpath() is X/Open */
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+
+#include "bake.h"
+#include "bn/bn_atomic.h"
+#include "bn/bn_timer.h"
+
+static const char *stage_names[BN_STAGE_COUNT] = {"load", "analyse", "vpl", "radiance", "probe", "write"};
+
+const char *bn_bake_stage_name(bn_bake_stage s)
+{
+    return (s >= 0 && s < BN_STAGE_COUNT) ? stage_names[s] : "?";
+}
+
+void bn_bake_desc_defaults(bn_bake_desc *d)
+{
+    memset(d, 0, sizeof *d);
+    d->sky_scale = 1.0;
+    d->default_base_color[0] = d->default_base_color[1] = d->default_base_color[2] = 0.5;
+    d->default_metallic = 0.0;
+    d->default_roughness = 1.0;
+    d->fresnel_error = 0.005;
+    d->vpl_paths = 20000;
+    d->vpl_depth = 4;
+    d->vpl_out = 1024;
+    d->vpl_threshold = 0.1;
+    d->visibility = BN_VIS_WARD;
+    d->probe_spp = 4;
+    d->specular = -1;
+    d->seed = 1;
+}
+
+void bake_log(const bake_ctx *c, int verbose, const char *fmt, ...)
+{
+    if (!c || !c->desc->log)
+        return;
+    char buf[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    c->desc->log(c->desc->user, verbose, buf);
+}
+
+void bake_progress(const bake_ctx *c, bn_bake_stage stage, double done, double total)
+{
+    if (c && c->desc->progress)
+        c->desc->progress(c->desc->user, stage, done, total);
+}
+
+static void vpls_free(bake_vpls *v)
+{
+    free(v->position);
+    free(v->normal);
+    free(v->flux);
+    free(v->depth);
+    memset(v, 0, sizeof *v);
+}
+
+void bake_ctx_free(bake_ctx *c)
+{
+    bake_scene *s = &c->scene;
+    bake_trace_free(s);
+    free(s->position);
+    free(s->normal);
+    free(s->uv0);
+    free(s->uv1);
+    free(s->material);
+    free(s->node);
+    free(s->materials);
+    free(s->textures);
+    free(s->lights);
+    free(s->emissive_tri);
+    free(s->emissive_cdf);
+    bn_image_rgbf_free(&s->sky);
+    free(s->sky_cdf);
+    free(c->dynamic);
+    free(c->node_is_dynamic);
+    free(c->metals);
+    vpls_free(&c->vpls_all);
+    vpls_free(&c->vpls_out);
+    for (size_t i = 0; i < c->probe_count; i++) {
+        bn_cube_chain_free(&c->probes[i].radiance);
+        bn_cube_chain_free(&c->probes[i].specular);
+        free(c->probes[i].specular_roughness);
+    }
+    free(c->probes);
+    for (size_t i = 0; i < c->skipped_count; i++)
+        free(c->skipped[i]);
+    free(c->skipped);
+    for (size_t i = 0; i < c->output_count; i++)
+        free(c->outputs[i]);
+    free(c->outputs);
+    bn_gltf_free(c->doc);
+    memset(c, 0, sizeof *c);
+}
+
+static int same_file(const char *a, const char *b)
+{
+    char ra[PATH_MAX], rb[PATH_MAX];
+    if (!realpath(a, ra) || !realpath(b, rb))
+        return 0;
+    return strcmp(ra, rb) == 0;
+}
+
+static bn_result check_desc(const bn_bake_desc *d, bn_error *err)
+{
+    if (!d->input || !d->output)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "an input and an output are required");
+    if (same_file(d->input, d->output) || strcmp(d->input, d->output) == 0)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "%s: refusing to overwrite the input", d->output);
+    if (d->report && same_file(d->input, d->report))
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "%s: refusing to overwrite the input", d->report);
+    if (!(d->fresnel_error >= 0) || d->vpl_paths < 0 || d->vpl_depth < 0 || d->vpl_out < 0 || !(d->vpl_threshold >= 0) ||
+        d->probe_size < 0 || d->probe_size > BN_EXR_MAX_FACE || (d->probe_size & (d->probe_size - 1)) ||
+        d->probe_spp < 1 || !(d->vpl_clamp >= 0) || !(d->sky_scale >= 0))
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "an option is out of range");
+    return BN_OK;
+}
+
+static double peak_rss_mb(void)
+{
+    struct rusage ru;
+    if (getrusage(RUSAGE_SELF, &ru) != 0)
+        return 0;
+    return (double)ru.ru_maxrss / 1024.0; /* Linux: kilobytes */
+}
+
+bn_result bn_bake(const bn_bake_desc *d, bn_bake_stats *stats, bn_error *err)
+{
+    bn_bake_stats local;
+    if (!stats)
+        stats = &local;
+    memset(stats, 0, sizeof *stats);
+    bn_result r = check_desc(d, err);
+    if (r != BN_OK)
+        return r;
+    bake_ctx c;
+    memset(&c, 0, sizeof c);
+    c.desc = d;
+    c.stats = stats;
+    c.threads = bake_thread_count(d->threads);
+    double t0 = bn_time_now();
+    bake_radiance *rad = NULL;
+    for (int s = 0; s < BN_STAGE_COUNT && r == BN_OK; s++) {
+        double ts = bn_time_now();
+        bake_progress(&c, (bn_bake_stage)s, 0, 1);
+        switch (s) {
+        case BN_STAGE_LOAD: r = bake_load(&c, err); break;
+        case BN_STAGE_ANALYSE: r = bake_analyse(&c, err); break;
+        case BN_STAGE_VPL: r = bake_vpl(&c, err); break;
+        case BN_STAGE_RADIANCE: r = bake_radiance_prepare(&c, d->visibility, d->vpl_threshold, &rad, err); break;
+        case BN_STAGE_PROBE: r = bake_probes(&c, rad, err); break;
+        case BN_STAGE_WRITE: r = bake_write(&c, err); break;
+        }
+        if (r == BN_OK && bake_cancelled())
+            r = bn_error_set(err, BN_ERR_INTERRUPTED, "interrupted");
+        stats->stage[s].seconds = bn_time_now() - ts;
+        bake_progress(&c, (bn_bake_stage)s, 1, 1);
+        if (r == BN_OK)
+            bake_log(&c, 1, "%s: %.3f s%s", stage_names[s], stats->stage[s].seconds, "");
+    }
+    if (r == BN_ERR_INTERRUPTED) {
+        bn_atomic_abort_all();
+        bn_error_set(err, BN_ERR_INTERRUPTED, "interrupted: no output was written");
+    }
+    stats->peak_rss_mb = peak_rss_mb();
+    if (r == BN_OK && d->report)
+        r = bake_report_write(&c, err);
+    (void)t0;
+    bake_radiance_free(rad);
+    bake_ctx_free(&c);
+    return r;
+}

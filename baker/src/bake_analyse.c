@@ -1,0 +1,261 @@
+/* bake_analyse.c: stage 2. What each dynamic object and material needs, and
+ * what is skipped (DESIGN.md §5). Every decision is noted for the report.
+ *
+ * Metals: every material whose metallicFactor is 1 becomes a conductor. Its
+ * n, k come, in this order, from --metal 'MATERIAL=Au' (a measured metal:
+ * spectral truth), from an input BURNISH_metals block (its ior/extinction:
+ * per-channel truth), or from its baseColor through Gulbrandsen's mapping with
+ * the edge tint BN_GULBRANDSEN_DEFAULT_EDGE_TINT. The Fresnel written is the
+ * cheapest model within --fresnel-error (bn_fresnel_fit_budget).
+ *
+ * Probes: a dynamic object with at least one metal gets a probe at its bounds'
+ * centre (or --probe-at). Face size (unless --probe-size): the texel's angular
+ * size (pi/2)/N should not exceed the GGX lobe of its smoothest metal, whose
+ * width is about alpha = roughness^2 radians: N = next power of two of
+ * (pi/2) / max(alpha, 0.006), clamped to [16, 256] (0.006 rad: 256 texels per
+ * face for mirrors). The GGX chain is written when a metal is rough enough for
+ * the prefiltered path to be used (roughness >= 0.2) or --specular 1.
+ * The VPL set is written when a dynamic metal is rough (roughness >= 0.3:
+ * its VPL shading is visible) or --static-gi asks for static indirect light.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bake.h"
+#include "bn/bn_checked.h"
+#include "bn/bn_fresnel.h"
+#include "bn/bn_fresnel_fit.h"
+#include "bn/bn_json.h"
+#include "bn/bn_math.h"
+#include "bn/bn_metals.h"
+#include "bn/bn_spectrum.h"
+
+__attribute__((format(printf, 2, 3))) static void note(bake_ctx *c, const char *fmt, ...)
+{
+    char buf[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    char **n = bn_realloc_array(c->skipped, c->skipped_count + 1, sizeof *n);
+    if (!n)
+        return;
+    c->skipped = n;
+    size_t l = strlen(buf);
+    c->skipped[c->skipped_count] = malloc(l + 1);
+    if (c->skipped[c->skipped_count]) {
+        memcpy(c->skipped[c->skipped_count], buf, l + 1);
+        c->skipped_count++;
+    }
+    bake_log(c, 1, "analyse: %s", buf);
+}
+
+/* --metal 'MATERIAL=Au': MATERIAL is a material name or index. */
+static const char *assigned_metal(const bake_ctx *c, int mi)
+{
+    const char *name = c->view->materials[mi].name;
+    for (size_t i = 0; i < c->desc->metal_count; i++) {
+        const char *a = c->desc->metal[i], *eq = strrchr(a, '=');
+        if (!eq)
+            continue;
+        size_t kl = (size_t)(eq - a);
+        char idx[16];
+        snprintf(idx, sizeof idx, "%d", mi);
+        if ((strlen(name) == kl && strncmp(a, name, kl) == 0) || (strlen(idx) == kl && strncmp(a, idx, kl) == 0))
+            return eq + 1;
+    }
+    return NULL;
+}
+
+static int input_nk(const bn_gltf_material *g, double n[3], double k[3])
+{
+    if (!g->extensions_json)
+        return 0;
+    bn_json *j = NULL;
+    bn_error err;
+    if (bn_json_parse(g->extensions_json, strlen(g->extensions_json), "material", &j, &err) != BN_OK)
+        return 0;
+    bn_ext_parse_ctx pc = {NULL, NULL, "", {0, 0, 0, 0}};
+    bn_ext_material m;
+    int errors = bn_ext_parse_material(&pc, bn_json_get(j, BN_EXT_NAME), &m);
+    bn_json_free(j);
+    if (!m.present || !m.nk_valid || errors)
+        return 0;
+    memcpy(n, m.ior, sizeof m.ior);
+    memcpy(k, m.extinction, sizeof m.extinction);
+    return 1;
+}
+
+static bn_result analyse_metals(bake_ctx *c, bn_error *err)
+{
+    const bn_gltf_view *v = c->view;
+    bn_spectral_rgb rgb;
+    bn_metal metals[BN_METAL_COUNT];
+    int have_data = 0;
+    for (size_t mi = 0; mi < v->material_count; mi++) {
+        const bn_gltf_material *g = &v->materials[mi];
+        const char *sym = assigned_metal(c, (int)mi);
+        if (g->metallic != 1.0 && !sym)
+            continue;
+        bake_metal *nm = bn_realloc_array(c->metals, c->metal_count + 1, sizeof *nm);
+        if (!nm)
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        c->metals = nm;
+        bake_metal *m = &c->metals[c->metal_count];
+        memset(m, 0, sizeof *m);
+        m->gltf_index = (int)mi;
+        bn_fresnel_truth truth;
+        bn_result r;
+        double n[3], k[3];
+        if (sym) {
+            int idx = bn_metal_find(sym);
+            if (idx < 0)
+                return bn_error_set(err, BN_ERR_INVALID_ARG, "--metal: \"%s\" is not one of the 16 measured metals (burnish metals lists them)", sym);
+            if (!have_data) {
+                if (!c->desc->data_dir)
+                    return bn_error_set(err, BN_ERR_INVALID_ARG, "--metal needs the data directory");
+                if ((r = bn_spectral_rgb_load_dir(c->desc->data_dir, &rgb, err)) != BN_OK)
+                    return r;
+                if ((r = bn_metals_load_all(c->desc->data_dir, metals, err)) != BN_OK) {
+                    bn_spectral_rgb_free(&rgb);
+                    return r;
+                }
+                have_data = 1;
+            }
+            if ((r = bn_fresnel_truth_spectral(&metals[idx], &rgb, BN_FRESNEL_DEFAULT_SAMPLES, &truth, err)) != BN_OK)
+                goto fail;
+            snprintf(m->metal, sizeof m->metal, "%s", sym);
+            m->source = 0;
+        } else {
+            if (input_nk(g, n, k)) {
+                m->source = 1;
+            } else {
+                double bc[3] = {g->base_color[0], g->base_color[1], g->base_color[2]};
+                bn_fresnel_nk_from_base_color(bc, BN_GULBRANDSEN_DEFAULT_EDGE_TINT, n, k);
+                m->source = 2;
+            }
+            if ((r = bn_fresnel_truth_nk(n, k, BN_FRESNEL_DEFAULT_SAMPLES, &truth, err)) != BN_OK)
+                goto fail;
+        }
+        bn_fresnel_error fe;
+        int met;
+        bn_fresnel_fit_budget(&truth, c->desc->fresnel_error, &m->ext.fresnel, &fe, &met);
+        bn_fresnel_model eff;
+        if (m->source == 0) {
+            bn_fresnel_fit(&truth, BN_FIT_CONDUCTOR, &eff);
+            memcpy(m->ext.ior, eff.n, sizeof eff.n);
+            memcpy(m->ext.extinction, eff.k, sizeof eff.k);
+        } else {
+            memcpy(m->ext.ior, n, sizeof n);
+            memcpy(m->ext.extinction, k, sizeof k);
+        }
+        m->ext.present = 1;
+        m->ext.nk_valid = 1;
+        m->ext.max_error = fe.max_all;
+        m->ext.lut_accessor = -1;
+        snprintf(m->ext.metal, sizeof m->ext.metal, "%s", m->metal);
+        for (int ch = 0; ch < 3; ch++)
+            m->fallback_f0[ch] = truth.f0[ch] < 0 ? 0 : (truth.f0[ch] > 1 ? 1 : truth.f0[ch]);
+        static const char *src[3] = {"--metal", "its BURNISH_metals ior/extinction", "its baseColor (Gulbrandsen, edge tint 0.8)"};
+        note(c, "material %zu \"%s\": conductor from %s%s%s; Fresnel %s, max error %.4f%s", mi, g->name, src[m->source],
+             sym ? " " : "", sym ? sym : "", bn_fresnel_kind_name(m->ext.fresnel.kind), fe.max_all,
+             met ? "" : " (over the --fresnel-error budget: the most accurate model is kept)");
+        bn_fresnel_truth_free(&truth);
+        c->metal_count++;
+        continue;
+    fail:
+        if (have_data) {
+            bn_metals_free_all(metals);
+            bn_spectral_rgb_free(&rgb);
+        }
+        return r;
+    }
+    if (have_data) {
+        bn_metals_free_all(metals);
+        bn_spectral_rgb_free(&rgb);
+    }
+    c->stats->metal_materials = c->metal_count;
+    return BN_OK;
+}
+
+static int next_pow2(double x)
+{
+    int n = 1;
+    while (n < x && n < (1 << 20))
+        n <<= 1;
+    return n;
+}
+
+/* --probe-at 'NODE=x,y,z' for a dynamic object (by node name or index). */
+static int probe_at(const bake_ctx *c, const bake_dynamic *d, double p[3])
+{
+    for (size_t i = 0; i < c->desc->probe_at_count; i++) {
+        const char *a = c->desc->probe_at[i], *eq = strchr(a, '=');
+        if (!eq)
+            continue;
+        size_t kl = (size_t)(eq - a);
+        char idx[16];
+        snprintf(idx, sizeof idx, "%d", d->node);
+        const char *name = c->view->nodes[d->node].name;
+        if (!((strlen(name) == kl && strncmp(a, name, kl) == 0) || (strlen(idx) == kl && strncmp(a, idx, kl) == 0)))
+            continue;
+        double x, y, z;
+        char tail;
+        if (sscanf(eq + 1, "%lf,%lf,%lf%c", &x, &y, &z, &tail) == 3 && isfinite(x) && isfinite(y) && isfinite(z)) {
+            p[0] = x, p[1] = y, p[2] = z;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+bn_result bake_analyse(bake_ctx *c, bn_error *err)
+{
+    bn_result r = analyse_metals(c, err);
+    if (r != BN_OK)
+        return r;
+    if (c->dynamic_count == 0)
+        note(c, "no dynamic objects: no probes are baked (mark nodes with {\"dynamic\": true}, animate them, or use --dynamic)");
+    int rough_receivers = 0;
+    for (size_t i = 0; i < c->dynamic_count; i++) {
+        bake_dynamic *d = &c->dynamic[i];
+        if (d->metal_materials == 0) {
+            d->need_probe = 0;
+            snprintf(d->reason, sizeof d->reason, "no metal material: no probe (core PBR only)");
+            note(c, "dynamic object \"%s\" (node %d): %s", d->name, d->node, d->reason);
+            continue;
+        }
+        if (!isfinite(d->bounds_min[0]) || !isfinite(d->bounds_max[0])) {
+            snprintf(d->reason, sizeof d->reason, "no geometry: no probe");
+            note(c, "dynamic object \"%s\" (node %d): %s", d->name, d->node, d->reason);
+            continue;
+        }
+        d->need_probe = 1;
+        if (!probe_at(c, d, d->probe_position))
+            for (int k = 0; k < 3; k++)
+                d->probe_position[k] = 0.5 * (d->bounds_min[k] + d->bounds_max[k]);
+        double alpha = (double)d->min_roughness * d->min_roughness;
+        int size = next_pow2((BN_PI / 2.0) / fmax(alpha, 0.006));
+        size = size < 16 ? 16 : (size > 256 ? 256 : size);
+        if (c->desc->probe_size > 0)
+            size = c->desc->probe_size;
+        d->probe_size = size;
+        d->need_specular = c->desc->specular > 0 || (c->desc->specular < 0 && d->max_roughness >= 0.2f);
+        if (d->max_roughness >= 0.3f)
+            rough_receivers = 1;
+        snprintf(d->reason, sizeof d->reason, "probe 6x%d^2 at (%.4g, %.4g, %.4g)%s; roughness %.2f..%.2f%s%s", size,
+                 d->probe_position[0], d->probe_position[1], d->probe_position[2],
+                 c->desc->probe_size > 0 ? " (--probe-size)" : "", d->min_roughness, d->max_roughness,
+                 d->need_specular ? ", GGX chain" : ", no GGX chain (mirror-like metals only)",
+                 c->desc->specular == 0 ? " (--specular 0)" : "");
+        note(c, "dynamic object \"%s\" (node %d): %s", d->name, d->node, d->reason);
+    }
+    c->need_vpl_output = c->desc->static_gi || rough_receivers;
+    if (!c->need_vpl_output)
+        note(c, "no rough dynamic metal and no --static-gi: the VPL set is used for the bake only, not written");
+    c->vpl_clamp = c->desc->vpl_clamp > 0 ? c->desc->vpl_clamp : 0.01 * (c->scene.diagonal > 0 ? c->scene.diagonal : 1.0);
+    return BN_OK;
+}

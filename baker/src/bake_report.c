@@ -1,0 +1,146 @@
+/* bake_report.c: the settings and statistics of a bake as JSON: the
+ * extension's "bake" object and the -r report file. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "bake.h"
+#include "bn/bn_atomic.h"
+#include "bn/bn_fresnel_fit.h"
+#include "bn/bn_json.h"
+
+static const char *vis_name(bn_bake_visibility v)
+{
+    return v == BN_VIS_FULL ? "full" : (v == BN_VIS_RUSSIAN_ROULETTE ? "russian-roulette" : "ward");
+}
+
+#define NUM(o, k, x) ok &= bn_json_set(o, k, bn_json_new_number((double)(x)))
+#define STR(o, k, s) ok &= bn_json_set(o, k, bn_json_new_string(s))
+
+bn_json *bake_report_json(const bake_ctx *c, int full)
+{
+    const bn_bake_desc *d = c->desc;
+    const bn_bake_stats *st = c->stats;
+    bn_json *o = bn_json_new(BN_JSON_OBJECT);
+    int ok = o != NULL;
+    bn_json *set = bn_json_new(BN_JSON_OBJECT);
+    NUM(set, "seed", d->seed);
+    NUM(set, "fresnelError", d->fresnel_error);
+    NUM(set, "vplPaths", d->vpl_paths);
+    NUM(set, "vplDepth", d->vpl_depth);
+    NUM(set, "vplOut", d->vpl_out);
+    NUM(set, "vplClamp", c->vpl_clamp);
+    NUM(set, "vplThreshold", d->vpl_threshold);
+    STR(set, "visibility", vis_name(d->visibility));
+    NUM(set, "probeSize", d->probe_size);
+    NUM(set, "probeSpp", d->probe_spp);
+    NUM(set, "specular", d->specular);
+    ok &= bn_json_set(set, "staticGI", bn_json_new_bool(d->static_gi));
+    ok &= bn_json_set(set, "draco", bn_json_new_bool(d->draco));
+    if (d->sky) {
+        const char *base = strrchr(d->sky, '/');
+        STR(set, "sky", base ? base + 1 : d->sky);
+        NUM(set, "skyScale", d->sky_scale);
+    }
+    if (d->default_material) {
+        double bc[3] = {d->default_base_color[0], d->default_base_color[1], d->default_base_color[2]};
+        bn_json *dm = bn_json_new(BN_JSON_OBJECT);
+        ok &= bn_json_set(dm, "baseColor", bn_json_new_numbers(bc, 3));
+        NUM(dm, "metallic", d->default_metallic);
+        NUM(dm, "roughness", d->default_roughness);
+        ok &= bn_json_set(set, "defaultMaterial", dm);
+    }
+    ok &= bn_json_set(o, "settings", set);
+    bn_json *stages = bn_json_new(BN_JSON_ARRAY);
+    for (int s = 0; s < BN_STAGE_COUNT; s++) {
+        if (!full && s == BN_STAGE_WRITE)
+            continue; /* still running while the extension is written */
+        bn_json *e = bn_json_new(BN_JSON_OBJECT);
+        STR(e, "name", bn_bake_stage_name((bn_bake_stage)s));
+        NUM(e, "seconds", st->stage[s].seconds);
+        NUM(e, "rays", st->stage[s].rays);
+        ok &= bn_json_push(stages, e);
+    }
+    ok &= bn_json_set(o, "stages", stages);
+    bn_json *cnt = bn_json_new(BN_JSON_OBJECT);
+    NUM(cnt, "staticTriangles", st->static_triangles);
+    NUM(cnt, "dynamicObjects", st->dynamic_objects);
+    NUM(cnt, "probes", c->probe_count);
+    NUM(cnt, "metalMaterials", st->metal_materials);
+    NUM(cnt, "vplsBaked", st->vpls_baked);
+    NUM(cnt, "vplsWritten", c->need_vpl_output ? st->vpls_written : 0);
+    NUM(cnt, "shadowRaysTraced", st->shadow_rays_traced);
+    NUM(cnt, "shadowRaysSkipped", st->shadow_rays_skipped);
+    ok &= bn_json_set(o, "counts", cnt);
+    if (full) {
+        STR(o, "generator", "burnish " BN_VERSION_STRING);
+        STR(o, "input", d->input);
+        STR(o, "output", d->output);
+        NUM(o, "threads", c->threads);
+        NUM(o, "peakRssMB", st->peak_rss_mb);
+        bn_json *dyn = bn_json_new(BN_JSON_ARRAY);
+        for (size_t i = 0; i < c->dynamic_count; i++) {
+            const bake_dynamic *dd = &c->dynamic[i];
+            bn_json *e = bn_json_new(BN_JSON_OBJECT);
+            STR(e, "name", dd->name);
+            NUM(e, "node", dd->node);
+            ok &= bn_json_set(e, "probe", bn_json_new_bool(dd->need_probe));
+            if (dd->need_probe) {
+                NUM(e, "probeSize", dd->probe_size);
+                ok &= bn_json_set(e, "specular", bn_json_new_bool(dd->need_specular));
+            }
+            STR(e, "reason", dd->reason);
+            ok &= bn_json_push(dyn, e);
+        }
+        ok &= bn_json_set(o, "dynamicObjects", dyn);
+        bn_json *mats = bn_json_new(BN_JSON_ARRAY);
+        for (size_t i = 0; i < c->metal_count; i++) {
+            const bake_metal *m = &c->metals[i];
+            static const char *src[3] = {"--metal", "input", "baseColor"};
+            bn_json *e = bn_json_new(BN_JSON_OBJECT);
+            NUM(e, "material", m->gltf_index);
+            if (m->metal[0])
+                STR(e, "metal", m->metal);
+            STR(e, "source", src[m->source]);
+            STR(e, "model", bn_fresnel_kind_name(m->ext.fresnel.kind));
+            NUM(e, "maxError", m->ext.max_error);
+            ok &= bn_json_push(mats, e);
+        }
+        ok &= bn_json_set(o, "metals", mats);
+        bn_json *notes = bn_json_new(BN_JSON_ARRAY);
+        for (size_t i = 0; i < c->skipped_count; i++)
+            ok &= bn_json_push(notes, bn_json_new_string(c->skipped[i]));
+        ok &= bn_json_set(o, "notes", notes);
+        bn_json *outs = bn_json_new(BN_JSON_ARRAY);
+        for (size_t i = 0; i < c->output_count; i++) {
+            bn_json *e = bn_json_new(BN_JSON_OBJECT);
+            struct stat sb;
+            STR(e, "path", c->outputs[i]);
+            NUM(e, "bytes", stat(c->outputs[i], &sb) == 0 ? (double)sb.st_size : 0.0);
+            ok &= bn_json_push(outs, e);
+        }
+        ok &= bn_json_set(o, "outputs", outs);
+    }
+    if (!ok) {
+        bn_json_free(o);
+        return NULL;
+    }
+    return o;
+}
+
+bn_result bake_report_write(const bake_ctx *c, bn_error *err)
+{
+    bn_json *j = bake_report_json(c, 1);
+    if (!j)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    char *text;
+    size_t len;
+    bn_result r = bn_json_write(j, 2, &text, &len, err);
+    bn_json_free(j);
+    if (r != BN_OK)
+        return r;
+    r = bn_atomic_write(c->desc->report, text, len, err);
+    free(text);
+    return r;
+}

@@ -1,0 +1,253 @@
+/* bake_write.c: stage 6. Probe EXRs next to the output, then the glTF: the
+ * original scene, the metal fallbacks (core baseColorFactor = F0), the
+ * extension blocks on root, materials and nodes, and the VPL accessors.
+ * Files written by a bake that then fails are removed again. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "bake.h"
+#include "bn/bn_checked.h"
+#include "bn/bn_json.h"
+#include "bn/bn_uri.h"
+
+static int remember(bake_ctx *c, const char *path)
+{
+    char **n = bn_realloc_array(c->outputs, c->output_count + 1, sizeof *n);
+    if (!n)
+        return 0;
+    c->outputs = n;
+    size_t l = strlen(path);
+    if (!(c->outputs[c->output_count] = malloc(l + 1)))
+        return 0;
+    memcpy(c->outputs[c->output_count++], path, l + 1);
+    return 1;
+}
+
+static void forget_all(bake_ctx *c)
+{
+    for (size_t i = 0; i < c->output_count; i++) {
+        unlink(c->outputs[i]);
+        free(c->outputs[i]);
+    }
+    c->output_count = 0;
+}
+
+/* "dir/name.gltf" -> dir "dir", stem "name". */
+static void split_output(const char *out, char *dir, size_t dcap, char *stem, size_t scap)
+{
+    bn_path_dirname(out, dir, dcap);
+    const char *base = strrchr(out, '/');
+    base = base ? base + 1 : out;
+    snprintf(stem, scap, "%s", base);
+    char *dot = strrchr(stem, '.');
+    if (dot && dot != stem)
+        *dot = '\0';
+}
+
+static float chain_max(const bn_cube_chain *c)
+{
+    float m = 0;
+    for (int l = 0; l < c->levels; l++) {
+        size_t n = (size_t)6 * c->level[l].size * c->level[l].size * 3;
+        for (size_t i = 0; i < n; i++)
+            m = fmaxf(m, c->level[l].rgb[i]);
+    }
+    return m;
+}
+
+static bn_result write_chain(bake_ctx *c, const char *dir, const char *file, const bn_cube_chain *chain,
+                             const char *kind, bn_error *err)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%s", dir, file);
+    bn_exr_write_options o = {BN_EXR_PIXEL_HALF, BN_EXR_PIXEL_FLOAT, kind};
+    if (chain_max(chain) > 65504.0f)
+        o.rgb_type = BN_EXR_PIXEL_FLOAT; /* HALF would overflow: keep the exact values */
+    bn_result r = bn_exr_write_cube_chain(path, chain, &o, err);
+    if (r == BN_OK && !remember(c, path))
+        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    return r;
+}
+
+static char *json_text(bn_json *v, bn_error *err)
+{
+    char *t = NULL;
+    if (!v) {
+        bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        return NULL;
+    }
+    if (bn_json_write(v, 0, &t, NULL, err) != BN_OK)
+        t = NULL;
+    bn_json_free(v);
+    return t;
+}
+
+bn_result bake_write(bake_ctx *c, bn_error *err)
+{
+    const bn_gltf_view *v = c->view;
+    char dir[4096], stem[1024];
+    split_output(c->desc->output, dir, sizeof dir, stem, sizeof stem);
+    bn_result r = BN_OK;
+    bn_ext_root root;
+    memset(&root, 0, sizeof root);
+    root.version_major = 1;
+    root.version_minor = 0;
+    char gen[64];
+    snprintf(gen, sizeof gen, "burnish %s", BN_VERSION_STRING);
+    root.generator = gen;
+    size_t nres = 0;
+    for (size_t p = 0; p < c->probe_count; p++)
+        nres += c->probes[p].specular.levels ? 2 : 1;
+    root.resources = bn_calloc_array(nres ? nres : 1, sizeof *root.resources);
+    root.probes = bn_calloc_array(c->probe_count ? c->probe_count : 1, sizeof *root.probes);
+    char (*names)[1100] = bn_calloc_array(nres ? nres : 1, sizeof *names);
+    char **material_json = bn_calloc_array(v->material_count ? v->material_count : 1, sizeof(char *));
+    char **node_json = bn_calloc_array(v->node_count ? v->node_count : 1, sizeof(char *));
+    double (*base)[4] = bn_calloc_array(v->material_count ? v->material_count : 1, sizeof *base);
+    int *base_set = bn_calloc_array(v->material_count ? v->material_count : 1, sizeof(int));
+    char *root_json = NULL;
+    if (!root.resources || !root.probes || !names || !material_json || !node_json || !base || !base_set) {
+        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
+    }
+    /* probe images */
+    size_t ri = 0;
+    for (size_t p = 0; p < c->probe_count && r == BN_OK; p++) {
+        const bake_probe_result *pr = &c->probes[p];
+        const bake_dynamic *d = &c->dynamic[pr->dynamic];
+        bn_ext_probe *ep = &root.probes[p];
+        snprintf(names[ri], sizeof names[ri], "%s.probe%zu.radiance.exr", stem, p);
+        if ((r = write_chain(c, dir, names[ri], &pr->radiance, "radiance", err)) != BN_OK)
+            break;
+        root.resources[ri].uri = names[ri];
+        root.resources[ri].buffer_view = -1;
+        root.resources[ri].name = NULL;
+        ep->radiance = (int)ri++;
+        ep->name = (char *)d->name;
+        memcpy(ep->position, d->probe_position, sizeof ep->position);
+        ep->size = pr->radiance.level[0].size;
+        ep->levels = pr->radiance.levels;
+        ep->far_distance = pr->far_distance;
+        ep->has_influence = 1;
+        memcpy(ep->influence_min, pr->influence_min, sizeof ep->influence_min);
+        memcpy(ep->influence_max, pr->influence_max, sizeof ep->influence_max);
+        if (pr->specular.levels) {
+            snprintf(names[ri], sizeof names[ri], "%s.probe%zu.specular.exr", stem, p);
+            if ((r = write_chain(c, dir, names[ri], &pr->specular, "specular", err)) != BN_OK)
+                break;
+            root.resources[ri].uri = names[ri];
+            root.resources[ri].buffer_view = -1;
+            ep->has_specular = 1;
+            ep->specular.resource = (int)ri++;
+            ep->specular.size = pr->specular.level[0].size;
+            ep->specular.levels = pr->specular.levels;
+            ep->specular.roughness = pr->specular_roughness;
+        }
+        c->dynamic[pr->dynamic].probe_index = (int)p;
+    }
+    if (r != BN_OK)
+        goto done;
+    root.resource_count = ri;
+    root.probe_count = c->probe_count;
+    /* VPL accessors */
+    bn_gltf_new_accessor acc[3];
+    size_t nacc = 0;
+    if (c->need_vpl_output && c->vpls_out.count > 0) {
+        const char *an[3] = {"BURNISH_metals VPL position", "BURNISH_metals VPL normal", "BURNISH_metals VPL flux"};
+        const float *data[3] = {c->vpls_out.position, c->vpls_out.normal, c->vpls_out.flux};
+        for (int k = 0; k < 3; k++) {
+            acc[k].data = data[k];
+            acc[k].count = c->vpls_out.count;
+            acc[k].components = 3;
+            acc[k].name = an[k];
+        }
+        nacc = 3;
+        root.vpls.present = 1;
+        root.vpls.position = (int)v->accessor_count;
+        root.vpls.normal = (int)v->accessor_count + 1;
+        root.vpls.flux = (int)v->accessor_count + 2;
+        root.vpls.clamp_distance = c->vpl_clamp;
+        root.vpls.paths = (double)c->desc->vpl_paths;
+        root.vpls.bake_count = (double)(c->vpls_all.count > c->vpls_out.count ? c->vpls_all.count : c->vpls_out.count);
+    }
+    root.bake = bake_report_json(c, 0);
+    root_json = json_text(bn_ext_build_root(&root), err);
+    bn_json_free(root.bake);
+    root.bake = NULL;
+    if (!root_json) {
+        r = err->code ? err->code : BN_ERR_INTERNAL;
+        goto done;
+    }
+    /* materials */
+    for (size_t m = 0; m < c->metal_count; m++) {
+        const bake_metal *bm = &c->metals[m];
+        material_json[bm->gltf_index] = json_text(bn_ext_build_material(&bm->ext), err);
+        if (!material_json[bm->gltf_index]) {
+            r = err->code ? err->code : BN_ERR_INTERNAL;
+            goto done;
+        }
+        const bn_gltf_material *g = &v->materials[bm->gltf_index];
+        for (int ch = 0; ch < 3; ch++)
+            base[bm->gltf_index][ch] = bm->fallback_f0[ch];
+        base[bm->gltf_index][3] = g->base_color[3];
+        /* with a base colour texture the factor multiplies it: keep the author's */
+        base_set[bm->gltf_index] = g->base_color_texture.texture < 0;
+    }
+    /* nodes: each dynamic root says dynamic, and its probe */
+    for (size_t i = 0; i < c->dynamic_count; i++) {
+        bn_ext_node n = {1, 1, c->dynamic[i].probe_index};
+        node_json[c->dynamic[i].node] = json_text(bn_ext_build_node(&n), err);
+        if (!node_json[c->dynamic[i].node]) {
+            r = err->code ? err->code : BN_ERR_INTERNAL;
+            goto done;
+        }
+    }
+    bn_gltf_edit e;
+    memset(&e, 0, sizeof e);
+    e.root_extension_json = root_json;
+    e.material_extension_json = (const char *const *)material_json;
+    e.base_color = (const double(*)[4])base;
+    e.base_color_set = base_set;
+    e.node_extension_json = (const char *const *)node_json;
+    e.new_accessors = acc;
+    e.new_accessor_count = nacc;
+    e.draco = c->desc->draco;
+    e.draco_fallback = c->desc->draco_fallback;
+    e.generator = NULL;
+    r = bn_gltf_save(c->doc, &e, c->desc->output, err);
+    if (r == BN_OK && !remember(c, c->desc->output))
+        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    if (r == BN_OK) {
+        size_t total = 0;
+        for (size_t i = 0; i < c->output_count; i++) {
+            struct stat st;
+            if (stat(c->outputs[i], &st) == 0)
+                total += (size_t)st.st_size;
+        }
+        c->stats->output_bytes = total;
+        c->stats->files_written = (int)c->output_count;
+        c->stats->probes = c->probe_count;
+    }
+done:
+    if (r != BN_OK)
+        forget_all(c);
+    free(root.resources);
+    free(root.probes);
+    free(names);
+    free(root_json);
+    if (material_json)
+        for (size_t m = 0; m < v->material_count; m++)
+            free(material_json[m]);
+    free(material_json);
+    if (node_json)
+        for (size_t n = 0; n < v->node_count; n++)
+            free(node_json[n]);
+    free(node_json);
+    free(base);
+    free(base_set);
+    return r;
+}
