@@ -7,7 +7,8 @@ add_executable(burnish
   cmd_bench.c
   bench_fresnel.c
   cmd_validate.c
+  cmd_bake.c
 )
-target_link_libraries(burnish PRIVATE bn_core bn_validate)
+target_link_libraries(burnish PRIVATE bn_core bn_validate bn_baker)
 target_compile_definitions(burnish PRIVATE BN_SOURCE_DATA_DIR="${BN_SOURCE_DATA_DIR}")
 install(TARGETS burnish RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

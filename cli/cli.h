@@ -47,5 +47,6 @@ int bn_cmd_metals(int argc, char **argv);
 int bn_cmd_bench(int argc, char **argv);
 int bn_bench_fresnel(int argc, char **argv);
 int bn_cmd_validate(int argc, char **argv);
+int bn_cmd_bake(int argc, char **argv);
 
 #endif

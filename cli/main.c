@@ -13,6 +13,7 @@ static const char usage[] =
     "\n"
     "commands:\n"
     "  metals          list the 16 measured metals and their fitted Fresnel parameters\n"
+    "  bake            bake probes, radiance mips, VPLs and fitted Fresnel into a glTF level\n"
     "  validate        check glTF assets against the BURNISH_metals spec\n"
     "  bench fresnel   error and cost of every Fresnel model against the spectral truth\n"
     "\n"
@@ -49,6 +50,8 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "metals") == 0)
         return bn_cmd_metals(argc - 1, argv + 1);
+    if (strcmp(cmd, "bake") == 0)
+        return bn_cmd_bake(argc - 1, argv + 1);
     if (strcmp(cmd, "validate") == 0)
         return bn_cmd_validate(argc - 1, argv + 1);
     if (strcmp(cmd, "bench") == 0)

@@ -140,6 +140,7 @@ bn_result bn_bake(const bn_bake_desc *d, bn_bake_stats *stats, bn_error *err)
     if (!stats)
         stats = &local;
     memset(stats, 0, sizeof *stats);
+    stats->failed_stage = BN_STAGE_COUNT;
     bn_result r = check_desc(d, err);
     if (r != BN_OK)
         return r;
@@ -163,6 +164,8 @@ bn_result bn_bake(const bn_bake_desc *d, bn_bake_stats *stats, bn_error *err)
         }
         if (r == BN_OK && bake_cancelled())
             r = bn_error_set(err, BN_ERR_INTERRUPTED, "interrupted");
+        if (r != BN_OK)
+            stats->failed_stage = s;
         stats->stage[s].seconds = bn_time_now() - ts;
         bake_progress(&c, (bn_bake_stage)s, 1, 1);
         if (r == BN_OK)

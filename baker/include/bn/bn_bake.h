@@ -93,6 +93,7 @@ typedef struct bn_bake_stats {
     double peak_rss_mb;
     size_t output_bytes;               /* every file written */
     int files_written;
+    int failed_stage;                  /* the stage that failed (BN_STAGE_COUNT: none) */
 } bn_bake_stats;
 
 /* Run the whole pipeline. */

@@ -1,0 +1,318 @@
+/* cmd_bake.c: `burnish bake LEVEL -o OUT [options]`: argument parsing,
+ * progress, signals and the closing summary around bn_bake(). */
+#define _XOPEN_SOURCE 700 /* sigaction */
+#include <getopt.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "bn/bn_atomic.h"
+#include "bn/bn_bake.h"
+#include "cli.h"
+
+static const char help[] =
+    "usage: burnish bake LEVEL.gltf|.glb -o OUT.gltf|.glb [options]\n"
+    "\n"
+    "Bakes, for a glTF 2.0 level's static scene, a probe per dynamic metal object\n"
+    "(radiance + distance cube map, its box mip chain, optionally a GGX chain),\n"
+    "the virtual point lights of its light, and fitted Fresnel for every metal,\n"
+    "into the glTF under the BURNISH_metals extension. The input is never modified.\n"
+    "\n"
+    "  -o, --output FILE        the baked .gltf or .glb (probe EXRs are written next to it)\n"
+    "  -r, --report FILE        a JSON report: settings, per-stage timing, what was baked or skipped\n"
+    "  --dynamic NAME           nodes whose name matches the glob are dynamic (repeatable); nodes\n"
+    "                           with BURNISH_metals {\"dynamic\": true} and animated nodes are anyway\n"
+    "  --metal MATERIAL=SYMBOL  use a measured metal (Ag Al Au Co Cr Cu Fe Mo Ni Pb Pd Pt Ti V W Zn)\n"
+    "                           for a material (name or index; repeatable)\n"
+    "  --default-material SPEC  material of primitives without one: \"grey\" or r,g,b[,metallic[,roughness]]\n"
+    "                           (default: glTF's default, a rough white metal)\n"
+    "  --sky FILE.exr           lat-long HDR sky for rays that leave the level (OpenEXR convention, +Y up)\n"
+    "  --sky-scale S            multiply the sky (default 1)\n"
+    "  --fresnel-error E        error budget of the fitted Fresnel (default 0.005)\n"
+    "  --probe-size N           face size of the probes' level 0 (power of two; default from the needs)\n"
+    "  --probe-spp N            rays per level-0 texel (default 4)\n"
+    "  --probe-at NODE=x,y,z    reference point of a dynamic object's probe (default: its bounds' centre)\n"
+    "  --specular auto|0|1      write the GGX-prefiltered chain (default auto: for rough metals)\n"
+    "  --vpl-paths N            light paths traced (default 20000)\n"
+    "  --vpl-depth D            maximum diffuse bounces per path (default 4)\n"
+    "  --vpl-out N              VPLs written after clustering (default 1024; 0 = all)\n"
+    "  --vpl-clamp D            minimum distance of the geometry term (default 1% of the level's diagonal)\n"
+    "  --vpl-threshold T        priority threshold tau of VPL shadow rays (default 0.1)\n"
+    "  --visibility MODE        ward (default), rr (unbiased Russian roulette) or full\n"
+    "  --static-gi              also write the VPL set for the static scene's indirect light\n"
+    "  --draco                  Draco-compress the output meshes (--draco-fallback keeps uncompressed ones)\n"
+    "  --seed N                 random seed (default 1); the output is the same at any --threads\n"
+    "  --threads N              worker threads (default: all cores)\n"
+    "  --allow-outside-uris     accept URIs that leave the level's folder\n"
+    "  --data-dir DIR           measured metals and CIE tables\n"
+    "  -q, --quiet              print nothing but errors\n"
+    "  -v, --verbose            a line per stage and decision\n"
+    "  -h, --help\n"
+    "\n"
+    "exit codes: 0 done, 1 usage, 2 the level cannot be read, 3 the level is invalid,\n"
+    "4 an output cannot be written, 5 internal error or interrupted.\n";
+
+typedef struct ui {
+    int quiet, verbose, tty;
+    int last_stage;
+    int last_pct;
+} ui;
+
+static void on_progress(void *user, bn_bake_stage stage, double done, double total)
+{
+    ui *u = user;
+    if (u->quiet)
+        return;
+    int pct = total > 0 ? (int)floor(100.0 * done / total) : 100;
+    if (!u->tty) {
+        if (done <= 0)
+            fprintf(stderr, "bake: %s ...\n", bn_bake_stage_name(stage));
+        return;
+    }
+    if ((int)stage == u->last_stage && pct == u->last_pct)
+        return;
+    u->last_stage = (int)stage;
+    u->last_pct = pct;
+    char bar[31];
+    int n = pct * 30 / 100;
+    for (int i = 0; i < 30; i++)
+        bar[i] = i < n ? '#' : ' ';
+    bar[30] = '\0';
+    fprintf(stderr, "\r%-9s [%s] %3d%%", bn_bake_stage_name(stage), bar, pct);
+    if (done >= total)
+        fputc('\n', stderr);
+    fflush(stderr);
+}
+
+static void on_log(void *user, int verbose, const char *line)
+{
+    ui *u = user;
+    if (u->quiet || (verbose && !u->verbose))
+        return;
+    if (u->tty && u->last_pct >= 0 && u->last_pct < 100)
+        fputc('\n', stderr);
+    fprintf(stderr, "%s\n", line);
+}
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    bn_bake_cancel();
+}
+
+static int parse_default_material(const char *s, bn_bake_desc *d)
+{
+    if (strcmp(s, "grey") == 0 || strcmp(s, "gray") == 0) {
+        d->default_base_color[0] = d->default_base_color[1] = d->default_base_color[2] = 0.5;
+        d->default_metallic = 0.0;
+        d->default_roughness = 1.0;
+        d->default_material = 1;
+        return 1;
+    }
+    double v[5] = {0.5, 0.5, 0.5, 0.0, 1.0};
+    int n = sscanf(s, "%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4]);
+    if (n < 3)
+        return 0;
+    for (int i = 0; i < 5; i++)
+        if (!(v[i] >= 0 && v[i] <= 1))
+            return 0;
+    memcpy(d->default_base_color, v, sizeof d->default_base_color);
+    d->default_metallic = v[3];
+    d->default_roughness = v[4];
+    d->default_material = 1;
+    return 1;
+}
+
+static int push(const char ***list, size_t *n, const char *s)
+{
+    const char **l = realloc((void *)*list, (*n + 1) * sizeof *l);
+    if (!l)
+        return 0;
+    l[(*n)++] = s;
+    *list = l;
+    return 1;
+}
+
+enum {
+    O_SKY = 256, O_SKY_SCALE, O_DYNAMIC, O_METAL, O_DEFMAT, O_FERR, O_PSIZE, O_PSPP, O_PAT, O_SPEC, O_VPATHS,
+    O_VDEPTH, O_VOUT, O_VCLAMP, O_VTHR, O_VIS, O_SGI, O_DRACO, O_DRACOFB, O_SEED, O_THREADS, O_OUTSIDE, O_DATA
+};
+
+int bn_cmd_bake(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"output", required_argument, 0, 'o'}, {"report", required_argument, 0, 'r'},
+        {"sky", required_argument, 0, O_SKY}, {"sky-scale", required_argument, 0, O_SKY_SCALE},
+        {"dynamic", required_argument, 0, O_DYNAMIC}, {"metal", required_argument, 0, O_METAL},
+        {"default-material", required_argument, 0, O_DEFMAT}, {"fresnel-error", required_argument, 0, O_FERR},
+        {"probe-size", required_argument, 0, O_PSIZE}, {"probe-spp", required_argument, 0, O_PSPP},
+        {"probe-at", required_argument, 0, O_PAT}, {"specular", required_argument, 0, O_SPEC},
+        {"vpl-paths", required_argument, 0, O_VPATHS}, {"vpl-depth", required_argument, 0, O_VDEPTH},
+        {"vpl-out", required_argument, 0, O_VOUT}, {"vpl-clamp", required_argument, 0, O_VCLAMP},
+        {"vpl-threshold", required_argument, 0, O_VTHR}, {"visibility", required_argument, 0, O_VIS},
+        {"static-gi", no_argument, 0, O_SGI}, {"draco", no_argument, 0, O_DRACO},
+        {"draco-fallback", no_argument, 0, O_DRACOFB}, {"seed", required_argument, 0, O_SEED},
+        {"threads", required_argument, 0, O_THREADS}, {"allow-outside-uris", no_argument, 0, O_OUTSIDE},
+        {"data-dir", required_argument, 0, O_DATA}, {"quiet", no_argument, 0, 'q'},
+        {"verbose", no_argument, 0, 'v'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0},
+    };
+    bn_bake_desc d;
+    bn_bake_desc_defaults(&d);
+    const char **dyn = NULL, **met = NULL, **pat = NULL;
+    const char *data = NULL;
+    ui u = {0, 0, isatty(2), -1, -1};
+    int c, ival, rc = BN_EXIT_USAGE;
+    double dval;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "o:r:qvh", opts, NULL)) != -1) {
+        switch (c) {
+        case 'o': d.output = optarg; break;
+        case 'r': d.report = optarg; break;
+        case O_SKY: d.sky = optarg; break;
+        case O_SKY_SCALE:
+            if (!bn_cli_parse_double("bake", "--sky-scale", optarg, 0, 1e12, &d.sky_scale)) goto out;
+            break;
+        case O_DYNAMIC: if (!push(&dyn, &d.dynamic_count, optarg)) goto oom; break;
+        case O_METAL:
+            if (!strchr(optarg, '=')) {
+                bn_cli_error("bake", "--metal: expected MATERIAL=SYMBOL, got \"%s\"", optarg);
+                goto out;
+            }
+            if (!push(&met, &d.metal_count, optarg)) goto oom;
+            break;
+        case O_PAT:
+            if (!strchr(optarg, '=')) {
+                bn_cli_error("bake", "--probe-at: expected NODE=x,y,z, got \"%s\"", optarg);
+                goto out;
+            }
+            if (!push(&pat, &d.probe_at_count, optarg)) goto oom;
+            break;
+        case O_DEFMAT:
+            if (!parse_default_material(optarg, &d)) {
+                bn_cli_error("bake", "--default-material: expected \"grey\" or r,g,b[,metallic[,roughness]] in [0, 1], got \"%s\"", optarg);
+                goto out;
+            }
+            break;
+        case O_FERR: if (!bn_cli_parse_double("bake", "--fresnel-error", optarg, 0, 1, &d.fresnel_error)) goto out; break;
+        case O_PSIZE:
+            if (!bn_cli_parse_int("bake", "--probe-size", optarg, 1, 8192, &ival)) goto out;
+            if (ival & (ival - 1)) {
+                bn_cli_error("bake", "--probe-size: %d is not a power of two", ival);
+                goto out;
+            }
+            d.probe_size = ival;
+            break;
+        case O_PSPP: if (!bn_cli_parse_int("bake", "--probe-spp", optarg, 1, 4096, &d.probe_spp)) goto out; break;
+        case O_SPEC:
+            if (strcmp(optarg, "auto") == 0) d.specular = -1;
+            else if (strcmp(optarg, "0") == 0) d.specular = 0;
+            else if (strcmp(optarg, "1") == 0) d.specular = 1;
+            else {
+                bn_cli_error("bake", "--specular: expected auto, 0 or 1, got \"%s\"", optarg);
+                goto out;
+            }
+            break;
+        case O_VPATHS:
+            if (!bn_cli_parse_int("bake", "--vpl-paths", optarg, 0, 1000000000, &ival)) goto out;
+            d.vpl_paths = ival;
+            break;
+        case O_VDEPTH: if (!bn_cli_parse_int("bake", "--vpl-depth", optarg, 0, 64, &d.vpl_depth)) goto out; break;
+        case O_VOUT: if (!bn_cli_parse_int("bake", "--vpl-out", optarg, 0, 1 << 24, &d.vpl_out)) goto out; break;
+        case O_VCLAMP: if (!bn_cli_parse_double("bake", "--vpl-clamp", optarg, 0, 1e12, &d.vpl_clamp)) goto out; break;
+        case O_VTHR: if (!bn_cli_parse_double("bake", "--vpl-threshold", optarg, 0, 1, &d.vpl_threshold)) goto out; break;
+        case O_VIS:
+            if (strcmp(optarg, "ward") == 0) d.visibility = BN_VIS_WARD;
+            else if (strcmp(optarg, "rr") == 0) d.visibility = BN_VIS_RUSSIAN_ROULETTE;
+            else if (strcmp(optarg, "full") == 0) d.visibility = BN_VIS_FULL;
+            else {
+                bn_cli_error("bake", "--visibility: expected ward, rr or full, got \"%s\"", optarg);
+                goto out;
+            }
+            break;
+        case O_SGI: d.static_gi = 1; break;
+        case O_DRACO: d.draco = 1; break;
+        case O_DRACOFB: d.draco = 1; d.draco_fallback = 1; break;
+        case O_SEED:
+            if (!bn_cli_parse_double("bake", "--seed", optarg, 0, 4294967295.0, &dval)) goto out;
+            d.seed = (unsigned long)dval;
+            break;
+        case O_THREADS: if (!bn_cli_parse_int("bake", "--threads", optarg, 0, 256, &d.threads)) goto out; break;
+        case O_OUTSIDE: d.allow_outside_uris = 1; break;
+        case O_DATA: data = optarg; break;
+        case 'q': u.quiet = 1; break;
+        case 'v': u.verbose = 1; break;
+        case 'h': fputs(help, stdout); rc = BN_EXIT_OK; goto out;
+        default: fputs(help, stderr); goto out;
+        }
+    }
+    if (optind + 1 != argc) {
+        bn_cli_error("bake", optind >= argc ? "no level given (see burnish bake --help)" : "one level at a time");
+        goto out;
+    }
+    d.input = argv[optind];
+    if (!d.output) {
+        bn_cli_error("bake", "-o OUT.gltf|.glb is required");
+        goto out;
+    }
+    d.dynamic = dyn;
+    d.metal = met;
+    d.probe_at = pat;
+    d.data_dir = bn_cli_data_dir(data);
+    d.progress = on_progress;
+    d.log = on_log;
+    d.user = &u;
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    bn_bake_stats st;
+    bn_error err = {0};
+    bn_result r = bn_bake(&d, &st, &err);
+    if (r != BN_OK) {
+        bn_cli_error("bake", "%s", err.msg);
+        if (r == BN_ERR_INVALID_ARG)
+            rc = BN_EXIT_USAGE;
+        else if (r == BN_ERR_INTERRUPTED)
+            rc = BN_EXIT_INTERNAL;
+        else if (st.failed_stage == BN_STAGE_WRITE && (r == BN_ERR_IO || r == BN_ERR_INVALID))
+            rc = BN_EXIT_OUTPUT;
+        else
+            rc = bn_cli_exit_code(r);
+        goto out;
+    }
+    if (!u.quiet) {
+        double total = 0, rays = 0;
+        for (int s = 0; s < BN_STAGE_COUNT; s++) {
+            total += st.stage[s].seconds;
+            rays += st.stage[s].rays;
+        }
+        printf("baked %s -> %s in %.2f s: %zu static triangles, %zu dynamic objects, %zu probes, %zu metal materials\n",
+               d.input, d.output, total, st.static_triangles, st.dynamic_objects, st.probes, st.metal_materials);
+        printf("  VPLs: %zu baked, %zu written; VPL shadow rays %.0f traced, %.0f skipped by the priority scheme\n",
+               st.vpls_baked, st.vpls_written, st.shadow_rays_traced, st.shadow_rays_skipped);
+        for (int s = 0; s < BN_STAGE_COUNT; s++) {
+            printf("  %-9s %8.3f s", bn_bake_stage_name((bn_bake_stage)s), st.stage[s].seconds);
+            if (st.stage[s].rays > 0)
+                printf("  %.2f Mrays, %.2f Mrays/s", st.stage[s].rays / 1e6,
+                       st.stage[s].seconds > 0 ? st.stage[s].rays / 1e6 / st.stage[s].seconds : 0.0);
+            putchar('\n');
+        }
+        (void)rays;
+        printf("  outputs: %d files, %.1f KiB; peak memory %.0f MiB%s%s\n", st.files_written, st.output_bytes / 1024.0,
+               st.peak_rss_mb, d.report ? "; report " : "", d.report ? d.report : "");
+    }
+    rc = BN_EXIT_OK;
+    goto out;
+oom:
+    bn_cli_error("bake", "out of memory");
+    rc = BN_EXIT_INTERNAL;
+out:
+    free((void *)dyn);
+    free((void *)met);
+    free((void *)pat);
+    return rc;
+}
