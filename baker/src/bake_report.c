@@ -1,5 +1,7 @@
 /* bake_report.c: the settings and statistics of a bake as JSON: the
- * extension's "bake" object and the -r report file. */
+ * extension's "bake" object (deterministic: settings, counts and rays, no wall
+ * time, so the same input and seed give a byte-identical file) and the -r
+ * report file (also wall time, memory, what was baked or skipped and why). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -58,7 +60,9 @@ bn_json *bake_report_json(const bake_ctx *c, int full)
             continue; /* still running while the extension is written */
         bn_json *e = bn_json_new(BN_JSON_OBJECT);
         STR(e, "name", bn_bake_stage_name((bn_bake_stage)s));
-        NUM(e, "seconds", st->stage[s].seconds);
+        /* wall time only in the report: the baked file stays byte-identical across runs */
+        if (full)
+            NUM(e, "seconds", st->stage[s].seconds);
         NUM(e, "rays", st->stage[s].rays);
         ok &= bn_json_push(stages, e);
     }
