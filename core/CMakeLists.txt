@@ -28,3 +28,6 @@ target_include_directories(bn_openexr INTERFACE ${BN_OPENEXR_INCLUDE_DIR})
 target_link_libraries(bn_openexr INTERFACE ${BN_OPENEXR_CORE_LIBRARY})
 target_link_libraries(bn_core PRIVATE bn_openexr)
 target_compile_definitions(bn_core PUBLIC BN_VERSION_STRING="${PROJECT_VERSION}")
+
+# bn_gltf: the glTF load/save shim (C++17 over tinygltf + Draco).
+add_subdirectory(gltf)

@@ -38,3 +38,12 @@ add_test(NAME cli_validate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_validate.sh $
 set_tests_properties(cli_validate PROPERTIES LABELS "cli;validator" TIMEOUT 300)
 add_test(NAME schema_check COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schemas.mjs)
 set_tests_properties(schema_check PROPERTIES LABELS "spec")
+# glTF load/save shim (core/gltf).
+bn_add_test(unit_gltf LABELS "unit;gltf" LIBS bn_gltf)
+bn_add_test(truncation_glb LABELS "gltf;stress" LIBS bn_gltf)
+add_executable(gltf_write_samples gltf_write_samples.c)
+target_link_libraries(gltf_write_samples PRIVATE bn_gltf)
+target_compile_definitions(gltf_write_samples PRIVATE BN_SHARED_DATA_DIR="${BN_SHARED_DATA_DIR}")
+add_test(NAME gltf_validate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.sh
+  $<TARGET_FILE:gltf_write_samples> ${CMAKE_CURRENT_BINARY_DIR}/tmp/gltf_validate)
+set_tests_properties(gltf_validate PROPERTIES LABELS "gltf;clients" TIMEOUT 600 SKIP_RETURN_CODE 77)

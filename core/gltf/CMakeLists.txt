@@ -1,0 +1,24 @@
+# bn_gltf: glTF 2.0 load/save for C (bn_gltf.h), a C++17 shim over Debian's
+# tinygltf 2.7.0 (header-only use, implementation compiled in
+# tinygltf_impl.cpp) with Draco decoding and encoding.
+#
+# Never link -ltinygltf: libdraco.so exports an older tinygltf of its own, and
+# only the definitions compiled here are guaranteed to be the ones called
+# (ECOSYSTEM.md 0.5). stb_image comes from libstb, named explicitly (libdraco
+# happens to export stbi_* too) and listed before draco.
+find_package(draco CONFIG REQUIRED)
+find_path(BN_TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+find_path(BN_STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+find_path(BN_NLOHMANN_INCLUDE_DIR json.hpp PATH_SUFFIXES nlohmann REQUIRED)
+find_library(BN_STB_LIBRARY stb REQUIRED)
+
+add_library(bn_gltf STATIC
+  tinygltf_impl.cpp
+  bn_gltf_shim.cpp
+  bn_draco_enc.cpp
+)
+set_target_properties(bn_gltf PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+# Third-party headers as SYSTEM includes: their warnings stay out of -Werror.
+target_include_directories(bn_gltf SYSTEM PRIVATE
+  ${BN_TINYGLTF_INCLUDE_DIR} ${BN_STB_INCLUDE_DIR} ${BN_NLOHMANN_INCLUDE_DIR})
+target_link_libraries(bn_gltf PUBLIC bn_core PRIVATE ${BN_STB_LIBRARY} draco::draco)
