@@ -47,3 +47,5 @@ target_compile_definitions(gltf_write_samples PRIVATE BN_SHARED_DATA_DIR="${BN_S
 add_test(NAME gltf_validate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.sh
   $<TARGET_FILE:gltf_write_samples> ${CMAKE_CURRENT_BINARY_DIR}/tmp/gltf_validate)
 set_tests_properties(gltf_validate PROPERTIES LABELS "gltf;clients" TIMEOUT 600 SKIP_RETURN_CODE 77)
+bn_add_test(unit_bake_radiance LABELS "unit;baker" LIBS bn_baker)
+target_include_directories(unit_bake_radiance PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
