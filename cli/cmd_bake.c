@@ -39,9 +39,11 @@ static const char help[] =
     "  --vpl-paths N            light paths traced (default 20000)\n"
     "  --vpl-depth D            maximum diffuse bounces per path (default 4)\n"
     "  --vpl-out N              VPLs written after clustering (default 1024; 0 = all)\n"
+    "  --vpl-bake N             bounce VPLs the bake itself evaluates, clustered (default 4096; 0 = all)\n"
     "  --vpl-clamp D            minimum distance of the geometry term (default 1% of the level's diagonal)\n"
-    "  --vpl-threshold T        priority threshold tau of VPL shadow rays (default 0.1)\n"
-    "  --visibility MODE        ward (default), rr (unbiased Russian roulette) or full\n"
+    "  --vpl-threshold T        priority threshold tau of VPL shadow rays (default 0.02)\n"
+    "  --visibility MODE        rr (default: unbiased Russian roulette, p = min(1, c/(tau C))),\n"
+    "                           ward (Ward 1991: trace until the rest is below tau; classic tau 0.1) or full\n"
     "  --static-gi              also write the VPL set for the static scene's indirect light\n"
     "  --draco                  Draco-compress the output meshes (--draco-fallback keeps uncompressed ones)\n"
     "  --seed N                 random seed (default 1); the output is the same at any --threads\n"
@@ -138,7 +140,7 @@ static int push(const char ***list, size_t *n, const char *s)
 
 enum {
     O_SKY = 256, O_SKY_SCALE, O_DYNAMIC, O_METAL, O_DEFMAT, O_FERR, O_PSIZE, O_PSPP, O_PAT, O_SPEC, O_VPATHS,
-    O_VDEPTH, O_VOUT, O_VCLAMP, O_VTHR, O_VIS, O_SGI, O_DRACO, O_DRACOFB, O_SEED, O_THREADS, O_OUTSIDE, O_DATA
+    O_VDEPTH, O_VOUT, O_VBAKE, O_VCLAMP, O_VTHR, O_VIS, O_SGI, O_DRACO, O_DRACOFB, O_SEED, O_THREADS, O_OUTSIDE, O_DATA
 };
 
 int bn_cmd_bake(int argc, char **argv)
@@ -151,7 +153,8 @@ int bn_cmd_bake(int argc, char **argv)
         {"probe-size", required_argument, 0, O_PSIZE}, {"probe-spp", required_argument, 0, O_PSPP},
         {"probe-at", required_argument, 0, O_PAT}, {"specular", required_argument, 0, O_SPEC},
         {"vpl-paths", required_argument, 0, O_VPATHS}, {"vpl-depth", required_argument, 0, O_VDEPTH},
-        {"vpl-out", required_argument, 0, O_VOUT}, {"vpl-clamp", required_argument, 0, O_VCLAMP},
+        {"vpl-out", required_argument, 0, O_VOUT}, {"vpl-bake", required_argument, 0, O_VBAKE},
+        {"vpl-clamp", required_argument, 0, O_VCLAMP},
         {"vpl-threshold", required_argument, 0, O_VTHR}, {"visibility", required_argument, 0, O_VIS},
         {"static-gi", no_argument, 0, O_SGI}, {"draco", no_argument, 0, O_DRACO},
         {"draco-fallback", no_argument, 0, O_DRACOFB}, {"seed", required_argument, 0, O_SEED},
@@ -221,6 +224,7 @@ int bn_cmd_bake(int argc, char **argv)
             break;
         case O_VDEPTH: if (!bn_cli_parse_int("bake", "--vpl-depth", optarg, 0, 64, &d.vpl_depth)) goto out; break;
         case O_VOUT: if (!bn_cli_parse_int("bake", "--vpl-out", optarg, 0, 1 << 24, &d.vpl_out)) goto out; break;
+        case O_VBAKE: if (!bn_cli_parse_int("bake", "--vpl-bake", optarg, 0, 1 << 24, &d.vpl_bake)) goto out; break;
         case O_VCLAMP: if (!bn_cli_parse_double("bake", "--vpl-clamp", optarg, 0, 1e12, &d.vpl_clamp)) goto out; break;
         case O_VTHR: if (!bn_cli_parse_double("bake", "--vpl-threshold", optarg, 0, 1, &d.vpl_threshold)) goto out; break;
         case O_VIS:

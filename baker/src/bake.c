@@ -31,8 +31,9 @@ void bn_bake_desc_defaults(bn_bake_desc *d)
     d->vpl_paths = 20000;
     d->vpl_depth = 4;
     d->vpl_out = 1024;
-    d->vpl_threshold = 0.1;
-    d->visibility = BN_VIS_WARD;
+    d->vpl_bake = 4096;
+    d->vpl_threshold = 0.02;
+    d->visibility = BN_VIS_RUSSIAN_ROULETTE;
     d->probe_spp = 4;
     d->specular = -1;
     d->seed = 1;
@@ -119,7 +120,7 @@ static bn_result check_desc(const bn_bake_desc *d, bn_error *err)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "%s: refusing to overwrite the input", d->output);
     if (d->report && same_file(d->input, d->report))
         return bn_error_set(err, BN_ERR_INVALID_ARG, "%s: refusing to overwrite the input", d->report);
-    if (!(d->fresnel_error >= 0) || d->vpl_paths < 0 || d->vpl_depth < 0 || d->vpl_out < 0 || !(d->vpl_threshold >= 0) ||
+    if (!(d->fresnel_error >= 0) || d->vpl_paths < 0 || d->vpl_depth < 0 || d->vpl_out < 0 || d->vpl_bake < 0 || !(d->vpl_threshold >= 0) ||
         d->probe_size < 0 || d->probe_size > BN_EXR_MAX_FACE || (d->probe_size & (d->probe_size - 1)) ||
         d->probe_spp < 1 || !(d->vpl_clamp >= 0) || !(d->sky_scale >= 0))
         return bn_error_set(err, BN_ERR_INVALID_ARG, "an option is out of range");

@@ -32,6 +32,7 @@ bn_json *bake_report_json(const bake_ctx *c, int full)
     NUM(set, "vplPaths", d->vpl_paths);
     NUM(set, "vplDepth", d->vpl_depth);
     NUM(set, "vplOut", d->vpl_out);
+    NUM(set, "vplBake", d->vpl_bake);
     NUM(set, "vplClamp", c->vpl_clamp);
     NUM(set, "vplThreshold", d->vpl_threshold);
     STR(set, "visibility", vis_name(d->visibility));

@@ -800,7 +800,7 @@ bn_result bake_vpl(bake_ctx *c, bn_error *err)
         vpls_clear(&all);
         return r;
     }
-    c->vpls_all = all;
+    size_t raw_count = all.count;
 
     int want = c->desc ? c->desc->vpl_out : 0;
     if (want > 0 && (size_t)want < all.count) {
@@ -817,8 +817,42 @@ bn_result bake_vpl(bake_ctx *c, bn_error *err)
         memcpy(c->vpls_out.flux, all.flux, 3 * all.count * sizeof(float));
         memcpy(c->vpls_out.depth, all.depth, all.count * sizeof(int32_t));
     }
+    /* The set the radiance stage evaluates at every probe texel: the bounce
+     * VPLs (depth >= 1; the emitter starts are direct light, sampled there
+     * explicitly), clustered to at most desc->vpl_bake so that the per-point
+     * cost is bounded. Clustering conserves flux; the error it adds is
+     * measured by `burnish bench bake` (vplBake). */
+    size_t nb = 0;
+    for (size_t i = 0; i < all.count; i++)
+        nb += all.depth[i] >= 1;
+    int bake_max = c->desc ? c->desc->vpl_bake : 0;
+    if (bake_max > 0 && nb > (size_t)bake_max) {
+        bake_vpls bounce;
+        memset(&bounce, 0, sizeof bounce);
+        if (!vpls_alloc(&bounce, nb)) {
+            vpls_clear(&all);
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory for %zu VPLs", nb);
+        }
+        size_t k = 0;
+        for (size_t i = 0; i < all.count; i++) {
+            if (all.depth[i] < 1)
+                continue;
+            memcpy(bounce.position + 3 * k, all.position + 3 * i, 3 * sizeof(float));
+            memcpy(bounce.normal + 3 * k, all.normal + 3 * i, 3 * sizeof(float));
+            memcpy(bounce.flux + 3 * k, all.flux + 3 * i, 3 * sizeof(float));
+            bounce.depth[k++] = all.depth[i];
+        }
+        vpls_clear(&all);
+        r = cluster(s, &bounce, (size_t)bake_max, &all, err);
+        vpls_clear(&bounce);
+        if (r != BN_OK) {
+            vpls_clear(&all);
+            return r;
+        }
+    }
+    c->vpls_all = all;
     if (c->stats) {
-        c->stats->vpls_baked = c->vpls_all.count;
+        c->stats->vpls_baked = raw_count;
         c->stats->vpls_written = c->vpls_out.count;
         c->stats->stage[BN_STAGE_VPL].rays += rays;
     }

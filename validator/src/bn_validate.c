@@ -838,7 +838,17 @@ static void check_dynamic_coverage(vctx *v)
         const bn_json *node = item(v->doc, "nodes", i), *e = ext_of(node);
         if (v->nodes[i].probe >= 0 && !subtree_has_mesh(v, i, 0))
             issue(v, BN_DIAG_NODE_PROBE_NO_MESH, bn_json_get(e, "probe"), "node %zu has a probe but no mesh in its subtree", i);
-        if (!bn_json_get(node, "mesh"))
+        const bn_json *mj = bn_json_get(node, "mesh");
+        if (!is_index(mj) || (size_t)mj->number >= v->n_meshes)
+            continue;
+        /* only meshes that use a material with the extension need a probe */
+        int metal = 0;
+        const bn_json *prims = bn_json_get(item(v->doc, "meshes", (size_t)mj->number), "primitives");
+        for (size_t p = 0; p < bn_json_count(prims); p++) {
+            const bn_json *mat = bn_json_get(prims->items[p], "material");
+            metal |= is_index(mat) && (size_t)mat->number < v->n_materials && v->materials[(size_t)mat->number].present;
+        }
+        if (!metal)
             continue;
         int dynamic = 0, covered = 0;
         size_t steps = 0;

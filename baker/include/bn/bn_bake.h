@@ -25,10 +25,10 @@ extern "C" {
 #endif
 
 typedef enum bn_bake_visibility {
-    BN_VIS_WARD = 0,      /* Ward 1991 adaptive shadow testing: trace the largest unshadowed
+    BN_VIS_WARD = 1,      /* Ward 1991 adaptive shadow testing: trace the largest unshadowed
                              contributions until the untested rest is below tau x the tested
                              total; scale the rest by the tested visibility ratio (biased, bounded) */
-    BN_VIS_RUSSIAN_ROULETTE, /* trace VPL j with probability min(1, c_j / (tau C)), weight 1/p (unbiased) */
+    BN_VIS_RUSSIAN_ROULETTE = 0, /* (default) trace VPL j with probability min(1, c_j / (tau C)), weight 1/p (unbiased) */
     BN_VIS_FULL           /* a shadow ray for every VPL (the reference) */
 } bn_bake_visibility;
 
@@ -60,9 +60,10 @@ typedef struct bn_bake_desc {
     long vpl_paths;                    /* light paths traced (default 20000) */
     int vpl_depth;                     /* maximum diffuse bounces of a path (default 4) */
     int vpl_out;                       /* VPLs written after clustering (default 1024; 0 = all) */
+    int vpl_bake;                      /* bounce VPLs the radiance stage evaluates, clustered (default 4096; 0 = all) */
     double vpl_clamp;                  /* geometry-term clamp distance in scene units (0 = 1% of the level's diagonal) */
-    double vpl_threshold;              /* tau of the priority scheme (default 0.1) */
-    bn_bake_visibility visibility;     /* default BN_VIS_WARD */
+    double vpl_threshold;              /* tau of the priority scheme (default 0.02; Ward's classic value is 0.1) */
+    bn_bake_visibility visibility;     /* default BN_VIS_RUSSIAN_ROULETTE */
     int probe_size;                    /* face size of level 0 (0 = from the needs analysis) */
     int probe_spp;                     /* rays per level-0 texel (default 4, >= 4) */
     int specular;                      /* -1 auto (default), 0 never, 1 always write the GGX chain */
