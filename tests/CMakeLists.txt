@@ -49,3 +49,10 @@ add_test(NAME gltf_validate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.sh
 set_tests_properties(gltf_validate PROPERTIES LABELS "gltf;clients" TIMEOUT 600 SKIP_RETURN_CODE 77)
 bn_add_test(unit_bake_radiance LABELS "unit;baker" LIBS bn_baker)
 target_include_directories(unit_bake_radiance PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
+# Runtime GL foundation and CPU/GPU parity (OSMesa; the GLFW case under xvfb-run).
+bn_add_test(test_runtime_gpu LABELS gpu LIBS bn_runtime_internal)
+bn_add_test(test_parity_gpu LABELS "gpu;parity" LIBS bn_runtime_internal)
+bn_add_test(test_cube_convention LABELS gpu LIBS bn_runtime_internal)
+add_test(NAME test_parity_glfw COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/xvfb_run.sh $<TARGET_FILE:test_parity_gpu> --glfw)
+set_tests_properties(test_parity_glfw PROPERTIES LABELS "gpu;glfw" TIMEOUT 600 SKIP_RETURN_CODE 77)
+set_tests_properties(test_runtime_gpu test_parity_gpu test_cube_convention test_parity_glfw PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
