@@ -25,6 +25,9 @@ bn_add_test(stress_fresnel LABELS stress)
 bn_add_test(unit_json LABELS unit)
 bn_add_test(test_validator LABELS "validator" LIBS bn_validate)
 bn_add_test(unit_exr LABELS "unit;exr" LIBS bn_openexr)
+bn_add_test(unit_brdf LABELS unit)
+bn_add_test(unit_bake_probe LABELS "unit;baker" LIBS bn_baker)
+target_include_directories(unit_bake_probe PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
 
 # The CLI end to end: help, version, errors and exit codes, outputs.
 add_test(NAME cli_fresnel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_fresnel.sh $<TARGET_FILE:burnish>)

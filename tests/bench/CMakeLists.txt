@@ -8,3 +8,7 @@ foreach(d 1 2 3 4 5 6)
   target_compile_definitions(fresnel_dip_sweep_${d} PRIVATE BN_RATIONAL_DIP_EXP=${d}
     BN_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data" BN_VERSION_STRING="${PROJECT_VERSION}")
 endforeach()
+# GGX prefilter vs Filament's cmgen vs a brute-force convolution (run.sh).
+add_executable(bench_prefilter bench_prefilter.c)
+target_link_libraries(bench_prefilter PRIVATE bn_baker bn_openexr)
+target_include_directories(bench_prefilter PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)

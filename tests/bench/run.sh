@@ -26,3 +26,13 @@ echo "== fresnel dip sweep (the exponent of the rational model's dip term)"
 for d in 1 2 3 4 5 6; do "$build/tests/bench/fresnel_dip_sweep_$d"; done | tee "$out/fresnel_dip_sweep.txt"
 { echo '```'; cat "$out/fresnel_dip_sweep.txt"; echo '```'; } >"$out/fresnel_dip_sweep.md"
 splice "$here/docs/fresnel.md" fresnel-dip "$out/fresnel_dip_sweep.md"
+
+echo "== GGX prefilter: ours vs Filament cmgen vs a brute-force convolution"
+# cmgen comes with libfilament-tools (scripts/deps-extra.txt); without it only ours is reported.
+env_kerner="$here/../shared/data/env/KernerEnvLatLong.exr"
+if [ -f "$env_kerner" ]; then
+    "$build/tests/bench/bench_prefilter" --env "$env_kerner" --out "$out" --runs 5 --texels 256 \
+        --cmgen "$(command -v cmgen || echo none)" | tee "$out/prefilter.txt"
+else
+    echo "bench_prefilter: $env_kerner not found (../shared/data next to the checkout): skipped"
+fi
