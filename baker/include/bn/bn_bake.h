@@ -29,7 +29,7 @@ typedef enum bn_bake_visibility {
                              contributions until the untested rest is below tau x the tested
                              total; scale the rest by the tested visibility ratio (biased, bounded) */
     BN_VIS_RUSSIAN_ROULETTE = 0, /* (default) trace VPL j with probability min(1, c_j / (tau C)), weight 1/p (unbiased) */
-    BN_VIS_FULL           /* a shadow ray for every VPL (the reference) */
+    BN_VIS_FULL = 2       /* a shadow ray for every VPL (the reference) */
 } bn_bake_visibility;
 
 typedef enum bn_bake_stage {
