@@ -31,13 +31,20 @@ build-test: deps
 test: build-test
 	@cd $(TEST_DIR) && ctest --output-on-failure -j $(JOBS)
 
+DEMO       := $(BUILD)/demo
+
 demo: build-release
-	@mkdir -p $(BUILD)/demo
+	@mkdir -p $(DEMO)
 	@$(BURNISH) metals
 	@echo
-	@$(BURNISH) bench fresnel --plot $(BUILD)/demo/fresnel.png --csv $(BUILD)/demo/fresnel.csv
+	@$(BURNISH) bench fresnel --plot $(DEMO)/fresnel.png --csv $(DEMO)/fresnel.csv --evals 1000000 --runs 3 >/dev/null
+	@echo "demo: Fresnel error/cost plot: $(DEMO)/fresnel.png"
 	@echo
-	@echo "demo: Fresnel plot written to $(BUILD)/demo/fresnel.png (table: $(BUILD)/demo/fresnel.csv)"
+	@$(BURNISH) bake samples/cornell/cornell_sphere.gltf -o $(DEMO)/cornell_baked.gltf --metal silver=Ag \
+	    -r $(DEMO)/cornell_report.json
+	@$(BURNISH) validate $(DEMO)/cornell_baked.gltf
+	@echo
+	@echo "demo: baked level $(DEMO)/cornell_baked.gltf (report $(DEMO)/cornell_report.json)"
 
 bench: build-release
 	@tests/bench/run.sh $(REL_DIR)

@@ -7,7 +7,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <errno.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 
 #include "bake.h"
 #include "bn/bn_atomic.h"
@@ -127,6 +129,29 @@ static bn_result check_desc(const bn_bake_desc *d, bn_error *err)
     return BN_OK;
 }
 
+/* Create the output's folder (and its parents) when missing. */
+static bn_result make_output_dir(const char *out, bn_error *err)
+{
+    char dir[PATH_MAX];
+    snprintf(dir, sizeof dir, "%s", out);
+    char *slash = strrchr(dir, '/');
+    if (!slash || slash == dir)
+        return BN_OK;
+    *slash = '\0';
+    for (char *p = dir + 1; ; p++) {
+        if (*p == '/' || *p == '\0') {
+            char saved = *p;
+            *p = '\0';
+            if (mkdir(dir, 0755) != 0 && errno != EEXIST)
+                return bn_error_set(err, BN_ERR_IO, "%s: cannot create the folder: %s", dir, strerror(errno));
+            *p = saved;
+            if (!saved)
+                break;
+        }
+    }
+    return BN_OK;
+}
+
 static double peak_rss_mb(void)
 {
     struct rusage ru;
@@ -161,7 +186,13 @@ bn_result bn_bake(const bn_bake_desc *d, bn_bake_stats *stats, bn_error *err)
         case BN_STAGE_VPL: r = bake_vpl(&c, err); break;
         case BN_STAGE_RADIANCE: r = bake_radiance_prepare(&c, d->visibility, d->vpl_threshold, &rad, err); break;
         case BN_STAGE_PROBE: r = bake_probes(&c, rad, err); break;
-        case BN_STAGE_WRITE: r = bake_write(&c, err); break;
+        case BN_STAGE_WRITE:
+            r = make_output_dir(d->output, err);
+            if (r == BN_OK && d->report)
+                r = make_output_dir(d->report, err);
+            if (r == BN_OK)
+                r = bake_write(&c, err);
+            break;
         }
         if (r == BN_OK && bake_cancelled())
             r = bn_error_set(err, BN_ERR_INTERRUPTED, "interrupted");

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# cli_bake.sh BURNISH: `burnish bake` end to end on the sample level (small
+# settings: this checks behaviour, not quality): outputs validate, the same
+# seed gives byte-identical files at 1 and 2 threads, errors and exit codes,
+# no partial output on failure or interruption, the input is never touched.
+set -u
+bin=$1
+here=$(cd "$(dirname "$0")/.." && pwd)
+level="$here/samples/cornell/cornell_sphere.gltf"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { if [ "$2" != "$3" ]; then echo "FAIL: $1: exit $3, expected $2"; fail=1; else echo "ok: $1"; fi; }
+small=(--probe-size 16 --probe-spp 4 --vpl-paths 1000 --vpl-bake 256 --vpl-out 64 -q)
+sum_before=$(cat "$level" "$here/samples/cornell/cornell_sphere.bin" | md5sum)
+
+"$bin" bake "$level" -o "$tmp/a/out.gltf" --metal silver=Ag -r "$tmp/a/report.json" --threads 1 "${small[@]}"; check "bake" 0 $?
+ls "$tmp/a" | grep -q "out.probe0.radiance.exr" || { echo "FAIL: no probe image"; fail=1; }
+"$bin" validate "$tmp/a/out.gltf" >"$tmp/v.txt"; check "output validates" 0 $?
+grep -q "0 errors, 0 warnings" "$tmp/v.txt" || { echo "FAIL: validator: $(head -3 "$tmp/v.txt")"; fail=1; }
+node -e 'const r=JSON.parse(require("fs").readFileSync(process.argv[1]));
+  if(!r.stages||r.stages.length!==6||!r.dynamicObjects||r.dynamicObjects.length!==2) throw new Error("report shape");
+  const tall=r.dynamicObjects.find(d=>d.name==="tall_box"); if(!tall||tall.probe) throw new Error("tall box must be skipped");' "$tmp/a/report.json"
+check "report: stages, the skipped tall box" 0 $?
+"$bin" bake "$level" -o "$tmp/b/out.gltf" --metal silver=Ag --threads 2 "${small[@]}"; check "bake, 2 threads" 0 $?
+for f in out.gltf out.bin out.probe0.radiance.exr; do
+    cmp -s "$tmp/a/$f" "$tmp/b/$f" || { echo "FAIL: $f differs between 1 and 2 threads"; fail=1; }
+done
+echo "ok: byte-identical at 1 and 2 threads"
+[ "$(cat "$level" "$here/samples/cornell/cornell_sphere.bin" | md5sum)" = "$sum_before" ] || { echo "FAIL: the input changed"; fail=1; }
+
+"$bin" bake "$level" -o "$level" "${small[@]}" 2>/dev/null; check "refuses to overwrite the input" 1 $?
+"$bin" bake "$tmp/none.gltf" -o "$tmp/c/out.gltf" "${small[@]}" 2>/dev/null; check "missing input" 2 $?
+"$bin" bake "$here/tests/validator/JSON_SYNTAX.gltf" -o "$tmp/c/out.gltf" "${small[@]}" 2>/dev/null; check "unparsable input" 2 $?
+"$bin" bake "$level" -o "$tmp/c/out.gltf" --metal silver=Xx "${small[@]}" 2>/dev/null; check "unknown metal" 1 $?
+"$bin" bake "$level" "${small[@]}" 2>/dev/null; check "no output" 1 $?
+"$bin" bake "$level" -o "$tmp/c/out.gltf" --probe-size 6 2>/dev/null; check "probe size not a power of two" 1 $?
+mkdir -p "$tmp/ro" && touch "$tmp/ro/blocker"
+"$bin" bake "$level" -o "$tmp/ro/blocker/out.gltf" --metal silver=Ag "${small[@]}" 2>/dev/null; check "unwritable output" 4 $?
+[ -z "$(find "$tmp/ro" -name '*.tmp-*' -o -name '*.exr')" ] || { echo "FAIL: partial output left"; fail=1; }
+# interrupted: SIGINT while baking (a bigger probe to leave time) leaves no output
+"$bin" bake "$level" -o "$tmp/i/out.gltf" --metal silver=Ag --probe-size 128 --probe-spp 16 -q &
+pid=$!; sleep 1; kill -INT $pid; wait $pid; rc=$?
+if [ $rc -ne 0 ]; then
+    [ -z "$(ls -A "$tmp/i" 2>/dev/null)" ] && echo "ok: interrupted bake left nothing (exit $rc)" || { echo "FAIL: interrupted bake left $(ls "$tmp/i")"; fail=1; }
+else
+    echo "ok: the bake finished before the signal (nothing to check)"
+fi
+# every shared scene bakes without a crash (no dynamic objects: no probes)
+for f in "$here"/../shared/data/scenes/Box/glTF-Draco/Box.gltf "$here"/../shared/data/scenes/WaterBottle/glTF/WaterBottle.gltf; do
+    [ -f "$f" ] || continue
+    b=$(basename "$f")
+    "$bin" bake "$f" -o "$tmp/s/$b" "${small[@]}"; check "bake $b" 0 $?
+    "$bin" validate "$tmp/s/$b" >/dev/null; check "validate baked $b" 0 $?
+done
+exit $fail
