@@ -61,3 +61,5 @@ set_tests_properties(test_parity_glfw PROPERTIES LABELS "gpu;glfw" TIMEOUT 600 S
 set_tests_properties(test_runtime_gpu test_parity_gpu test_cube_convention test_parity_glfw PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 add_test(NAME cli_bake COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bake.sh $<TARGET_FILE:burnish>)
 set_tests_properties(cli_bake PROPERTIES LABELS "cli;baker" TIMEOUT 900)
+add_test(NAME clients COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/clients/check_clients.sh $<TARGET_FILE:burnish>)
+set_tests_properties(clients PROPERTIES LABELS "clients" TIMEOUT 900)
