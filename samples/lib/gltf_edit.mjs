@@ -80,9 +80,57 @@ export function addMaterial(gltf, name, baseColor, metallic, roughness) {
 // Write dir/name.gltf + dir/name.bin.
 export function writeGltf(gltf, app, dir, name) {
     gltf.buffers = [{ byteLength: app.length(), uri: name + ".bin" }];
+    for (const k of Object.keys(gltf)) if (Array.isArray(gltf[k]) && gltf[k].length === 0) delete gltf[k]; // glTF: minItems 1
     gltf.extensionsUsed = Array.from(new Set([...(gltf.extensionsUsed || []), "BURNISH_metals"]));
     fs.mkdirSync(dir, { recursive: true });
     fs.writeFileSync(path.join(dir, name + ".bin"), app.bytes());
     fs.writeFileSync(path.join(dir, name + ".gltf"), JSON.stringify(gltf, null, 2) + "\n");
     return path.join(dir, name + ".gltf");
+}
+
+// Merge asset `b` (its JSON and buffer-0 bytes) into `a` (with appender `app`): every
+// index of b is offset; b's root nodes become children of a new node `name` with
+// transform `node` (translation/rotation/scale). External images are copied from
+// b's folder to outDir. Returns the new node's index.
+export function mergeAsset(a, app, b, bBin, bDir, outDir, name, node) {
+    const off = (k) => (a[k] || []).length;
+    const o = { bufferViews: off("bufferViews"), accessors: off("accessors"), meshes: off("meshes"),
+                materials: off("materials"), textures: off("textures"), images: off("images"),
+                samplers: off("samplers"), nodes: off("nodes") };
+    const views = (b.bufferViews || []).map((v) => {
+        const buf = bBin.subarray(v.byteOffset || 0, (v.byteOffset || 0) + v.byteLength);
+        const i = app.view(Buffer.from(buf), v.target);
+        if (v.byteStride) a.bufferViews[i].byteStride = v.byteStride;
+        return i;
+    });
+    const tex = (t) => (t ? { ...t, index: t.index + o.textures } : t);
+    for (const acc of b.accessors || []) a.accessors.push({ ...acc, bufferView: views[acc.bufferView] });
+    for (const m of b.meshes || []) a.meshes.push({ ...m, primitives: m.primitives.map((p) => ({ ...p,
+        attributes: Object.fromEntries(Object.entries(p.attributes).map(([k, v]) => [k, v + o.accessors])),
+        ...(p.indices !== undefined ? { indices: p.indices + o.accessors } : {}),
+        ...(p.material !== undefined ? { material: p.material + o.materials } : {}) })) });
+    for (const m of b.materials || []) {
+        const pbr = m.pbrMetallicRoughness || {};
+        a.materials = a.materials || [];
+        a.materials.push({ ...m, pbrMetallicRoughness: { ...pbr, baseColorTexture: tex(pbr.baseColorTexture),
+            metallicRoughnessTexture: tex(pbr.metallicRoughnessTexture) }, normalTexture: tex(m.normalTexture),
+            occlusionTexture: tex(m.occlusionTexture), emissiveTexture: tex(m.emissiveTexture) });
+        const last = a.materials[a.materials.length - 1];
+        for (const k of ["normalTexture", "occlusionTexture", "emissiveTexture"]) if (!last[k]) delete last[k];
+        for (const k of ["baseColorTexture", "metallicRoughnessTexture"]) if (!last.pbrMetallicRoughness[k]) delete last.pbrMetallicRoughness[k];
+    }
+    a.textures = a.textures || []; a.images = a.images || []; a.samplers = a.samplers || [];
+    for (const t of b.textures || []) a.textures.push({ ...t, source: t.source + o.images,
+        ...(t.sampler !== undefined ? { sampler: t.sampler + o.samplers } : {}) });
+    for (const s of b.samplers || []) a.samplers.push({ ...s });
+    fs.mkdirSync(outDir, { recursive: true });
+    for (const im of b.images || []) {
+        if (im.uri && !im.uri.startsWith("data:")) fs.copyFileSync(path.join(bDir, decodeURIComponent(im.uri)), path.join(outDir, path.basename(im.uri)));
+        a.images.push(im.uri ? { ...im, uri: path.basename(im.uri) } : { ...im, bufferView: views[im.bufferView] });
+    }
+    for (const n of b.nodes || []) a.nodes.push({ ...n, ...(n.mesh !== undefined ? { mesh: n.mesh + o.meshes } : {}),
+        ...(n.children ? { children: n.children.map((c) => c + o.nodes) } : {}) });
+    const roots = b.scenes[b.scene || 0].nodes.map((i) => i + o.nodes);
+    a.nodes.push({ name, children: roots, ...node });
+    return a.nodes.length - 1;
 }
