@@ -6,6 +6,7 @@ add_executable(burnish
   cmd_metals.c
   cmd_bench.c
   bench_fresnel.c
+  bench_bake.c
   cmd_validate.c
   cmd_bake.c
 )

@@ -34,6 +34,10 @@ const char *bn_cli_data_dir(const char *explicit_dir);
 int bn_cli_parse_double(const char *cmd, const char *opt, const char *s, double lo, double hi, double *out);
 int bn_cli_parse_int(const char *cmd, const char *opt, const char *s, long lo, long hi, int *out);
 
+/* Run argv[0] (PATH lookup) with argv, its stdout and stderr to log_path
+ * (NULL: inherited); returns its exit status, or -1 (err set) when it could
+ * not be started or was killed. */
+int bn_cli_run(char *const argv[], const char *log_path, bn_error *err);
 /* Run gnuplot on a script file; returns 0 on success. */
 int bn_cli_gnuplot(const char *script_path, bn_error *err);
 
@@ -46,6 +50,7 @@ void bn_cli_rmtree(const char *dir);
 int bn_cmd_metals(int argc, char **argv);
 int bn_cmd_bench(int argc, char **argv);
 int bn_bench_fresnel(int argc, char **argv);
+int bn_bench_bake(int argc, char **argv);
 int bn_cmd_validate(int argc, char **argv);
 int bn_cmd_bake(int argc, char **argv);
 

@@ -3,6 +3,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -99,19 +100,47 @@ int bn_cli_parse_int(const char *cmd, const char *opt, const char *s, long lo, l
     return 1;
 }
 
-int bn_cli_gnuplot(const char *script_path, bn_error *err)
+int bn_cli_run(char *const argv[], const char *log_path, bn_error *err)
 {
     pid_t pid = fork();
     if (pid < 0) {
-        bn_error_set(err, BN_ERR_IO, "cannot start gnuplot: %s", strerror(errno));
+        bn_error_set(err, BN_ERR_IO, "cannot start %s: %s", argv[0], strerror(errno));
         return -1;
     }
     if (pid == 0) {
-        execlp("gnuplot", "gnuplot", script_path, (char *)NULL);
+        if (log_path) {
+            int fd = open(log_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+            if (fd < 0 || dup2(fd, 1) < 0 || dup2(fd, 2) < 0)
+                _exit(127);
+            close(fd);
+        }
+        execvp(argv[0], argv);
         _exit(127);
     }
     int st;
-    if (waitpid(pid, &st, 0) < 0 || !WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+    pid_t w;
+    while ((w = waitpid(pid, &st, 0)) < 0 && errno == EINTR)
+        ;
+    if (w < 0) {
+        bn_error_set(err, BN_ERR_IO, "waiting for %s: %s", argv[0], strerror(errno));
+        return -1;
+    }
+    if (WIFEXITED(st) && WEXITSTATUS(st) == 127) {
+        bn_error_set(err, BN_ERR_IO, "cannot run %s", argv[0]);
+        return -1;
+    }
+    if (!WIFEXITED(st)) {
+        bn_error_set(err, BN_ERR_IO, "%s was killed by signal %d", argv[0], WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+        return -1;
+    }
+    return WEXITSTATUS(st);
+}
+
+int bn_cli_gnuplot(const char *script_path, bn_error *err)
+{
+    char *argv[] = {(char *)"gnuplot", (char *)script_path, NULL};
+    int rc = bn_cli_run(argv, NULL, err);
+    if (rc != 0) {
         bn_error_set(err, BN_ERR_IO, "gnuplot failed on %s (is gnuplot installed? scripts/setup-deps.sh installs it)",
                      script_path);
         return -1;

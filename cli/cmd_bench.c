@@ -23,6 +23,8 @@ int bn_cmd_bench(int argc, char **argv)
     }
     if (strcmp(argv[1], "fresnel") == 0)
         return bn_bench_fresnel(argc - 1, argv + 1);
+    if (strcmp(argv[1], "bake") == 0)
+        return bn_bench_bake(argc - 1, argv + 1);
     bn_cli_error("bench", "unknown study \"%s\" (see burnish bench --help)", argv[1]);
     return BN_EXIT_USAGE;
 }

@@ -401,6 +401,13 @@ static void vpl_indirect(const bake_radiance *r, const double xd[3], const doubl
 {
     if (r->n == 0)
         return;
+    /* The roulette draws come from a stream of their own, seeded by one draw
+     * of the caller's stream that every visibility mode makes: the probe rays
+     * and light samples of a bake are then the same in every mode, and a
+     * comparison of modes (burnish bench bake) measures visibility alone. */
+    uint64_t rseed = ((uint64_t)bake_rng_u32(rng) << 32) | bake_rng_u32(rng);
+    bake_rng roulette;
+    bake_rng_seed(&roulette, rseed, 0x524f554c45545445ULL);
     float x[3] = {(float)xd[0], (float)xd[1], (float)xd[2]}, n[3] = {(float)nd[0], (float)nd[1], (float)nd[2]};
     float g[RAD_BLOCK], cj[RAD_BLOCK];
     double C = 0;
@@ -472,7 +479,7 @@ static void vpl_indirect(const bake_radiance *r, const double xd[3], const doubl
             } else if (r->vis == BN_VIS_RUSSIAN_ROULETTE) {
                 double p = tauC > 0 ? c / tauC : 1.0;
                 if (p < 1.0) {
-                    if (!(bake_rng_double(rng) < p)) {
+                    if (!(bake_rng_double(&roulette) < p)) {
                         skipped++;
                         continue;
                     }
