@@ -16,6 +16,7 @@ add_library(bn_core STATIC
   src/bn_ext.c
   src/bn_exr.c
   src/bn_brdf.c
+  src/bn_reflect.c
 )
 target_include_directories(bn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(bn_core PUBLIC m)
