@@ -55,7 +55,7 @@
 
 enum { FACE = 64, NCLASS = 6, NPER = 192, NSPECIAL = 64, GRID_W = 64 };
 enum { NCASE = NCLASS * NPER + NSPECIAL, GRID_H = (NCASE + GRID_W - 1) / GRID_W };
-#define FAR 100.0f
+#define FAR ((float)REFLECT_FAR)
 #define REL 1e-4
 /* Flips allowed per draw (of 1204 defined cases) and in all 32 draws. Measured
  * on llvmpipe (Mesa 22.3.6): 0 with nearest distances, at most 1 per draw
@@ -97,89 +97,8 @@ static const char *const FRAG =
     "    o_steps = vec4(float(h.steps), 0.0, 0.0, 0.0);\n"
     "}\n";
 
-/* ---- the scene (as unit_reflect.c) ---- */
+#include "reflect_scene.h"
 
-typedef struct scene {
-    int block, skylight;
-} scene;
-
-static const double BLOCK_MIN[3] = {0.25, -1.0, -0.75}, BLOCK_MAX[3] = {0.75, -0.35, -0.2};
-static const double HOLE[2][2] = {{-0.5, 0.3}, {-0.2, 0.6}};
-static const bn_vec3d PROBE = {0.1, -0.05, 0.12};
-
-static double comp(bn_vec3d v, int i) { return i == 0 ? v.x : (i == 1 ? v.y : v.z); }
-
-static double exact_dist(const scene *sc, bn_vec3d P, bn_vec3d u)
-{
-    double t = INFINITY;
-    int axis = -1;
-    for (int i = 0; i < 3; i++) {
-        double ui = comp(u, i), pi = comp(P, i);
-        if (ui == 0.0)
-            continue;
-        double ti = ((ui > 0 ? 1.0 : -1.0) - pi) / ui;
-        if (ti < t)
-            t = ti, axis = i;
-    }
-    if (sc->skylight && axis == 1 && u.y > 0) {
-        double hx = P.x + u.x * t, hz = P.z + u.z * t;
-        if (hx > HOLE[0][0] && hx < HOLE[0][1] && hz > HOLE[1][0] && hz < HOLE[1][1])
-            t = INFINITY;
-    }
-    if (sc->block) {
-        double tn = -INFINITY, tf = INFINITY;
-        for (int i = 0; i < 3; i++) {
-            double ui = comp(u, i), pi = comp(P, i);
-            if (ui == 0.0) {
-                if (pi < BLOCK_MIN[i] || pi > BLOCK_MAX[i])
-                    tn = INFINITY;
-                continue;
-            }
-            double a = (BLOCK_MIN[i] - pi) / ui, b = (BLOCK_MAX[i] - pi) / ui;
-            if (a > b) {
-                double s = a;
-                a = b, b = s;
-            }
-            tn = a > tn ? a : tn;
-            tf = b < tf ? b : tf;
-        }
-        if (tn <= tf && tn > 0 && tn < t)
-            t = tn;
-    }
-    return t;
-}
-
-static void build_level(bn_cube_chain *c, const scene *sc, bn_vec3d o, int n)
-{
-    bn_error e = {0};
-    CHECK(bn_cube_chain_alloc(c, n, 1, 1, &e) == BN_OK);
-    bn_cube_level *L = &c->level[0];
-    for (int f = 0; f < 6; f++)
-        for (int j = 0; j < n; j++)
-            for (int i = 0; i < n; i++) {
-                size_t k = ((size_t)f * n + j) * n + i;
-                bn_vec3d u = bn_cube_dir_from_texel((bn_cube_face)f, i, j, n);
-                double D = exact_dist(sc, o, u);
-                bn_vec3d h = bn_madd3d(o, u, isinf(D) ? 0.0 : D);
-                L->distance[k] = isinf(D) ? FAR : (float)D;
-                L->rgb[3 * k + 0] = isinf(D) ? 2.0f : (float)((h.x + 1.0) * 0.5);
-                L->rgb[3 * k + 1] = isinf(D) ? 3.0f : (float)((h.y + 1.0) * 0.5);
-                L->rgb[3 * k + 2] = isinf(D) ? 4.0f : (float)((h.z + 1.0) * 0.5);
-            }
-}
-
-static bn_vec3d rand_dir(bn_test_rng *rng)
-{
-    double z = 2.0 * bn_test_uniform(rng) - 1.0, ph = 2.0 * BN_PI * bn_test_uniform(rng);
-    double r = sqrt(fmax(0.0, 1.0 - z * z));
-    return bn_v3d(r * cos(ph), r * sin(ph), z);
-}
-
-static int in_block(bn_vec3d p)
-{
-    return p.x >= BLOCK_MIN[0] && p.x <= BLOCK_MAX[0] && p.y >= BLOCK_MIN[1] && p.y <= BLOCK_MAX[1] &&
-           p.z >= BLOCK_MIN[2] && p.z <= BLOCK_MAX[2];
-}
 
 /* Cases: 6 displacement classes (at o, 1e-3, 10/25/50 %, 0.05 from a wall),
  * then the special ones: x = o with random R, R along x - o (fewest steps),
