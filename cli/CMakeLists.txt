@@ -9,7 +9,11 @@ add_executable(burnish
   bench_bake.c
   cmd_validate.c
   cmd_bake.c
+  cli_render.c
+  cmd_render.c
+  cmd_view.c
+  bench_render.c
 )
-target_link_libraries(burnish PRIVATE bn_core bn_validate bn_baker)
+target_link_libraries(burnish PRIVATE bn_core bn_validate bn_baker bn_runtime)
 target_compile_definitions(burnish PRIVATE BN_SOURCE_DATA_DIR="${BN_SOURCE_DATA_DIR}")
 install(TARGETS burnish RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -53,5 +53,8 @@ int bn_bench_fresnel(int argc, char **argv);
 int bn_bench_bake(int argc, char **argv);
 int bn_cmd_validate(int argc, char **argv);
 int bn_cmd_bake(int argc, char **argv);
+int bn_cmd_render(int argc, char **argv);
+int bn_cmd_view(int argc, char **argv);
+int bn_bench_render(int argc, char **argv);
 
 #endif

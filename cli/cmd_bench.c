@@ -9,7 +9,9 @@ static const char help[] =
     "\n"
     "studies:\n"
     "  fresnel   error of every Fresnel model against the spectral truth of the 16\n"
-    "            measured metals, and its CPU cost (see burnish bench fresnel --help)\n";
+    "            measured metals, and its CPU cost (see burnish bench fresnel --help)\n"
+    "  render    frame time of the metal shading on llvmpipe: core PBR baseline, fitted\n"
+    "            Fresnel, box projection, localized search (see burnish bench render --help)\n";
 
 int bn_cmd_bench(int argc, char **argv)
 {
@@ -23,6 +25,8 @@ int bn_cmd_bench(int argc, char **argv)
     }
     if (strcmp(argv[1], "fresnel") == 0)
         return bn_bench_fresnel(argc - 1, argv + 1);
+    if (strcmp(argv[1], "render") == 0)
+        return bn_bench_render(argc - 1, argv + 1);
     if (strcmp(argv[1], "bake") == 0)
         return bn_bench_bake(argc - 1, argv + 1);
     bn_cli_error("bench", "unknown study \"%s\" (see burnish bench --help)", argv[1]);

@@ -15,7 +15,10 @@ static const char usage[] =
     "  metals          list the 16 measured metals and their fitted Fresnel parameters\n"
     "  bake            bake probes, radiance mips, VPLs and fitted Fresnel into a glTF level\n"
     "  validate        check glTF assets against the BURNISH_metals spec\n"
+    "  render          render a frame of a (baked) glTF headless (OSMesa) to PNG or EXR\n"
+    "  view            a window on a (baked) glTF: cameras, animations, methods, debug views\n"
     "  bench fresnel   error and cost of every Fresnel model against the spectral truth\n"
+    "  bench render    frame time of the metal shading methods on llvmpipe\n"
     "\n"
     "options:\n"
     "  -h, --help      this help; `burnish <command> --help` for a command's options\n"
@@ -54,6 +57,10 @@ int main(int argc, char **argv)
         return bn_cmd_bake(argc - 1, argv + 1);
     if (strcmp(cmd, "validate") == 0)
         return bn_cmd_validate(argc - 1, argv + 1);
+    if (strcmp(cmd, "render") == 0)
+        return bn_cmd_render(argc - 1, argv + 1);
+    if (strcmp(cmd, "view") == 0)
+        return bn_cmd_view(argc - 1, argv + 1);
     if (strcmp(cmd, "bench") == 0)
         return bn_cmd_bench(argc - 1, argv + 1);
     bn_cli_error(NULL, "unknown command \"%s\" (see burnish --help)", cmd);

@@ -1,6 +1,7 @@
-# bn_runtime: the real-time side's GL foundation: contexts (OSMesa headless,
-# GLFW windows), the GL 4.5 function table, shader loading (#include, #line,
-# #define permutations), readback and image output. No GL symbol is linked
+# bn_runtime: the real-time side: contexts (OSMesa headless, GLFW windows),
+# the GL 4.5 function table, shader loading (#include, #line, #define
+# permutations), readback and image output; assets (baked glTF -> GPU),
+# cameras, frames (core PBR + the dynamic metals), on-screen text. No GL symbol is linked
 # directly: the table is filled from the context's get-proc-address, and
 # libGL is never linked (libOSMesa exports every gl* symbol itself).
 find_package(PkgConfig REQUIRED)
@@ -17,11 +18,15 @@ add_library(bn_runtime STATIC
   src/rt_backend_glfw.c
   src/rt_shader.c
   src/rt_image.c
+  src/rt_asset.c
+  src/rt_camera.c
+  src/rt_render.c
+  src/rt_font.c
 )
 target_include_directories(bn_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(bn_runtime SYSTEM PRIVATE ${BN_RT_STB_INCLUDE_DIR})
-target_link_libraries(bn_runtime PUBLIC bn_core PRIVATE PkgConfig::BN_OSMESA PkgConfig::BN_GLFW ${BN_RT_STB_LIBRARY})
+target_link_libraries(bn_runtime PUBLIC bn_core bn_gltf PRIVATE PkgConfig::BN_OSMESA PkgConfig::BN_GLFW ${BN_RT_STB_LIBRARY})
 # The compiled-in shader directory: the source tree's shaders/ (overridden by
 # the context desc, then by $BURNISH_SHADER_DIR).
 set(BN_SOURCE_SHADER_DIR "${PROJECT_SOURCE_DIR}/shaders")

@@ -100,5 +100,5 @@ static rt_proc osmesa_get_proc(void *state, const char *name)
 }
 
 const rt_backend rt_backend_osmesa = {
-    "osmesa", osmesa_create, osmesa_destroy, osmesa_make_current, osmesa_swap, osmesa_get_proc,
+    "osmesa", osmesa_create, osmesa_destroy, osmesa_make_current, osmesa_swap, osmesa_get_proc, NULL, NULL,
 };

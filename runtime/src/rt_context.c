@@ -253,3 +253,27 @@ bn_result bn_rt_read_pixels_rgba8(bn_rt_context *ctx, int x, int y, int w, int h
 {
     return read_pixels(ctx, x, y, w, h, GL_UNSIGNED_BYTE, out, err);
 }
+
+/* ---- input ---- */
+
+bn_result bn_rt_poll(bn_rt_context *ctx, bn_rt_input *in, bn_error *err)
+{
+    if (!ctx || !in)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_rt_poll: NULL argument");
+    if (ctx->backend->poll)
+        return ctx->backend->poll(ctx->state, in, err);
+    in->should_close = 0;
+    in->width = ctx->width;
+    in->height = ctx->height;
+    in->buttons = 0;
+    in->scroll = 0.0;
+    memset(in->pressed, 0, sizeof in->pressed);
+    memset(in->down, 0, sizeof in->down);
+    return BN_OK;
+}
+
+void bn_rt_set_title(bn_rt_context *ctx, const char *title)
+{
+    if (ctx && ctx->backend->set_title)
+        ctx->backend->set_title(ctx->state, title);
+}

@@ -158,6 +158,7 @@ extern "C" {
     X(PFNGLUNIFORM2FPROC, Uniform2f)                                                \
     X(PFNGLUNIFORM3FPROC, Uniform3f)                                                \
     X(PFNGLUNIFORM4FPROC, Uniform4f)                                                \
+    X(PFNGLUNIFORM2IPROC, Uniform2i)                                                \
     X(PFNGLUNIFORM1IVPROC, Uniform1iv)                                              \
     X(PFNGLUNIFORM1FVPROC, Uniform1fv)                                              \
     X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                              \

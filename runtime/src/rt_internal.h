@@ -22,6 +22,10 @@ typedef struct rt_backend {
     bn_result (*swap)(void *state, void (*finish)(void), bn_error *err);
     /* get-proc-address; the context must be current. */
     rt_proc (*get_proc)(void *state, const char *name);
+    /* Window events and input state (bn_rt_poll); NULL: no window (the
+     * caller fills a still input). */
+    bn_result (*poll)(void *state, bn_rt_input *in, bn_error *err);
+    void (*set_title)(void *state, const char *title);
 } rt_backend;
 
 extern const rt_backend rt_backend_osmesa;

@@ -1,0 +1,41 @@
+/* cli_render.h: what `burnish render`, `burnish view` and `burnish bench
+ * render` share: frame size and camera options, warnings printed from the
+ * runtime's callback. */
+#ifndef BN_CLI_RENDER_H
+#define BN_CLI_RENDER_H
+
+#include "bn/bn_runtime.h"
+
+/* Camera options: --camera N, --look-at, --yfov, --frame-metal. */
+typedef struct bn_cli_camera_opts {
+    int camera;          /* -1: not given */
+    int look_at;         /* --look-at given */
+    double eye[3], target[3], up[3];
+    int have_up;
+    double yfov_deg;     /* 0: the camera's, or 45 */
+    int frame_metal;     /* keep the direction, frame the first dynamic metal */
+} bn_cli_camera_opts;
+
+/* "WxH" with 1 <= W, H <= 16384; prints an error and returns 0 on failure. */
+int bn_cli_parse_size(const char *cmd, const char *s, int *w, int *h);
+/* "ex,ey,ez,tx,ty,tz[,ux,uy,uz]"; prints an error and returns 0 on failure. */
+int bn_cli_parse_look_at(const char *cmd, const char *s, bn_cli_camera_opts *o);
+
+/* The camera the options ask for at time t: --look-at, else --camera N
+ * (default 0 when the asset has cameras), else the scene framed from the
+ * front (-Z view, a little from above); then --yfov and --frame-metal. */
+bn_result bn_cli_camera(const bn_rt_asset *a, const bn_cli_camera_opts *o, double t, double aspect, bn_rt_camera *cam,
+                        bn_error *err);
+
+/* Warning printer for bn_rt_asset_desc.warn: user is a bn_cli_warn_ctx. */
+typedef struct bn_cli_warn_ctx {
+    const char *cmd;
+    int quiet;
+    int count;
+} bn_cli_warn_ctx;
+void bn_cli_print_warning(void *user, bn_rt_warning code, const char *message);
+
+/* Exit code of a failed bn_rt_asset_load. */
+int bn_cli_asset_exit_code(bn_result r);
+
+#endif

@@ -1,0 +1,258 @@
+/* cmd_render.c: `burnish render FILE -o OUT.png|OUT.exr [options]`: one frame
+ * of a (baked) glTF, headless through OSMesa (llvmpipe), written atomically;
+ * --frames N also times N more frames. */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "bn/bn_runtime.h"
+#include "bn/bn_timer.h"
+#include "cli.h"
+#include "cli_render.h"
+
+static const char help[] =
+    "usage: burnish render FILE.gltf|.glb -o OUT.png|OUT.exr [options]\n"
+    "\n"
+    "Renders one frame of a glTF 2.0 asset headless (OSMesa, OpenGL 4.5 core on\n"
+    "llvmpipe): the static scene with core glTF PBR (punctual lights, emission),\n"
+    "the dynamic metals (BURNISH_metals materials with a probe) with their fitted\n"
+    "Fresnel and a probe lookup. Assets without the extension render with core PBR.\n"
+    "\n"
+    "  -o, --output FILE     .png: 8-bit sRGB (exposure, clamp); .exr: linear radiance (FLOAT RGB)\n"
+    "  --size WxH            frame size (default 512x512)\n"
+    "  --camera N            the asset's camera N (default 0; without cameras the scene is framed)\n"
+    "  --look-at EX,EY,EZ,TX,TY,TZ[,UX,UY,UZ]\n"
+    "                        a camera at E looking at T (up U, default +Y)\n"
+    "  --yfov DEG            vertical field of view (default: the camera's, or 45)\n"
+    "  --frame-metal         keep the camera's direction, frame the first dynamic metal\n"
+    "  --time T              animation time in seconds (default 0)\n"
+    "  --method M            probe term of the metals: none, classical, box, localized (default),\n"
+    "                        reference (the converged search)\n"
+    "  --fresnel F           fitted (default: the material's model), exact (n, k), schlick (F0)\n"
+    "  --debug V             none (default), fresnel, reflection, iterations, distance\n"
+    "  --linear N            linear-search samples of the localized method (default 16)\n"
+    "  --linear-min N        fewer for rays heading away from the probe, down to N (default: = --linear)\n"
+    "  --secant N            secant steps (default 1; 0: none)\n"
+    "  --no-end-bracket      the 2007 search: no bracket closed with the classical distance\n"
+    "  --exposure E          multiply the radiance before the PNG encoding (default 1)\n"
+    "  --frames N            then render N more frames and print their median frame time\n"
+    "                        (wall clock of bn_rt_render_frame + glFinish, per frame)\n"
+    "  --allow-outside-uris  accept URIs that leave the asset's folder\n"
+    "  -q, --quiet           no warnings, no summary\n"
+    "  -h, --help\n"
+    "\n"
+    "exit codes: 0 done, 1 usage, 2 the asset cannot be read, 3 the asset is invalid,\n"
+    "4 the output cannot be written, 5 internal error (no OpenGL 4.5 context, a shader).\n";
+
+static int ends_with(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), m = strlen(suffix);
+    return n >= m && strcasecmp(s + n - m, suffix) == 0;
+}
+
+enum {
+    O_SIZE = 256, O_CAMERA, O_LOOK_AT, O_YFOV, O_FRAME_METAL, O_TIME, O_METHOD, O_FRESNEL, O_DEBUG, O_LINEAR,
+    O_LINEAR_MIN, O_SECANT, O_NO_END, O_EXPOSURE, O_FRAMES, O_OUTSIDE
+};
+
+int bn_cmd_render(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"output", required_argument, 0, 'o'},    {"size", required_argument, 0, O_SIZE},
+        {"camera", required_argument, 0, O_CAMERA}, {"look-at", required_argument, 0, O_LOOK_AT},
+        {"yfov", required_argument, 0, O_YFOV},   {"frame-metal", no_argument, 0, O_FRAME_METAL},
+        {"time", required_argument, 0, O_TIME},   {"method", required_argument, 0, O_METHOD},
+        {"fresnel", required_argument, 0, O_FRESNEL}, {"debug", required_argument, 0, O_DEBUG},
+        {"linear", required_argument, 0, O_LINEAR}, {"linear-min", required_argument, 0, O_LINEAR_MIN},
+        {"secant", required_argument, 0, O_SECANT}, {"no-end-bracket", no_argument, 0, O_NO_END},
+        {"exposure", required_argument, 0, O_EXPOSURE}, {"frames", required_argument, 0, O_FRAMES},
+        {"allow-outside-uris", no_argument, 0, O_OUTSIDE}, {"quiet", no_argument, 0, 'q'},
+        {"help", no_argument, 0, 'h'},            {0, 0, 0, 0},
+    };
+    const char *cmd = "render", *out = NULL;
+    int w = 512, h = 512, frames = 0, quiet = 0, outside = 0, v;
+    bn_cli_camera_opts cam_opts;
+    memset(&cam_opts, 0, sizeof cam_opts);
+    cam_opts.camera = -1;
+    bn_rt_frame_desc fd;
+    memset(&fd, 0, sizeof fd);
+    int c;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "o:qh", opts, NULL)) != -1) {
+        switch (c) {
+        case 'o': out = optarg; break;
+        case O_SIZE: if (!bn_cli_parse_size(cmd, optarg, &w, &h)) return BN_EXIT_USAGE; break;
+        case O_CAMERA: if (!bn_cli_parse_int(cmd, "--camera", optarg, 0, 1 << 20, &cam_opts.camera)) return BN_EXIT_USAGE; break;
+        case O_LOOK_AT: if (!bn_cli_parse_look_at(cmd, optarg, &cam_opts)) return BN_EXIT_USAGE; break;
+        case O_YFOV: if (!bn_cli_parse_double(cmd, "--yfov", optarg, 1.0, 170.0, &cam_opts.yfov_deg)) return BN_EXIT_USAGE; break;
+        case O_FRAME_METAL: cam_opts.frame_metal = 1; break;
+        case O_TIME: if (!bn_cli_parse_double(cmd, "--time", optarg, -1e9, 1e9, &fd.time)) return BN_EXIT_USAGE; break;
+        case O_METHOD:
+            if ((v = bn_rt_method_from_name(optarg)) < 0) {
+                bn_cli_error(cmd, "--method: expected none, classical, box, localized or reference, got \"%s\"", optarg);
+                return BN_EXIT_USAGE;
+            }
+            fd.method = (bn_rt_method)v;
+            break;
+        case O_FRESNEL:
+            if ((v = bn_rt_fresnel_from_name(optarg)) < 0) {
+                bn_cli_error(cmd, "--fresnel: expected fitted, exact or schlick, got \"%s\"", optarg);
+                return BN_EXIT_USAGE;
+            }
+            fd.fresnel = (bn_rt_fresnel)v;
+            break;
+        case O_DEBUG:
+            if ((v = bn_rt_debug_from_name(optarg)) < 0) {
+                bn_cli_error(cmd, "--debug: expected none, fresnel, reflection, iterations or distance, got \"%s\"", optarg);
+                return BN_EXIT_USAGE;
+            }
+            fd.debug = (bn_rt_debug)v;
+            break;
+        case O_LINEAR: if (!bn_cli_parse_int(cmd, "--linear", optarg, 1, 1024, &fd.linear_steps)) return BN_EXIT_USAGE; break;
+        case O_LINEAR_MIN: if (!bn_cli_parse_int(cmd, "--linear-min", optarg, 1, 1024, &fd.linear_min)) return BN_EXIT_USAGE; break;
+        case O_SECANT:
+            if (!bn_cli_parse_int(cmd, "--secant", optarg, 0, 64, &v))
+                return BN_EXIT_USAGE;
+            fd.secant_steps = v == 0 ? BN_RT_SECANT_NONE : v;
+            break;
+        case O_NO_END: fd.search_flags |= BN_RT_SEARCH_NO_END_BRACKET; break;
+        case O_EXPOSURE: if (!bn_cli_parse_double(cmd, "--exposure", optarg, 1e-9, 1e9, &fd.exposure)) return BN_EXIT_USAGE; break;
+        case O_FRAMES: if (!bn_cli_parse_int(cmd, "--frames", optarg, 1, 1024, &frames)) return BN_EXIT_USAGE; break;
+        case O_OUTSIDE: outside = 1; break;
+        case 'q': quiet = 1; break;
+        case 'h': fputs(help, stdout); return BN_EXIT_OK;
+        default: fputs(help, stderr); return BN_EXIT_USAGE;
+        }
+    }
+    if (optind + 1 != argc) {
+        bn_cli_error(cmd, optind >= argc ? "no asset given (see burnish render --help)" : "one asset at a time");
+        return BN_EXIT_USAGE;
+    }
+    const char *file = argv[optind];
+    if (!out) {
+        bn_cli_error(cmd, "-o OUT.png|OUT.exr is required");
+        return BN_EXIT_USAGE;
+    }
+    int exr = ends_with(out, ".exr");
+    if (!exr && !ends_with(out, ".png")) {
+        bn_cli_error(cmd, "%s: the output must end in .png or .exr", out);
+        return BN_EXIT_USAGE;
+    }
+    if (cam_opts.look_at && cam_opts.camera >= 0) {
+        bn_cli_error(cmd, "--camera and --look-at exclude each other");
+        return BN_EXIT_USAGE;
+    }
+
+    int rc = BN_EXIT_INTERNAL;
+    bn_error err = {0};
+    bn_rt_context *ctx = NULL;
+    bn_rt_asset *asset = NULL;
+    bn_rt_frames *fr = NULL;
+    float *hdr = NULL;
+    unsigned char *ldr = NULL;
+    double *times = NULL;
+    bn_rt_context_desc cd;
+    memset(&cd, 0, sizeof cd);
+    cd.width = w;
+    cd.height = h;
+    bn_result r = bn_rt_context_create(&cd, &ctx, &err);
+    if (r != BN_OK) {
+        bn_cli_error(cmd, "no OpenGL 4.5 context: %s", err.msg);
+        goto done;
+    }
+    bn_cli_warn_ctx wc = {cmd, quiet, 0};
+    bn_rt_asset_desc ad;
+    memset(&ad, 0, sizeof ad);
+    ad.path = file;
+    ad.allow_outside_uris = outside;
+    ad.warn = bn_cli_print_warning;
+    ad.warn_user = &wc;
+    r = bn_rt_asset_load(ctx, &ad, &asset, &err);
+    if (r != BN_OK) {
+        bn_cli_error(cmd, "%s", err.msg);
+        rc = bn_cli_asset_exit_code(r);
+        goto done;
+    }
+    bn_rt_camera cam;
+    r = bn_cli_camera(asset, &cam_opts, fd.time, (double)w / (double)h, &cam, &err);
+    if (r != BN_OK) {
+        bn_cli_error(cmd, "%s: %s", file, err.msg);
+        rc = r == BN_ERR_INVALID_ARG ? BN_EXIT_USAGE : BN_EXIT_INVALID;
+        goto done;
+    }
+    r = bn_rt_frames_create(ctx, NULL, &fr, &err);
+    if (r == BN_OK) {
+        fd.camera = &cam;
+        fd.width = w;
+        fd.height = h;
+        bn_rt_frame_stats st;
+        r = bn_rt_render_frame(fr, asset, &fd, &st, &err);
+    }
+    if (r != BN_OK) {
+        bn_cli_error(cmd, "%s: %s", file, err.msg);
+        goto done;
+    }
+    /* the image of the first frame; later frames are the same picture */
+    if (exr) {
+        hdr = malloc((size_t)w * (size_t)h * 4 * sizeof *hdr);
+        if (!hdr || (r = bn_rt_frame_read_rgba32f(fr, hdr, NULL, NULL, &err)) != BN_OK) {
+            bn_cli_error(cmd, "%s", hdr ? err.msg : "out of memory");
+            goto done;
+        }
+    } else {
+        ldr = malloc((size_t)w * (size_t)h * 4);
+        if (!ldr || (r = bn_rt_read_pixels_rgba8(ctx, 0, 0, w, h, ldr, &err)) != BN_OK) {
+            bn_cli_error(cmd, "%s", ldr ? err.msg : "out of memory");
+            goto done;
+        }
+    }
+    if (frames > 0) {
+        times = malloc((size_t)frames * sizeof *times);
+        if (!times) {
+            bn_cli_error(cmd, "out of memory");
+            goto done;
+        }
+        for (int i = 0; i < frames && r == BN_OK; i++) {
+            double t0 = bn_time_now();
+            r = bn_rt_render_frame(fr, asset, &fd, NULL, &err);
+            if (r == BN_OK)
+                r = bn_rt_swap(ctx, &err); /* OSMesa: glFinish */
+            times[i] = (bn_time_now() - t0) * 1e3;
+        }
+        if (r != BN_OK) {
+            bn_cli_error(cmd, "%s: %s", file, err.msg);
+            goto done;
+        }
+    }
+    r = exr ? bn_rt_write_exr_rgba32f(out, w, h, hdr, &err) : bn_rt_write_png_rgba8(out, w, h, ldr, &err);
+    if (r != BN_OK) {
+        bn_cli_error(cmd, "%s", err.msg);
+        rc = BN_EXIT_OUTPUT;
+        goto done;
+    }
+    if (frames > 0) {
+        double mn = times[0], mx = times[0];
+        for (int i = 1; i < frames; i++) {
+            mn = fmin(mn, times[i]);
+            mx = fmax(mx, times[i]);
+        }
+        printf("%s: %d frames of %dx%d on %s: median %.3f ms (min %.3f, max %.3f; per frame: "
+               "bn_rt_render_frame + glFinish, wall clock)\n",
+               file, frames, w, h, bn_rt_renderer(ctx), bn_median(times, frames), mn, mx);
+    }
+    if (!quiet)
+        printf("wrote %s (%dx%d, %s, method %s, fresnel %s, debug %s)\n", out, w, h, exr ? "linear EXR" : "sRGB PNG",
+               bn_rt_method_name(fd.method), bn_rt_fresnel_name(fd.fresnel), bn_rt_debug_name(fd.debug));
+    rc = BN_EXIT_OK;
+done:
+    free(times);
+    free(hdr);
+    free(ldr);
+    bn_rt_frames_destroy(fr);
+    bn_rt_asset_free(asset);
+    bn_rt_context_destroy(ctx);
+    return rc;
+}

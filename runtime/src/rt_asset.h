@@ -1,0 +1,188 @@
+/* rt_asset.h: the runtime's asset record (rt_asset.c loads it, rt_render.c
+ * draws it, rt_camera.c reads its cameras), and the animation sampler, which
+ * needs no GL and is tested on its own (tests/test_render_gpu.c).
+ *
+ * Ownership: the asset owns every array below and every GL object named in
+ * them (0 = none). GL objects exist only when the asset was loaded with a
+ * context (a->gl != NULL).
+ */
+#ifndef RT_ASSET_H
+#define RT_ASSET_H
+
+#include "bn/bn_fresnel_fit.h"
+#include "bn/bn_gltf.h"
+#include "bn/bn_runtime.h"
+#include "rt_gl.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- animation ---- */
+
+typedef enum rt_anim_path { RT_PATH_TRANSLATION = 1, RT_PATH_ROTATION, RT_PATH_SCALE } rt_anim_path;
+typedef enum rt_anim_interp { RT_INTERP_LINEAR = 0, RT_INTERP_STEP, RT_INTERP_CUBICSPLINE } rt_anim_interp;
+
+/* One channel with its sampler's data. values: count keys of `comps`
+ * floats (3 translation / scale, 4 rotation x, y, z, w); CUBICSPLINE keys
+ * hold (in-tangent, value, out-tangent), 3 * comps floats each. */
+typedef struct rt_anim_channel {
+    int node;
+    rt_anim_path path;
+    rt_anim_interp interp;
+    int comps;
+    int count;
+    float *times;   /* count, strictly increasing (checked at load) */
+    float *values;
+} rt_anim_channel;
+
+/* The channel's value at time t (seconds; clamped to [times[0],
+ * times[count - 1]]) into out[comps]:
+ *   STEP         the value of the last key at or before t;
+ *   LINEAR       lerp; rotations slerp along the shorter arc (q and -q are
+ *                the same rotation), normalized;
+ *   CUBICSPLINE  the glTF 2.0 Hermite spline (Appendix C):
+ *                p(u) = (2u^3 - 3u^2 + 1) v_k + (u^3 - 2u^2 + u) td b_k
+ *                     + (-2u^3 + 3u^2) v_k+1 + (u^3 - u^2) td a_k+1,
+ *                td = t_k+1 - t_k, u = (t - t_k) / td; rotations normalized. */
+void rt_anim_sample(const rt_anim_channel *c, double t, double out[4]);
+
+/* Quaternion slerp (x, y, z, w), shorter arc, normalized result. */
+void rt_quat_slerp(const double a[4], const double b[4], double u, double out[4]);
+
+/* ---- scene ---- */
+
+typedef struct rt_node {
+    char *name;
+    int parent;              /* -1 for a root */
+    int mesh, camera, light;
+    int has_matrix;
+    double matrix[16];       /* column-major, when has_matrix */
+    double t[3], r[4], s[3]; /* TRS otherwise */
+    int dynamic;             /* flag, animated, or under a dynamic node */
+    int probe_own;           /* BURNISH_metals node.probe, -1 */
+    int probe;               /* nearest probe on the path to the root (this node first), -1 */
+    int in_scene;            /* reachable from the default scene */
+    int animated;            /* some channel targets it */
+    int metal_probe_warned;
+} rt_node;
+
+typedef struct rt_prim {
+    int mesh, index;         /* glTF mesh and primitive index */
+    int material;            /* -1: the default material */
+    GLuint vao, vbo, ebo;
+    int index_count, vertex_count, triangles;
+    int has_tangents, has_color, has_uv0, has_uv1;
+    double bmin[3], bmax[3]; /* object space */
+} rt_prim;
+
+typedef struct rt_mesh {
+    int first, count;        /* into prims; count 0 when nothing drawable */
+} rt_mesh;
+
+typedef struct rt_texref {
+    GLuint tex;              /* 0: none */
+    GLuint sampler;          /* 0: the texture's own state */
+    int uv;                  /* TEXCOORD_0 or _1 */
+    float scale;             /* normal scale, occlusion strength */
+} rt_texref;
+
+typedef struct rt_material {
+    char *name;
+    float base_color[4];
+    float metallic, roughness;
+    float emissive[3];       /* emissiveFactor x emissive strength */
+    rt_texref base_tex, mr_tex, normal_tex, occlusion_tex, emissive_tex;
+    int alpha_mode;          /* bn_gltf_alpha_mode */
+    float alpha_cutoff;
+    int double_sided;
+    /* BURNISH_metals */
+    int metal;               /* a usable block */
+    bn_fresnel_kind kind;
+    float f0[3], a[3], alpha[3], tint[3], t[3];
+    int nk_valid;
+    float ior[3], extinction[3];
+    GLuint lut_tex;          /* lut model: RGB32F 1D, one texel per node */
+    int lut_size;
+} rt_material;
+
+typedef struct rt_probe {
+    char *name;
+    int loaded;              /* the radiance chain is on the GPU */
+    float position[3];
+    float far_distance;
+    int size, levels;
+    int has_box;
+    float box_min[3], box_max[3];
+    GLuint radiance, distance; /* cube textures: radiance (RGB16F or RGBA32F), distance (R32F) */
+    GLenum radiance_format;
+    GLuint specular;           /* optional GGX chain, 0 when absent or unusable */
+    GLuint specular_roughness; /* R32F 1D: roughness of each specular level */
+    int specular_levels;
+} rt_probe;
+
+typedef struct rt_light {
+    bn_gltf_light_type type;
+    float color[3];
+    float intensity;
+    float range;             /* 0: infinite */
+    float inner, outer;      /* cone angles (radians) */
+} rt_light;
+
+typedef struct rt_camdef {
+    int perspective;
+    double yfov, aspect, znear, zfar, xmag, ymag;
+} rt_camdef;
+
+/* One primitive of one scene node, in draw order (opaque first). */
+typedef struct rt_draw {
+    int node, prim;
+    int material;            /* -1: default */
+    bn_rt_draw_kind kind;
+    int probe;               /* METAL: the probe; else -1 */
+    int blend;               /* alphaMode BLEND: drawn after the opaque ones */
+} rt_draw;
+
+struct bn_rt_asset {
+    bn_rt_context *ctx;      /* NULL: CPU only */
+    const bn_gl *gl;
+    char *path;
+    rt_node *nodes;
+    int node_count;
+    int *order;              /* scene nodes, parents before children */
+    int order_count;
+    rt_mesh *meshes;
+    int mesh_count;
+    rt_prim *prims;
+    int prim_count;
+    rt_material *materials;
+    int material_count;
+    rt_material default_material;
+    rt_probe *probes;
+    int probe_count;
+    rt_light *lights;
+    int light_count;
+    rt_camdef *cameras;
+    int camera_count;
+    rt_anim_channel *channels;
+    int channel_count;
+    int animation_count;
+    rt_draw *draws;
+    int draw_count;
+    GLuint *textures;        /* every GL texture of the material textures, for freeing */
+    int texture_count, texture_cap;
+    GLuint *samplers;
+    int sampler_count;
+    bn_rt_asset_info info;
+};
+
+/* World matrices of every node at time t into world[node_count * 16]
+ * (nodes outside the default scene get their local chain as well). */
+void rt_asset_world(const bn_rt_asset *a, double t, double *world);
+/* The material of a draw (the default material for -1). */
+const rt_material *rt_asset_material(const bn_rt_asset *a, int material);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

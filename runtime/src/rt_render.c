@@ -1,0 +1,1020 @@
+/* rt_render.c: frames of an asset: the HDR pass (the static scene with core
+ * glTF PBR, the dynamic metals with the fitted Fresnel and a probe term, in
+ * the permutation each draw needs), the present pass (exposure, sRGB), debug
+ * views, per-draw statistics, and on-screen text.
+ *
+ * Permutations: a program is the vertex shader surface.vert with
+ * surface_static.frag or surface_metal.frag and the defines of its draw
+ * (material features, Fresnel model, reflection method, debug view), built
+ * on first use and kept for the renderer's life. Counts and thresholds are
+ * uniforms (frame desc, probe data); constants that the C twins define are
+ * injected as defines with the C values (BN_RATIONAL_DIP_EXP, BN_REFLECT_*).
+ * docs/runtime.md lists the defines and uniforms.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bn/bn_fresnel.h"
+#include "bn/bn_math.h"
+#include "bn/bn_reflect.h"
+#include "bn/bn_timer.h"
+#include "rt_asset.h"
+#include "rt_font.h"
+#include "rt_shader.h"
+
+#define STR2(x) #x
+#define STR(x) STR2(x)
+
+/* Static surfaces in the debug views: this grey x n.v (dim, so that the
+ * metal's quantity stands out and the room stays readable). */
+#define RT_DEBUG_STATIC_GREY 0.15f
+/* The converged search of BN_RT_METHOD_REFERENCE: linear samples per probe
+ * texel of level 0 and secant steps. */
+enum { RT_REFERENCE_PER_TEXEL = 4, RT_REFERENCE_SECANT = 8, RT_TEXT_MAX = 256 };
+
+enum {
+    U_MODEL, U_NORMAL_MATRIX, U_VIEW_PROJ, U_CAMERA, U_BASE_COLOR, U_METALLIC, U_ROUGHNESS, U_EMISSIVE,
+    U_NORMAL_SCALE, U_OCCLUSION_STRENGTH, U_ALPHA_CUTOFF, U_UV_BASE, U_UV_MR, U_UV_NORMAL, U_UV_OCCLUSION,
+    U_UV_EMISSIVE, U_LIGHT_COUNT, U_DEBUG_GREY, U_F0, U_FA, U_FALPHA, U_FTINT, U_FT, U_IOR, U_EXTINCTION,
+    U_LUT_SIZE, U_PROBE_POSITION, U_PROBE_FAR, U_PROBE_SIZE, U_PROBE_LEVELS, U_BOX_MIN, U_BOX_MAX, U_LINEAR_MIN,
+    U_LINEAR_MAX, U_SECANT_STEPS, U_SEARCH_OPTIONS, U_SPECULAR_LEVELS, U_DEBUG_MAX_READS, U_EXPOSURE, U_ORIGIN,
+    U_SCALE, U_LENGTH, U_COUNT
+};
+static const char *const u_names[U_COUNT] = {
+    "u_model", "u_normal_matrix", "u_view_proj", "u_camera", "u_base_color", "u_metallic", "u_roughness",
+    "u_emissive", "u_normal_scale", "u_occlusion_strength", "u_alpha_cutoff", "u_uv_base", "u_uv_mr",
+    "u_uv_normal", "u_uv_occlusion", "u_uv_emissive", "u_light_count", "u_debug_grey", "u_f0", "u_fa",
+    "u_falpha", "u_ftint", "u_ft", "u_ior", "u_extinction", "u_lut_size", "u_probe_position", "u_probe_far",
+    "u_probe_size", "u_probe_levels", "u_box_min", "u_box_max", "u_linear_min", "u_linear_max",
+    "u_secant_steps", "u_search_options", "u_specular_levels", "u_debug_max_reads", "u_exposure", "u_origin",
+    "u_scale", "u_length",
+};
+
+/* Texture units (the shaders' layout(binding = N)). */
+enum {
+    T_BASE = 0, T_MR = 1, T_NORMAL = 2, T_OCCLUSION = 3, T_EMISSIVE = 4, T_LUT = 5, T_RADIANCE = 6,
+    T_DISTANCE = 7, T_SPECULAR = 8, T_SPECULAR_ROUGHNESS = 9
+};
+
+typedef struct rt_program {
+    char *key;   /* vert|frag|define|define... */
+    char *name;  /* frag without ".frag" + the permutation defines */
+    GLuint prog;
+    GLint loc[U_COUNT];
+} rt_program;
+
+/* A light as surface_lights.glsl reads it (std430: four vec4). */
+typedef struct rt_gpu_light {
+    float position_range[4];
+    float direction_type[4];
+    float color[4];
+    float cone[4];
+} rt_gpu_light;
+
+struct bn_rt_frames {
+    bn_rt_context *ctx;
+    const bn_gl *gl;
+    bn_rt_log_fn log;
+    void *log_user;
+    rt_program *progs;
+    int prog_count, prog_cap;
+    int built;
+    GLuint fbo, color, depth;
+    int w, h;
+    GLuint vao_empty;
+    GLuint lights_buf;
+    size_t lights_cap;
+    GLuint font_tex, text_tex;
+    bn_rt_draw_stats *stats;
+    GLuint *queries;
+    int stats_cap;
+    double *world;
+    int world_cap;
+    int *blend;
+    int blend_cap;
+};
+
+/* The frame desc with its defaults applied. */
+typedef struct frame {
+    const bn_rt_frame_desc *d;
+    int w, h;
+    bn_rt_method method;
+    bn_rt_fresnel fresnel;
+    bn_rt_debug debug;
+    int linear, linear_min, secant, options;
+    double exposure;
+    float view_proj[16];
+    float camera[3];
+    double view[16];
+} frame;
+
+/* ---- names ---- */
+
+static const char *const method_names[BN_RT_METHOD_COUNT] = {"localized", "none", "classical", "box", "localized",
+                                                             "reference"};
+static const char *const fresnel_names[BN_RT_FRESNEL_COUNT] = {"fitted", "fitted", "exact", "schlick"};
+static const char *const debug_names[BN_RT_DEBUG_COUNT] = {"none", "fresnel", "reflection", "iterations", "distance"};
+
+const char *bn_rt_method_name(bn_rt_method m) { return (int)m >= 0 && m < BN_RT_METHOD_COUNT ? method_names[m] : "?"; }
+const char *bn_rt_fresnel_name(bn_rt_fresnel f) { return (int)f >= 0 && f < BN_RT_FRESNEL_COUNT ? fresnel_names[f] : "?"; }
+const char *bn_rt_debug_name(bn_rt_debug d) { return (int)d >= 0 && d < BN_RT_DEBUG_COUNT ? debug_names[d] : "?"; }
+
+static int from_name(const char *const *names, int count, const char *s)
+{
+    for (int i = 1; s && i < count; i++)
+        if (strcmp(names[i], s) == 0)
+            return i;
+    return -1;
+}
+int bn_rt_method_from_name(const char *s) { return from_name(method_names, BN_RT_METHOD_COUNT, s); }
+int bn_rt_fresnel_from_name(const char *s) { return from_name(fresnel_names, BN_RT_FRESNEL_COUNT, s); }
+int bn_rt_debug_from_name(const char *s)
+{
+    if (s && strcmp(s, "none") == 0)
+        return BN_RT_DEBUG_NONE;
+    return from_name(debug_names, BN_RT_DEBUG_COUNT, s);
+}
+
+/* ---- >>programs ---- */
+
+typedef struct defines {
+    char buf[24][72];
+    const char *ptr[24];
+    int n;
+} defines;
+
+static void def_add(defines *d, const char *s)
+{
+    if (d->n < 24) {
+        snprintf(d->buf[d->n], sizeof d->buf[d->n], "%s", s);
+        d->ptr[d->n] = d->buf[d->n];
+        d->n++;
+    }
+}
+
+/* The constants of the C twins, with their C values. */
+static void def_constants(defines *d)
+{
+    char s[72];
+    snprintf(s, sizeof s, "BN_RATIONAL_DIP_EXP=%d", BN_RATIONAL_DIP_EXP);
+    def_add(d, s);
+    snprintf(s, sizeof s, "BN_REFLECT_T0=%.9g", (double)BN_REFLECT_T0);
+    def_add(d, s);
+    snprintf(s, sizeof s, "BN_REFLECT_MAX_LIN=%d", BN_REFLECT_MAX_LIN);
+    def_add(d, s);
+    snprintf(s, sizeof s, "BN_REFLECT_MAX_SECANT=%d", BN_REFLECT_MAX_SECANT);
+    def_add(d, s);
+    snprintf(s, sizeof s, "BN_REFLECT_ORIGIN_EPS=%.9g", (double)BN_REFLECT_ORIGIN_EPS);
+    def_add(d, s);
+    snprintf(s, sizeof s, "BN_REFLECT_SECANT_EPS=%.9g", (double)BN_REFLECT_SECANT_EPS);
+    def_add(d, s);
+}
+enum { RT_CONSTANT_DEFINES = 6 };
+
+static bn_result get_program(bn_rt_frames *r, const char *vert, const char *frag, const defines *d, int *out,
+                             bn_error *err)
+{
+    char key[2048];
+    size_t n = (size_t)snprintf(key, sizeof key, "%s|%s", vert, frag);
+    for (int i = 0; i < d->n && n < sizeof key; i++)
+        n += (size_t)snprintf(key + n, sizeof key - n, "|%s", d->ptr[i]);
+    for (int i = 0; i < r->prog_count; i++)
+        if (strcmp(r->progs[i].key, key) == 0) {
+            *out = i;
+            return BN_OK;
+        }
+    if (r->prog_count == r->prog_cap) {
+        int cap = r->prog_cap ? 2 * r->prog_cap : 16;
+        rt_program *p = realloc(r->progs, (size_t)cap * sizeof *p);
+        if (!p)
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        r->progs = p;
+        r->prog_cap = cap;
+    }
+    char log[8192] = "";
+    rt_program_desc pd;
+    memset(&pd, 0, sizeof pd);
+    pd.vert = vert;
+    pd.frag = frag;
+    pd.defines = d->ptr;
+    pd.define_count = d->n;
+    pd.log = log;
+    pd.log_cap = sizeof log;
+    /* the name: the fragment shader and the permutation's own defines */
+    char name[1024];
+    size_t m = (size_t)snprintf(name, sizeof name, "%.*s", (int)strcspn(frag, "."), frag);
+    for (int i = RT_CONSTANT_DEFINES; i < d->n && m < sizeof name; i++)
+        m += (size_t)snprintf(name + m, sizeof name - m, " %s", d->ptr[i]);
+    pd.label = name;
+    GLuint prog = 0;
+    bn_result res = rt_program_create(r->ctx, &pd, &prog, err);
+    if (res != BN_OK)
+        return res;
+    if (log[0] && r->log) {
+        char line[BN_ERROR_MSG_MAX + 64];
+        snprintf(line, sizeof line, "%s: %.*s", name, (int)(sizeof line / 2), log);
+        r->log(r->log_user, 1, line);
+    }
+    rt_program *p = &r->progs[r->prog_count];
+    memset(p, 0, sizeof *p);
+    p->prog = prog;
+    p->key = malloc(strlen(key) + 1);
+    p->name = malloc(strlen(name) + 1);
+    if (!p->key || !p->name) {
+        free(p->key);
+        free(p->name);
+        r->gl->DeleteProgram(prog);
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    memcpy(p->key, key, strlen(key) + 1);
+    memcpy(p->name, name, strlen(name) + 1);
+    for (int u = 0; u < U_COUNT; u++)
+        p->loc[u] = r->gl->GetUniformLocation(prog, u_names[u]);
+    *out = r->prog_count++;
+    r->built++;
+    return BN_OK;
+}
+
+const char *bn_rt_frames_program_name(const bn_rt_frames *r, int program)
+{
+    return r && program >= 0 && program < r->prog_count ? r->progs[program].name : "?";
+}
+
+static const char *fresnel_define(bn_fresnel_kind k)
+{
+    switch (k) {
+    case BN_FRESNEL_SCHLICK: return "FRESNEL_MODEL_SCHLICK";
+    case BN_FRESNEL_F82_TINT: return "FRESNEL_MODEL_F82TINT";
+    case BN_FRESNEL_LAZANYI: return "FRESNEL_MODEL_LAZANYI";
+    case BN_FRESNEL_RATIONAL: return "FRESNEL_MODEL_RATIONAL";
+    case BN_FRESNEL_LUT: return "FRESNEL_MODEL_LUT";
+    default: return "FRESNEL_MODEL_CONDUCTOR";
+    }
+}
+
+static const char *debug_define(bn_rt_debug d)
+{
+    switch (d) {
+    case BN_RT_DEBUG_FRESNEL: return "DEBUG_VIEW_FRESNEL";
+    case BN_RT_DEBUG_REFLECTION: return "DEBUG_VIEW_REFLECTION";
+    case BN_RT_DEBUG_ITERATIONS: return "DEBUG_VIEW_ITERATIONS";
+    case BN_RT_DEBUG_HIT_DISTANCE: return "DEBUG_VIEW_HIT_DISTANCE";
+    default: return "DEBUG_VIEW_NONE";
+    }
+}
+
+/* The Fresnel model a metal draw evaluates under the frame's mode: the
+ * material's (fitted), the exact conductor of its n, k (when it has valid
+ * ones; else the fitted model), or Schlick from the model's F0. */
+static bn_fresnel_kind draw_fresnel(const rt_material *m, bn_rt_fresnel mode)
+{
+    if (mode == BN_RT_FRESNEL_SCHLICK)
+        return BN_FRESNEL_SCHLICK;
+    if (mode == BN_RT_FRESNEL_EXACT && m->nk_valid)
+        return BN_FRESNEL_CONDUCTOR;
+    return m->kind;
+}
+
+/* The probe method a metal draw uses: box projection needs the probe's
+ * influence box (classical without one); the reference is the localized
+ * search with other counts. */
+static bn_rt_method draw_method(const rt_probe *p, bn_rt_method m)
+{
+    if (m == BN_RT_METHOD_BOX && !p->has_box)
+        return BN_RT_METHOD_CLASSICAL;
+    if (m == BN_RT_METHOD_REFERENCE)
+        return BN_RT_METHOD_LOCALIZED;
+    return m;
+}
+
+static bn_result draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_draw *dr, const frame *f, int *out,
+                              bn_error *err)
+{
+    const rt_prim *P = &a->prims[dr->prim];
+    const rt_material *m = rt_asset_material(a, dr->material);
+    int metal = dr->kind == BN_RT_DRAW_METAL;
+    defines d;
+    d.n = 0;
+    def_constants(&d);
+    if (metal) {
+        const rt_probe *p = &a->probes[dr->probe];
+        bn_rt_method meth = draw_method(p, f->method);
+        def_add(&d, fresnel_define(draw_fresnel(m, f->fresnel)));
+        def_add(&d, meth == BN_RT_METHOD_NONE        ? "REFLECT_METHOD_NONE"
+                    : meth == BN_RT_METHOD_CLASSICAL ? "REFLECT_METHOD_CLASSICAL"
+                    : meth == BN_RT_METHOD_BOX       ? "REFLECT_METHOD_BOX"
+                                                     : "REFLECT_METHOD_LOCALIZED");
+        if (p->specular && (meth == BN_RT_METHOD_CLASSICAL || meth == BN_RT_METHOD_BOX))
+            def_add(&d, "BN_HAS_SPECULAR_CHAIN");
+    }
+    def_add(&d, debug_define(f->debug));
+    if (m->base_tex.tex)
+        def_add(&d, "BN_HAS_BASE_COLOR_TEXTURE");
+    if (m->mr_tex.tex)
+        def_add(&d, "BN_HAS_METALLIC_ROUGHNESS_TEXTURE");
+    if (m->normal_tex.tex) {
+        def_add(&d, "BN_HAS_NORMAL_TEXTURE");
+        if (P->has_tangents)
+            def_add(&d, "BN_HAS_TANGENTS");
+    }
+    /* glTF applies occlusion to indirect light only: the static scene has
+     * none yet (part 2), so only metals read the texture */
+    if (metal && m->occlusion_tex.tex)
+        def_add(&d, "BN_HAS_OCCLUSION_TEXTURE");
+    if (m->emissive_tex.tex)
+        def_add(&d, "BN_HAS_EMISSIVE_TEXTURE");
+    if (P->has_color)
+        def_add(&d, "BN_HAS_VERTEX_COLOR");
+    if (m->alpha_mode == BN_ALPHA_MASK)
+        def_add(&d, "BN_ALPHA_MASK");
+    return get_program(r, "surface.vert", metal ? "surface_metal.frag" : "surface_static.frag", &d, out, err);
+}
+
+/* ---- >>renderer ---- */
+
+bn_result bn_rt_frames_create(bn_rt_context *ctx, const bn_rt_frames_desc *desc, bn_rt_frames **out,
+                                bn_error *err)
+{
+    if (!out)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_rt_frames_create: out is NULL");
+    *out = NULL;
+    if (!ctx)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_rt_frames_create: no context");
+    bn_rt_frames *r = calloc(1, sizeof *r);
+    if (!r)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    r->ctx = ctx;
+    r->gl = bn_rt_gl(ctx);
+    if (desc) {
+        r->log = desc->log;
+        r->log_user = desc->log_user;
+    }
+    const bn_gl *gl = r->gl;
+    /* Seamless cube filtering: the probe layout is GL's, and linear
+     * filtering near a face edge reads the neighbouring face
+     * (tests/test_cube_convention.c measures llvmpipe). */
+    gl->Enable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+    gl->CreateVertexArrays(1, &r->vao_empty);
+    bn_result res = rt_gl_check(gl, "renderer setup", err);
+    if (res != BN_OK) {
+        bn_rt_frames_destroy(r);
+        return res;
+    }
+    *out = r;
+    return BN_OK;
+}
+
+static void release_target(bn_rt_frames *r)
+{
+    const bn_gl *gl = r->gl;
+    gl->DeleteFramebuffers(1, &r->fbo);
+    gl->DeleteTextures(1, &r->color);
+    gl->DeleteRenderbuffers(1, &r->depth);
+    r->fbo = r->color = r->depth = 0;
+    r->w = r->h = 0;
+}
+
+void bn_rt_frames_destroy(bn_rt_frames *r)
+{
+    if (!r)
+        return;
+    const bn_gl *gl = r->gl;
+    for (int i = 0; i < r->prog_count; i++) {
+        gl->DeleteProgram(r->progs[i].prog);
+        free(r->progs[i].key);
+        free(r->progs[i].name);
+    }
+    free(r->progs);
+    release_target(r);
+    gl->DeleteVertexArrays(1, &r->vao_empty);
+    gl->DeleteBuffers(1, &r->lights_buf);
+    gl->DeleteTextures(1, &r->font_tex);
+    gl->DeleteTextures(1, &r->text_tex);
+    if (r->queries && r->stats_cap)
+        gl->DeleteQueries(r->stats_cap, r->queries);
+    free(r->queries);
+    free(r->stats);
+    free(r->world);
+    free(r->blend);
+    free(r);
+}
+
+static bn_result ensure_target(bn_rt_frames *r, int w, int h, bn_error *err)
+{
+    if (r->fbo && r->w == w && r->h == h)
+        return BN_OK;
+    const bn_gl *gl = r->gl;
+    release_target(r);
+    gl->CreateTextures(GL_TEXTURE_2D, 1, &r->color);
+    gl->TextureStorage2D(r->color, 1, GL_RGBA32F, w, h);
+    gl->TextureParameteri(r->color, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl->TextureParameteri(r->color, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    gl->CreateRenderbuffers(1, &r->depth);
+    gl->NamedRenderbufferStorage(r->depth, GL_DEPTH_COMPONENT24, w, h);
+    gl->CreateFramebuffers(1, &r->fbo);
+    gl->NamedFramebufferTexture(r->fbo, GL_COLOR_ATTACHMENT0, r->color, 0);
+    gl->NamedFramebufferRenderbuffer(r->fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, r->depth);
+    GLenum st = gl->CheckNamedFramebufferStatus(r->fbo, GL_FRAMEBUFFER);
+    if (st != GL_FRAMEBUFFER_COMPLETE) {
+        release_target(r);
+        return bn_error_set(err, BN_ERR_INTERNAL, "HDR target %d x %d: %s", w, h, rt_gl_enum_name(st));
+    }
+    r->w = w;
+    r->h = h;
+    return rt_gl_check(gl, "HDR target", err);
+}
+
+/* ---- >>frame ---- */
+
+static bn_result resolve_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_frame_desc *d, frame *f,
+                               bn_error *err)
+{
+    if (!a || !a->gl)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "render: %s", a ? "the asset was loaded without a context" : "no asset");
+    if (a->ctx != r->ctx)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "render: the asset belongs to another context");
+    if (!d || !d->camera)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "render: no camera");
+    memset(f, 0, sizeof *f);
+    f->d = d;
+    bn_rt_size(r->ctx, &f->w, &f->h);
+    if (d->width > 0)
+        f->w = d->width;
+    if (d->height > 0)
+        f->h = d->height;
+    if (f->w > 16384 || f->h > 16384 || d->width < 0 || d->height < 0)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "render: frame size %d x %d", d->width, d->height);
+    if ((int)d->method < 0 || d->method >= BN_RT_METHOD_COUNT || (int)d->fresnel < 0 ||
+        d->fresnel >= BN_RT_FRESNEL_COUNT || (int)d->debug < 0 || d->debug >= BN_RT_DEBUG_COUNT)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "render: method %d, fresnel %d, debug %d", (int)d->method,
+                            (int)d->fresnel, (int)d->debug);
+    if (d->linear_steps < 0 || d->linear_steps > BN_REFLECT_MAX_LIN || d->linear_min < 0 ||
+        d->linear_min > BN_REFLECT_MAX_LIN || d->secant_steps < BN_RT_SECANT_NONE ||
+        d->secant_steps > BN_REFLECT_MAX_SECANT)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "render: linear %d (min %d), secant %d outside 0..%d, 0..%d",
+                            d->linear_steps, d->linear_min, d->secant_steps, BN_REFLECT_MAX_LIN, BN_REFLECT_MAX_SECANT);
+    f->method = d->method == BN_RT_METHOD_DEFAULT ? BN_RT_METHOD_LOCALIZED : d->method;
+    f->fresnel = d->fresnel == BN_RT_FRESNEL_DEFAULT ? BN_RT_FRESNEL_FITTED : d->fresnel;
+    f->debug = d->debug;
+    f->linear = d->linear_steps > 0 ? d->linear_steps : BN_RT_DEFAULT_LINEAR;
+    f->linear_min = d->linear_min > 0 ? (d->linear_min < f->linear ? d->linear_min : f->linear) : f->linear;
+    f->secant = d->secant_steps == 0 ? BN_RT_DEFAULT_SECANT : (d->secant_steps < 0 ? 0 : d->secant_steps);
+    f->options = (d->search_flags & BN_RT_SEARCH_NO_END_BRACKET) ? BN_REFLECT_OPT_2007 : 0;
+    f->exposure = d->exposure > 0.0 ? d->exposure : 1.0;
+    double proj[16];
+    bn_rt_camera_view_matrix(d->camera, f->view);
+    bn_rt_camera_proj_matrix(d->camera, (double)f->w / (double)f->h, proj);
+    for (int c = 0; c < 4; c++)
+        for (int row = 0; row < 4; row++) {
+            double s = 0.0;
+            for (int k = 0; k < 4; k++)
+                s += proj[k * 4 + row] * f->view[c * 4 + k];
+            f->view_proj[c * 4 + row] = (float)s;
+        }
+    for (int k = 0; k < 3; k++)
+        f->camera[k] = (float)d->camera->position[k];
+    return BN_OK;
+}
+
+static bn_result upload_lights(bn_rt_frames *r, const bn_rt_asset *a, int *count, bn_error *err)
+{
+    const bn_gl *gl = r->gl;
+    size_t n = 0;
+    for (int k = 0; k < a->order_count; k++) {
+        const rt_node *nd = &a->nodes[a->order[k]];
+        n += nd->light >= 0 && nd->light < a->light_count;
+    }
+    rt_gpu_light *L = calloc(n ? n : 1, sizeof *L);
+    if (!L)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    size_t i = 0;
+    for (int k = 0; k < a->order_count; k++) {
+        int ni = a->order[k];
+        const rt_node *nd = &a->nodes[ni];
+        if (nd->light < 0 || nd->light >= a->light_count)
+            continue;
+        const rt_light *l = &a->lights[nd->light];
+        const double *w = r->world + (size_t)ni * 16;
+        /* KHR_lights_punctual: at the node's origin, pointing down its -Z */
+        bn_vec3d dir = bn_norm3d(bn_v3d(-w[8], -w[9], -w[10]));
+        rt_gpu_light *g = &L[i++];
+        g->position_range[0] = (float)w[12];
+        g->position_range[1] = (float)w[13];
+        g->position_range[2] = (float)w[14];
+        g->position_range[3] = l->range;
+        g->direction_type[0] = (float)dir.x;
+        g->direction_type[1] = (float)dir.y;
+        g->direction_type[2] = (float)dir.z;
+        g->direction_type[3] = l->type == BN_LIGHT_SPOT ? 1.0f : (l->type == BN_LIGHT_DIRECTIONAL ? 2.0f : 0.0f);
+        for (int c = 0; c < 3; c++)
+            g->color[c] = l->color[c] * l->intensity;
+        g->cone[0] = cosf(l->outer);
+        g->cone[1] = cosf(l->inner);
+    }
+    size_t want = n ? n : 1;
+    if (!r->lights_buf || r->lights_cap < want) {
+        gl->DeleteBuffers(1, &r->lights_buf);
+        gl->CreateBuffers(1, &r->lights_buf);
+        gl->NamedBufferStorage(r->lights_buf, (GLsizeiptr)(want * sizeof *L), NULL, GL_DYNAMIC_STORAGE_BIT);
+        r->lights_cap = want;
+    }
+    gl->NamedBufferSubData(r->lights_buf, 0, (GLsizeiptr)(want * sizeof *L), L);
+    free(L);
+    gl->BindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, r->lights_buf);
+    *count = (int)n;
+    return BN_OK;
+}
+
+static void set3(const bn_gl *gl, GLint loc, const float *v)
+{
+    if (loc >= 0)
+        gl->Uniform3f(loc, v[0], v[1], v[2]);
+}
+static void set1f(const bn_gl *gl, GLint loc, float v)
+{
+    if (loc >= 0)
+        gl->Uniform1f(loc, v);
+}
+static void set1i(const bn_gl *gl, GLint loc, int v)
+{
+    if (loc >= 0)
+        gl->Uniform1i(loc, v);
+}
+
+static void bind_tex(const bn_gl *gl, GLuint unit, const rt_texref *t)
+{
+    if (!t->tex)
+        return;
+    gl->BindTextureUnit(unit, t->tex);
+    gl->BindSampler(unit, t->sampler);
+}
+
+static void set_material(const bn_gl *gl, const rt_program *p, const rt_material *m)
+{
+    if (p->loc[U_BASE_COLOR] >= 0)
+        gl->Uniform4f(p->loc[U_BASE_COLOR], m->base_color[0], m->base_color[1], m->base_color[2], m->base_color[3]);
+    set1f(gl, p->loc[U_METALLIC], m->metallic);
+    set1f(gl, p->loc[U_ROUGHNESS], m->roughness);
+    set3(gl, p->loc[U_EMISSIVE], m->emissive);
+    set1f(gl, p->loc[U_NORMAL_SCALE], m->normal_tex.scale);
+    set1f(gl, p->loc[U_OCCLUSION_STRENGTH], m->occlusion_tex.scale);
+    set1f(gl, p->loc[U_ALPHA_CUTOFF], m->alpha_cutoff);
+    set1i(gl, p->loc[U_UV_BASE], m->base_tex.uv);
+    set1i(gl, p->loc[U_UV_MR], m->mr_tex.uv);
+    set1i(gl, p->loc[U_UV_NORMAL], m->normal_tex.uv);
+    set1i(gl, p->loc[U_UV_OCCLUSION], m->occlusion_tex.uv);
+    set1i(gl, p->loc[U_UV_EMISSIVE], m->emissive_tex.uv);
+    bind_tex(gl, T_BASE, &m->base_tex);
+    bind_tex(gl, T_MR, &m->mr_tex);
+    bind_tex(gl, T_NORMAL, &m->normal_tex);
+    bind_tex(gl, T_OCCLUSION, &m->occlusion_tex);
+    bind_tex(gl, T_EMISSIVE, &m->emissive_tex);
+}
+
+static void set_metal(const bn_gl *gl, const rt_program *p, const rt_material *m, const rt_probe *pr, const frame *f)
+{
+    set3(gl, p->loc[U_F0], m->f0);
+    set3(gl, p->loc[U_FA], m->a);
+    set3(gl, p->loc[U_FALPHA], m->alpha);
+    set3(gl, p->loc[U_FTINT], m->tint);
+    set3(gl, p->loc[U_FT], m->t);
+    set3(gl, p->loc[U_IOR], m->ior);
+    set3(gl, p->loc[U_EXTINCTION], m->extinction);
+    set1i(gl, p->loc[U_LUT_SIZE], m->lut_size);
+    if (m->lut_tex)
+        gl->BindTextureUnit(T_LUT, m->lut_tex);
+    set3(gl, p->loc[U_PROBE_POSITION], pr->position);
+    set1f(gl, p->loc[U_PROBE_FAR], pr->far_distance);
+    set1i(gl, p->loc[U_PROBE_SIZE], pr->size);
+    set1i(gl, p->loc[U_PROBE_LEVELS], pr->levels);
+    set3(gl, p->loc[U_BOX_MIN], pr->box_min);
+    set3(gl, p->loc[U_BOX_MAX], pr->box_max);
+    set1i(gl, p->loc[U_SPECULAR_LEVELS], pr->specular_levels);
+    gl->BindTextureUnit(T_RADIANCE, pr->radiance);
+    gl->BindSampler(T_RADIANCE, 0);
+    gl->BindTextureUnit(T_DISTANCE, pr->distance);
+    gl->BindSampler(T_DISTANCE, 0);
+    if (pr->specular) {
+        gl->BindTextureUnit(T_SPECULAR, pr->specular);
+        gl->BindSampler(T_SPECULAR, 0);
+        gl->BindTextureUnit(T_SPECULAR_ROUGHNESS, pr->specular_roughness);
+        gl->BindSampler(T_SPECULAR_ROUGHNESS, 0);
+    }
+    int lin = f->linear, lin_min = f->linear_min, sec = f->secant;
+    if (f->method == BN_RT_METHOD_REFERENCE) {
+        lin = RT_REFERENCE_PER_TEXEL * pr->size;
+        lin = lin < BN_REFLECT_MAX_LIN ? lin : BN_REFLECT_MAX_LIN;
+        lin_min = lin;
+        sec = RT_REFERENCE_SECANT;
+    }
+    set1i(gl, p->loc[U_LINEAR_MIN], lin_min);
+    set1i(gl, p->loc[U_LINEAR_MAX], lin);
+    set1i(gl, p->loc[U_SECANT_STEPS], sec);
+    set1i(gl, p->loc[U_SEARCH_OPTIONS], f->options);
+    /* the most reads a lookup makes: linear samples, secant reads, the
+     * classical distance, the radiance, the roughness re-read */
+    bn_rt_method meth = draw_method(pr, f->method);
+    set1f(gl, p->loc[U_DEBUG_MAX_READS], meth == BN_RT_METHOD_LOCALIZED ? (float)(lin + sec + 3) : 2.0f);
+}
+
+/* 3 x 3 inverse transpose of the model matrix's upper left (for normals);
+ * *neg = the determinant is negative (the winding flips). */
+static void normal_matrix(const double *w, float out[9], int *neg)
+{
+    double a = w[0], b = w[4], c = w[8], d = w[1], e = w[5], f = w[9], g = w[2], h = w[6], i = w[10];
+    double A = e * i - f * h, B = -(d * i - f * g), C = d * h - e * g;
+    double det = a * A + b * B + c * C;
+    *neg = det < 0.0;
+    double s = fabs(det) > 1e-300 ? 1.0 / det : 0.0;
+    /* inverse transpose = cofactor matrix / det; column-major */
+    out[0] = (float)(A * s);
+    out[1] = (float)(B * s);
+    out[2] = (float)(C * s);
+    out[3] = (float)(-(b * i - c * h) * s);
+    out[4] = (float)((a * i - c * g) * s);
+    out[5] = (float)(-(a * h - b * g) * s);
+    out[6] = (float)((b * f - c * e) * s);
+    out[7] = (float)(-(a * f - c * d) * s);
+    out[8] = (float)((a * e - b * d) * s);
+}
+
+static bn_result ensure_arrays(bn_rt_frames *r, const bn_rt_asset *a, bn_error *err)
+{
+    if (r->world_cap < a->node_count) {
+        double *w = realloc(r->world, (size_t)(a->node_count ? a->node_count : 1) * 16 * sizeof *w);
+        if (!w)
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        r->world = w;
+        r->world_cap = a->node_count;
+    }
+    if (r->stats_cap < a->draw_count || !r->stats) {
+        int cap = a->draw_count ? a->draw_count : 1;
+        bn_rt_draw_stats *s = realloc(r->stats, (size_t)cap * sizeof *s);
+        if (!s)
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        r->stats = s;
+        GLuint *q = calloc((size_t)cap, sizeof *q);
+        if (!q)
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        if (r->queries && r->stats_cap)
+            r->gl->DeleteQueries(r->stats_cap, r->queries);
+        free(r->queries);
+        r->queries = q;
+        r->gl->GenQueries(cap, r->queries);
+        int *b = realloc(r->blend, (size_t)cap * sizeof *b);
+        if (!b)
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        r->blend = b;
+        r->stats_cap = cap;
+    }
+    return BN_OK;
+}
+
+/* Blended draws far to near (their bounds' centres in view space). */
+static const double *g_sort_view;
+static const bn_rt_asset *g_sort_asset;
+static const double *g_sort_world;
+static double view_depth(int di)
+{
+    const rt_draw *d = &g_sort_asset->draws[di];
+    const rt_prim *P = &g_sort_asset->prims[d->prim];
+    const double *w = g_sort_world + (size_t)d->node * 16, *v = g_sort_view;
+    double c[3] = {0.5 * (P->bmin[0] + P->bmax[0]), 0.5 * (P->bmin[1] + P->bmax[1]), 0.5 * (P->bmin[2] + P->bmax[2])};
+    double p[3];
+    for (int k = 0; k < 3; k++)
+        p[k] = w[k] * c[0] + w[4 + k] * c[1] + w[8 + k] * c[2] + w[12 + k];
+    return v[2] * p[0] + v[6] * p[1] + v[10] * p[2] + v[14]; /* view z (negative in front) */
+}
+static int cmp_far_first(const void *x, const void *y)
+{
+    double a = view_depth(*(const int *)x), b = view_depth(*(const int *)y);
+    return a < b ? -1 : (a > b ? 1 : 0);
+}
+
+static bn_result draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame *f, int *cur_prog,
+                          bn_rt_draw_stats *st, bn_error *err)
+{
+    const bn_gl *gl = r->gl;
+    const rt_draw *dr = &a->draws[di];
+    const rt_prim *P = &a->prims[dr->prim];
+    const rt_material *m = rt_asset_material(a, dr->material);
+    int pi;
+    bn_result res = draw_program(r, a, dr, f, &pi, err);
+    if (res != BN_OK)
+        return res;
+    const rt_program *p = &r->progs[pi];
+    if (*cur_prog != pi) {
+        gl->UseProgram(p->prog);
+        *cur_prog = pi;
+    }
+    const double *w = r->world + (size_t)dr->node * 16;
+    float model[16], nm[9];
+    int neg;
+    for (int k = 0; k < 16; k++)
+        model[k] = (float)w[k];
+    normal_matrix(w, nm, &neg);
+    if (p->loc[U_MODEL] >= 0)
+        gl->UniformMatrix4fv(p->loc[U_MODEL], 1, GL_FALSE, model);
+    if (p->loc[U_NORMAL_MATRIX] >= 0)
+        gl->UniformMatrix3fv(p->loc[U_NORMAL_MATRIX], 1, GL_FALSE, nm);
+    if (p->loc[U_VIEW_PROJ] >= 0)
+        gl->UniformMatrix4fv(p->loc[U_VIEW_PROJ], 1, GL_FALSE, f->view_proj);
+    set3(gl, p->loc[U_CAMERA], f->camera);
+    set1f(gl, p->loc[U_DEBUG_GREY], RT_DEBUG_STATIC_GREY);
+    set_material(gl, p, m);
+    if (dr->kind == BN_RT_DRAW_METAL)
+        set_metal(gl, p, m, &a->probes[dr->probe], f);
+    if (m->double_sided)
+        gl->Disable(GL_CULL_FACE);
+    else
+        gl->Enable(GL_CULL_FACE);
+    gl->FrontFace(neg ? GL_CW : GL_CCW);
+    int q = f->d->count_samples;
+    if (q)
+        gl->BeginQuery(GL_SAMPLES_PASSED, r->queries[st - r->stats]);
+    gl->BindVertexArray(P->vao);
+    gl->DrawElements(GL_TRIANGLES, P->index_count, GL_UNSIGNED_INT, NULL);
+    if (q)
+        gl->EndQuery(GL_SAMPLES_PASSED);
+    st->node = dr->node;
+    st->mesh = P->mesh;
+    st->primitive = P->index;
+    st->material = dr->material;
+    st->kind = dr->kind;
+    st->triangles = P->triangles;
+    st->program = pi;
+    st->samples = -1;
+    return BN_OK;
+}
+
+static bn_result light_count_uniforms(bn_rt_frames *r, int n)
+{
+    /* u_light_count is set per program before its first draw of the frame */
+    const bn_gl *gl = r->gl;
+    for (int i = 0; i < r->prog_count; i++)
+        if (r->progs[i].loc[U_LIGHT_COUNT] >= 0) {
+            gl->UseProgram(r->progs[i].prog);
+            gl->Uniform1i(r->progs[i].loc[U_LIGHT_COUNT], n);
+        }
+    return BN_OK;
+}
+
+static bn_result present(bn_rt_frames *r, const frame *f, bn_error *err)
+{
+    const bn_gl *gl = r->gl;
+    defines d;
+    d.n = 0;
+    int pi;
+    bn_result res = get_program(r, "fullscreen.vert", "present.frag", &d, &pi, err);
+    if (res != BN_OK)
+        return res;
+    const rt_program *p = &r->progs[pi];
+    gl->BindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl->Viewport(0, 0, f->w, f->h);
+    gl->Disable(GL_DEPTH_TEST);
+    gl->Disable(GL_CULL_FACE);
+    gl->Disable(GL_BLEND);
+    gl->UseProgram(p->prog);
+    /* debug quantities (reflectance, heat maps) are shown as they are;
+     * radiance (the frame, the reflection view) gets the exposure */
+    int radiance = f->debug == BN_RT_DEBUG_NONE || f->debug == BN_RT_DEBUG_REFLECTION;
+    set1f(gl, p->loc[U_EXPOSURE], radiance ? (float)f->exposure : 1.0f);
+    gl->BindTextureUnit(0, r->color);
+    gl->BindSampler(0, 0);
+    gl->BindVertexArray(r->vao_empty);
+    gl->DrawArrays(GL_TRIANGLES, 0, 3);
+    gl->BindVertexArray(0);
+    gl->UseProgram(0);
+    return rt_gl_check(gl, "present", err);
+}
+
+static bn_result prepare(bn_rt_frames *r, const bn_rt_asset *a, const frame *f, bn_error *err)
+{
+    for (int k = 0; k < a->draw_count; k++) {
+        int pi;
+        bn_result res = draw_program(r, a, &a->draws[k], f, &pi, err);
+        if (res != BN_OK)
+            return res;
+    }
+    return BN_OK;
+}
+
+bn_result bn_rt_frames_prepare(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_frame_desc *desc, bn_error *err)
+{
+    if (!r)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_rt_frames_prepare: no renderer");
+    frame f;
+    bn_result res = resolve_frame(r, a, desc, &f, err);
+    return res == BN_OK ? prepare(r, a, &f, err) : res;
+}
+
+bn_result bn_rt_render_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_frame_desc *desc,
+                             bn_rt_frame_stats *stats, bn_error *err)
+{
+    if (stats)
+        memset(stats, 0, sizeof *stats);
+    if (!r)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_rt_render_frame: no renderer");
+    double t0 = bn_time_now();
+    frame f;
+    bn_result res = resolve_frame(r, a, desc, &f, err);
+    if (res == BN_OK)
+        res = ensure_target(r, f.w, f.h, err);
+    if (res == BN_OK)
+        res = ensure_arrays(r, a, err);
+    if (res != BN_OK)
+        return res;
+    const bn_gl *gl = r->gl;
+    res = rt_gl_check(gl, "render: a GL error was pending", err);
+    if (res != BN_OK)
+        return res;
+    r->built = 0;
+    rt_asset_world(a, desc->time, r->world);
+    /* every program the frame needs exists before the first draw, so that
+     * the light count reaches each of them */
+    res = prepare(r, a, &f, err);
+    int nlights = 0;
+    if (res == BN_OK)
+        res = upload_lights(r, a, &nlights, err);
+    if (res != BN_OK)
+        return res;
+    light_count_uniforms(r, nlights);
+
+    gl->BindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    gl->Viewport(0, 0, f.w, f.h);
+    gl->ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    gl->DepthMask(GL_TRUE);
+    float clear[4] = {(float)desc->clear[0], (float)desc->clear[1], (float)desc->clear[2], 1.0f};
+    gl->ClearBufferfv(GL_COLOR, 0, clear);
+    gl->ClearDepth(1.0);
+    gl->Clear(GL_DEPTH_BUFFER_BIT);
+    gl->Enable(GL_DEPTH_TEST);
+    gl->DepthFunc(GL_LESS);
+    gl->Disable(GL_BLEND);
+    gl->Disable(GL_SCISSOR_TEST);
+    gl->CullFace(GL_BACK);
+    int cur = -1, nblend = 0, nstat = 0;
+    for (int k = 0; k < a->draw_count && res == BN_OK; k++) {
+        if (a->draws[k].blend) {
+            r->blend[nblend++] = k;
+            continue;
+        }
+        res = draw_one(r, a, k, &f, &cur, &r->stats[nstat++], err);
+    }
+    if (res == BN_OK && nblend > 0) {
+        g_sort_view = f.view;
+        g_sort_asset = a;
+        g_sort_world = r->world;
+        qsort(r->blend, (size_t)nblend, sizeof *r->blend, cmp_far_first);
+        gl->Enable(GL_BLEND);
+        gl->BlendEquation(GL_FUNC_ADD);
+        gl->BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        gl->DepthMask(GL_FALSE);
+        for (int k = 0; k < nblend && res == BN_OK; k++)
+            res = draw_one(r, a, r->blend[k], &f, &cur, &r->stats[nstat++], err);
+        gl->DepthMask(GL_TRUE);
+        gl->Disable(GL_BLEND);
+    }
+    gl->BindVertexArray(0);
+    gl->UseProgram(0);
+    gl->FrontFace(GL_CCW);
+    if (res == BN_OK)
+        res = rt_gl_check(gl, "render", err);
+    if (res == BN_OK && desc->count_samples)
+        for (int k = 0; k < nstat; k++) {
+            GLuint64 v = 0;
+            gl->GetQueryObjectui64v(r->queries[k], GL_QUERY_RESULT, &v);
+            r->stats[k].samples = (long long)v;
+        }
+    if (res == BN_OK && !desc->present)
+        res = present(r, &f, err);
+    if (res != BN_OK)
+        return res;
+    if (stats) {
+        stats->draws = nstat;
+        for (int k = 0; k < nstat; k++) {
+            stats->triangles += r->stats[k].triangles;
+            stats->draws_static += r->stats[k].kind == BN_RT_DRAW_STATIC;
+            stats->draws_metal += r->stats[k].kind == BN_RT_DRAW_METAL;
+            stats->draws_fallback += r->stats[k].kind == BN_RT_DRAW_FALLBACK;
+        }
+        stats->programs_built = r->built;
+        stats->draw = r->stats;
+        stats->cpu_ms = (bn_time_now() - t0) * 1e3;
+    }
+    return BN_OK;
+}
+
+bn_result bn_rt_frame_read_rgba32f(bn_rt_frames *r, float *out, int *w, int *h, bn_error *err)
+{
+    if (!r || !r->fbo)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "read frame: no frame rendered yet");
+    if (w)
+        *w = r->w;
+    if (h)
+        *h = r->h;
+    if (!out)
+        return BN_OK;
+    const bn_gl *gl = r->gl;
+    GLint prev = 0;
+    gl->GetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &prev);
+    gl->BindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo);
+    gl->ReadBuffer(GL_COLOR_ATTACHMENT0);
+    bn_result res = bn_rt_read_pixels_rgba32f(r->ctx, 0, 0, r->w, r->h, out, err);
+    gl->BindFramebuffer(GL_READ_FRAMEBUFFER, (GLuint)prev);
+    return res;
+}
+
+/* ---- >>text ---- */
+
+static bn_result text_textures(bn_rt_frames *r, bn_error *err)
+{
+    const bn_gl *gl = r->gl;
+    if (!r->font_tex) {
+        /* texel (row, code): width 8 (rows), height 128 (codes; < 32 blank) */
+        unsigned char data[128 * 8];
+        memset(data, 0, sizeof data);
+        for (int c = 0; c < RT_FONT_COUNT; c++)
+            memcpy(data + (size_t)(RT_FONT_FIRST + c) * 8, rt_font_glyphs[c], 8);
+        gl->CreateTextures(GL_TEXTURE_2D, 1, &r->font_tex);
+        gl->TextureStorage2D(r->font_tex, 1, GL_R8UI, 8, 128);
+        gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        gl->TextureSubImage2D(r->font_tex, 0, 0, 0, 8, 128, GL_RED_INTEGER, GL_UNSIGNED_BYTE, data);
+        gl->TextureParameteri(r->font_tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        gl->TextureParameteri(r->font_tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        gl->CreateTextures(GL_TEXTURE_2D, 1, &r->text_tex);
+        gl->TextureStorage2D(r->text_tex, 1, GL_R8UI, RT_TEXT_MAX, 1);
+        gl->TextureParameteri(r->text_tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        gl->TextureParameteri(r->text_tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    }
+    return rt_gl_check(gl, "text textures", err);
+}
+
+bn_result bn_rt_draw_text(bn_rt_frames *r, int x, int y, int scale, const char *text, bn_error *err)
+{
+    if (!r || !text)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_rt_draw_text: no renderer or text");
+    const bn_gl *gl = r->gl;
+    bn_result res = text_textures(r, err);
+    defines d;
+    d.n = 0;
+    int pi;
+    if (res == BN_OK)
+        res = get_program(r, "fullscreen.vert", "text.frag", &d, &pi, err);
+    if (res != BN_OK)
+        return res;
+    int W = r->w, H = r->h;
+    if (W <= 0 || H <= 0)
+        bn_rt_size(r->ctx, &W, &H);
+    scale = scale < 1 ? 1 : (scale > 16 ? 16 : scale);
+    const rt_program *p = &r->progs[pi];
+    gl->BindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl->Viewport(0, 0, W, H);
+    gl->Disable(GL_DEPTH_TEST);
+    gl->Disable(GL_CULL_FACE);
+    gl->Enable(GL_BLEND);
+    gl->BlendEquation(GL_FUNC_ADD);
+    gl->BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    gl->Enable(GL_SCISSOR_TEST);
+    gl->UseProgram(p->prog);
+    gl->BindTextureUnit(0, r->font_tex);
+    gl->BindSampler(0, 0);
+    gl->BindTextureUnit(1, r->text_tex);
+    gl->BindSampler(1, 0);
+    gl->BindVertexArray(r->vao_empty);
+    gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    int line = 0, g = 8 * scale, pad = scale;
+    const char *s = text;
+    while (*s) {
+        size_t n = strcspn(s, "\n");
+        unsigned char codes[RT_TEXT_MAX];
+        int len = (int)(n < RT_TEXT_MAX ? n : RT_TEXT_MAX);
+        for (int i = 0; i < len; i++) {
+            int c = (unsigned char)s[i];
+            if (c >= 'a' && c <= 'z')
+                c -= 'a' - 'A';
+            codes[i] = (unsigned char)(c >= 32 && c < 127 ? c : '?');
+        }
+        if (len > 0) {
+            int oy = H - y - (line + 1) * (g + 2 * pad) + pad;
+            gl->TextureSubImage2D(r->text_tex, 0, 0, 0, len, 1, GL_RED_INTEGER, GL_UNSIGNED_BYTE, codes);
+            if (p->loc[U_ORIGIN] >= 0)
+                gl->Uniform2i(p->loc[U_ORIGIN], x, oy);
+            set1i(gl, p->loc[U_SCALE], scale);
+            set1i(gl, p->loc[U_LENGTH], len);
+            gl->Scissor(x - pad, oy - pad, len * g + 2 * pad, g + 2 * pad);
+            gl->DrawArrays(GL_TRIANGLES, 0, 3);
+        }
+        line++;
+        s += n;
+        if (*s == '\n')
+            s++;
+    }
+    gl->BindVertexArray(0);
+    gl->UseProgram(0);
+    gl->Disable(GL_SCISSOR_TEST);
+    gl->Disable(GL_BLEND);
+    return rt_gl_check(gl, "text", err);
+}

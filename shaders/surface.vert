@@ -1,0 +1,35 @@
+#version 450 core
+// surface.vert: every mesh of the runtime (static and metal). World-space
+// position and normal for the fragment shaders; attributes as
+// runtime/src/rt_asset.c lays them out (a disabled attribute reads GL's
+// default (0, 0, 0, 1)).
+
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec4 a_tangent;
+layout(location = 3) in vec2 a_uv0;
+layout(location = 4) in vec2 a_uv1;
+layout(location = 5) in vec4 a_color;
+
+uniform mat4 u_model;
+uniform mat3 u_normal_matrix; // inverse transpose of u_model's upper 3 x 3
+uniform mat4 u_view_proj;
+
+out vec3 v_world;
+out vec3 v_normal;
+out vec4 v_tangent;
+out vec2 v_uv0;
+out vec2 v_uv1;
+out vec4 v_color;
+
+void main()
+{
+    vec4 w = u_model * vec4(a_position, 1.0);
+    v_world = w.xyz;
+    v_normal = u_normal_matrix * a_normal;
+    v_tangent = vec4(mat3(u_model) * a_tangent.xyz, a_tangent.w);
+    v_uv0 = a_uv0;
+    v_uv1 = a_uv1;
+    v_color = a_color;
+    gl_Position = u_view_proj * w;
+}

@@ -1,0 +1,123 @@
+// surface_material.glsl: a fragment's core glTF material inputs (glTF 2.0
+// 3.9): base colour (factor x texture x vertex colour), metallic and
+// roughness (factor x texture .b / .g), the shading normal (normal texture in
+// the tangent frame of the mesh, or one derived per pixel), occlusion,
+// emission (factor x strength x texture), alpha mask. Included by
+// surface_static.frag and surface_metal.frag; feature gates BN_HAS_* and
+// BN_ALPHA_MASK are set per permutation by runtime/src/rt_render.c.
+
+#ifndef SURFACE_MATERIAL_GLSL
+#define SURFACE_MATERIAL_GLSL
+
+in vec3 v_world;
+in vec3 v_normal;
+in vec4 v_tangent;
+in vec2 v_uv0;
+in vec2 v_uv1;
+in vec4 v_color;
+
+uniform vec4 u_base_color;
+uniform float u_metallic;
+uniform float u_roughness;
+uniform vec3 u_emissive;          // emissiveFactor x KHR_materials_emissive_strength
+uniform float u_normal_scale;
+uniform float u_occlusion_strength;
+uniform float u_alpha_cutoff;
+uniform int u_uv_base, u_uv_mr, u_uv_normal, u_uv_occlusion, u_uv_emissive; // TEXCOORD_n of each texture
+
+layout(binding = 0) uniform sampler2D u_base_tex;      // sRGB: GL decodes to linear
+layout(binding = 1) uniform sampler2D u_mr_tex;
+layout(binding = 2) uniform sampler2D u_normal_tex;
+layout(binding = 3) uniform sampler2D u_occlusion_tex;
+layout(binding = 4) uniform sampler2D u_emissive_tex;  // sRGB
+
+struct surface {
+    vec3 base;
+    float alpha;
+    float metallic;
+    float roughness;   // perceptual
+    vec3 n;            // unit shading normal, facing the viewer's side
+    float occlusion;
+    vec3 emissive;
+};
+
+vec2 surface__uv(int set) { return set == 1 ? v_uv1 : v_uv0; }
+
+// The shading normal. A back face of a double-sided material shades with the
+// flipped normal (glTF 2.0 3.9.5); single-sided back faces are culled.
+vec3 surface__normal()
+{
+    vec3 n = normalize(v_normal);
+    if (!gl_FrontFacing)
+        n = -n;
+#if defined(BN_HAS_NORMAL_TEXTURE)
+    vec2 uv = surface__uv(u_uv_normal);
+    vec3 t, b;
+#if defined(BN_HAS_TANGENTS)
+    t = normalize(v_tangent.xyz - n * dot(n, v_tangent.xyz));
+    b = cross(n, t) * (v_tangent.w < 0.0 ? -1.0 : 1.0);
+    if (!gl_FrontFacing) {
+        t = -t;
+        b = -b;
+    }
+#else
+    // The tangent frame from screen-space derivatives of position and uv
+    // (Schueler 2013, "Normal Mapping Without Precomputed Tangents",
+    // ShaderX5 2.6 / his 2013 blog post): the cotangent frame, scale-invariant.
+    vec3 dp1 = dFdx(v_world), dp2 = dFdy(v_world);
+    vec2 duv1 = dFdx(uv), duv2 = dFdy(uv);
+    vec3 dp2perp = cross(dp2, n), dp1perp = cross(n, dp1);
+    vec3 T = dp2perp * duv1.x + dp1perp * duv2.x;
+    vec3 B = dp2perp * duv1.y + dp1perp * duv2.y;
+    float m = max(dot(T, T), dot(B, B));
+    if (!(m > 0.0))
+        return n; // no uv variation here: keep the geometric normal
+    float inv = inversesqrt(m);
+    t = T * inv;
+    b = B * inv;
+#endif
+    vec3 tn = texture(u_normal_tex, uv).xyz * 2.0 - 1.0;
+    tn.xy *= u_normal_scale;
+    vec3 p = t * tn.x + b * tn.y + n * tn.z;
+    float l = length(p);
+    n = l > 0.0 ? p / l : n;
+#endif
+    return n;
+}
+
+surface surface_inputs()
+{
+    surface s;
+    vec4 bc = u_base_color;
+#if defined(BN_HAS_VERTEX_COLOR)
+    bc *= v_color;
+#endif
+#if defined(BN_HAS_BASE_COLOR_TEXTURE)
+    bc *= texture(u_base_tex, surface__uv(u_uv_base));
+#endif
+#if defined(BN_ALPHA_MASK)
+    if (bc.a < u_alpha_cutoff)
+        discard;
+#endif
+    s.base = bc.rgb;
+    s.alpha = bc.a;
+    s.metallic = u_metallic;
+    s.roughness = u_roughness;
+#if defined(BN_HAS_METALLIC_ROUGHNESS_TEXTURE)
+    vec4 mr = texture(u_mr_tex, surface__uv(u_uv_mr));
+    s.roughness *= mr.g;
+    s.metallic *= mr.b;
+#endif
+    s.n = surface__normal();
+    s.occlusion = 1.0;
+#if defined(BN_HAS_OCCLUSION_TEXTURE)
+    s.occlusion = 1.0 + u_occlusion_strength * (texture(u_occlusion_tex, surface__uv(u_uv_occlusion)).r - 1.0);
+#endif
+    s.emissive = u_emissive;
+#if defined(BN_HAS_EMISSIVE_TEXTURE)
+    s.emissive *= texture(u_emissive_tex, surface__uv(u_uv_emissive)).rgb;
+#endif
+    return s;
+}
+
+#endif
