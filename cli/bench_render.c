@@ -200,10 +200,13 @@ int bn_bench_render(int argc, char **argv)
     bn_rt_frame_stats st;
     r = bn_rt_render_frame(fr, asset, &fd, &st, &err);
     fd.count_samples = 0;
+    const char *model = NULL;
     for (int k = 0; r == BN_OK && k < st.draws; k++) {
         if (st.draw[k].kind == BN_RT_DRAW_METAL) {
             metal_px += st.draw[k].samples;
             metal_draws++;
+            if (!model)
+                model = bn_rt_asset_material_fresnel(asset, st.draw[k].material);
         } else {
             static_draws++;
         }
@@ -221,6 +224,8 @@ int bn_bench_render(int argc, char **argv)
         bn_cli_error(cmd, "%s: %s", file, err.msg);
         goto done;
     }
+    if (model) /* "+ Lazanyi Fresnel" for the sample level's silver */
+        snprintf(cf[1].name, sizeof cf[1].name, "+ %c%s Fresnel (fitted)", model[0] - 'a' + 'A', model + 1);
     if (metal_draws == 0) {
         bn_cli_error(cmd, "%s: no dynamic metal (a BURNISH_metals material with a loaded probe) to measure", file);
         rc = BN_EXIT_INVALID;

@@ -38,6 +38,8 @@ static const char help[] =
     "  --secant N            secant steps (default 1; 0: none)\n"
     "  --no-end-bracket      the 2007 search: no bracket closed with the classical distance\n"
     "  --exposure E          multiply the radiance before the PNG encoding (default 1)\n"
+    "  --headlight LUX       add a white directional light along the view (default 0: the asset's\n"
+    "                        lights only; for assets without lights)\n"
     "  --frames N            then render N more frames and print their median frame time\n"
     "                        (wall clock of bn_rt_render_frame + glFinish, per frame)\n"
     "  --allow-outside-uris  accept URIs that leave the asset's folder\n"
@@ -55,7 +57,7 @@ static int ends_with(const char *s, const char *suffix)
 
 enum {
     O_SIZE = 256, O_CAMERA, O_LOOK_AT, O_YFOV, O_FRAME_METAL, O_TIME, O_METHOD, O_FRESNEL, O_DEBUG, O_LINEAR,
-    O_LINEAR_MIN, O_SECANT, O_NO_END, O_EXPOSURE, O_FRAMES, O_OUTSIDE
+    O_LINEAR_MIN, O_SECANT, O_NO_END, O_EXPOSURE, O_FRAMES, O_OUTSIDE, O_HEADLIGHT
 };
 
 int bn_cmd_render(int argc, char **argv)
@@ -69,6 +71,7 @@ int bn_cmd_render(int argc, char **argv)
         {"linear", required_argument, 0, O_LINEAR}, {"linear-min", required_argument, 0, O_LINEAR_MIN},
         {"secant", required_argument, 0, O_SECANT}, {"no-end-bracket", no_argument, 0, O_NO_END},
         {"exposure", required_argument, 0, O_EXPOSURE}, {"frames", required_argument, 0, O_FRAMES},
+        {"headlight", required_argument, 0, O_HEADLIGHT},
         {"allow-outside-uris", no_argument, 0, O_OUTSIDE}, {"quiet", no_argument, 0, 'q'},
         {"help", no_argument, 0, 'h'},            {0, 0, 0, 0},
     };
@@ -120,6 +123,7 @@ int bn_cmd_render(int argc, char **argv)
             break;
         case O_NO_END: fd.search_flags |= BN_RT_SEARCH_NO_END_BRACKET; break;
         case O_EXPOSURE: if (!bn_cli_parse_double(cmd, "--exposure", optarg, 1e-9, 1e9, &fd.exposure)) return BN_EXIT_USAGE; break;
+        case O_HEADLIGHT: if (!bn_cli_parse_double(cmd, "--headlight", optarg, 0.0, 1e9, &fd.headlight)) return BN_EXIT_USAGE; break;
         case O_FRAMES: if (!bn_cli_parse_int(cmd, "--frames", optarg, 1, 1024, &frames)) return BN_EXIT_USAGE; break;
         case O_OUTSIDE: outside = 1; break;
         case 'q': quiet = 1; break;

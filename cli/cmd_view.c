@@ -27,6 +27,8 @@ static const char help[] =
     "  --method M, --fresnel F, --debug V, --linear N, --secant N, --exposure E\n"
     "                        start settings, as for burnish render\n"
     "  --paused              start with the animations paused\n"
+    "  --headlight LUX       a white directional light along the view (default: 2 when the asset\n"
+    "                        has no lights, else 0; L toggles it)\n"
     "  --frames N            quit after N frames and print their median frame time (tests)\n"
     "  --keys KEYS           press one key per frame from KEYS (tests): letters and digits as\n"
     "                        below, '_' space, '<' '>' for [ ], '(' ')' for , .\n"
@@ -44,7 +46,8 @@ static const char help[] =
     "                        next debug view (none, fresnel, reflection, iterations, distance)\n"
     "  [ ]   , .             linear samples -/+, secant steps -/+\n"
     "  - =                   exposure down / up\n"
-    "  C  R  H               next camera of the asset, reset the camera, hide the overlay\n"
+    "  C  R  H  L            next camera of the asset, reset the camera, hide the overlay,\n"
+    "                        headlight on / off\n"
     "  Esc                   quit\n"
     "\n"
     "exit codes: 0 done, 1 usage, 2 the asset cannot be read, 3 the asset is invalid,\n"
@@ -52,7 +55,7 @@ static const char help[] =
 
 enum {
     O_SIZE = 256, O_CAMERA, O_LOOK_AT, O_YFOV, O_FRAME_METAL, O_TIME, O_METHOD, O_FRESNEL, O_DEBUG, O_LINEAR,
-    O_SECANT, O_EXPOSURE, O_FRAMES, O_KEYS, O_PAUSED, O_OUTSIDE
+    O_SECANT, O_EXPOSURE, O_FRAMES, O_KEYS, O_PAUSED, O_OUTSIDE, O_HEADLIGHT
 };
 
 /* The key a --keys character stands for, or -1. */
@@ -67,6 +70,7 @@ static int script_key(char ch)
     case 'c': case 'C': return BN_RT_KEY_C;
     case 'r': case 'R': return BN_RT_KEY_R;
     case 'h': case 'H': return BN_RT_KEY_H;
+    case 'l': case 'L': return BN_RT_KEY_L;
     case '_': return BN_RT_KEY_SPACE;
     case '<': return BN_RT_KEY_LEFT_BRACKET;
     case '>': return BN_RT_KEY_RIGHT_BRACKET;
@@ -83,6 +87,7 @@ typedef struct view_state {
     int linear, secant;   /* secant: 0 .. 64 as shown */
     double exposure;
     int playing, overlay, camera_index;
+    double headlight, headlight_on; /* the value L toggles to, and what is used now */
     double pivot[3], speed;
 } view_state;
 
@@ -117,6 +122,8 @@ static void apply_keys(view_state *s, const unsigned char *pressed, int fly, int
         s->exposure *= sqrt(2.0);
     if (pressed[BN_RT_KEY_H])
         s->overlay = !s->overlay;
+    if (pressed[BN_RT_KEY_L])
+        s->headlight_on = s->headlight_on > 0.0 ? 0.0 : s->headlight;
     if (pressed[BN_RT_KEY_R])
         *reset = 1;
     if (pressed[BN_RT_KEY_C] && cameras > 0)
@@ -133,12 +140,13 @@ int bn_cmd_view(int argc, char **argv)
         {"debug", required_argument, 0, O_DEBUG}, {"linear", required_argument, 0, O_LINEAR},
         {"secant", required_argument, 0, O_SECANT}, {"exposure", required_argument, 0, O_EXPOSURE},
         {"frames", required_argument, 0, O_FRAMES}, {"keys", required_argument, 0, O_KEYS},
-        {"paused", no_argument, 0, O_PAUSED},    {"allow-outside-uris", no_argument, 0, O_OUTSIDE},
+        {"paused", no_argument, 0, O_PAUSED},    {"headlight", required_argument, 0, O_HEADLIGHT},    {"allow-outside-uris", no_argument, 0, O_OUTSIDE},
         {"quiet", no_argument, 0, 'q'},          {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0},
     };
     const char *cmd = "view", *keys = "";
     int w = 1280, h = 720, frames = 0, quiet = 0, outside = 0, v;
+    double headlight = -1.0; /* -1: by the asset */
     bn_cli_camera_opts cam_opts;
     memset(&cam_opts, 0, sizeof cam_opts);
     cam_opts.camera = -1;
@@ -195,6 +203,7 @@ int bn_cmd_view(int argc, char **argv)
                 }
             break;
         case O_PAUSED: s.playing = 0; break;
+        case O_HEADLIGHT: if (!bn_cli_parse_double(cmd, "--headlight", optarg, 0.0, 1e9, &headlight)) return BN_EXIT_USAGE; break;
         case O_OUTSIDE: outside = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(help, stdout); return BN_EXIT_OK;
@@ -254,6 +263,8 @@ int bn_cmd_view(int argc, char **argv)
         goto done;
     }
     home = cam;
+    s.headlight = headlight > 0.0 ? headlight : 2.0;
+    s.headlight_on = headlight >= 0.0 ? headlight : (info.lights == 0 ? 2.0 : 0.0);
     s.camera_index = cam_opts.camera >= 0 ? cam_opts.camera : 0;
     /* the orbit's pivot: the first dynamic metal, else the scene's centre */
     double mn[3], mx[3];
@@ -326,6 +337,7 @@ int bn_cmd_view(int argc, char **argv)
         s.fd.linear_steps = s.linear;
         s.fd.secant_steps = s.secant == 0 ? BN_RT_SECANT_NONE : s.secant;
         s.fd.exposure = s.exposure;
+        s.fd.headlight = s.headlight_on;
         double t0 = bn_time_now();
         bn_rt_frame_stats st;
         r = bn_rt_render_frame(fr, asset, &s.fd, &st, &err);
@@ -338,11 +350,11 @@ int bn_cmd_view(int argc, char **argv)
             snprintf(text, sizeof text,
                      "frame %.2f ms (median of %d)  cpu %.2f ms  %dx%d\n"
                      "method %s  fresnel %s  debug %s\n"
-                     "linear %d  secant %d  exposure %.2f\n"
+                     "linear %d  secant %d  exposure %.2f  headlight %.1f lx\n"
                      "time %.2f s%s  draws %d (%d metal)\n"
                      "H: hide   1-5 M F D: methods, views",
                      frame_ms, nt, st.cpu_ms, in.width, in.height, bn_rt_method_name(s.fd.method),
-                     bn_rt_fresnel_name(s.fd.fresnel), bn_rt_debug_name(s.fd.debug), s.linear, s.secant, s.exposure,
+                     bn_rt_fresnel_name(s.fd.fresnel), bn_rt_debug_name(s.fd.debug), s.linear, s.secant, s.exposure, s.headlight_on,
                      s.fd.time, info.duration > 0.0 ? (s.playing ? " playing" : " paused") : "", st.draws,
                      st.draws_metal);
             int scale = in.height >= 1000 ? 2 : 1;

@@ -66,3 +66,6 @@ add_test(NAME cli_bake COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bake.sh $<TARGET_
 set_tests_properties(cli_bake PROPERTIES LABELS "cli;baker" TIMEOUT 900)
 add_test(NAME clients COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/clients/check_clients.sh $<TARGET_FILE:burnish>)
 set_tests_properties(clients PROPERTIES LABELS "clients" TIMEOUT 900)
+# Runtime part 1: shading twins' parity, assets and frames, golden images, the CPU twin render.
+bn_add_test(test_parity_shading LABELS "gpu;parity" LIBS bn_runtime_internal)
+set_tests_properties(test_parity_shading PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")

@@ -1681,3 +1681,10 @@ int bn_rt_asset_first_metal_node(const bn_rt_asset *a)
             best = a->draws[k].node;
     return best;
 }
+
+const char *bn_rt_asset_material_fresnel(const bn_rt_asset *a, int material)
+{
+    if (!a || material < 0 || material >= a->material_count || !a->materials[material].metal)
+        return NULL;
+    return bn_fresnel_kind_name(a->materials[material].kind);
+}

@@ -444,7 +444,7 @@ static bn_result resolve_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_r
         f->w = d->width;
     if (d->height > 0)
         f->h = d->height;
-    if (f->w > 16384 || f->h > 16384 || d->width < 0 || d->height < 0)
+    if (f->w > 16384 || f->h > 16384 || d->width < 0 || d->height < 0 || !(d->headlight >= 0.0))
         return bn_error_set(err, BN_ERR_INVALID_ARG, "render: frame size %d x %d", d->width, d->height);
     if ((int)d->method < 0 || d->method >= BN_RT_METHOD_COUNT || (int)d->fresnel < 0 ||
         d->fresnel >= BN_RT_FRESNEL_COUNT || (int)d->debug < 0 || d->debug >= BN_RT_DEBUG_COUNT)
@@ -478,7 +478,7 @@ static bn_result resolve_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_r
     return BN_OK;
 }
 
-static bn_result upload_lights(bn_rt_frames *r, const bn_rt_asset *a, int *count, bn_error *err)
+static bn_result upload_lights(bn_rt_frames *r, const bn_rt_asset *a, const frame *f, int *count, bn_error *err)
 {
     const bn_gl *gl = r->gl;
     size_t n = 0;
@@ -486,6 +486,8 @@ static bn_result upload_lights(bn_rt_frames *r, const bn_rt_asset *a, int *count
         const rt_node *nd = &a->nodes[a->order[k]];
         n += nd->light >= 0 && nd->light < a->light_count;
     }
+    int head = f->d->headlight > 0.0;
+    n += (size_t)head;
     rt_gpu_light *L = calloc(n ? n : 1, sizeof *L);
     if (!L)
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
@@ -512,6 +514,16 @@ static bn_result upload_lights(bn_rt_frames *r, const bn_rt_asset *a, int *count
             g->color[c] = l->color[c] * l->intensity;
         g->cone[0] = cosf(l->outer);
         g->cone[1] = cosf(l->inner);
+    }
+    if (head) { /* along the view: lights whatever the camera sees */
+        rt_gpu_light *g = &L[i++];
+        bn_vec3d dir = bn_norm3d(bn_v3d(f->d->camera->forward[0], f->d->camera->forward[1], f->d->camera->forward[2]));
+        g->direction_type[0] = (float)dir.x;
+        g->direction_type[1] = (float)dir.y;
+        g->direction_type[2] = (float)dir.z;
+        g->direction_type[3] = 2.0f;
+        for (int c = 0; c < 3; c++)
+            g->color[c] = (float)f->d->headlight;
     }
     size_t want = n ? n : 1;
     if (!r->lights_buf || r->lights_cap < want) {
@@ -628,16 +640,17 @@ static void normal_matrix(const double *w, float out[9], int *neg)
     double det = a * A + b * B + c * C;
     *neg = det < 0.0;
     double s = fabs(det) > 1e-300 ? 1.0 / det : 0.0;
-    /* inverse transpose = cofactor matrix / det; column-major */
-    out[0] = (float)(A * s);
-    out[1] = (float)(B * s);
-    out[2] = (float)(C * s);
-    out[3] = (float)(-(b * i - c * h) * s);
-    out[4] = (float)((a * i - c * g) * s);
-    out[5] = (float)(-(a * h - b * g) * s);
-    out[6] = (float)((b * f - c * e) * s);
-    out[7] = (float)(-(a * f - c * d) * s);
-    out[8] = (float)((a * e - b * d) * s);
+    /* inverse transpose = the cofactor matrix C / det (M = [a b c; d e f;
+     * g h i] by rows); stored column-major: out[col * 3 + row] = C[row][col] */
+    out[0] = (float)(A * s);                  /* C00 */
+    out[1] = (float)(-(b * i - c * h) * s);   /* C10 */
+    out[2] = (float)((b * f - c * e) * s);    /* C20 */
+    out[3] = (float)(B * s);                  /* C01 */
+    out[4] = (float)((a * i - c * g) * s);    /* C11 */
+    out[5] = (float)(-(a * f - c * d) * s);   /* C21 */
+    out[6] = (float)(C * s);                  /* C02 */
+    out[7] = (float)(-(a * h - b * g) * s);   /* C12 */
+    out[8] = (float)((a * e - b * d) * s);    /* C22 */
 }
 
 static bn_result ensure_arrays(bn_rt_frames *r, const bn_rt_asset *a, bn_error *err)
@@ -837,7 +850,7 @@ bn_result bn_rt_render_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_
     res = prepare(r, a, &f, err);
     int nlights = 0;
     if (res == BN_OK)
-        res = upload_lights(r, a, &nlights, err);
+        res = upload_lights(r, a, &f, &nlights, err);
     if (res != BN_OK)
         return res;
     light_count_uniforms(r, nlights);

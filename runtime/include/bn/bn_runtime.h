@@ -157,7 +157,7 @@ bn_result bn_rt_write_exr_rgba32f(const char *path, int w, int h, const float *r
 typedef enum bn_rt_key {
     BN_RT_KEY_ESCAPE = 0, BN_RT_KEY_SPACE, BN_RT_KEY_TAB,
     BN_RT_KEY_W, BN_RT_KEY_A, BN_RT_KEY_S, BN_RT_KEY_D, BN_RT_KEY_Q, BN_RT_KEY_E,
-    BN_RT_KEY_M, BN_RT_KEY_F, BN_RT_KEY_V, BN_RT_KEY_C, BN_RT_KEY_R, BN_RT_KEY_H, BN_RT_KEY_P,
+    BN_RT_KEY_M, BN_RT_KEY_F, BN_RT_KEY_V, BN_RT_KEY_C, BN_RT_KEY_R, BN_RT_KEY_H, BN_RT_KEY_P, BN_RT_KEY_L,
     BN_RT_KEY_0, BN_RT_KEY_1, BN_RT_KEY_2, BN_RT_KEY_3, BN_RT_KEY_4, BN_RT_KEY_5, BN_RT_KEY_6,
     BN_RT_KEY_7, BN_RT_KEY_8, BN_RT_KEY_9,
     BN_RT_KEY_MINUS, BN_RT_KEY_EQUAL, BN_RT_KEY_LEFT_BRACKET, BN_RT_KEY_RIGHT_BRACKET,
@@ -281,6 +281,9 @@ int bn_rt_asset_find_node(const bn_rt_asset *a, const char *name);
 /* World-space bounds of node `node`'s subtree at time t (its meshes'
  * accessor min/max, transformed); 0 when the subtree has no mesh. */
 int bn_rt_asset_node_bounds(const bn_rt_asset *a, int node, double t, double mn[3], double mx[3]);
+/* The Fresnel model of a material's BURNISH_metals block ("lazanyi", ...;
+ * bn_fresnel_kind_name), or NULL when the material is not a usable metal. */
+const char *bn_rt_asset_material_fresnel(const bn_rt_asset *a, int material);
 /* The first node (in index order) that renders as a dynamic metal: its own
  * mesh has a usable metal material and a loaded probe; -1 when none. */
 int bn_rt_asset_first_metal_node(const bn_rt_asset *a);
@@ -379,6 +382,9 @@ enum {
  *   search_flags    0: BN_RT_SEARCH_*
  *   exposure        0: 1 (the present pass multiplies by it before the sRGB encoding)
  *   clear           background radiance (linear RGB), default black
+ *   headlight       0: none; else the illuminance (lux) of a white directional light
+ *                   shining along the camera's view, added to the asset's lights (for
+ *                   looking at assets without lights; not part of any asset)
  *   present         0: tonemap (clamp + sRGB) into the default framebuffer after the HDR pass;
  *                   1: do not (the HDR target only)
  *   count_samples   1: an occlusion query per draw (bn_rt_draw_stats.samples; stalls) */
@@ -394,6 +400,7 @@ typedef struct bn_rt_frame_desc {
     int search_flags;
     double exposure;
     double clear[3];
+    double headlight;
     int present;
     int count_samples;
 } bn_rt_frame_desc;
