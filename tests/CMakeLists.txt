@@ -69,3 +69,21 @@ set_tests_properties(clients PROPERTIES LABELS "clients" TIMEOUT 900)
 # Runtime part 1: shading twins' parity, assets and frames, golden images, the CPU twin render.
 bn_add_test(test_parity_shading LABELS "gpu;parity" LIBS bn_runtime_internal)
 set_tests_properties(test_parity_shading PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+bn_add_test(test_render_gpu LABELS "gpu;render" LIBS bn_runtime_internal)
+set_tests_properties(test_render_gpu PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+# The sample level baked with small settings (1.1 s under ASan), for the golden and twin tests.
+set(BN_GOLDEN_SAMPLE_DIR ${CMAKE_CURRENT_BINARY_DIR}/tmp/golden_sample)
+file(MAKE_DIRECTORY ${BN_GOLDEN_SAMPLE_DIR})
+add_test(NAME bake_golden_sample COMMAND burnish bake ${PROJECT_SOURCE_DIR}/samples/cornell/cornell_sphere.gltf
+  -o ${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf --metal silver=Ag --probe-size 64 --probe-spp 1 --vpl-paths 2000
+  --vpl-bake 256 --threads 2 -q)
+set_tests_properties(bake_golden_sample PROPERTIES FIXTURES_SETUP golden_sample LABELS "gpu;golden" TIMEOUT 300)
+bn_add_test(test_golden LABELS "gpu;golden" LIBS bn_runtime_internal ${BN_RT_STB_LIBRARY})
+target_include_directories(test_golden SYSTEM PRIVATE ${BN_RT_STB_INCLUDE_DIR})
+target_compile_definitions(test_golden PRIVATE BN_GOLDEN_SAMPLE="${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf")
+set_tests_properties(test_golden PROPERTIES FIXTURES_REQUIRED golden_sample
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+bn_add_test(test_twin_render LABELS "gpu;render" LIBS bn_runtime_internal)
+target_compile_definitions(test_twin_render PRIVATE BN_GOLDEN_SAMPLE="${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf")
+set_tests_properties(test_twin_render PROPERTIES FIXTURES_REQUIRED golden_sample
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
