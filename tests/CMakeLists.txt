@@ -87,3 +87,6 @@ bn_add_test(test_twin_render LABELS "gpu;render" LIBS bn_runtime_internal)
 target_compile_definitions(test_twin_render PRIVATE BN_GOLDEN_SAMPLE="${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf")
 set_tests_properties(test_twin_render PROPERTIES FIXTURES_REQUIRED golden_sample
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+add_test(NAME cli_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_render.sh $<TARGET_FILE:burnish> ${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf)
+set_tests_properties(cli_render PROPERTIES LABELS "cli;render;gpu" TIMEOUT 600 FIXTURES_REQUIRED golden_sample
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")

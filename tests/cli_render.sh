@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# cli_render.sh BURNISH BAKED.gltf: burnish render, view and bench render end
+# to end: help, exit codes, errors naming the file, outputs (PNG, EXR, atomic),
+# --frames; view in a window under Xvfb (tests/xvfb_run.sh), keys scripted.
+#
+# LSan: the GPU tests' suppressions (libOSMesa's context allocations) come
+# from $LSAN_OPTIONS (ctest sets it). `view` under GLFW runs with leak
+# detection off: glfwTerminate unloads Mesa's DRI driver, whose globals then
+# look leaked from an unknown module (tests/gpu_test.h pins the driver in the
+# GPU tests; the CLI does not carry that workaround).
+set -u
+bin=$1
+baked=$2
+here=$(cd "$(dirname "$0")/.." && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { # check "what" expected_rc actual_rc
+    if [ "$2" != "$3" ]; then echo "FAIL: $1: exit $3, expected $2"; fail=1; else echo "ok: $1"; fi
+}
+examples="$here/spec/BURNISH_metals/examples"
+
+"$bin" render --help >"$tmp/out" 2>&1; check "render --help" 0 $?
+grep -q "exit codes" "$tmp/out" || { echo "FAIL: render --help lacks the exit codes"; fail=1; }
+"$bin" view --help >/dev/null 2>&1; check "view --help" 0 $?
+"$bin" bench render --help >/dev/null 2>&1; check "bench render --help" 0 $?
+"$bin" render >/dev/null 2>&1; check "render: no asset" 1 $?
+"$bin" render "$baked" >/dev/null 2>&1; check "render: no -o" 1 $?
+"$bin" render "$baked" -o "$tmp/x.jpg" >/dev/null 2>&1; check "render: unknown output type" 1 $?
+"$bin" render "$baked" -o "$tmp/x.png" --size 0x10 >/dev/null 2>&1; check "render: bad --size" 1 $?
+"$bin" render "$baked" -o "$tmp/x.png" --method mirror >/dev/null 2>&1; check "render: bad --method" 1 $?
+"$bin" render "$baked" -o "$tmp/x.png" --look-at 1,2,3 >/dev/null 2>&1; check "render: bad --look-at" 1 $?
+"$bin" render "$baked" -o "$tmp/x.png" --camera 7 >/dev/null 2>"$tmp/err"; check "render: no such camera" 1 $?
+"$bin" render "$tmp/none.gltf" -o "$tmp/x.png" >/dev/null 2>"$tmp/err"; check "render: missing asset" 2 $?
+grep -q "none.gltf" "$tmp/err" || { echo "FAIL: the error does not name the file: $(cat "$tmp/err")"; fail=1; }
+printf '{"asset": {"version": "2.0"}, "nodes": [' >"$tmp/broken.gltf"
+"$bin" render "$tmp/broken.gltf" -o "$tmp/x.png" >/dev/null 2>"$tmp/err"; check "render: malformed glTF" 2 $?
+grep -q "broken.gltf" "$tmp/err" || { echo "FAIL: the error does not name the file: $(cat "$tmp/err")"; fail=1; }
+"$bin" render "$baked" -o "$tmp/no/such/dir/x.png" --size 32x32 >/dev/null 2>&1; check "render: unwritable output" 4 $?
+[ -z "$(ls "$tmp" | grep tmp-)" ] || { echo "FAIL: temp files left"; fail=1; }
+
+# Outputs: PNG (sRGB) and EXR (linear), --frames prints the median.
+"$bin" render "$baked" -o "$tmp/a.png" --size 64x48 --frame-metal >"$tmp/out" 2>&1; check "render PNG" 0 $?
+head -c 8 "$tmp/a.png" | od -An -c | grep -q "P   N   G" || { echo "FAIL: a.png is not a PNG"; fail=1; }
+"$bin" render "$baked" -o "$tmp/a.exr" --size 64x48 --method box --fresnel exact --debug reflection -q
+check "render EXR" 0 $?
+[ "$(head -c 4 "$tmp/a.exr" | od -An -tx1 | tr -d ' ')" = "762f3101" ] || { echo "FAIL: a.exr is not an EXR"; fail=1; }
+"$bin" render "$baked" -o "$tmp/b.png" --size 64x64 --frames 3 --linear 8 --secant 0 -q >"$tmp/out"
+check "render --frames" 0 $?
+grep -q "median .* ms" "$tmp/out" || { echo "FAIL: --frames prints no median: $(cat "$tmp/out")"; fail=1; }
+"$bin" render "$examples/room.gltf" -o "$tmp/room.png" --size 32x32 --headlight 2 >/dev/null 2>"$tmp/err"
+check "render room example" 0 $?
+
+# view: a window under Xvfb, every key once, then quit
+if [ -x "$here/tests/xvfb_run.sh" ]; then
+    LSAN_OPTIONS="${LSAN_OPTIONS:-}:detect_leaks=0" "$here/tests/xvfb_run.sh" "$bin" view "$baked" --size 160x120 \
+        --frames 20 --keys "MFD12345<>()-=HLCR_" >"$tmp/out" 2>&1
+    rc=$?
+    if [ $rc = 77 ]; then
+        echo "skip: view (no display, no xvfb-run)"
+    else
+        check "view under Xvfb" 0 $rc
+        grep -q "20 frames of 160x120" "$tmp/out" || { echo "FAIL: view: $(cat "$tmp/out")"; fail=1; }
+    fi
+fi
+"$bin" view "$baked" --keys "?" >/dev/null 2>&1; check "view: bad --keys" 1 $?
+
+# bench render: the command (few frames, a small frame: not a measurement)
+"$bin" bench render "$baked" --size 64x64 --frames 20 --warmup 1 --passes 1 --csv "$tmp/r.csv" \
+    --markdown "$tmp/r.md" -q >"$tmp/bench.txt" 2>&1
+check "bench render" 0 $?
+[ "$(grep -c '^"' "$tmp/r.csv")" = 15 ] || { echo "FAIL: bench render csv rows: $(cat "$tmp/r.csv")"; fail=1; }
+grep -q "no GPU machine was lent" "$tmp/bench.txt" || { echo "FAIL: bench render does not say no GPU was lent"; fail=1; }
+grep -q "^target: .*\(PASS\|FAIL\)" "$tmp/bench.txt" || { echo "FAIL: bench render has no target line"; fail=1; }
+"$bin" bench render "$examples/fresnel_models.gltf" --size 16x16 --frames 20 --warmup 0 --passes 1 -q >/dev/null 2>&1
+check "bench render: no dynamic metal" 3 $?
+"$bin" bench render "$baked" --frames 5 >/dev/null 2>&1; check "bench render: too few frames" 1 $?
+exit $fail
