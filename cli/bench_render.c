@@ -6,11 +6,17 @@
  *
  * Timing: a frame is bn_rt_render_frame (the HDR pass and the present pass)
  * followed by glFinish (bn_rt_swap on OSMesa), wall clock (CLOCK_MONOTONIC).
- * Every configuration renders --warmup untimed frames (its shaders are built
- * before that), then --frames timed ones, split over --passes passes that
- * visit the configurations in turn, so that a slow drift of the machine
- * weighs on all of them alike; the median of a configuration's frames is
- * its time, and its ratio is that median over the baseline's.
+ * Every configuration's shaders are built first, then every configuration
+ * renders --warmup untimed frames, then --frames rounds each render one
+ * timed frame of every configuration in turn (round robin), so that the
+ * machine's drift and the bursts of other processes weigh on all of them
+ * alike; the median of a configuration's frames is its time, and its ratio
+ * is that median over the baseline's.
+ *
+ * The camera frames the first dynamic metal so that it covers most of the
+ * frame (the bounds' sphere overfills the view by --fill; the coverage is
+ * measured with occlusion queries and printed): the table is the cost of the
+ * metal shading, with the static scene around it.
  */
 #include <getopt.h>
 #include <math.h>
@@ -37,9 +43,12 @@ static const char help[] =
     "  --size WxH        frame size (default 512x512)\n"
     "  --frames N        timed frames per configuration (>= 20, default 30)\n"
     "  --warmup N        untimed frames per configuration before (default 3)\n"
-    "  --passes N        passes over the configurations the frames are split into (default 3)\n"
+    "  --fill F          the first dynamic metal's bounding sphere spans F x the smaller field of\n"
+    "                    view (default 1.6: the metal covers most of the frame)\n"
     "  --camera N, --look-at EX,EY,EZ,TX,TY,TZ[,UX,UY,UZ], --yfov DEG\n"
-    "                    the camera (default: camera 0's direction, framing the first dynamic metal)\n"
+    "                    the camera (default: camera 0's direction, framing the first dynamic metal\n"
+    "                    by --fill; --camera N: that camera as it is)\n"
+    "  The frames are timed round robin: each round renders one frame of every configuration.\n"
     "  --csv FILE        write the table as CSV\n"
     "  --markdown FILE   write the table as Markdown (docs/runtime.md embeds it)\n"
     "  -q, --quiet       no warnings\n"
@@ -58,7 +67,7 @@ typedef struct config {
     double median, min, max, ratio;
 } config;
 
-enum { O_SIZE = 256, O_FRAMES, O_WARMUP, O_PASSES, O_CAMERA, O_LOOK_AT, O_YFOV, O_CSV, O_MD };
+enum { O_SIZE = 256, O_FRAMES, O_WARMUP, O_FILL, O_CAMERA, O_LOOK_AT, O_YFOV, O_CSV, O_MD };
 
 static bn_result render_timed(bn_rt_context *ctx, bn_rt_frames *fr, const bn_rt_asset *a, bn_rt_frame_desc *fd,
                               double *ms, bn_error *err)
@@ -85,14 +94,15 @@ int bn_bench_render(int argc, char **argv)
 {
     static const struct option opts[] = {
         {"size", required_argument, 0, O_SIZE},     {"frames", required_argument, 0, O_FRAMES},
-        {"warmup", required_argument, 0, O_WARMUP}, {"passes", required_argument, 0, O_PASSES},
+        {"warmup", required_argument, 0, O_WARMUP}, {"fill", required_argument, 0, O_FILL},
         {"camera", required_argument, 0, O_CAMERA}, {"look-at", required_argument, 0, O_LOOK_AT},
         {"yfov", required_argument, 0, O_YFOV},     {"csv", required_argument, 0, O_CSV},
         {"markdown", required_argument, 0, O_MD},   {"quiet", no_argument, 0, 'q'},
         {"help", no_argument, 0, 'h'},              {0, 0, 0, 0},
     };
     const char *cmd = "bench render", *csv = NULL, *md = NULL;
-    int w = 512, h = 512, frames = 30, warmup = 3, passes = 3, quiet = 0;
+    int w = 512, h = 512, frames = 30, warmup = 3, quiet = 0;
+    double fill = 1.6;
     bn_cli_camera_opts cam_opts;
     memset(&cam_opts, 0, sizeof cam_opts);
     cam_opts.camera = -1;
@@ -103,7 +113,7 @@ int bn_bench_render(int argc, char **argv)
         case O_SIZE: if (!bn_cli_parse_size(cmd, optarg, &w, &h)) return BN_EXIT_USAGE; break;
         case O_FRAMES: if (!bn_cli_parse_int(cmd, "--frames", optarg, 20, 1000, &frames)) return BN_EXIT_USAGE; break;
         case O_WARMUP: if (!bn_cli_parse_int(cmd, "--warmup", optarg, 0, 1000, &warmup)) return BN_EXIT_USAGE; break;
-        case O_PASSES: if (!bn_cli_parse_int(cmd, "--passes", optarg, 1, 20, &passes)) return BN_EXIT_USAGE; break;
+        case O_FILL: if (!bn_cli_parse_double(cmd, "--fill", optarg, 0.05, 2.0, &fill)) return BN_EXIT_USAGE; break;
         case O_CAMERA: if (!bn_cli_parse_int(cmd, "--camera", optarg, 0, 1 << 20, &cam_opts.camera)) return BN_EXIT_USAGE; break;
         case O_LOOK_AT: if (!bn_cli_parse_look_at(cmd, optarg, &cam_opts)) return BN_EXIT_USAGE; break;
         case O_YFOV: if (!bn_cli_parse_double(cmd, "--yfov", optarg, 1.0, 170.0, &cam_opts.yfov_deg)) return BN_EXIT_USAGE; break;
@@ -124,8 +134,6 @@ int bn_bench_render(int argc, char **argv)
         bn_cli_error(cmd, "--camera and --look-at exclude each other");
         return BN_EXIT_USAGE;
     }
-    if (!cam_opts.look_at)
-        cam_opts.frame_metal = 1;
 
     /* the table of the issue: baseline, + fitted Fresnel, + box, + localized */
     static const int lin[3] = {8, 16, 32}, sec[4] = {0, 1, 2, 4};
@@ -183,6 +191,16 @@ int bn_bench_render(int argc, char **argv)
         rc = BN_EXIT_INVALID;
         goto done;
     }
+    if (!cam_opts.look_at && cam_opts.camera < 0) { /* frame the first dynamic metal */
+        int node = bn_rt_asset_first_metal_node(asset);
+        double mn[3], mx[3];
+        if (node < 0 || !bn_rt_asset_node_bounds(asset, node, 0.0, mn, mx)) {
+            bn_cli_error(cmd, "%s: no dynamic metal (a BURNISH_metals material with a loaded probe) to measure", file);
+            rc = BN_EXIT_INVALID;
+            goto done;
+        }
+        bn_rt_camera_frame_bounds(&cam, mn, mx, fill, (double)w / (double)h);
+    }
     if ((r = bn_rt_frames_create(ctx, NULL, &fr, &err)) != BN_OK) {
         bn_cli_error(cmd, "%s", err.msg);
         goto done;
@@ -233,16 +251,16 @@ int bn_bench_render(int argc, char **argv)
     }
     if (!quiet)
         fprintf(stderr, "bench render: %d configurations x (%d warm-up + %d timed frames) ...\n", nc, warmup, frames);
-    for (int p = 0; p < passes && r == BN_OK; p++) {
-        int per = frames / passes + (p < frames % passes ? 1 : 0);
+    for (int i = 0; i < nc && r == BN_OK; i++) {
+        set_config(&fd, &cf[i]);
+        for (int k = 0; k < warmup && r == BN_OK; k++)
+            r = render_timed(ctx, fr, asset, &fd, NULL, &err);
+    }
+    for (int k = 0; k < frames && r == BN_OK; k++) /* round robin */
         for (int i = 0; i < nc && r == BN_OK; i++) {
             set_config(&fd, &cf[i]);
-            for (int k = 0; k < (p == 0 ? warmup : 1) && r == BN_OK; k++)
-                r = render_timed(ctx, fr, asset, &fd, NULL, &err);
-            for (int k = 0; k < per && r == BN_OK; k++)
-                r = render_timed(ctx, fr, asset, &fd, &cf[i].t[cf[i].n++], &err);
+            r = render_timed(ctx, fr, asset, &fd, &cf[i].t[cf[i].n++], &err);
         }
-    }
     if (r != BN_OK) {
         bn_cli_error(cmd, "%s: %s", file, err.msg);
         goto done;
@@ -271,9 +289,9 @@ int bn_bench_render(int argc, char **argv)
            "metal pixels %lld of %d (%.1f %% of the frame)\n",
            cam.position[0], cam.position[1], cam.position[2], cam.forward[0], cam.forward[1], cam.forward[2],
            static_draws, metal_draws, metal_px, w * h, 100.0 * (double)metal_px / ((double)w * h));
-    printf("frame = bn_rt_render_frame + glFinish (wall clock); median of %d frames per configuration\n"
-           "after %d warm-up frames, over %d interleaved passes; ratio = median / the baseline's median\n\n",
-           frames, warmup, passes);
+    printf("frame = bn_rt_render_frame + glFinish (wall clock); median of %d frames per configuration,\n"
+           "timed round robin after %d warm-up frames each; ratio = median / the baseline's median\n\n",
+           frames, warmup);
     printf("%-32s %-8s %-10s %6s %6s %10s %9s %9s %8s\n", "configuration", "fresnel", "method", "linear", "secant",
            "median ms", "min ms", "max ms", "x base");
     for (int i = 0; i < nc; i++) {
@@ -312,10 +330,10 @@ int bn_bench_render(int argc, char **argv)
         bn_atomic_file af;
         if (bn_atomic_open(&af, md, &err) == BN_OK) {
             FILE *f = af.f;
-            fprintf(f, "Median frame time at %dx%d on %s (OSMesa), %d frames per configuration after %d warm-up "
-                       "frames, %d interleaved passes; metal pixels %.1f %% of the frame. No GPU machine was lent: "
+            fprintf(f, "Median frame time at %dx%d on %s (OSMesa), %d frames per configuration timed round robin "
+                       "after %d warm-up frames each; metal pixels %.1f %% of the frame. No GPU machine was lent: "
                        "the EGL table at 1920x1080 is not measured.\n\n",
-                    w, h, bn_rt_renderer(ctx), frames, warmup, passes, 100.0 * (double)metal_px / ((double)w * h));
+                    w, h, bn_rt_renderer(ctx), frames, warmup, 100.0 * (double)metal_px / ((double)w * h));
             fprintf(f, "| configuration | Fresnel | method | linear | secant | median ms | × baseline |\n"
                        "|---|---|---|---|---|---|---|\n");
             for (int i = 0; i < nc; i++) {

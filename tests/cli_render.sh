@@ -66,13 +66,13 @@ fi
 "$bin" view "$baked" --keys "?" >/dev/null 2>&1; check "view: bad --keys" 1 $?
 
 # bench render: the command (few frames, a small frame: not a measurement)
-"$bin" bench render "$baked" --size 64x64 --frames 20 --warmup 1 --passes 1 --csv "$tmp/r.csv" \
+"$bin" bench render "$baked" --size 64x64 --frames 20 --warmup 1 --csv "$tmp/r.csv" \
     --markdown "$tmp/r.md" -q >"$tmp/bench.txt" 2>&1
 check "bench render" 0 $?
 [ "$(grep -c '^"' "$tmp/r.csv")" = 15 ] || { echo "FAIL: bench render csv rows: $(cat "$tmp/r.csv")"; fail=1; }
 grep -q "no GPU machine was lent" "$tmp/bench.txt" || { echo "FAIL: bench render does not say no GPU was lent"; fail=1; }
 grep -q "^target: .*\(PASS\|FAIL\)" "$tmp/bench.txt" || { echo "FAIL: bench render has no target line"; fail=1; }
-"$bin" bench render "$examples/fresnel_models.gltf" --size 16x16 --frames 20 --warmup 0 --passes 1 -q >/dev/null 2>&1
+"$bin" bench render "$examples/fresnel_models.gltf" --size 16x16 --frames 20 --warmup 0 -q >/dev/null 2>&1
 check "bench render: no dynamic metal" 3 $?
 "$bin" bench render "$baked" --frames 5 >/dev/null 2>&1; check "bench render: too few frames" 1 $?
 exit $fail

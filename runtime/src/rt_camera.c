@@ -113,11 +113,12 @@ void bn_rt_camera_frame_bounds(bn_rt_camera *cam, const double mn[3], const doub
     double radius = 0.5 * bn_len3d(bn_sub3d(v3(mx), v3(mn)));
     if (!(radius > 0.0))
         radius = 1.0;
-    if (!(fill > 0.0 && fill <= 1.0))
+    if (!(fill > 0.0 && fill <= 2.0))
         fill = 0.8;
     double asp = cam->aspect > 0.0 ? cam->aspect : (aspect > 0.0 ? aspect : 1.0);
     double hy = 0.5 * cam->yfov, hx = atan(tan(hy) * asp), h = hx < hy ? hx : hy;
-    double dist = radius / sin(fill * h);
+    double ang = fill * h < 0.5 * BN_PI - 1e-3 ? fill * h : 0.5 * BN_PI - 1e-3;
+    double dist = radius / sin(ang);
     bn_vec3d f = v3(cam->forward);
     put3(cam->position, bn_madd3d(c, f, -dist));
     if (cam->orthographic) {

@@ -312,8 +312,10 @@ bn_result bn_rt_camera_from_asset(const bn_rt_asset *a, int index, double t, bn_
 void bn_rt_camera_look_at(bn_rt_camera *cam, const double eye[3], const double target[3], const double up[3],
                           double yfov);
 /* Keep the camera's orientation and field of view and move it back along
- * its forward axis so that the sphere around [mn, mx] fills `fill` (0, 1]
- * of the smaller field of view, looking at the sphere's centre. */
+ * its forward axis so that the sphere around [mn, mx] spans `fill` of the
+ * smaller field of view, looking at the sphere's centre: fill in (0, 1]
+ * shows all of it; up to 2 crops it (the sphere around a box is larger than
+ * what is in the box). Out of range: 0.8. */
 void bn_rt_camera_frame_bounds(bn_rt_camera *cam, const double mn[3], const double mx[3], double fill, double aspect);
 /* Orbit about pivot: yaw about world +Y, pitch about the camera's right axis
  * (radians; pitch is kept within 89 degrees of the poles); zoom multiplies the
