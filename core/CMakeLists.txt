@@ -17,6 +17,7 @@ add_library(bn_core STATIC
   src/bn_exr.c
   src/bn_brdf.c
   src/bn_reflect.c
+  src/bn_glossy.c
 )
 target_include_directories(bn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(bn_core PUBLIC m)

@@ -90,3 +90,4 @@ set_tests_properties(test_twin_render PROPERTIES FIXTURES_REQUIRED golden_sample
 add_test(NAME cli_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_render.sh $<TARGET_FILE:burnish> ${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf)
 set_tests_properties(cli_render PROPERTIES LABELS "cli;render;gpu" TIMEOUT 600 FIXTURES_REQUIRED golden_sample
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+bn_add_test(unit_glossy LABELS unit)
