@@ -64,7 +64,7 @@ typedef struct config {
     int linear, secant; /* 0: not used by the method */
     double *t;
     int n;
-    double median, min, max, ratio;
+    double median, min, max, ratio, ratio_min;
 } config;
 
 enum { O_SIZE = 256, O_FRAMES, O_WARMUP, O_FILL, O_CAMERA, O_LOOK_AT, O_YFOV, O_CSV, O_MD };
@@ -273,6 +273,7 @@ int bn_bench_render(int argc, char **argv)
             cf[i].max = fmax(cf[i].max, cf[i].t[k]);
         }
         cf[i].ratio = cf[i].median / cf[0].median;
+        cf[i].ratio_min = cf[i].min / cf[0].min;
     }
     int def = -1;
     for (int i = 0; i < nc; i++)
@@ -290,18 +291,20 @@ int bn_bench_render(int argc, char **argv)
            cam.position[0], cam.position[1], cam.position[2], cam.forward[0], cam.forward[1], cam.forward[2],
            static_draws, metal_draws, metal_px, w * h, 100.0 * (double)metal_px / ((double)w * h));
     printf("frame = bn_rt_render_frame + glFinish (wall clock); median of %d frames per configuration,\n"
-           "timed round robin after %d warm-up frames each; ratio = median / the baseline's median\n\n",
+           "timed round robin after %d warm-up frames each; x base = median / the baseline's median;\n"
+           "(min) = the same for the fastest frames, less sensitive to other processes on the machine\n\n",
            frames, warmup);
-    printf("%-32s %-8s %-10s %6s %6s %10s %9s %9s %8s\n", "configuration", "fresnel", "method", "linear", "secant",
-           "median ms", "min ms", "max ms", "x base");
+    printf("%-32s %-8s %-10s %6s %6s %10s %9s %9s %8s %8s\n", "configuration", "fresnel", "method", "linear",
+           "secant", "median ms", "min ms", "max ms", "x base", "(min)");
     for (int i = 0; i < nc; i++) {
         char l[16] = "-", s[16] = "-";
         if (cf[i].method == BN_RT_METHOD_LOCALIZED) {
             snprintf(l, sizeof l, "%d", cf[i].linear);
             snprintf(s, sizeof s, "%d", cf[i].secant);
         }
-        printf("%-32s %-8s %-10s %6s %6s %10.3f %9.3f %9.3f %8.2f\n", cf[i].name, bn_rt_fresnel_name(cf[i].fresnel),
-               bn_rt_method_name(cf[i].method), l, s, cf[i].median, cf[i].min, cf[i].max, cf[i].ratio);
+        printf("%-32s %-8s %-10s %6s %6s %10.3f %9.3f %9.3f %8.2f %8.2f\n", cf[i].name,
+               bn_rt_fresnel_name(cf[i].fresnel), bn_rt_method_name(cf[i].method), l, s, cf[i].median, cf[i].min,
+               cf[i].max, cf[i].ratio, cf[i].ratio_min);
     }
     int pass = def >= 0 && cf[def].ratio <= 2.0;
     if (def >= 0)
@@ -312,11 +315,12 @@ int bn_bench_render(int argc, char **argv)
         bn_atomic_file af;
         if (bn_atomic_open(&af, csv, &err) == BN_OK) {
             fprintf(af.f, "configuration,fresnel,method,linear,secant,frames,median_ms,min_ms,max_ms,ratio_to_baseline,"
-                          "width,height,metal_pixels,renderer\n");
+                          "ratio_of_minimums,width,height,metal_pixels,renderer\n");
             for (int i = 0; i < nc; i++)
-                fprintf(af.f, "\"%s\",%s,%s,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%d,%d,%lld,\"%s\"\n", cf[i].name,
+                fprintf(af.f, "\"%s\",%s,%s,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%d,%lld,\"%s\"\n", cf[i].name,
                         bn_rt_fresnel_name(cf[i].fresnel), bn_rt_method_name(cf[i].method), cf[i].linear, cf[i].secant,
-                        cf[i].n, cf[i].median, cf[i].min, cf[i].max, cf[i].ratio, w, h, metal_px, bn_rt_renderer(ctx));
+                        cf[i].n, cf[i].median, cf[i].min, cf[i].max, cf[i].ratio, cf[i].ratio_min, w, h, metal_px,
+                        bn_rt_renderer(ctx));
             if (bn_atomic_commit(&af, &err) != BN_OK) {
                 bn_cli_error(cmd, "%s", err.msg);
                 rc = BN_EXIT_OUTPUT;
@@ -334,17 +338,17 @@ int bn_bench_render(int argc, char **argv)
                        "after %d warm-up frames each; metal pixels %.1f %% of the frame. No GPU machine was lent: "
                        "the EGL table at 1920x1080 is not measured.\n\n",
                     w, h, bn_rt_renderer(ctx), frames, warmup, 100.0 * (double)metal_px / ((double)w * h));
-            fprintf(f, "| configuration | Fresnel | method | linear | secant | median ms | × baseline |\n"
-                       "|---|---|---|---|---|---|---|\n");
+            fprintf(f, "| configuration | Fresnel | method | linear | secant | median ms | min ms | × baseline | (min) |\n"
+                       "|---|---|---|---|---|---|---|---|---|\n");
             for (int i = 0; i < nc; i++) {
                 char l[16] = "–", s[16] = "–";
                 if (cf[i].method == BN_RT_METHOD_LOCALIZED) {
                     snprintf(l, sizeof l, "%d", cf[i].linear);
                     snprintf(s, sizeof s, "%d", cf[i].secant);
                 }
-                fprintf(f, "| %s%s%s | %s | %s | %s | %s | %.3f | %.2f |\n", i == def ? "**" : "", cf[i].name,
-                        i == def ? "** (default)" : "", bn_rt_fresnel_name(cf[i].fresnel),
-                        bn_rt_method_name(cf[i].method), l, s, cf[i].median, cf[i].ratio);
+                fprintf(f, "| %s%s%s | %s | %s | %s | %s | %.3f | %.3f | %.2f | %.2f |\n", i == def ? "**" : "",
+                        cf[i].name, i == def ? "** (default)" : "", bn_rt_fresnel_name(cf[i].fresnel),
+                        bn_rt_method_name(cf[i].method), l, s, cf[i].median, cf[i].min, cf[i].ratio, cf[i].ratio_min);
             }
             if (def >= 0)
                 fprintf(f, "\nTarget: the default localized reflection (%d x %d) ≤ 2× the baseline: **%s** (%.2f×).\n",
