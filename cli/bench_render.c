@@ -23,6 +23,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "bn/bn_atomic.h"
 #include "bn/bn_runtime.h"
@@ -79,6 +80,28 @@ static bn_result render_timed(bn_rt_context *ctx, bn_rt_frames *fr, const bn_rt_
     if (ms)
         *ms = (bn_time_now() - t0) * 1e3;
     return r;
+}
+
+/* "model name, N cores" from /proc/cpuinfo and sysconf (Linux). */
+static void machine_string(char *out, size_t cap)
+{
+    char model[256] = "unknown CPU", line[512];
+    FILE *f = fopen("/proc/cpuinfo", "r");
+    while (f && fgets(line, sizeof line, f)) {
+        char *c = strchr(line, ':');
+        if (strncmp(line, "model name", 10) == 0 && c) {
+            c++;
+            while (*c == ' ' || *c == '\t')
+                c++;
+            c[strcspn(c, "\n")] = '\0';
+            snprintf(model, sizeof model, "%s", c);
+            break;
+        }
+    }
+    if (f)
+        fclose(f);
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    snprintf(out, cap, "%s, %ld core%s", model, n, n == 1 ? "" : "s");
 }
 
 static void set_config(bn_rt_frame_desc *fd, const config *c)
@@ -282,8 +305,10 @@ int bn_bench_render(int argc, char **argv)
             def = i;
 
     /* ---- the table ---- */
+    char machine[320];
+    machine_string(machine, sizeof machine);
     printf("burnish bench render: %s at %dx%d through OSMesa\n", file, w, h);
-    printf("renderer: %s; %s\n", bn_rt_renderer(ctx), bn_rt_version(ctx));
+    printf("machine: %s\nrenderer: %s; %s\n", machine, bn_rt_renderer(ctx), bn_rt_version(ctx));
     printf("no GPU machine was lent for this run: llvmpipe (CPU rasterizer) only; the EGL table at\n"
            "1920x1080 on a GPU is not measured\n");
     printf("camera at (%.3f, %.3f, %.3f) looking (%.3f, %.3f, %.3f); %d static and %d metal draws;\n"
@@ -334,10 +359,10 @@ int bn_bench_render(int argc, char **argv)
         bn_atomic_file af;
         if (bn_atomic_open(&af, md, &err) == BN_OK) {
             FILE *f = af.f;
-            fprintf(f, "Median frame time at %dx%d on %s (OSMesa), %d frames per configuration timed round robin "
-                       "after %d warm-up frames each; metal pixels %.1f %% of the frame. No GPU machine was lent: "
+            fprintf(f, "Median frame time at %dx%d on %s (OSMesa; %s), %d frames per configuration timed round "
+                       "robin after %d warm-up frames each; metal pixels %.1f %% of the frame. No GPU machine was lent: "
                        "the EGL table at 1920x1080 is not measured.\n\n",
-                    w, h, bn_rt_renderer(ctx), frames, warmup, 100.0 * (double)metal_px / ((double)w * h));
+                    w, h, bn_rt_renderer(ctx), machine, frames, warmup, 100.0 * (double)metal_px / ((double)w * h));
             fprintf(f, "| configuration | Fresnel | method | linear | secant | median ms | min ms | × baseline | (min) |\n"
                        "|---|---|---|---|---|---|---|---|---|\n");
             for (int i = 0; i < nc; i++) {

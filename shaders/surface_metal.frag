@@ -20,6 +20,7 @@
 #include "surface_material.glsl"
 #include "surface_lights.glsl"
 #include "common_fresnel.glsl"
+#include "common_brdf.glsl"
 #include "common_cubemap.glsl"
 #include "common_reflect.glsl"
 #include "common_shading.glsl"

@@ -1477,6 +1477,8 @@ bn_result bn_rt_asset_load(bn_rt_context *ctx, const bn_rt_asset_desc *desc, bn_
     bn_rt_asset *a = calloc(1, sizeof *a);
     if (!a)
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    static unsigned long serials; /* assets are loaded on the context's thread */
+    a->serial = ++serials;
     a->ctx = ctx;
     a->gl = ctx ? bn_rt_gl(ctx) : NULL;
     a->path = dup_str(desc->path);

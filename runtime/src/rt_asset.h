@@ -144,6 +144,7 @@ typedef struct rt_draw {
 } rt_draw;
 
 struct bn_rt_asset {
+    unsigned long serial;    /* unique per load (caches of the renderer key on it) */
     bn_rt_context *ctx;      /* NULL: CPU only */
     const bn_gl *gl;
     char *path;

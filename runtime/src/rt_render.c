@@ -94,6 +94,11 @@ struct bn_rt_frames {
     int world_cap;
     int *blend;
     int blend_cap;
+    /* the programs of the last frame's draws, valid while the asset and
+     * the permutation settings stay the same */
+    int *draw_prog;
+    unsigned long cache_asset; /* its serial */
+    int cache_key[3], cache_valid;
 };
 
 /* The frame desc with its defaults applied. */
@@ -398,6 +403,7 @@ void bn_rt_frames_destroy(bn_rt_frames *r)
     free(r->stats);
     free(r->world);
     free(r->blend);
+    free(r->draw_prog);
     free(r);
 }
 
@@ -706,17 +712,14 @@ static int cmp_far_first(const void *x, const void *y)
     return a < b ? -1 : (a > b ? 1 : 0);
 }
 
-static bn_result draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame *f, int *cur_prog,
-                          bn_rt_draw_stats *st, bn_error *err)
+static void draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame *f, int *cur_prog,
+                     bn_rt_draw_stats *st)
 {
     const bn_gl *gl = r->gl;
     const rt_draw *dr = &a->draws[di];
     const rt_prim *P = &a->prims[dr->prim];
     const rt_material *m = rt_asset_material(a, dr->material);
-    int pi;
-    bn_result res = draw_program(r, a, dr, f, &pi, err);
-    if (res != BN_OK)
-        return res;
+    int pi = r->draw_prog[di]; /* prepare() built it */
     const rt_program *p = &r->progs[pi];
     if (*cur_prog != pi) {
         gl->UseProgram(p->prog);
@@ -759,7 +762,6 @@ static bn_result draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const f
     st->triangles = P->triangles;
     st->program = pi;
     st->samples = -1;
-    return BN_OK;
 }
 
 static bn_result light_count_uniforms(bn_rt_frames *r, int n)
@@ -805,12 +807,22 @@ static bn_result present(bn_rt_frames *r, const frame *f, bn_error *err)
 
 static bn_result prepare(bn_rt_frames *r, const bn_rt_asset *a, const frame *f, bn_error *err)
 {
+    int key[3] = {(int)f->method, (int)f->fresnel, (int)f->debug};
+    if (r->cache_valid && r->cache_asset == a->serial && memcmp(key, r->cache_key, sizeof key) == 0)
+        return BN_OK;
+    r->cache_valid = 0;
+    int *dp = realloc(r->draw_prog, (size_t)(a->draw_count ? a->draw_count : 1) * sizeof *dp);
+    if (!dp)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    r->draw_prog = dp;
     for (int k = 0; k < a->draw_count; k++) {
-        int pi;
-        bn_result res = draw_program(r, a, &a->draws[k], f, &pi, err);
+        bn_result res = draw_program(r, a, &a->draws[k], f, &r->draw_prog[k], err);
         if (res != BN_OK)
             return res;
     }
+    r->cache_asset = a->serial;
+    memcpy(r->cache_key, key, sizeof key);
+    r->cache_valid = 1;
     return BN_OK;
 }
 
@@ -869,14 +881,14 @@ bn_result bn_rt_render_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_
     gl->Disable(GL_SCISSOR_TEST);
     gl->CullFace(GL_BACK);
     int cur = -1, nblend = 0, nstat = 0;
-    for (int k = 0; k < a->draw_count && res == BN_OK; k++) {
+    for (int k = 0; k < a->draw_count; k++) {
         if (a->draws[k].blend) {
             r->blend[nblend++] = k;
             continue;
         }
-        res = draw_one(r, a, k, &f, &cur, &r->stats[nstat++], err);
+        draw_one(r, a, k, &f, &cur, &r->stats[nstat++]);
     }
-    if (res == BN_OK && nblend > 0) {
+    if (nblend > 0) {
         g_sort_view = f.view;
         g_sort_asset = a;
         g_sort_world = r->world;
@@ -885,16 +897,15 @@ bn_result bn_rt_render_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_
         gl->BlendEquation(GL_FUNC_ADD);
         gl->BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
         gl->DepthMask(GL_FALSE);
-        for (int k = 0; k < nblend && res == BN_OK; k++)
-            res = draw_one(r, a, r->blend[k], &f, &cur, &r->stats[nstat++], err);
+        for (int k = 0; k < nblend; k++)
+            draw_one(r, a, r->blend[k], &f, &cur, &r->stats[nstat++]);
         gl->DepthMask(GL_TRUE);
         gl->Disable(GL_BLEND);
     }
     gl->BindVertexArray(0);
     gl->UseProgram(0);
     gl->FrontFace(GL_CCW);
-    if (res == BN_OK)
-        res = rt_gl_check(gl, "render", err);
+    res = rt_gl_check(gl, "render", err);
     if (res == BN_OK && desc->count_samples)
         for (int k = 0; k < nstat; k++) {
             GLuint64 v = 0;
