@@ -18,6 +18,7 @@ add_library(bn_core STATIC
   src/bn_brdf.c
   src/bn_reflect.c
   src/bn_glossy.c
+  src/bn_vpl.c
 )
 target_include_directories(bn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(bn_core PUBLIC m)
