@@ -1433,7 +1433,7 @@ static bn_result build_draws(loader *L, bn_error *err)
                         d->probe = pr;
                     } else {
                         d->kind = BN_RT_DRAW_FALLBACK;
-                        if (pr < 0 && !nd->metal_probe_warned && a->gl) {
+                        if (pr < 0 && !nd->metal_probe_warned) {
                             nd->metal_probe_warned = 1;
                             warnf(L, BN_RT_WARN_NO_PROBE, "node %d (%s): material %d (%s) is a metal without a probe: core PBR",
                                   ni, nd->name, P->material, m->name);
