@@ -44,7 +44,12 @@ demo: build-release
 	    -r $(DEMO)/cornell_report.json
 	@$(BURNISH) validate $(DEMO)/cornell_baked.gltf
 	@echo
+	@echo
+	@$(BURNISH) render $(DEMO)/cornell_baked.gltf -o $(DEMO)/cornell.png --size 512x512 --frames 5
+	@$(BURNISH) render $(DEMO)/cornell_baked.gltf -o $(DEMO)/cornell.exr --size 512x512 -q
+	@echo
 	@echo "demo: baked level $(DEMO)/cornell_baked.gltf (report $(DEMO)/cornell_report.json)"
+	@echo "demo: headless render (OSMesa) $(DEMO)/cornell.png (linear radiance: $(DEMO)/cornell.exr)"
 
 bench: build-release
 	@tests/bench/run.sh $(REL_DIR)
