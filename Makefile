@@ -4,6 +4,7 @@
 #   make demo    set up, build (release) and run the demo
 #   make test    set up, build with ASan + UBSan and -Werror, run ctest
 #   make bench   set up, build (release) and run every benchmark (tests/bench)
+#   make fuzz    set up, build the libFuzzer targets (clang) and run each for FUZZ_TIME s
 #   make clean   remove build/
 
 BUILD      ?= build
@@ -13,7 +14,7 @@ TEST_DIR   := $(BUILD)/test
 REL_DIR    := $(BUILD)/release
 BURNISH    := $(REL_DIR)/cli/burnish
 
-.PHONY: all deps demo test bench build-test build-release clean
+.PHONY: all deps demo test bench fuzz build-test build-release clean
 
 all: build-release
 
@@ -53,6 +54,26 @@ demo: build-release
 
 bench: build-release
 	@tests/bench/run.sh $(REL_DIR)
+
+# libFuzzer targets (tests/fuzz): JSON -> extension model -> validator, and the
+# EXR reader. Each runs FUZZ_TIME seconds on a corpus under build/fuzz-corpus
+# (seeded from the validator fixtures, the spec examples and generated EXR
+# chains; kept between runs). Crashes are written to build/fuzz-crashes/.
+FUZZ_DIR   := $(BUILD)/fuzz
+FUZZ_TIME  ?= 60
+FUZZ_CORP  := $(BUILD)/fuzz-corpus
+
+fuzz: deps
+	@CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) -G $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	    -DBN_FUZZ=ON -DBN_SANITIZE=OFF -DBN_TESTS=ON >/dev/null
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_validate fuzz_exr make_exr_seeds
+	@mkdir -p $(FUZZ_CORP)/validate $(FUZZ_CORP)/exr $(BUILD)/fuzz-crashes
+	@cp -n tests/validator/*.gltf spec/BURNISH_metals/examples/*.gltf $(FUZZ_CORP)/validate/ 2>/dev/null || true
+	@$(FUZZ_DIR)/tests/fuzz/make_exr_seeds $(FUZZ_CORP)/exr >/dev/null
+	$(FUZZ_DIR)/tests/fuzz/fuzz_validate -dict=tests/fuzz/gltf.dict -max_total_time=$(FUZZ_TIME) \
+	    -artifact_prefix=$(BUILD)/fuzz-crashes/validate- $(FUZZ_CORP)/validate
+	$(FUZZ_DIR)/tests/fuzz/fuzz_exr -dict=tests/fuzz/exr.dict -max_total_time=$(FUZZ_TIME) \
+	    -artifact_prefix=$(BUILD)/fuzz-crashes/exr- $(FUZZ_CORP)/exr
 
 clean:
 	rm -rf $(BUILD)
