@@ -46,11 +46,14 @@ demo: build-release
 	@$(BURNISH) validate $(DEMO)/cornell_baked.gltf
 	@echo
 	@echo
-	@$(BURNISH) render $(DEMO)/cornell_baked.gltf -o $(DEMO)/cornell.png --size 512x512 --frames 5
-	@$(BURNISH) render $(DEMO)/cornell_baked.gltf -o $(DEMO)/cornell.exr --size 512x512 -q
+	@$(BURNISH) render $(DEMO)/cornell_baked.gltf -o $(DEMO)/cornell.png --size 512x512 --headlight 1 --frames 5
+	@$(BURNISH) render $(DEMO)/cornell_baked.gltf -o $(DEMO)/cornell.exr --size 512x512 --headlight 1 -q
+	@$(BURNISH) render $(DEMO)/cornell_baked.gltf -o $(DEMO)/cornell_sphere.png --size 512x512 --headlight 1 \
+	    --look-at 2.5,3.0,1.0,1.5,2.4,3.6 --yfov 40 -q
 	@echo
 	@echo "demo: baked level $(DEMO)/cornell_baked.gltf (report $(DEMO)/cornell_report.json)"
-	@echo "demo: headless render (OSMesa) $(DEMO)/cornell.png (linear radiance: $(DEMO)/cornell.exr)"
+	@echo "demo: headless render (OSMesa) $(DEMO)/cornell.png (linear radiance: $(DEMO)/cornell.exr;"
+	@echo "      the sphere close up: $(DEMO)/cornell_sphere.png)"
 
 bench: build-release
 	@tests/bench/run.sh $(REL_DIR)
