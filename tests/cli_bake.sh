@@ -45,11 +45,25 @@ if [ $rc -ne 0 ]; then
 else
     echo "ok: the bake finished before the signal (nothing to check)"
 fi
-# every shared scene bakes without a crash (no dynamic objects: no probes)
-for f in "$here"/../shared/data/scenes/Box/glTF-Draco/Box.gltf "$here"/../shared/data/scenes/WaterBottle/glTF/WaterBottle.gltf; do
-    [ -f "$f" ] || continue
-    b=$(basename "$f")
-    "$bin" bake "$f" -o "$tmp/s/$b" "${small[@]}"; check "bake $b" 0 $?
-    "$bin" validate "$tmp/s/$b" >/dev/null; check "validate baked $b" 0 $?
+# every shared scene bakes without a crash (no dynamic objects: no probes) and
+# its output validates; the shared data sits next to the checkout
+# (../shared/data), absent scenes are skipped
+i=0
+while IFS= read -r f; do
+    i=$((i + 1)); b="$i-$(basename "${f%.*}").gltf"
+    "$bin" bake "$f" -o "$tmp/s/$b" --default-material grey "${small[@]}" 2>"$tmp/s.err"; check "bake ${f#"$here"/../}" 0 $?
+    "$bin" validate "$tmp/s/$b" >/dev/null; check "validate baked ${f#"$here"/../}" 0 $?
+done < <(find "$here"/../shared/data/scenes \( -name '*.gltf' -o -name '*.glb' \) 2>/dev/null | sort)
+# every bad fixture of the validator: a documented exit code (0 where the
+# planted problem is only a warning, 2 unreadable, 3 invalid), never a crash
+# (signals give 128 + N, sanitizer reports exit 1 with a report on stderr)
+for f in "$here"/tests/validator/*.gltf; do
+    "$bin" bake "$f" -o "$tmp/v/out.gltf" "${small[@]}" 2>"$tmp/v.err"; rc=$?
+    case $rc in
+        0|2|3) if grep -q "Sanitizer\|runtime error" "$tmp/v.err"; then echo "FAIL: bake $(basename "$f"): sanitizer report"; fail=1; fi ;;
+        *) echo "FAIL: bake $(basename "$f"): exit $rc"; sed -n 1,5p "$tmp/v.err"; fail=1 ;;
+    esac
+    rm -rf "$tmp/v"
 done
+echo "ok: the validator's fixtures baked or refused with exit 0, 2 or 3"
 exit $fail
