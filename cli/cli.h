@@ -56,5 +56,6 @@ int bn_cmd_bake(int argc, char **argv);
 int bn_cmd_render(int argc, char **argv);
 int bn_cmd_view(int argc, char **argv);
 int bn_bench_render(int argc, char **argv);
+int bn_cmd_reference(int argc, char **argv);
 
 #endif

@@ -17,6 +17,7 @@ static const char usage[] =
     "  validate        check glTF assets against the BURNISH_metals spec\n"
     "  render          render a frame of a (baked) glTF headless (OSMesa) to PNG or EXR\n"
     "  view            a window on a (baked) glTF: cameras, animations, methods, debug views\n"
+    "  reference       path-trace (Embree) the frame `render` draws: the truth runtime images are measured against\n"
     "  bench fresnel   error and cost of every Fresnel model against the spectral truth\n"
     "  bench render    frame time of the metal shading methods on llvmpipe\n"
     "\n"
@@ -61,6 +62,8 @@ int main(int argc, char **argv)
         return bn_cmd_render(argc - 1, argv + 1);
     if (strcmp(cmd, "view") == 0)
         return bn_cmd_view(argc - 1, argv + 1);
+    if (strcmp(cmd, "reference") == 0)
+        return bn_cmd_reference(argc - 1, argv + 1);
     if (strcmp(cmd, "bench") == 0)
         return bn_cmd_bench(argc - 1, argv + 1);
     bn_cli_error(NULL, "unknown command \"%s\" (see burnish --help)", cmd);

@@ -1,0 +1,865 @@
+/* reference.c: the reference renderer's scene (bn_reference.h): the level
+ * through the baker's own stages (bake_load, bake_vpl, the radiance
+ * evaluator) with the file's bake settings, the dynamic meshes, the metals'
+ * Fresnel truth, the light-sampling tables; per frame, the Embree scene of
+ * the static and the placed dynamic triangles; the frame loop.
+ *
+ * The bake settings: a level written by `burnish bake` carries them in the
+ * root BURNISH_metals object ("bake": {"settings": {...}}): seed, vplPaths,
+ * vplDepth, vplOut, vplBake, vplClamp, vplThreshold, visibility, skyScale,
+ * defaultMaterial. Read before bake_load (the default material and the sky
+ * scale act there), they make bake_vpl rebuild the very VPL set the bake
+ * evaluated (the stage is deterministic for its seed and input; the baked
+ * file keeps the input's static scene and marks the same nodes dynamic), so
+ * L_s here is the bake's L_s. */
+#include <float.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <embree3/rtcore.h>
+
+#include "bn/bn_checked.h"
+#include "bn/bn_csv.h"
+#include "bn/bn_ext.h"
+#include "bn/bn_json.h"
+#include "bn/bn_math.h"
+#include "bn/bn_metals.h"
+#include "bn/bn_spectrum.h"
+#include "bn/bn_timer.h"
+#include "reference.h"
+
+enum { REF_SKY_W = 256, REF_SKY_H = 128, REF_TRUTH_SAMPLES = 2049 };
+#define REF_MAX_FILE ((size_t)1 << 31) /* the level's JSON text: refuse larger files */
+
+void bn_ref_scene_desc_defaults(bn_ref_scene_desc *d)
+{
+    memset(d, 0, sizeof *d);
+}
+
+void bn_ref_frame_desc_defaults(bn_ref_frame_desc *d)
+{
+    memset(d, 0, sizeof *d);
+    d->spp = 64;
+    d->seed = 1;
+    d->max_depth = 0; /* 0: 8 metal vertices (16 path vertices in full mode) */
+}
+
+void bn_ref_cancel(void) { bn_bake_cancel(); }
+
+static void ref_log(const bn_ref_scene_desc *d, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void ref_log(const bn_ref_scene_desc *d, const char *fmt, ...)
+{
+    if (!d->log)
+        return;
+    char buf[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    d->log(d->user, buf);
+}
+
+/* The baker's log lines (warnings) go to the reference's log. */
+static void bake_log_cb(void *user, int verbose, const char *line)
+{
+    const bn_ref_scene_desc *d = user;
+    if (!verbose && d->log)
+        d->log(d->user, line);
+}
+
+/* ---- the bake settings of a baked level ---- */
+
+static bn_result read_settings(const char *path, bn_bake_desc *bd, int *found, char *sky_name, size_t sky_cap,
+                               bn_error *err)
+{
+    sky_name[0] = '\0';
+    *found = 0;
+    char *data = NULL;
+    size_t len = 0;
+    bn_result r = bn_read_file(path, REF_MAX_FILE, &data, &len, err);
+    if (r != BN_OK)
+        return r;
+    const char *json = data;
+    size_t jlen = len;
+    if (len >= 20 && memcmp(data, "glTF", 4) == 0) {
+        uint32_t cl;
+        memcpy(&cl, data + 12, 4);
+        if (memcmp(data + 16, "JSON", 4) != 0 || (size_t)cl > len - 20) {
+            free(data);
+            return bn_error_set(err, BN_ERR_PARSE, "%s: not a valid GLB (first chunk)", path);
+        }
+        json = data + 20;
+        jlen = cl;
+    }
+    bn_json *j = NULL;
+    r = bn_json_parse(json, jlen, path, &j, err);
+    free(data);
+    if (r != BN_OK)
+        return r;
+    const bn_json *set = bn_json_get(bn_json_get(bn_json_get(bn_json_get(j, "extensions"), BN_EXT_NAME), "bake"),
+                                     "settings");
+    if (bn_json_is(set, BN_JSON_OBJECT)) {
+        *found = 1;
+        double v;
+        if ((v = bn_json_number_or(bn_json_get(set, "seed"), -1)) >= 0)
+            bd->seed = (unsigned long)v;
+        if ((v = bn_json_number_or(bn_json_get(set, "vplPaths"), -1)) >= 0)
+            bd->vpl_paths = (long)v;
+        if ((v = bn_json_number_or(bn_json_get(set, "vplDepth"), -1)) >= 0)
+            bd->vpl_depth = (int)v;
+        if ((v = bn_json_number_or(bn_json_get(set, "vplOut"), -1)) >= 0)
+            bd->vpl_out = (int)v;
+        if ((v = bn_json_number_or(bn_json_get(set, "vplBake"), -1)) >= 0)
+            bd->vpl_bake = (int)v;
+        if ((v = bn_json_number_or(bn_json_get(set, "vplClamp"), -1)) >= 0)
+            bd->vpl_clamp = v;
+        if ((v = bn_json_number_or(bn_json_get(set, "vplThreshold"), -1)) >= 0)
+            bd->vpl_threshold = v;
+        if ((v = bn_json_number_or(bn_json_get(set, "skyScale"), -1)) >= 0)
+            bd->sky_scale = v;
+        const char *sky = bn_json_string(bn_json_get(set, "sky"));
+        if (sky)
+            snprintf(sky_name, sky_cap, "%s", sky);
+        const char *vis = bn_json_string(bn_json_get(set, "visibility"));
+        if (vis)
+            bd->visibility = strcmp(vis, "full") == 0 ? BN_VIS_FULL
+                             : strcmp(vis, "ward") == 0 ? BN_VIS_WARD : BN_VIS_RUSSIAN_ROULETTE;
+        const bn_json *dm = bn_json_get(set, "defaultMaterial");
+        if (bn_json_is(dm, BN_JSON_OBJECT)) {
+            bd->default_material = 1;
+            const bn_json *bc = bn_json_get(dm, "baseColor");
+            for (int k = 0; k < 3 && bn_json_count(bc) == 3; k++)
+                bd->default_base_color[k] = bn_json_number_or(bn_json_at(bc, (size_t)k), 0.5);
+            bd->default_metallic = bn_json_number_or(bn_json_get(dm, "metallic"), 0.0);
+            bd->default_roughness = bn_json_number_or(bn_json_get(dm, "roughness"), 1.0);
+        }
+    }
+    bn_json_free(j);
+    return BN_OK;
+}
+
+/* ---- rest pose ---- */
+
+static bn_mat4d node_local(const bn_gltf_node *n)
+{
+    bn_mat4d m;
+    if (n->has_matrix) {
+        for (int c = 0; c < 4; c++)
+            for (int r = 0; r < 4; r++)
+                m.m[c][r] = n->matrix[c * 4 + r];
+        return m;
+    }
+    return bn_mat4_trsd(n->translation, n->rotation, n->scale);
+}
+
+static void walk(bn_ref_scene *s, int node, bn_mat4d parent, int depth)
+{
+    const bn_gltf_view *v = s->ctx.view;
+    if (node < 0 || (size_t)node >= v->node_count || depth > 1000 || s->in_scene[node])
+        return;
+    s->in_scene[node] = 1;
+    bn_mat4d w = bn_mat4_muld(parent, node_local(&v->nodes[node]));
+    for (int c = 0; c < 4; c++)
+        for (int r = 0; r < 4; r++)
+            s->world_rest[(size_t)node * 16 + (size_t)c * 4 + r] = w.m[c][r];
+    for (size_t k = 0; k < v->nodes[node].child_count; k++)
+        walk(s, v->nodes[node].children[k], w, depth + 1);
+}
+
+/* ---- dynamic meshes ---- */
+
+static float *read_acc(const bn_ref_scene *s, int acc, int comps, size_t *count, bn_error *err)
+{
+    const bn_gltf_accessor *a = &s->ctx.view->accessors[acc];
+    if (a->components != comps) {
+        bn_error_set(err, BN_ERR_INVALID, "%s: accessor %d has %d components, expected %d", s->bdesc.input, acc,
+                     a->components, comps);
+        return NULL;
+    }
+    size_t n;
+    if (!bn_size_mul(a->count, (size_t)comps, &n)) {
+        bn_error_set(err, BN_ERR_OVERFLOW, "%s: accessor %d is too large", s->bdesc.input, acc);
+        return NULL;
+    }
+    float *out = bn_calloc_array(n ? n : 1, sizeof(float));
+    if (!out) {
+        bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory reading accessor %d", acc);
+        return NULL;
+    }
+    if (bn_gltf_accessor_read_float(s->ctx.doc, acc, out, n, err) != BN_OK) {
+        free(out);
+        return NULL;
+    }
+    *count = a->count;
+    return out;
+}
+
+static int dyn_reserve(ref_dynamic *d, size_t *cap, size_t more)
+{
+    size_t need;
+    if (!bn_size_add(d->tri_count, more, &need))
+        return 0;
+    if (need <= *cap)
+        return 1;
+    size_t nc = *cap ? *cap : 256;
+    while (nc < need)
+        if (!bn_size_mul(nc, 2, &nc))
+            return 0;
+    float *p = bn_realloc_array(d->position, nc, 9 * sizeof(float));
+    if (p)
+        d->position = p;
+    float *n = bn_realloc_array(d->normal, nc, 9 * sizeof(float));
+    if (n)
+        d->normal = n;
+    float *u = bn_realloc_array(d->uv, nc, 6 * sizeof(float));
+    if (u)
+        d->uv = u;
+    int32_t *m = bn_realloc_array(d->material, nc, sizeof(int32_t));
+    if (m)
+        d->material = m;
+    int32_t *nd = bn_realloc_array(d->node, nc, sizeof(int32_t));
+    if (nd)
+        d->node = nd;
+    uint8_t *fl = bn_realloc_array(d->flat, nc, 1);
+    if (fl)
+        d->flat = fl;
+    if (!p || !n || !u || !m || !nd || !fl)
+        return 0;
+    *cap = nc;
+    return 1;
+}
+
+static bn_result add_dynamic_primitive(bn_ref_scene *s, size_t *cap, const bn_gltf_primitive *pr, int node,
+                                       bn_error *err)
+{
+    const bn_gltf_view *v = s->ctx.view;
+    if (pr->position < 0 || (pr->mode != BN_GLTF_MODE_TRIANGLES && pr->mode != BN_GLTF_MODE_TRIANGLE_STRIP &&
+                             pr->mode != BN_GLTF_MODE_TRIANGLE_FAN))
+        return BN_OK;
+    size_t nv = 0, nn = 0, nt = 0;
+    float *pos = read_acc(s, pr->position, 3, &nv, err);
+    if (!pos)
+        return err ? err->code : BN_ERR_INVALID;
+    float *nrm = pr->normal >= 0 ? read_acc(s, pr->normal, 3, &nn, err) : NULL;
+    float *tc = pr->texcoord0 >= 0 ? read_acc(s, pr->texcoord0, 2, &nt, err) : NULL;
+    uint32_t *idx = NULL;
+    size_t ni = nv;
+    bn_result r = BN_OK;
+    if ((pr->normal >= 0 && !nrm) || (pr->texcoord0 >= 0 && !tc)) {
+        r = err ? err->code : BN_ERR_INVALID;
+        goto done;
+    }
+    if (pr->indices >= 0) {
+        ni = v->accessors[pr->indices].count;
+        idx = bn_calloc_array(ni ? ni : 1, sizeof(uint32_t));
+        if (!idx) {
+            r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+            goto done;
+        }
+        if ((r = bn_gltf_accessor_read_index(s->ctx.doc, pr->indices, idx, ni, err)) != BN_OK)
+            goto done;
+    }
+    size_t ntri = pr->mode == BN_GLTF_MODE_TRIANGLES ? ni / 3 : (ni >= 3 ? ni - 2 : 0);
+    if (!dyn_reserve(&s->dyn, cap, ntri)) {
+        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory for %zu dynamic triangles", ntri);
+        goto done;
+    }
+    int mat = pr->material >= 0 && (size_t)pr->material < v->material_count ? pr->material : (int)v->material_count;
+    for (size_t t = 0; t < ntri; t++) {
+        size_t k[3];
+        if (pr->mode == BN_GLTF_MODE_TRIANGLES)
+            k[0] = 3 * t, k[1] = 3 * t + 1, k[2] = 3 * t + 2;
+        else if (pr->mode == BN_GLTF_MODE_TRIANGLE_STRIP)
+            k[0] = t, k[1] = (t & 1) ? t + 2 : t + 1, k[2] = (t & 1) ? t + 1 : t + 2;
+        else
+            k[0] = 0, k[1] = t + 1, k[2] = t + 2;
+        uint32_t vi[3];
+        for (int j = 0; j < 3; j++) {
+            vi[j] = idx ? idx[k[j]] : (uint32_t)k[j];
+            if (vi[j] >= nv) {
+                r = bn_error_set(err, BN_ERR_INVALID, "%s: node %d: an index points past the %zu vertices",
+                                 s->bdesc.input, node, nv);
+                goto done;
+            }
+        }
+        size_t o = s->dyn.tri_count;
+        float *P = s->dyn.position + 9 * o, *N = s->dyn.normal + 9 * o, *U = s->dyn.uv + 6 * o;
+        int finite = 1;
+        for (int j = 0; j < 3; j++) {
+            for (int q = 0; q < 3; q++) {
+                P[3 * j + q] = pos[3 * (size_t)vi[j] + q];
+                N[3 * j + q] = nrm && vi[j] < nn ? nrm[3 * (size_t)vi[j] + q] : 0.0f;
+                finite &= isfinite(P[3 * j + q]) && isfinite(N[3 * j + q]);
+            }
+            for (int q = 0; q < 2; q++)
+                U[2 * j + q] = tc && vi[j] < nt ? tc[2 * (size_t)vi[j] + q] : 0.0f;
+        }
+        if (!finite) {
+            r = bn_error_set(err, BN_ERR_INVALID, "%s: node %d: a vertex position or normal is not finite",
+                             s->bdesc.input, node);
+            goto done;
+        }
+        s->dyn.flat[o] = nrm == NULL;
+        s->dyn.material[o] = mat;
+        s->dyn.node[o] = node;
+        s->dyn.tri_count++;
+    }
+done:
+    free(pos);
+    free(nrm);
+    free(tc);
+    free(idx);
+    return r;
+}
+
+/* ---- metals ---- */
+
+static bn_result build_materials(bn_ref_scene *s, const bn_ref_scene_desc *d, bn_error *err)
+{
+    const bn_gltf_view *v = s->ctx.view;
+    s->mat_count = s->ctx.scene.material_count;
+    s->mat = bn_calloc_array(s->mat_count ? s->mat_count : 1, sizeof *s->mat);
+    if (!s->mat)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    bn_spectral_rgb rgb;
+    bn_metal metals[BN_METAL_COUNT];
+    int have_data = 0, tried = 0;
+    bn_result r = BN_OK;
+    for (size_t mi = 0; mi < s->mat_count && r == BN_OK; mi++) {
+        const bake_material *bm = &s->ctx.scene.materials[mi];
+        ref_material *m = &s->mat[mi];
+        if (!(bm->metallic >= 1.0f))
+            continue;
+        m->kind = REF_METAL;
+        s->metal_materials++;
+        if (d->fresnel_one) {
+            m->fresnel = REF_F_ONE;
+            continue;
+        }
+        bn_ext_material ext;
+        memset(&ext, 0, sizeof ext);
+        const char *ej = mi < v->material_count ? v->materials[mi].extensions_json : NULL;
+        if (ej) {
+            bn_json *j = NULL;
+            bn_error e2;
+            if (bn_json_parse(ej, strlen(ej), "material", &j, &e2) == BN_OK) {
+                bn_ext_parse_ctx pc = {NULL, NULL, "", {0, 0, 0, 0}};
+                const bn_json *blk = bn_json_get(j, BN_EXT_NAME);
+                if (blk)
+                    bn_ext_parse_material(&pc, blk, &ext);
+                bn_json_free(j);
+            }
+        }
+        bn_fresnel_truth truth;
+        memset(&truth, 0, sizeof truth);
+        int have_truth = 0;
+        int idx = ext.present && ext.metal[0] ? bn_metal_find(ext.metal) : -1;
+        if (idx >= 0 && d->data_dir) {
+            if (!tried) {
+                tried = 1;
+                if (bn_spectral_rgb_load_dir(d->data_dir, &rgb, err) == BN_OK) {
+                    if (bn_metals_load_all(d->data_dir, metals, err) == BN_OK)
+                        have_data = 1;
+                    else
+                        bn_spectral_rgb_free(&rgb);
+                }
+                if (!have_data)
+                    ref_log(d, "warning: the data directory %s cannot be read (%s): per-channel n, k truth instead",
+                            d->data_dir, err ? err->msg : "?");
+                bn_error_clear(err);
+            }
+            if (have_data && bn_fresnel_truth_spectral(&metals[idx], &rgb, REF_TRUTH_SAMPLES, &truth, err) == BN_OK) {
+                have_truth = 1;
+                m->spectral = 1;
+                s->spectral_metals++;
+            }
+            bn_error_clear(err);
+        }
+        if (!have_truth && ext.present && ext.nk_valid) {
+            if ((r = bn_fresnel_truth_nk(ext.ior, ext.extinction, REF_TRUTH_SAMPLES, &truth, err)) != BN_OK)
+                break;
+            have_truth = 1;
+        }
+        if (have_truth) {
+            m->fresnel = REF_F_TABLE;
+            m->samples = truth.samples;
+            for (int c = 0; c < 3 && r == BN_OK; c++) {
+                m->F[c] = bn_calloc_array((size_t)truth.samples, sizeof(double));
+                if (!m->F[c])
+                    r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+                else
+                    memcpy(m->F[c], truth.F[c], (size_t)truth.samples * sizeof(double));
+            }
+            bn_fresnel_truth_free(&truth);
+        } else {
+            /* core glTF's metal: Schlick from the base colour */
+            m->fresnel = REF_F_SCHLICK;
+            for (int c = 0; c < 3; c++)
+                m->f0[c] = bn_clampd(bm->base_color[c], 0.0, 1.0);
+        }
+    }
+    if (have_data) {
+        bn_spectral_rgb_free(&rgb);
+        bn_metals_free_all(metals);
+    }
+    return r;
+}
+
+/* ---- light tables ---- */
+
+static double lum3(const float c[3]) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
+
+static bn_result build_emitters(bn_ref_scene *s, bn_error *err)
+{
+    const bake_scene *sc = &s->ctx.scene;
+    s->emit_pdf = bn_calloc_array(sc->tri_count ? sc->tri_count : 1, sizeof(double));
+    if (!s->emit_pdf)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    for (size_t k = 0; k < sc->emissive_count; k++) {
+        uint32_t t = sc->emissive_tri[k];
+        double p = sc->emissive_cdf[k] - (k ? sc->emissive_cdf[k - 1] : 0.0);
+        if (t < sc->tri_count)
+            s->emit_pdf[t] += p;
+    }
+    return BN_OK;
+}
+
+/* Equal-area cells: phi in [0, 2 pi) over sky_w columns, y (= cos of the
+ * angle from +Y) in [-1, 1] over sky_h rows; each cell is 4 pi / (w h) sr. */
+static void sky_cell_dir(double phi, double y, double w[3])
+{
+    double r = sqrt(fmax(0.0, 1.0 - y * y));
+    w[0] = r * sin(phi);
+    w[1] = y;
+    w[2] = r * cos(phi);
+}
+
+static bn_result build_sky(bn_ref_scene *s, bn_error *err)
+{
+    const bake_scene *sc = &s->ctx.scene;
+    if (!sc->has_sky)
+        return BN_OK;
+    s->sky_w = REF_SKY_W;
+    s->sky_h = REF_SKY_H;
+    size_t n = (size_t)s->sky_w * s->sky_h;
+    s->sky_cdf = bn_calloc_array(n, sizeof(double));
+    s->sky_p = bn_calloc_array(n, sizeof(double));
+    if (!s->sky_cdf || !s->sky_p)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory for the sky table");
+    double acc = 0;
+    for (int j = 0; j < s->sky_h; j++)
+        for (int i = 0; i < s->sky_w; i++) {
+            /* the largest of the cell's centre and corners: the bilinear sky can peak anywhere in it */
+            double m = 0;
+            for (int q = 0; q < 5; q++) {
+                double fi = q == 0 ? 0.5 : (q & 1 ? 0.0 : 1.0), fj = q == 0 ? 0.5 : (q & 2 ? 1.0 : 0.0);
+                double w[3];
+                sky_cell_dir(2.0 * BN_PI * (i + fi) / s->sky_w, -1.0 + 2.0 * (j + fj) / s->sky_h, w);
+                float wf[3] = {(float)w[0], (float)w[1], (float)w[2]}, L[3];
+                bake_sky_radiance(sc, wf, L);
+                double l = lum3(L);
+                m = fmax(m, l > 0 && isfinite(l) ? l : 0.0);
+            }
+            s->sky_p[(size_t)j * s->sky_w + i] = m;
+            acc += m;
+            s->sky_cdf[(size_t)j * s->sky_w + i] = acc;
+        }
+    s->sky_table = acc > 0 && isfinite(acc);
+    for (size_t k = 0; k < n; k++) {
+        s->sky_cdf[k] = s->sky_table ? s->sky_cdf[k] / acc : (double)(k + 1) / (double)n;
+        s->sky_p[k] = s->sky_table ? s->sky_p[k] / acc : 1.0 / (double)n;
+    }
+    return BN_OK;
+}
+
+/* Mixture: 90 % the table, 10 % uniform (so that every direction the
+ * bilinear sky lights has a positive pdf). */
+#define REF_SKY_UNIFORM 0.1
+
+double ref_sky_pdf(const bn_ref_scene *s, const double w[3])
+{
+    double uni = 1.0 / (4.0 * BN_PI);
+    if (!s->sky_table)
+        return uni;
+    double phi = atan2(w[0], w[2]);
+    if (phi < 0)
+        phi += 2.0 * BN_PI;
+    int i = (int)(phi / (2.0 * BN_PI) * s->sky_w), j = (int)((w[1] + 1.0) * 0.5 * s->sky_h);
+    i = i < 0 ? 0 : (i >= s->sky_w ? s->sky_w - 1 : i);
+    j = j < 0 ? 0 : (j >= s->sky_h ? s->sky_h - 1 : j);
+    double cell = s->sky_p[(size_t)j * s->sky_w + i] * (double)s->sky_w * s->sky_h * uni;
+    return (1.0 - REF_SKY_UNIFORM) * cell + REF_SKY_UNIFORM * uni;
+}
+
+void ref_sky_sample(const bn_ref_scene *s, double u0, double u1, double u2, double w[3], double *pdf)
+{
+    if (!s->sky_table || u0 < REF_SKY_UNIFORM) {
+        double y = 1.0 - 2.0 * u1, phi = 2.0 * BN_PI * u2;
+        sky_cell_dir(phi, y, w);
+    } else {
+        double u = (u0 - REF_SKY_UNIFORM) / (1.0 - REF_SKY_UNIFORM);
+        size_t n = (size_t)s->sky_w * s->sky_h, lo = 0, hi = n - 1;
+        while (lo < hi) {
+            size_t mid = lo + (hi - lo) / 2;
+            if (s->sky_cdf[mid] > u)
+                hi = mid;
+            else
+                lo = mid + 1;
+        }
+        int i = (int)(lo % (size_t)s->sky_w), j = (int)(lo / (size_t)s->sky_w);
+        sky_cell_dir(2.0 * BN_PI * (i + u2) / s->sky_w, -1.0 + 2.0 * (j + u1) / s->sky_h, w);
+    }
+    *pdf = ref_sky_pdf(s, w);
+}
+
+/* ---- open / close ---- */
+
+void bn_ref_scene_close(bn_ref_scene *s)
+{
+    if (!s)
+        return;
+    bake_radiance_free(s->rad);
+    bake_ctx_free(&s->ctx);
+    free(s->dyn.position);
+    free(s->dyn.normal);
+    free(s->dyn.uv);
+    free(s->dyn.material);
+    free(s->dyn.node);
+    free(s->dyn.flat);
+    for (size_t i = 0; s->mat && i < s->mat_count; i++)
+        for (int c = 0; c < 3; c++)
+            free(s->mat[i].F[c]);
+    free(s->mat);
+    free(s->world_rest);
+    free(s->in_scene);
+    free(s->emit_pdf);
+    free(s->sky_cdf);
+    free(s->sky_p);
+    free(s);
+}
+
+bn_result bn_ref_scene_open(const bn_ref_scene_desc *d, bn_ref_scene **out, bn_error *err)
+{
+    if (!out)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_ref_scene_open: no output");
+    *out = NULL;
+    if (!d || !d->input)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_ref_scene_open: no input");
+    if (!(d->sky_scale >= 0) || !isfinite(d->sky_scale) || d->threads < 0)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_ref_scene_open: an option is out of range");
+    bn_ref_scene *s = calloc(1, sizeof *s);
+    if (!s)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    bn_bake_desc *bd = &s->bdesc;
+    bn_bake_desc_defaults(bd);
+    bd->input = d->input;
+    bd->data_dir = d->data_dir;
+    bd->allow_outside_uris = d->allow_outside_uris;
+    bd->threads = d->threads;
+    bd->log = bake_log_cb;
+    bd->user = (void *)d;
+    char bake_sky[256];
+    bn_result r = read_settings(d->input, bd, &s->bake_settings, bake_sky, sizeof bake_sky, err);
+    if (r != BN_OK) {
+        free(s);
+        return r;
+    }
+    if (d->sky) {
+        snprintf(s->sky_path, sizeof s->sky_path, "%s", d->sky);
+        bd->sky = s->sky_path;
+    }
+    if (d->sky_scale > 0)
+        bd->sky_scale = d->sky_scale;
+    s->threads = bake_thread_count(d->threads);
+    s->ctx.desc = bd;
+    s->ctx.stats = &s->bstats;
+    s->ctx.threads = s->threads;
+    if ((r = bake_load(&s->ctx, err)) != BN_OK)
+        goto fail;
+    bake_scene *sc = &s->ctx.scene;
+    s->ctx.vpl_clamp = bd->vpl_clamp > 0 ? bd->vpl_clamp : 0.01 * (sc->diagonal > 0 ? sc->diagonal : 1.0);
+    if ((r = bake_vpl(&s->ctx, err)) != BN_OK)
+        goto fail;
+    if ((r = bake_radiance_prepare(&s->ctx, bd->visibility, bd->vpl_threshold, &s->rad, err)) != BN_OK)
+        goto fail;
+    /* rest pose and the dynamic meshes */
+    const bn_gltf_view *v = s->ctx.view;
+    size_t nn = v->node_count;
+    s->world_rest = bn_calloc_array(nn ? nn * 16 : 1, sizeof(double));
+    s->in_scene = bn_calloc_array(nn ? nn : 1, 1);
+    if (!s->world_rest || !s->in_scene) {
+        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        goto fail;
+    }
+    int scene = v->default_scene >= 0 ? v->default_scene : (v->scene_count ? 0 : -1);
+    if (scene >= 0)
+        for (size_t k = 0; k < v->scenes[scene].node_count; k++)
+            walk(s, v->scenes[scene].nodes[k], bn_mat4_identityd(), 0);
+    size_t cap = 0;
+    for (size_t i = 0; i < nn && r == BN_OK; i++) {
+        if (!s->in_scene[i] || !s->ctx.node_is_dynamic[i])
+            continue;
+        const bn_gltf_node *n = &v->nodes[i];
+        if (n->mesh < 0 || (size_t)n->mesh >= v->mesh_count)
+            continue;
+        const bn_gltf_mesh *mesh = &v->meshes[n->mesh];
+        for (size_t p = 0; p < mesh->primitive_count && r == BN_OK; p++)
+            r = add_dynamic_primitive(s, &cap, &mesh->primitives[p], (int)i, err);
+    }
+    if (r != BN_OK)
+        goto fail;
+    if ((r = build_materials(s, d, err)) != BN_OK || (r = build_emitters(s, err)) != BN_OK ||
+        (r = build_sky(s, err)) != BN_OK)
+        goto fail;
+    if (!d->sky && bake_sky[0])
+        ref_log(d, "warning: the bake used the sky %s but none was given: rays that leave the level see black",
+                bake_sky);
+    /* metal materials: those the dynamic triangles use */
+    s->metal_materials = s->spectral_metals = 0;
+    for (size_t mi = 0; mi < s->mat_count; mi++) {
+        int used = 0;
+        for (size_t t = 0; t < s->dyn.tri_count && !used; t++)
+            used = s->dyn.material[t] == (int32_t)mi;
+        s->metal_materials += used && s->mat[mi].kind == REF_METAL;
+        s->spectral_metals += used && s->mat[mi].spectral;
+    }
+    bd->log = NULL; /* the caller's desc is not kept */
+    bd->user = NULL;
+    *out = s;
+    return BN_OK;
+fail:
+    bn_ref_scene_close(s);
+    return r;
+}
+
+void bn_ref_scene_get_info(const bn_ref_scene *s, bn_ref_scene_info *info)
+{
+    memset(info, 0, sizeof *info);
+    if (!s)
+        return;
+    info->static_triangles = s->ctx.scene.tri_count;
+    info->dynamic_triangles = s->dyn.tri_count;
+    int meshes = 0;
+    for (size_t i = 0; i < s->ctx.view->node_count; i++)
+        meshes += s->in_scene[i] && s->ctx.node_is_dynamic[i] && s->ctx.view->nodes[i].mesh >= 0;
+    info->dynamic_meshes = meshes;
+    info->metal_materials = s->metal_materials;
+    info->spectral_metals = s->spectral_metals;
+    info->vpls = s->ctx.vpls_all.count;
+    info->has_sky = s->ctx.scene.has_sky;
+    info->bake_settings = s->bake_settings;
+    info->seed = s->bdesc.seed;
+}
+
+int bn_ref_scene_first_metal_node(const bn_ref_scene *s)
+{
+    int best = -1;
+    for (size_t t = 0; s && t < s->dyn.tri_count; t++)
+        if (s->mat[s->dyn.material[t]].kind == REF_METAL && (best < 0 || s->dyn.node[t] < best))
+            best = s->dyn.node[t];
+    return best;
+}
+
+/* ---- a frame ---- */
+
+static void frame_free(ref_frame *f)
+{
+    if (f->rtc_scene)
+        rtcReleaseScene((RTCScene)f->rtc_scene);
+    free(f->position);
+    free(f->normal);
+    memset(f, 0, sizeof *f);
+}
+
+/* Place the dynamic triangles and build the Embree scene (geometry 0: the
+ * static triangles, 1: the dynamic ones). */
+static bn_result frame_build(const bn_ref_scene *s, const bn_ref_frame_desc *d, ref_frame *f, bn_error *err)
+{
+    memset(f, 0, sizeof *f);
+    const bake_scene *sc = &s->ctx.scene;
+    size_t nt = s->dyn.tri_count, nn = s->ctx.view->node_count;
+    f->position = bn_calloc_array(nt ? nt * 9 : 1, sizeof(float));
+    f->normal = bn_calloc_array(nt ? nt * 9 : 1, sizeof(float));
+    double *world = bn_calloc_array(nn ? nn * 16 : 1, sizeof(double));
+    char *have = bn_calloc_array(nn ? nn : 1, 1);
+    if (!f->position || !f->normal || !world || !have) {
+        free(world);
+        free(have);
+        frame_free(f);
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    double extent = sc->diagonal > 0 && isfinite(sc->diagonal) ? sc->diagonal : 0.0, maxc = 0.0;
+    for (size_t t = 0; t < nt; t++) {
+        int node = s->dyn.node[t];
+        double *m = world + (size_t)node * 16;
+        if (!have[node]) {
+            have[node] = 1;
+            int ok = d->node_world && d->node_world(d->node_user, node, m);
+            for (int k = 0; k < 16 && ok; k++)
+                ok = isfinite(m[k]);
+            if (!ok)
+                memcpy(m, s->world_rest + (size_t)node * 16, 16 * sizeof(double));
+        }
+        bn_mat4d M, IM;
+        for (int c = 0; c < 4; c++)
+            for (int r = 0; r < 4; r++)
+                M.m[c][r] = m[c * 4 + r];
+        if (!bn_mat4_inverse_d(M, &IM))
+            IM = bn_mat4_identityd();
+        const float *P = s->dyn.position + 9 * t, *N = s->dyn.normal + 9 * t;
+        float *WP = f->position + 9 * t, *WN = f->normal + 9 * t;
+        for (int j = 0; j < 3; j++) {
+            bn_vec3d w = bn_mat4_pointd(M, bn_v3d(P[3 * j], P[3 * j + 1], P[3 * j + 2]));
+            WP[3 * j] = (float)w.x, WP[3 * j + 1] = (float)w.y, WP[3 * j + 2] = (float)w.z;
+            maxc = fmax(maxc, fmax(fabs(w.x), fmax(fabs(w.y), fabs(w.z))));
+            const float *q = N + 3 * j;
+            /* (M^-1)^T n */
+            bn_vec3d nv = bn_v3d(IM.m[0][0] * q[0] + IM.m[0][1] * q[1] + IM.m[0][2] * q[2],
+                                 IM.m[1][0] * q[0] + IM.m[1][1] * q[1] + IM.m[1][2] * q[2],
+                                 IM.m[2][0] * q[0] + IM.m[2][1] * q[1] + IM.m[2][2] * q[2]);
+            double l = bn_len3d(nv);
+            if (!(l > 0) || !isfinite(l) || s->dyn.flat[t])
+                nv = bn_v3d(0, 0, 0);
+            else
+                nv = bn_scale3d(nv, 1.0 / l);
+            WN[3 * j] = (float)nv.x, WN[3 * j + 1] = (float)nv.y, WN[3 * j + 2] = (float)nv.z;
+        }
+    }
+    free(world);
+    free(have);
+    for (size_t q = 0; q < nt * 9; q++)
+        if (!isfinite(f->position[q])) {
+            frame_free(f);
+            return bn_error_set(err, BN_ERR_INVALID, "a dynamic node's transform makes a vertex non-finite");
+        }
+    for (int k = 0; k < 3; k++)
+        maxc = fmax(maxc, fmax(fabs(sc->bounds_min[k]), fabs(sc->bounds_max[k])));
+    /* the baker's offset: 32 float ulps of the coordinates' size (bake_radiance.c) */
+    f->eps_scene = 32.0 * FLT_EPSILON * (extent + maxc);
+    RTCDevice dev = (RTCDevice)sc->rtc_device;
+    RTCScene scene = rtcNewScene(dev);
+    if (!scene) {
+        frame_free(f);
+        return bn_error_set(err, BN_ERR_INTERNAL, "Embree: cannot create a scene");
+    }
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+    const float *srcs[2] = {sc->position, f->position};
+    size_t counts[2] = {sc->tri_count, nt};
+    for (int g = 0; g < 2; g++) {
+        RTCGeometry geo = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+        size_t cnt = counts[g] ? counts[g] : 0;
+        float *vb = rtcSetNewGeometryBuffer(geo, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                            cnt * 3 + 1);
+        unsigned *ib = rtcSetNewGeometryBuffer(geo, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                               cnt ? cnt : 1);
+        if (!vb || !ib) {
+            rtcReleaseGeometry(geo);
+            rtcReleaseScene(scene);
+            frame_free(f);
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "Embree: out of memory");
+        }
+        if (cnt) {
+            memcpy(vb, srcs[g], cnt * 9 * sizeof(float));
+            for (size_t i = 0; i < cnt * 3; i++)
+                ib[i] = (unsigned)i;
+        } else {
+            /* an empty geometry: one degenerate triangle Embree never reports */
+            memset(vb, 0, 3 * sizeof(float));
+            ib[0] = ib[1] = ib[2] = 0;
+        }
+        rtcCommitGeometry(geo);
+        unsigned id = rtcAttachGeometry(scene, geo);
+        rtcReleaseGeometry(geo);
+        if (id != (unsigned)g) {
+            rtcReleaseScene(scene);
+            frame_free(f);
+            return bn_error_set(err, BN_ERR_INTERNAL, "Embree: unexpected geometry id %u", id);
+        }
+    }
+    rtcCommitScene(scene);
+    f->rtc_scene = scene;
+    return BN_OK;
+}
+
+void bn_ref_image_free(bn_ref_image *im)
+{
+    if (!im)
+        return;
+    free(im->rgba);
+    free(im->object);
+    free(im->metal);
+    memset(im, 0, sizeof *im);
+}
+
+bn_result bn_ref_render(bn_ref_scene *s, const bn_ref_frame_desc *d, bn_ref_image *out, bn_ref_stats *st,
+                        bn_error *err)
+{
+    bn_ref_stats local;
+    if (!st)
+        st = &local;
+    memset(st, 0, sizeof *st);
+    if (!out)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_ref_render: no output");
+    memset(out, 0, sizeof *out);
+    if (!s || !d || !d->ray)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_ref_render: a scene, a desc and a ray function are required");
+    if (d->width < 1 || d->height < 1 || d->width > 16384 || d->height > 16384 || d->spp < 1 || d->spp > (1 << 24) ||
+        d->max_depth < 0 || d->max_depth > 1024 || !(d->znear >= 0) || !isfinite(d->znear))
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_ref_render: an option is out of range");
+    size_t npx;
+    if (!bn_size_mul((size_t)d->width, (size_t)d->height, &npx))
+        return bn_error_set(err, BN_ERR_OVERFLOW, "bn_ref_render: the frame is too large");
+    double t0 = bn_time_now();
+    ref_job j;
+    memset(&j, 0, sizeof j);
+    j.s = s;
+    j.d = d;
+    bn_result r = frame_build(s, d, &j.fr, err);
+    if (r != BN_OK)
+        return r;
+    out->width = d->width;
+    out->height = d->height;
+    out->rgba = bn_calloc_array(npx, 4 * sizeof(float));
+    out->object = bn_calloc_array(npx, sizeof(int32_t));
+    out->metal = bn_calloc_array(npx, 1);
+    int nth = s->threads > 0 ? s->threads : 1;
+    j.rays = bn_calloc_array((size_t)nth, sizeof(double));
+    j.evals = bn_calloc_array((size_t)nth, sizeof(double));
+    j.bad = bn_calloc_array((size_t)nth, sizeof(double));
+    if (!out->rgba || !out->object || !out->metal || !j.rays || !j.evals || !j.bad) {
+        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory for a %dx%d frame", d->width, d->height);
+        goto done;
+    }
+    j.rgba = out->rgba;
+    j.object = out->object;
+    j.metal = out->metal;
+    atomic_init(&j.rows_done, 0);
+    r = bake_parallel_for(nth, (size_t)d->height, ref_trace_row, &j);
+    if (r != BN_OK) {
+        bn_error_set(err, r, "interrupted");
+        goto done;
+    }
+    for (int t = 0; t < nth; t++) {
+        st->rays += j.rays[t];
+        st->radiance_evals += j.evals[t];
+        st->bad_samples += j.bad[t];
+    }
+    for (size_t p = 0; p < npx; p++)
+        st->metal_pixels += out->metal[p];
+    if (d->progress)
+        d->progress(d->progress_user, d->height, d->height);
+done:
+    free(j.rays);
+    free(j.evals);
+    free(j.bad);
+    frame_free(&j.fr);
+    if (r != BN_OK)
+        bn_ref_image_free(out);
+    st->seconds = bn_time_now() - t0;
+    return r;
+}

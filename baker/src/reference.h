@@ -1,0 +1,91 @@
+/* reference.h: the reference renderer's internal data (bn_reference.h is the
+ * API). reference.c opens a scene (the baker's stages load + vpl and its
+ * radiance evaluator, the dynamic meshes, the metals, the light tables) and
+ * builds a frame's Embree scene; reference_trace.c is the path tracer. */
+#ifndef REFERENCE_H
+#define REFERENCE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "bake.h"
+#include "bn/bn_bake.h"
+#include "bn/bn_fresnel_fit.h"
+#include "bn/bn_reference.h"
+
+/* How a dynamic material scatters. */
+typedef enum ref_kind { REF_DIFFUSE = 0, REF_METAL = 1 } ref_kind;
+
+typedef enum ref_fresnel { REF_F_TABLE = 0, REF_F_ONE, REF_F_SCHLICK } ref_fresnel;
+
+typedef struct ref_material {
+    ref_kind kind;
+    ref_fresnel fresnel;
+    int spectral;            /* the table is the spectral truth of a measured metal */
+    int samples;             /* REF_F_TABLE: F[c][i] at mu = i / (samples - 1) */
+    double *F[3];
+    double f0[3];            /* REF_F_SCHLICK */
+} ref_material;
+
+/* The dynamic meshes as a triangle soup in their nodes' local frames. */
+typedef struct ref_dynamic {
+    size_t tri_count;
+    float *position;         /* tri_count x 9, local */
+    float *normal;           /* tri_count x 9, local (0: none, flat normals) */
+    float *uv;               /* tri_count x 6 (TEXCOORD_0) */
+    int32_t *material;       /* tri_count: bake material index (scene.materials) */
+    int32_t *node;           /* tri_count: the glTF node */
+    int has_normals;         /* per triangle flag array below */
+    uint8_t *flat;           /* tri_count: 1 when the primitive had no normals */
+} ref_dynamic;
+
+/* One frame's world-space dynamic triangles and the Embree scene of static + dynamic. */
+typedef struct ref_frame {
+    float *position, *normal; /* tri_count x 9, world */
+    void *rtc_scene;
+    double eps_scene;        /* ray offset scale of the frame's geometry */
+} ref_frame;
+
+struct bn_ref_scene {
+    bn_bake_desc bdesc;
+    bn_bake_stats bstats;
+    bake_ctx ctx;
+    bake_radiance *rad;
+    int threads;
+    int bake_settings;
+    ref_dynamic dyn;
+    ref_material *mat;       /* per bake material (scene.materials) */
+    size_t mat_count;
+    int metal_materials, spectral_metals;
+    double *world_rest;      /* node_count x 16, the rest pose (column-major) */
+    char *in_scene;          /* node_count */
+    /* emitters: p_t of every static triangle (0: not an emitter) and its area */
+    double *emit_pdf;
+    /* sky sampling: an equal-area table (phi x y) of luminance, mixed with uniform */
+    int sky_w, sky_h;
+    double *sky_cdf;         /* sky_w * sky_h, normalized */
+    double *sky_p;           /* the cell probabilities */
+    int sky_table;           /* 0: uniform only */
+    char sky_path[4096];
+};
+
+/* Frame job shared by the workers (reference_trace.c). */
+typedef struct ref_job {
+    const bn_ref_scene *s;
+    const bn_ref_frame_desc *d;
+    ref_frame fr;
+    float *rgba;
+    int32_t *object;
+    uint8_t *metal;
+    double *rays, *evals, *bad; /* per thread */
+    _Atomic int rows_done;
+} ref_job;
+
+/* Trace one row (bake_parallel_for task). */
+void ref_trace_row(void *user, size_t row, int thread);
+
+/* Sky: the table's pdf of direction w (unit), and a sample. */
+double ref_sky_pdf(const bn_ref_scene *s, const double w[3]);
+void ref_sky_sample(const bn_ref_scene *s, double u0, double u1, double u2, double w[3], double *pdf);
+
+#endif
