@@ -94,3 +94,5 @@ add_test(NAME cli_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_render.sh $<TAR
 set_tests_properties(cli_render PROPERTIES LABELS "cli;render;gpu" TIMEOUT 600 FIXTURES_REQUIRED golden_sample
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 bn_add_test(unit_glossy LABELS unit)
+bn_add_test(test_parity_glossy_gpu LABELS "gpu;parity" LIBS bn_runtime_internal)
+set_tests_properties(test_parity_glossy_gpu PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
