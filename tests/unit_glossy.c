@@ -567,6 +567,12 @@ static void check_helpers(void)
                 float near = bn_glossy_solid_anglef(dw, d, d * 1e-6f, 1.0f, BN_GLOSSY_DISC, NULL);
                 CHECK(near <= 2.0f * BN_PIf && near > 0.99f * 2.0f * BN_PIf);
                 CHECK(bn_glossy_solid_anglef(dw, d, d * 1e-6f, 1.0f, BN_GLOSSY_FAR_FIELD, NULL) == 2.0f * BN_PIf);
+                /* r* underflowing against d ((d / r*)^2 overflows): the limits, finite */
+                /* (2 pi y / (s (s + 1)) at the held y: within 2 ulp of 2 pi) */
+                CHECK(fabsf(bn_glossy_solid_anglef(dw, d, 1e-30f, 1.0f, BN_GLOSSY_DISC, NULL) - 2.0f * BN_PIf) <= 1e-6f);
+                CHECK(fabsf(bn_glossy_solid_anglef(dw, d, 1e-30f, 1.0f, BN_GLOSSY_AUTO, NULL) - 2.0f * BN_PIf) <= 1e-6f);
+                CHECK(bn_glossy_solid_anglef(dw, d, 1e-30f, 1.0f, BN_GLOSSY_FAR_FIELD, NULL) == 2.0f * BN_PIf);
+                CHECK(bn_glossy_solid_anglef(dw, d, 1e-30f, 0.0f, BN_GLOSSY_AUTO, NULL) == 0.0f);
                 /* seen edge-on, the disc vanishes */
                 CHECK(bn_glossy_solid_anglef(dw, d, 0.01f, 0.0f, BN_GLOSSY_DISC, NULL) == 0.0f);
                 CHECK(bn_glossy_solid_anglef(dw, d, 0.01f, -0.5f, BN_GLOSSY_AUTO, NULL) == 0.0f);

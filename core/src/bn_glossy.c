@@ -42,6 +42,10 @@ float bn_glossy_solid_anglef(float dw, float d, float rs, float cos_o, int mode,
     if (mode == BN_GLOSSY_UNLOCALIZED)
         return dw;
     float q = d / rs, q2 = q * q;
+    /* r* -> 0 (x at the texel's point; the cluster sum skips that texel, but
+     * this function takes any r* > 0): q^2 overflows, and inf * 0 or
+     * inf / inf would be NaN; FLT_MAX keeps every form at its limit */
+    q2 = q2 < FLT_MAX ? q2 : FLT_MAX;
     if (mode == BN_GLOSSY_FAR_FIELD) {
         float w = dw * q2;
         return w < TWO_PIf ? w : TWO_PIf;
@@ -52,6 +56,7 @@ float bn_glossy_solid_anglef(float dw, float d, float rs, float cos_o, int mode,
     float e = TWO_PIf - dw;
     float T = dw * (2.0f * TWO_PIf - dw) / (e * e);
     float y = T * q2 * c;
+    y = y < 1e30f ? y : 1e30f; /* beyond, the disc's 2 pi y / (s (s + 1)) is 2 pi in float */
     const float k2 = (float)(BN_GLOSSY_DISC_K * BN_GLOSSY_DISC_K);
     if (mode == BN_GLOSSY_DISC || y * k2 > 1.0f) {
         if (disc)

@@ -72,6 +72,9 @@ extern "C" {
     X(PFNGLNAMEDBUFFERSUBDATAPROC, NamedBufferSubData)                              \
     X(PFNGLMAPBUFFERRANGEPROC, MapBufferRange)                                      \
     X(PFNGLUNMAPBUFFERPROC, UnmapBuffer)                                            \
+    X(PFNGLGETNAMEDBUFFERSUBDATAPROC, GetNamedBufferSubData)                        \
+    X(PFNGLCLEARNAMEDBUFFERDATAPROC, ClearNamedBufferData)                          \
+    X(PFNGLMEMORYBARRIERPROC, MemoryBarrier)                                        \
     /* vertex arrays, draws */                                                      \
     X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                                    \
     X(PFNGLCREATEVERTEXARRAYSPROC, CreateVertexArrays)                              \
@@ -113,6 +116,7 @@ extern "C" {
     X(PFNGLGENERATEMIPMAPPROC, GenerateMipmap)                                      \
     X(PFNGLGENERATETEXTUREMIPMAPPROC, GenerateTextureMipmap)                        \
     X(PFNGLGETTEXTUREIMAGEPROC, GetTextureImage)                                    \
+    X(PFNGLTEXTUREVIEWPROC, TextureView)                                            \
     X(PFNGLCREATESAMPLERSPROC, CreateSamplers)                                      \
     X(PFNGLDELETESAMPLERSPROC, DeleteSamplers)                                      \
     X(PFNGLBINDSAMPLERPROC, BindSampler)                                            \

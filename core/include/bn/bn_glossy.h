@@ -210,7 +210,8 @@ bn_vec3f bn_glossy_texel_dirf(int face, int i, int j, int n);
 /* The localized solid angle of a texel of solid angle dw at distance d from o,
  * r* from x, with cos_o = u.w (d, rs > 0; mode BN_GLOSSY_AUTO, FAR_FIELD or
  * DISC; UNLOCALIZED gives dw). *disc (may be NULL) gets 1 where the disc form
- * was used. */
+ * was used. Finite for any r* > 0: as r* -> 0, (d / r*)^2 is held at FLT_MAX
+ * (the far field then gives 2 pi, the disc 2 pi, or 0 seen edge-on). */
 float bn_glossy_solid_anglef(float dw, float d, float rs, float cos_o, int mode, int *disc);
 /* The material's Fresnel per channel at mu (bn_fresnel_model_eval_f; an
  * invalid model gives 1). GLSL: glossy_fresnel(glossy_fresnel_model, sampler1D lut, mu). */
