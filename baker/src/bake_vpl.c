@@ -853,8 +853,7 @@ bn_result bake_vpl(bake_ctx *c, bn_error *err)
     c->vpls_all = all;
     if (c->stats) {
         c->stats->vpls_baked = raw_count;
-        /* the clustered set goes into the output only where the analysis asked for it */
-        c->stats->vpls_written = c->need_vpl_output ? c->vpls_out.count : 0;
+        c->stats->vpls_written = c->vpls_out.count;
         c->stats->stage[BN_STAGE_VPL].rays += rays;
     }
     return BN_OK;

@@ -156,6 +156,8 @@ bn_result bake_write(bake_ctx *c, bn_error *err)
     /* VPL accessors */
     bn_gltf_new_accessor acc[3];
     size_t nacc = 0;
+    if (c->stats && !c->need_vpl_output)
+        c->stats->vpls_written = 0; /* the clustered set stays out of the output */
     if (c->need_vpl_output && c->vpls_out.count > 0) {
         const char *an[3] = {"BURNISH_metals VPL position", "BURNISH_metals VPL normal", "BURNISH_metals VPL flux"};
         const float *data[3] = {c->vpls_out.position, c->vpls_out.normal, c->vpls_out.flux};
