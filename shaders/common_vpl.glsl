@@ -80,6 +80,10 @@ const int VPL_FRESNEL_F82TINT = 3;   // f82tint(f0, tint = fa)
 const int VPL_FRESNEL_RATIONAL = 4;  // rational(f0, t = fa, a = fb)
 const int VPL_FRESNEL_CONDUCTOR = 5; // conductor(n = f0, k = fa)
 
+// Lobes the VPLs light (bn_vpl.h BN_VPL_LOBES_*).
+const int VPL_LOBES_ALL = 0;
+const int VPL_LOBES_DIFFUSE = 1; // (1 - m) (1 - F_d) base / pi only (a dynamic metal: its probe has the rest)
+
 struct vpl_material {
     vec3 base_color; // linear baseColor
     float metallic;  // m, clamped to [0, 1]
@@ -88,6 +92,7 @@ struct vpl_material {
     vec3 f0;
     vec3 fa;
     vec3 fb;
+    int lobes;       // VPL_LOBES_*
 };
 
 struct vpl_set {
@@ -167,6 +172,11 @@ vec3 vpl_brdf(vpl_material m, vec3 n, vec3 v, vec3 l)
     float nov = dot(n, v), nol = dot(n, l), noh = dot(n, h), voh = dot(v, h);
     float alpha = ggx_alpha(m.roughness);
     vec3 base = vec3(vpl__sat01(m.base_color.x), vpl__sat01(m.base_color.y), vpl__sat01(m.base_color.z));
+    if (m.lobes == VPL_LOBES_DIFFUSE) { // shading_brdf's diffuse term alone
+        float fd = fresnel_schlick(SHADING_DIELECTRIC_F0, voh);
+        float kd = (1.0 - fd) * (1.0 / SHADING_PI), im = 1.0 - vpl__sat01(m.metallic);
+        return vec3(im * (kd * base.x), im * (kd * base.y), im * (kd * base.z));
+    }
     vec3 fm = vec3(vpl__fresnel_metal(m, 0, voh), vpl__fresnel_metal(m, 1, voh), vpl__fresnel_metal(m, 2, voh));
     return shading_brdf(base, vpl__sat01(m.metallic), fm, alpha, nov, nol, noh, voh);
 }

@@ -16,7 +16,8 @@
  * three RGBA32F targets. The C twin evaluates the same inputs.
  *
  * Operations (u_op): 0 vpl_shade (every mode), 1 vpl_contrib of VPL
- * (pixel mod count), 2 vpl_visible towards that VPL, 3 the hash.
+ * (pixel mod count), 2 vpl_visible towards that VPL, 3 the hash; u_lobes
+ * sets every material's lobes (BN_VPL_LOBES_ALL, or DIFFUSE in two draws).
  *
  * Agreement:
  *   - hash: bit for bit (the 32 bits in two exact 16-bit halves, and
@@ -110,6 +111,7 @@ static const char *const FRAG =
     "uniform float u_far;\n"
     "uniform int u_lin_min, u_lin_max, u_secant, u_op, u_mode;\n"
     "uniform float u_tau;\n"
+    "uniform int u_lobes;\n"
     "layout(location = 0) out vec4 o_0;\n"
     "layout(location = 1) out vec4 o_1;\n"
     "layout(location = 2) out vec4 o_2;\n"
@@ -119,6 +121,7 @@ static const char *const FRAG =
     "    int idx = p.y * " STR(GRID_W) " + p.x;\n"
     "    vec4 a = texelFetch(u_in0, p, 0), b = texelFetch(u_in1, p, 0), c = texelFetch(u_in2, p, 0);\n"
     "    vpl_material m = u_mat[clamp(int(b.w), 0, 6)];\n"
+    "    m.lobes = u_lobes;\n"
     "    vpl_probe probe = vpl_probe(u_o, u_far, u_lin_min, u_lin_max, u_secant);\n"
     "    o_0 = vec4(0.0); o_1 = vec4(0.0); o_2 = vec4(0.0);\n"
     "    if (u_op == 0) {\n"
@@ -379,6 +382,7 @@ typedef struct draw {
     int op, mode, filter, lin_min, lin_max, secant, count;
     float tau;
     const char *label;
+    int lobes; /* BN_VPL_LOBES_* of every material */
 } draw;
 
 typedef struct gpu_out {
@@ -402,6 +406,7 @@ static void run_draw(bn_rt_context *ctx, GLuint prog, GLuint fbo, const draw *dw
     gl->Uniform1i(gl->GetUniformLocation(prog, "u_op"), dw->op);
     gl->Uniform1i(gl->GetUniformLocation(prog, "u_mode"), dw->mode);
     gl->Uniform1f(gl->GetUniformLocation(prog, "u_tau"), dw->tau);
+    gl->Uniform1i(gl->GetUniformLocation(prog, "u_lobes"), dw->lobes);
     gl->UseProgram(0);
     float *dst[3] = {out->o0, out->o1, out->o2};
     gpu_test_draw_read(ctx, prog, fbo, GRID_W, GRID_H, 0, dst[0]);
@@ -426,7 +431,9 @@ static c_out c_eval(const draw *dw, const bn_reflect_sampler *dist, int idx, bn_
     c_out r;
     memset(&r, 0, sizeof r);
     bn_vpl_probe probe = {bn_v3d_to_f(PROBE), FAR, dw->lin_min, dw->lin_max, dw->secant};
-    const bn_vpl_material *m = &MATS[mi < 0 ? 0 : (mi > NMAT - 1 ? NMAT - 1 : mi)];
+    bn_vpl_material mat_lobes = MATS[mi < 0 ? 0 : (mi > NMAT - 1 ? NMAT - 1 : mi)];
+    mat_lobes.lobes = dw->lobes;
+    const bn_vpl_material *m = &mat_lobes;
     if (dw->op == 0) {
         bn_vpl_set set = {vpos, vnrm, vflux, dw->count < NVPL ? dw->count : NVPL, CLAMP_DIST};
         bn_vpl_resultf s = bn_vpl_shadef(&set, dist, &probe, m, x, n, v, dw->mode, dw->tau, (uint32_t)idx);
@@ -624,19 +631,21 @@ int main(void)
         gl->BindTextureUnit((GLuint)i, in[i]);
 
     static const draw draws[] = {
-        {3, 0, 1, 10, 30, 4, NVPL, 0.0f, "hash"},
-        {1, 0, 1, 10, 30, 4, NVPL, 0.0f, "contrib"},
-        {2, 0, 1, 10, 30, 4, NVPL, 0.0f, "visible bilinear 10-30/4"},
-        {2, 0, 0, 10, 30, 1, NVPL, 0.0f, "visible nearest 10-30/1"},
-        {0, BN_VPL_UNSHADOWED, 1, 10, 30, 4, NVPL, 0.0f, "shade unshadowed"},
-        {0, BN_VPL_FULL, 1, 10, 30, 4, NVPL, 0.0f, "shade full"},
-        {0, BN_VPL_WARD, 1, 10, 30, 4, NVPL, 0.01f, "shade ward 0.01"},
-        {0, BN_VPL_WARD, 1, 10, 30, 4, NVPL, 0.1f, "shade ward 0.1"},
-        {0, BN_VPL_ROULETTE, 1, 10, 30, 4, NVPL, 0.01f, "shade roulette 0.01"},
-        {0, BN_VPL_ROULETTE, 1, 10, 30, 4, NVPL, 0.1f, "shade roulette 0.1"},
-        {0, BN_VPL_FULL, 0, 10, 30, 1, NVPL, 0.0f, "shade full nearest 10-30/1"},
-        {0, BN_VPL_WARD, 1, 10, 30, 4, 200, 0.05f, "shade ward 0.05, count 200"},
-        {0, BN_VPL_WARD, 1, 10, 30, 4, 100000, 0.05f, "shade ward 0.05, count > buffer"},
+        {3, 0, 1, 10, 30, 4, NVPL, 0.0f, "hash", BN_VPL_LOBES_ALL},
+        {1, 0, 1, 10, 30, 4, NVPL, 0.0f, "contrib", BN_VPL_LOBES_ALL},
+        {2, 0, 1, 10, 30, 4, NVPL, 0.0f, "visible bilinear 10-30/4", BN_VPL_LOBES_ALL},
+        {2, 0, 0, 10, 30, 1, NVPL, 0.0f, "visible nearest 10-30/1", BN_VPL_LOBES_ALL},
+        {0, BN_VPL_UNSHADOWED, 1, 10, 30, 4, NVPL, 0.0f, "shade unshadowed", BN_VPL_LOBES_ALL},
+        {0, BN_VPL_FULL, 1, 10, 30, 4, NVPL, 0.0f, "shade full", BN_VPL_LOBES_ALL},
+        {0, BN_VPL_WARD, 1, 10, 30, 4, NVPL, 0.01f, "shade ward 0.01", BN_VPL_LOBES_ALL},
+        {0, BN_VPL_WARD, 1, 10, 30, 4, NVPL, 0.1f, "shade ward 0.1", BN_VPL_LOBES_ALL},
+        {0, BN_VPL_ROULETTE, 1, 10, 30, 4, NVPL, 0.01f, "shade roulette 0.01", BN_VPL_LOBES_ALL},
+        {0, BN_VPL_ROULETTE, 1, 10, 30, 4, NVPL, 0.1f, "shade roulette 0.1", BN_VPL_LOBES_ALL},
+        {0, BN_VPL_FULL, 0, 10, 30, 1, NVPL, 0.0f, "shade full nearest 10-30/1", BN_VPL_LOBES_ALL},
+        {0, BN_VPL_WARD, 1, 10, 30, 4, 200, 0.05f, "shade ward 0.05, count 200", BN_VPL_LOBES_ALL},
+        {0, BN_VPL_WARD, 1, 10, 30, 4, 100000, 0.05f, "shade ward 0.05, count > buffer", BN_VPL_LOBES_ALL},
+        {1, 0, 1, 10, 30, 4, NVPL, 0.0f, "contrib, diffuse lobe", BN_VPL_LOBES_DIFFUSE},
+        {0, BN_VPL_WARD, 1, 10, 30, 4, NVPL, 0.1f, "shade ward 0.1, diffuse lobe", BN_VPL_LOBES_DIFFUSE},
     };
     enum { NDRAW = sizeof draws / sizeof draws[0] };
     gpu_out *g = malloc(sizeof *g);

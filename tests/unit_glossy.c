@@ -627,6 +627,22 @@ static void check_helpers(void)
         CHECK_MSG(bn_glossy_cluster_facef(rr[k]) == rm[k], "roughness %g: face %d, expected %d", rr[k],
                   bn_glossy_cluster_facef(rr[k]), rm[k]);
     CHECK(bn_glossy_cluster_facef(NAN) == 16);
+    /* the path rule: mirror below 0.2, prefiltered (with a chain) up to the
+     * clusters' first roughness sqrt(2.44 / 16) = 0.3905 */
+    CHECK(bn_glossy_choose_path(0.05f, 1) == BN_GLOSSY_PATH_MIRROR);
+    CHECK(bn_glossy_choose_path(0.19f, 1) == BN_GLOSSY_PATH_MIRROR);
+    CHECK(bn_glossy_choose_path(0.2f, 1) == BN_GLOSSY_PATH_PREFILTERED);
+    CHECK(bn_glossy_choose_path(0.2f, 0) == BN_GLOSSY_PATH_MIRROR);
+    CHECK(bn_glossy_choose_path(0.39f, 1) == BN_GLOSSY_PATH_PREFILTERED);
+    CHECK(bn_glossy_choose_path(0.391f, 0) == BN_GLOSSY_PATH_CLUSTERS);
+    CHECK(bn_glossy_choose_path(1.0f, 1) == BN_GLOSSY_PATH_CLUSTERS);
+    CHECK(bn_glossy_choose_path(NAN, 1) == BN_GLOSSY_PATH_MIRROR);
+    CHECK(bn_glossy_choose_path(7.0f, 0) == BN_GLOSSY_PATH_CLUSTERS);
+    for (int k = 0; k <= 100; k++) { /* clusters exactly where the level rule's face is not capped */
+        float r = 0.01f * (float)k;
+        int capped = (float)BN_GLOSSY_LEVEL_C / bn_ggx_alphaf(r) > (float)BN_GLOSSY_MAX_FACE;
+        CHECK((bn_glossy_choose_path(r, 1) == BN_GLOSSY_PATH_CLUSTERS) == !capped);
+    }
     CHECK(bn_glossy_cluster_lod(128, 8, 16) == 3);
     CHECK(bn_glossy_cluster_lod(128, 8, 2) == 6);
     CHECK(bn_glossy_cluster_lod(128, 5, 2) == 4); /* an incomplete chain: its last level */

@@ -464,6 +464,37 @@ static void check_anchor(void)
     /* measured 1.07e-6 (float rounding of the Fresnel and GGX products); 1.6e-6 */
     CHECK_MSG(err_f < 1.6e-6, "float contribution off the closed form: %.3g", err_f);
 
+    /* BN_VPL_LOBES_DIFFUSE: the diffuse lobe alone, (1 - m)(1 - F_d(v.h)) base / pi
+     * (same anchor, v.h = 1: 0.96); with every lobe the sum is larger by the
+     * specular lobes (> 0) */
+    double err_ld = 0, err_lf = 0;
+    for (int mi = 0; mi < NMAT; mi++) {
+        bn_vpl_material m = MATS[mi];
+        m.lobes = BN_VPL_LOBES_DIFFUSE;
+        double h = 0.7, g = 1.0 / (h * h);
+        bn_vec3d x = {0.1, -0.2, 0.3}, n = {0, 1, 0}, y = {0.1, -0.2 + h, 0.3}, ny = {0, -1, 0}, phi = {0.5, 0.7, 0.9};
+        bn_vec3d cd = bn_vpl_contrib(&m, CLAMP_DIST, x, n, n, y, ny, phi);
+        bn_vec3f cf = bn_vpl_contribf(&m, CLAMP_DIST, bn_v3d_to_f(x), bn_v3d_to_f(n), bn_v3d_to_f(n), bn_v3d_to_f(y),
+                                      bn_v3d_to_f(ny), bn_v3d_to_f(phi));
+        bn_vec3f ca = bn_vpl_contribf(&MATS[mi], CLAMP_DIST, bn_v3d_to_f(x), bn_v3d_to_f(n), bn_v3d_to_f(n),
+                                      bn_v3d_to_f(y), bn_v3d_to_f(ny), bn_v3d_to_f(phi));
+        const float *base = &m.base_color.x, *pf = &cf.x, *pa = &ca.x;
+        const double *ph = &phi.x, *pd = &cd.x;
+        for (int c = 0; c < 3; c++) {
+            double want = (1 - m.metallic) * 0.96 * base[c] / BN_PI * ph[c] / BN_PI * g;
+            if (want == 0.0) { /* a metal (m = 1): no diffuse lobe at all */
+                CHECK(pd[c] == 0.0 && pf[c] == 0.0f);
+            } else {
+                err_ld = fmax(err_ld, fabs(pd[c] - want) / want);
+                err_lf = fmax(err_lf, fabs(pf[c] - want) / want);
+            }
+            CHECK(pa[c] > pf[c]);
+        }
+    }
+    printf("diffuse lobe only: double rel err %.2g, float %.2g\n", err_ld, err_lf);
+    CHECK_MSG(err_ld < 1e-12, "double diffuse lobe off the closed form: %.3g", err_ld);
+    CHECK_MSG(err_lf < 1.6e-6, "float diffuse lobe off the closed form: %.3g", err_lf); /* as above */
+
     /* below the clamp distance the geometry term is flat: c(h = 0.05) = c(h = 0.02) */
     bn_vec3f x = {0, 0, 0}, n = {0, 1, 0}, ny = {0, -1, 0}, phi = {1, 1, 1};
     bn_vec3f c1 = bn_vpl_contribf(&MATS[5], CLAMP_DIST, x, n, n, bn_v3f(0, 0.05f, 0), ny, phi);

@@ -98,6 +98,17 @@ int bn_glossy_cluster_facef(float roughness)
     return M;
 }
 
+bn_glossy_path bn_glossy_choose_path(float roughness, int has_chain)
+{
+    float r = roughness > 0.0f ? roughness : 0.0f;
+    r = r < 1.0f ? r : 1.0f;
+    if ((float)BN_GLOSSY_LEVEL_C / bn_ggx_alphaf(r) <= (float)BN_GLOSSY_MAX_FACE)
+        return BN_GLOSSY_PATH_CLUSTERS;
+    if (has_chain && r >= (float)BN_GLOSSY_PREFILTERED_MIN_ROUGHNESS)
+        return BN_GLOSSY_PATH_PREFILTERED;
+    return BN_GLOSSY_PATH_MIRROR;
+}
+
 int bn_glossy_cluster_lod(int size, int levels, int face)
 {
     int lod = 0;

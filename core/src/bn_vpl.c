@@ -72,6 +72,11 @@ bn_vec3f bn_vpl_brdff(const bn_vpl_material *m, bn_vec3f n, bn_vec3f v, bn_vec3f
     float nov = bn_dot3f(n, v), nol = bn_dot3f(n, l), noh = bn_dot3f(n, h), voh = bn_dot3f(v, h);
     float alpha = bn_ggx_alphaf(m->roughness);
     bn_vec3f base = bn_v3f(sat01f(m->base_color.x), sat01f(m->base_color.y), sat01f(m->base_color.z));
+    if (m->lobes == BN_VPL_LOBES_DIFFUSE) { /* bn_shading_brdff's diffuse term alone */
+        float fd = bn_fresnel_schlick_f(BN_SHADING_DIELECTRIC_F0, voh);
+        float kd = (1.0f - fd) * (1.0f / BN_PIf), im = 1.0f - sat01f(m->metallic);
+        return bn_v3f(im * (kd * base.x), im * (kd * base.y), im * (kd * base.z));
+    }
     bn_vec3f fm = bn_v3f(fresnel_metalf(m, 0, voh), fresnel_metalf(m, 1, voh), fresnel_metalf(m, 2, voh));
     /* core glTF's mix, the one definition of bn_shading.h */
     return bn_shading_brdff(base, sat01f(m->metallic), fm, alpha, nov, nol, noh, voh);
@@ -90,7 +95,9 @@ bn_vec3d bn_vpl_brdf(const bn_vpl_material *m, bn_vec3d n, bn_vec3d v, bn_vec3d 
     double mm = sat01f(m->metallic), im = 1.0 - mm;
     double o[3];
     for (int c = 0; c < 3; c++)
-        o[c] = im * (kd * sat01f(comp3f(m->base_color, c)) + fd * dv) + mm * (fresnel_metal(m, c, voh) * dv);
+        o[c] = m->lobes == BN_VPL_LOBES_DIFFUSE
+                   ? im * (kd * sat01f(comp3f(m->base_color, c)))
+                   : im * (kd * sat01f(comp3f(m->base_color, c)) + fd * dv) + mm * (fresnel_metal(m, c, voh) * dv);
     return bn_v3d(o[0], o[1], o[2]);
 }
 

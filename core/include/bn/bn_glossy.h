@@ -173,6 +173,21 @@ extern "C" {
  * takes 4M VNDF samples (about 0.1 s per material at load, Release). */
 #define BN_GLOSSY_DFG_SIZE 64
 
+/* The runtime's choice per material (spec/BURNISH_metals/README.md
+ * #glossy-reflections, bn_glossy_choose_path): the prefiltered path from this
+ * roughness on (the baker writes a GGX chain from there: baker/src/
+ * bake_analyse.c); the clusters from BN_GLOSSY_CLUSTER_MIN_ROUGHNESS, where
+ * the level rule's face M = BN_GLOSSY_LEVEL_C / alpha is within
+ * BN_GLOSSY_MAX_FACE (sqrt(2.44 / 16) = 0.39). */
+#define BN_GLOSSY_PREFILTERED_MIN_ROUGHNESS 0.2
+
+/* How a dynamic metal's environment term is computed. */
+typedef enum bn_glossy_path {
+    BN_GLOSSY_PATH_MIRROR = 0,      /* Thesis II: the reflection ray's lookup (the lobe narrower than the clusters) */
+    BN_GLOSSY_PATH_PREFILTERED = 1, /* the split sum: the GGX chain x E_F along the lookup's direction */
+    BN_GLOSSY_PATH_CLUSTERS = 2     /* Thesis III: the cluster sum at the rule's level */
+} bn_glossy_path;
+
 /* How a texel's solid angle is localized (bn_glossy_solid_anglef). */
 typedef enum bn_glossy_mode {
     BN_GLOSSY_AUTO = 0,        /* disc within BN_GLOSSY_DISC_K radii, dw q^2 c beyond (default) */
@@ -216,6 +231,24 @@ float bn_glossy_solid_anglef(float dw, float d, float rs, float cos_o, int mode,
 /* The material's Fresnel per channel at mu (bn_fresnel_model_eval_f; an
  * invalid model gives 1). GLSL: glossy_fresnel(glossy_fresnel_model, sampler1D lut, mu). */
 bn_vec3f bn_glossy_fresnelf(const bn_fresnel_model *m, float mu);
+
+/* ---- the path ---- */
+
+/* The path for perceptual roughness r (clamped to [0, 1]; NaN -> 0):
+ *   CLUSTERS     where BN_GLOSSY_LEVEL_C / alpha <= BN_GLOSSY_MAX_FACE (r >= 0.39:
+ *                the level rule finds a level whose texels resolve the lobe);
+ *   PREFILTERED  else where r >= BN_GLOSSY_PREFILTERED_MIN_ROUGHNESS and the probe
+ *                has a specular chain (has_chain);
+ *   MIRROR       else.
+ * Measured (tests/unit_glossy.c's table, gold, mean relative error, x at
+ * 0 ... 50 % of the half size from o): roughness 0.4, the rule's clusters
+ * 0.65 ... 8.3 % against 7.2 ... 10.2 % for the localized prefiltered path;
+ * 0.7: 0.2 ... 3.5 % against 21 ... 30 %; 0.2: clusters 22 ... 27 % against
+ * 1.2 ... 1.6 %. Within 0.2 of a wall the prefiltered path is the better one
+ * at every roughness (the clusters' texels are points seen edge-on there):
+ * the rule serves what a probe is for, dynamic objects near o. The runtime's
+ * permutations compile only the chosen path. */
+bn_glossy_path bn_glossy_choose_path(float roughness, int has_chain);
 
 /* ---- (1) clusters ---- */
 

@@ -194,8 +194,17 @@ typedef enum bn_vpl_fresnel {
     BN_VPL_FRESNEL_CONDUCTOR = 5 /* conductor(n = f0, k = fa): the exact form */
 } bn_vpl_fresnel;
 
+/* Which lobes of f_r the VPLs light (bn_vpl_material.lobes). */
+typedef enum bn_vpl_lobes {
+    BN_VPL_LOBES_ALL = 0,    /* the whole f_r above */
+    BN_VPL_LOBES_DIFFUSE = 1 /* only (1 - m) (1 - F_d) base / pi: a surface whose specular lobes see the
+                                same light through a probe (a dynamic metal: Thesis II / III), so that the
+                                VPLs do not count it twice */
+} bn_vpl_lobes;
+
 /* A material at the shaded point (GLSL: struct vpl_material). Zero is a
- * black dielectric; an unknown fresnel value is CORE. */
+ * black dielectric with every lobe; an unknown fresnel value is CORE, an
+ * unknown lobes value ALL. */
 typedef struct bn_vpl_material {
     bn_vec3f base_color; /* linear baseColor */
     float metallic;      /* m, clamped to [0, 1] */
@@ -204,6 +213,7 @@ typedef struct bn_vpl_material {
     bn_vec3f f0;         /* F0 per channel (CONDUCTOR: n) */
     bn_vec3f fa;         /* LAZANYI a, F82TINT tint, RATIONAL t, CONDUCTOR k */
     bn_vec3f fb;         /* LAZANYI alpha, RATIONAL a */
+    int lobes;           /* BN_VPL_LOBES_* */
 } bn_vpl_material;
 
 /* The VPL set: the three accessors of spec #virtualLights as stored (3
@@ -263,7 +273,8 @@ static inline float bn_vpl_luminancef(bn_vec3f c) { return 0.2126f * c.x + 0.715
 
 /* ---- one VPL ---- */
 
-/* f_r(x; l, v) of the material (see the head), not times n.l; n, v, l unit. */
+/* f_r(x; l, v) of the material (see the head; with BN_VPL_LOBES_DIFFUSE its
+ * diffuse lobe only), not times n.l; n, v, l unit. */
 bn_vec3f bn_vpl_brdff(const bn_vpl_material *m, bn_vec3f n, bn_vec3f v, bn_vec3f l);
 bn_vec3d bn_vpl_brdf(const bn_vpl_material *m, bn_vec3d n, bn_vec3d v, bn_vec3d l);
 
