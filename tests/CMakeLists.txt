@@ -96,3 +96,5 @@ set_tests_properties(cli_render PROPERTIES LABELS "cli;render;gpu" TIMEOUT 600 F
 bn_add_test(unit_glossy LABELS unit)
 bn_add_test(test_parity_glossy_gpu LABELS "gpu;parity" LIBS bn_runtime_internal)
 set_tests_properties(test_parity_glossy_gpu PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+# The reference renderer (burnish reference): white furnace, convergence, determinism, full mode.
+bn_add_test(test_reference LABELS "unit;baker;reference" LIBS bn_baker)

@@ -612,6 +612,16 @@ static void path(tctx *c, const double org[3], const double dir[3], double tmin0
     }
 }
 
+/* SplitMix64 (Steele, Lea, Flood 2014): decorrelates the pixels' seeds (PCG
+ * streams that differ only in their increment are correlated). */
+static uint64_t splitmix64(uint64_t x)
+{
+    x += 0x9E3779B97F4A7C15ULL;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+    return x ^ (x >> 31);
+}
+
 void ref_trace_row(void *user, size_t row, int thread)
 {
     ref_job *j = user;
@@ -623,8 +633,9 @@ void ref_trace_row(void *user, size_t row, int thread)
     for (int px = 0; px < w; px++) {
         size_t idx = (size_t)py * w + px;
         bake_rng rng;
-        /* stream: the pixel; the stage key keeps it apart from the baker's streams */
-        bake_rng_seed(&rng, d->seed, 0x5245460000000000ULL ^ (uint64_t)idx);
+        /* state and stream from (seed, pixel), hashed; the key keeps them apart from the baker's */
+        uint64_t key = splitmix64(splitmix64(d->seed ^ 0x5245464552454E43ULL) ^ (uint64_t)idx);
+        bake_rng_seed(&rng, key, splitmix64(key));
         c.rng = &rng;
         double o[3], dir[3];
         /* the primary hit of the centre ray: object, metal mask */
