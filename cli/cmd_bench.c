@@ -11,7 +11,9 @@ static const char help[] =
     "  fresnel   error of every Fresnel model against the spectral truth of the 16\n"
     "            measured metals, and its CPU cost (see burnish bench fresnel --help)\n"
     "  render    frame time of the metal shading on llvmpipe: core PBR baseline, fitted\n"
-    "            Fresnel, box projection, localized search (see burnish bench render --help)\n";
+    "            Fresnel, box projection, localized search (see burnish bench render --help)\n"
+    "  reflection  Thesis II run time against error: classical, box projection, impostor\n"
+    "            settings vs the reference renderer (see burnish bench reflection --help)\n";
 
 int bn_cmd_bench(int argc, char **argv)
 {
@@ -27,6 +29,8 @@ int bn_cmd_bench(int argc, char **argv)
         return bn_bench_fresnel(argc - 1, argv + 1);
     if (strcmp(argv[1], "render") == 0)
         return bn_bench_render(argc - 1, argv + 1);
+    if (strcmp(argv[1], "reflection") == 0)
+        return bn_bench_reflection(argc - 1, argv + 1);
     if (strcmp(argv[1], "bake") == 0)
         return bn_bench_bake(argc - 1, argv + 1);
     bn_cli_error("bench", "unknown study \"%s\" (see burnish bench --help)", argv[1]);
