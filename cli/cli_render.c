@@ -1,6 +1,7 @@
 /* cli_render.c: options and printing shared by the rendering commands. */
 #include "cli_render.h"
 
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -105,4 +106,104 @@ int bn_cli_asset_exit_code(bn_result r)
     case BN_ERR_INVALID_ARG: return BN_EXIT_USAGE;
     default: return BN_EXIT_INTERNAL;
     }
+}
+
+const char bn_cli_shading_help[] =
+    "  --glossy G            the metals' probe term: auto (default: by roughness, spec\n"
+    "                        #glossy-reflections), mirror, prefiltered, clusters, vpl\n"
+    "  --cluster-face N      clusters: the level with N x N faces (2, 4, 8, 16; default: by roughness)\n"
+    "  --cluster-mode M      clusters: auto (default), far, disc, unlocalized\n"
+    "  --vpl MODE            VPL term of dynamic objects: off, unshadowed, full, ward (default),\n"
+    "                        roulette (priority visibility in the probe's distance impostor)\n"
+    "  --vpl-static MODE     VPL term of the static scene (default unshadowed)\n"
+    "  --vpl-threshold TAU   priority threshold of ward and roulette (default 0.1)\n"
+    "  --vpl-count N         the first N VPLs of the set (sorted by flux; default all)\n";
+
+int bn_cli_parse_shading(const char *cmd, int c, const char *arg, bn_rt_frame_desc *fd)
+{
+    int v;
+    static const char *const modes[4] = {"auto", "far", "disc", "unlocalized"};
+    switch (c) {
+    case BN_CLI_O_GLOSSY:
+        if ((v = bn_rt_glossy_from_name(arg)) < 0) {
+            bn_cli_error(cmd, "--glossy: expected auto, mirror, prefiltered, clusters or vpl, got \"%s\"", arg);
+            return -1;
+        }
+        fd->glossy = (bn_rt_glossy)v;
+        return 1;
+    case BN_CLI_O_CLUSTER_FACE:
+        if (!bn_cli_parse_int(cmd, "--cluster-face", arg, 2, 16, &v))
+            return -1;
+        if (v & (v - 1)) {
+            bn_cli_error(cmd, "--cluster-face: expected 2, 4, 8 or 16, got \"%s\"", arg);
+            return -1;
+        }
+        fd->cluster_face = v;
+        return 1;
+    case BN_CLI_O_CLUSTER_MODE:
+        for (v = 0; v < 4; v++)
+            if (strcmp(arg, modes[v]) == 0) {
+                fd->cluster_mode = v;
+                return 1;
+            }
+        bn_cli_error(cmd, "--cluster-mode: expected auto, far, disc or unlocalized, got \"%s\"", arg);
+        return -1;
+    case BN_CLI_O_VPL:
+    case BN_CLI_O_VPL_STATIC:
+        if ((v = bn_rt_vpl_from_name(arg)) < 0) {
+            bn_cli_error(cmd, "--%s: expected off, unshadowed, full, ward or roulette, got \"%s\"",
+                         c == BN_CLI_O_VPL ? "vpl" : "vpl-static", arg);
+            return -1;
+        }
+        if (c == BN_CLI_O_VPL)
+            fd->vpl = (bn_rt_vpl)v;
+        else
+            fd->vpl_static = (bn_rt_vpl)v;
+        return 1;
+    case BN_CLI_O_VPL_THRESHOLD:
+        return bn_cli_parse_double(cmd, "--vpl-threshold", arg, 1e-6, 1e6, &fd->vpl_threshold) ? 1 : -1;
+    case BN_CLI_O_VPL_COUNT: return bn_cli_parse_int(cmd, "--vpl-count", arg, 1, 1 << 24, &fd->vpl_count) ? 1 : -1;
+    default: return 0;
+    }
+}
+
+void bn_cli_print_draw_stats(const bn_rt_asset *a, const bn_rt_frame_stats *st)
+{
+    static const char *const kinds[3] = {"core", "metal", "fallback"};
+    long long active = 0, tested = 0;
+    int counted = 0;
+    printf("%-4s %-24s %-18s %-8s %-12s %-8s %-22s %s\n", "draw", "node", "material", "kind", "path", "level",
+           "vpl", "tests skipped");
+    for (int k = 0; k < st->draws; k++) {
+        const bn_rt_draw_stats *d = &st->draw[k];
+        char node[64], mat[64], level[16], vpl[64], skip[48];
+        const char *nn = bn_rt_asset_node_name(a, d->node), *mn = bn_rt_asset_material_name(a, d->material);
+        snprintf(node, sizeof node, "%d %.20s", d->node, nn ? nn : "");
+        snprintf(mat, sizeof mat, "%d %.14s", d->material, mn ? mn : "");
+        snprintf(level, sizeof level, d->cluster_face > 0 ? "6x%d^2" : "-", d->cluster_face);
+        if (d->vpl == BN_RT_VPL_OFF)
+            snprintf(vpl, sizeof vpl, "-");
+        else
+            snprintf(vpl, sizeof vpl, "%s%s%s", bn_rt_vpl_name(d->vpl), d->vpl_diffuse_only ? " diffuse" : "",
+                     d->vpl_probe >= 0 ? " (probe)" : "");
+        int tests = d->vpl == BN_RT_VPL_FULL || d->vpl == BN_RT_VPL_WARD || d->vpl == BN_RT_VPL_ROULETTE;
+        if (d->vpl != BN_RT_VPL_OFF && !tests) {
+            snprintf(skip, sizeof skip, "(no tests)");
+        } else if (d->vpl_active > 0) {
+            snprintf(skip, sizeof skip, "%.1f %% of %lld", 100.0 * (1.0 - (double)d->vpl_tested / (double)d->vpl_active),
+                     d->vpl_active);
+            active += d->vpl_active;
+            tested += d->vpl_tested;
+            counted++;
+        } else {
+            snprintf(skip, sizeof skip, "-");
+        }
+        printf("%-4d %-24s %-18s %-8s %-12s %-8s %-22s %s\n", k, node, mat,
+               (int)d->kind >= 0 && d->kind < 3 ? kinds[d->kind] : "?",
+               d->kind == BN_RT_DRAW_METAL ? bn_rt_path_name(d->path) : "-", level, vpl, skip);
+    }
+    if (counted > 0)
+        printf("VPL visibility tests of the draws with priority visibility: %lld of %lld active VPL "
+               "contributions tested over %d draws: %.1f %% skipped\n",
+               tested, active, counted, 100.0 * (1.0 - (double)tested / (double)active));
 }

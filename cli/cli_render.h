@@ -27,6 +27,32 @@ int bn_cli_parse_look_at(const char *cmd, const char *s, bn_cli_camera_opts *o);
 bn_result bn_cli_camera(const bn_rt_asset *a, const bn_cli_camera_opts *o, double t, double aspect, bn_rt_camera *cam,
                         bn_error *err);
 
+/* The glossy and VPL options of render, view and bench render:
+ *   --glossy auto|mirror|prefiltered|clusters|vpl, --cluster-face N,
+ *   --cluster-mode auto|far|disc|unlocalized, --vpl MODE, --vpl-static MODE
+ *   (off, unshadowed, full, ward, roulette), --vpl-threshold TAU, --vpl-count N.
+ * BN_CLI_SHADING_OPTIONS lists them for getopt_long; bn_cli_parse_shading
+ * takes one (its code c) into the frame desc: 1 parsed, 0 not one of them,
+ * -1 a bad value (the error printed). */
+enum {
+    BN_CLI_O_GLOSSY = 900, BN_CLI_O_CLUSTER_FACE, BN_CLI_O_CLUSTER_MODE, BN_CLI_O_VPL, BN_CLI_O_VPL_STATIC,
+    BN_CLI_O_VPL_THRESHOLD, BN_CLI_O_VPL_COUNT
+};
+#define BN_CLI_SHADING_OPTIONS                                                                                       \
+    {"glossy", required_argument, 0, BN_CLI_O_GLOSSY}, {"cluster-face", required_argument, 0, BN_CLI_O_CLUSTER_FACE}, \
+        {"cluster-mode", required_argument, 0, BN_CLI_O_CLUSTER_MODE}, {"vpl", required_argument, 0, BN_CLI_O_VPL},   \
+        {"vpl-static", required_argument, 0, BN_CLI_O_VPL_STATIC},                                                   \
+        {"vpl-threshold", required_argument, 0, BN_CLI_O_VPL_THRESHOLD},                                             \
+        {"vpl-count", required_argument, 0, BN_CLI_O_VPL_COUNT}
+/* The help lines of those options. */
+extern const char bn_cli_shading_help[];
+int bn_cli_parse_shading(const char *cmd, int c, const char *arg, bn_rt_frame_desc *fd);
+
+/* Per draw: node, material, kind, glossy path (and cluster level), VPL term
+ * (and, with count_vpl, the share of visibility tests skipped), then the
+ * totals; to stdout. */
+void bn_cli_print_draw_stats(const bn_rt_asset *a, const bn_rt_frame_stats *st);
+
 /* Warning printer for bn_rt_asset_desc.warn: user is a bn_cli_warn_ctx. */
 typedef struct bn_cli_warn_ctx {
     const char *cmd;

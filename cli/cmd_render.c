@@ -17,9 +17,10 @@ static const char help[] =
     "usage: burnish render FILE.gltf|.glb -o OUT.png|OUT.exr [options]\n"
     "\n"
     "Renders one frame of a glTF 2.0 asset headless (OSMesa, OpenGL 4.5 core on\n"
-    "llvmpipe): the static scene with core glTF PBR (punctual lights, emission),\n"
-    "the dynamic metals (BURNISH_metals materials with a probe) with their fitted\n"
-    "Fresnel and a probe lookup. Assets without the extension render with core PBR.\n"
+    "llvmpipe): the static scene with core glTF PBR (punctual lights, emission) and\n"
+    "the VPL indirect light, the dynamic metals (BURNISH_metals materials with a\n"
+    "probe) with their fitted Fresnel and the probe term of their glossy path.\n"
+    "Assets without the extension render with core PBR.\n"
     "\n"
     "  -o, --output FILE     .png: 8-bit sRGB (exposure, clamp); .exr: linear radiance (FLOAT RGB)\n"
     "  --size WxH            frame size (default 512x512)\n"
@@ -32,7 +33,8 @@ static const char help[] =
     "  --method M            probe term of the metals: none, classical, box, localized (default),\n"
     "                        reference (the converged search)\n"
     "  --fresnel F           fitted (default: the material's model), exact (n, k), schlick (F0)\n"
-    "  --debug V             none (default), fresnel, reflection, iterations, distance\n"
+    "  --debug V             none (default), fresnel, reflection, iterations, distance, path (the\n"
+    "                        metals' glossy paths), vpl (the share of VPLs tested)\n"
     "  --linear N            linear-search samples of the localized method (default 16)\n"
     "  --linear-min N        fewer for rays heading away from the probe, down to N (default: = --linear)\n"
     "  --secant N            secant steps (default 1; 0: none)\n"
@@ -40,6 +42,10 @@ static const char help[] =
     "  --exposure E          multiply the radiance before the PNG encoding (default 1)\n"
     "  --headlight LUX       add a white directional light along the view (default 0: the asset's\n"
     "                        lights only; for assets without lights)\n"
+    ;
+static const char help2[] =
+    "  --stats               print, per draw, the glossy path and the VPL term it used, and the\n"
+    "                        share of VPL visibility tests skipped (counted in the first frame)\n"
     "  --frames N            then render N more frames and print their median frame time\n"
     "                        (wall clock of bn_rt_render_frame + glFinish, per frame)\n"
     "  --allow-outside-uris  accept URIs that leave the asset's folder\n"
@@ -49,6 +55,13 @@ static const char help[] =
     "exit codes: 0 done, 1 usage, 2 the asset cannot be read, 3 the asset is invalid,\n"
     "4 the output cannot be written, 5 internal error (no OpenGL 4.5 context, a shader).\n";
 
+static void print_help(FILE *f)
+{
+    fputs(help, f);
+    fputs(bn_cli_shading_help, f);
+    fputs(help2, f);
+}
+
 static int ends_with(const char *s, const char *suffix)
 {
     size_t n = strlen(s), m = strlen(suffix);
@@ -57,7 +70,7 @@ static int ends_with(const char *s, const char *suffix)
 
 enum {
     O_SIZE = 256, O_CAMERA, O_LOOK_AT, O_YFOV, O_FRAME_METAL, O_TIME, O_METHOD, O_FRESNEL, O_DEBUG, O_LINEAR,
-    O_LINEAR_MIN, O_SECANT, O_NO_END, O_EXPOSURE, O_FRAMES, O_OUTSIDE, O_HEADLIGHT
+    O_LINEAR_MIN, O_SECANT, O_NO_END, O_EXPOSURE, O_FRAMES, O_OUTSIDE, O_HEADLIGHT, O_STATS
 };
 
 int bn_cmd_render(int argc, char **argv)
@@ -71,12 +84,13 @@ int bn_cmd_render(int argc, char **argv)
         {"linear", required_argument, 0, O_LINEAR}, {"linear-min", required_argument, 0, O_LINEAR_MIN},
         {"secant", required_argument, 0, O_SECANT}, {"no-end-bracket", no_argument, 0, O_NO_END},
         {"exposure", required_argument, 0, O_EXPOSURE}, {"frames", required_argument, 0, O_FRAMES},
-        {"headlight", required_argument, 0, O_HEADLIGHT},
+        {"headlight", required_argument, 0, O_HEADLIGHT}, {"stats", no_argument, 0, O_STATS},
+        BN_CLI_SHADING_OPTIONS,
         {"allow-outside-uris", no_argument, 0, O_OUTSIDE}, {"quiet", no_argument, 0, 'q'},
         {"help", no_argument, 0, 'h'},            {0, 0, 0, 0},
     };
     const char *cmd = "render", *out = NULL;
-    int w = 512, h = 512, frames = 0, quiet = 0, outside = 0, v;
+    int w = 512, h = 512, frames = 0, quiet = 0, outside = 0, stats = 0, v;
     bn_cli_camera_opts cam_opts;
     memset(&cam_opts, 0, sizeof cam_opts);
     cam_opts.camera = -1;
@@ -109,7 +123,8 @@ int bn_cmd_render(int argc, char **argv)
             break;
         case O_DEBUG:
             if ((v = bn_rt_debug_from_name(optarg)) < 0) {
-                bn_cli_error(cmd, "--debug: expected none, fresnel, reflection, iterations or distance, got \"%s\"", optarg);
+                bn_cli_error(cmd, "--debug: expected none, fresnel, reflection, iterations, distance, path or vpl, got \"%s\"",
+                             optarg);
                 return BN_EXIT_USAGE;
             }
             fd.debug = (bn_rt_debug)v;
@@ -127,8 +142,15 @@ int bn_cmd_render(int argc, char **argv)
         case O_FRAMES: if (!bn_cli_parse_int(cmd, "--frames", optarg, 1, 1024, &frames)) return BN_EXIT_USAGE; break;
         case O_OUTSIDE: outside = 1; break;
         case 'q': quiet = 1; break;
-        case 'h': fputs(help, stdout); return BN_EXIT_OK;
-        default: fputs(help, stderr); return BN_EXIT_USAGE;
+        case O_STATS: stats = 1; break;
+        case 'h': print_help(stdout); return BN_EXIT_OK;
+        default:
+            v = bn_cli_parse_shading(cmd, c, optarg, &fd);
+            if (v > 0)
+                break;
+            if (v == 0)
+                print_help(stderr);
+            return BN_EXIT_USAGE;
         }
     }
     if (optind + 1 != argc) {
@@ -188,12 +210,14 @@ int bn_cmd_render(int argc, char **argv)
         goto done;
     }
     r = bn_rt_frames_create(ctx, NULL, &fr, &err);
+    bn_rt_frame_stats st;
     if (r == BN_OK) {
         fd.camera = &cam;
         fd.width = w;
         fd.height = h;
-        bn_rt_frame_stats st;
+        fd.count_vpl = stats; /* the counters' permutation: the same image */
         r = bn_rt_render_frame(fr, asset, &fd, &st, &err);
+        fd.count_vpl = 0;
     }
     if (r != BN_OK) {
         bn_cli_error(cmd, "%s: %s", file, err.msg);
@@ -213,6 +237,8 @@ int bn_cmd_render(int argc, char **argv)
             goto done;
         }
     }
+    if (stats)
+        bn_cli_print_draw_stats(asset, &st);
     if (frames > 0) {
         times = malloc((size_t)frames * sizeof *times);
         if (!times) {
@@ -248,8 +274,11 @@ int bn_cmd_render(int argc, char **argv)
                file, frames, w, h, bn_rt_renderer(ctx), bn_median(times, frames), mn, mx);
     }
     if (!quiet)
-        printf("wrote %s (%dx%d, %s, method %s, fresnel %s, debug %s)\n", out, w, h, exr ? "linear EXR" : "sRGB PNG",
-               bn_rt_method_name(fd.method), bn_rt_fresnel_name(fd.fresnel), bn_rt_debug_name(fd.debug));
+        printf("wrote %s (%dx%d, %s, method %s, fresnel %s, glossy %s, vpl %s / static %s, debug %s)\n", out, w, h,
+               exr ? "linear EXR" : "sRGB PNG", bn_rt_method_name(fd.method), bn_rt_fresnel_name(fd.fresnel),
+               bn_rt_glossy_name(fd.glossy), bn_rt_vpl_name(fd.vpl),
+               fd.vpl_static == BN_RT_VPL_DEFAULT ? "unshadowed" : bn_rt_vpl_name(fd.vpl_static),
+               bn_rt_debug_name(fd.debug));
     rc = BN_EXIT_OK;
 done:
     free(times);

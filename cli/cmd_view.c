@@ -26,6 +26,9 @@ static const char help[] =
     "  --time T              start time of the animations (default 0)\n"
     "  --method M, --fresnel F, --debug V, --linear N, --secant N, --exposure E\n"
     "                        start settings, as for burnish render\n"
+    "  --glossy G, --cluster-face N, --cluster-mode M, --vpl MODE, --vpl-static MODE,\n"
+    "  --vpl-threshold TAU, --vpl-count N\n"
+    "                        the metals' probe term and the VPL term, as for burnish render\n"
     "  --paused              start with the animations paused\n"
     "  --headlight LUX       a white directional light along the view (default: 2 when the asset\n"
     "                        has no lights, else 0; L toggles it)\n"
@@ -43,7 +46,8 @@ static const char help[] =
     "  space                 play / pause the animations\n"
     "  1 2 3 4 5             method: none, classical, box, localized, reference\n"
     "  M  F  D               next method, next Fresnel mode (fitted, exact, schlick),\n"
-    "                        next debug view (none, fresnel, reflection, iterations, distance)\n"
+    "                        next debug view (none, fresnel, reflection, iterations, distance,\n"
+    "                        path, vpl)\n"
     "  [ ]   , .             linear samples -/+, secant steps -/+\n"
     "  - =                   exposure down / up\n"
     "  C  R  H  L            next camera of the asset, reset the camera, hide the overlay,\n"
@@ -142,6 +146,7 @@ int bn_cmd_view(int argc, char **argv)
         {"frames", required_argument, 0, O_FRAMES}, {"keys", required_argument, 0, O_KEYS},
         {"paused", no_argument, 0, O_PAUSED},    {"headlight", required_argument, 0, O_HEADLIGHT},    {"allow-outside-uris", no_argument, 0, O_OUTSIDE},
         {"quiet", no_argument, 0, 'q'},          {"help", no_argument, 0, 'h'},
+        BN_CLI_SHADING_OPTIONS,
         {0, 0, 0, 0},
     };
     const char *cmd = "view", *keys = "";
@@ -185,7 +190,8 @@ int bn_cmd_view(int argc, char **argv)
             break;
         case O_DEBUG:
             if ((v = bn_rt_debug_from_name(optarg)) < 0) {
-                bn_cli_error(cmd, "--debug: expected none, fresnel, reflection, iterations or distance, got \"%s\"", optarg);
+                bn_cli_error(cmd, "--debug: expected none, fresnel, reflection, iterations, distance, path or vpl, got \"%s\"",
+                             optarg);
                 return BN_EXIT_USAGE;
             }
             s.fd.debug = (bn_rt_debug)v;
@@ -207,7 +213,13 @@ int bn_cmd_view(int argc, char **argv)
         case O_OUTSIDE: outside = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(help, stdout); return BN_EXIT_OK;
-        default: fputs(help, stderr); return BN_EXIT_USAGE;
+        default:
+            v = bn_cli_parse_shading(cmd, c, optarg, &s.fd);
+            if (v > 0)
+                break;
+            if (v == 0)
+                fputs(help, stderr);
+            return BN_EXIT_USAGE;
         }
     }
     if (optind + 1 != argc) {
@@ -350,13 +362,15 @@ int bn_cmd_view(int argc, char **argv)
             snprintf(text, sizeof text,
                      "frame %.2f ms (median of %d)  cpu %.2f ms  %dx%d\n"
                      "method %s  fresnel %s  debug %s\n"
+                     "glossy %s  vpl %s (%d)\n"
                      "linear %d  secant %d  exposure %.2f  headlight %.1f lx\n"
                      "time %.2f s%s  draws %d (%d metal)\n"
                      "H: hide   1-5 M F D: methods, views",
                      frame_ms, nt, st.cpu_ms, in.width, in.height, bn_rt_method_name(s.fd.method),
-                     bn_rt_fresnel_name(s.fd.fresnel), bn_rt_debug_name(s.fd.debug), s.linear, s.secant, s.exposure, s.headlight_on,
-                     s.fd.time, info.duration > 0.0 ? (s.playing ? " playing" : " paused") : "", st.draws,
-                     st.draws_metal);
+                     bn_rt_fresnel_name(s.fd.fresnel), bn_rt_debug_name(s.fd.debug), bn_rt_glossy_name(s.fd.glossy),
+                     info.vpls > 0 ? bn_rt_vpl_name(s.fd.vpl) : "none", info.vpls, s.linear, s.secant, s.exposure,
+                     s.headlight_on, s.fd.time, info.duration > 0.0 ? (s.playing ? " playing" : " paused") : "",
+                     st.draws, st.draws_metal);
             int scale = in.height >= 1000 ? 2 : 1;
             if ((r = bn_rt_draw_text(fr, 8, 8, scale, text, &err)) != BN_OK) {
                 bn_cli_error(cmd, "%s", err.msg);

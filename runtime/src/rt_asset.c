@@ -2,11 +2,14 @@
  * graph and its animations, meshes as vertex arrays, core PBR materials and
  * their textures, the BURNISH_metals material blocks (bn_ext_parse_material;
  * a lut model's table as a 1D texture), probes as cube textures with every
- * mip level (radiance, distance, the optional GGX chain), KHR_lights_punctual
+ * mip level (radiance, distance, the optional GGX chain; the first two also
+ * as 2D-array views for the clusters), the VPL set as storage buffers, the
+ * E_F tables of the prefiltered path (bn_glossy), KHR_lights_punctual
  * lights, cameras, and the draw list with each draw's shading kind.
  *
  * Normative: spec/BURNISH_metals/README.md (#probe-images, #distance,
- * #shading-a-metal, #dynamic-nodes-and-probe-assignment, #fallback-rules);
+ * #shading-a-metal, #glossy-reflections, #dynamic-nodes-and-probe-assignment,
+ * #virtualLights, #fallback-rules);
  * glTF 2.0 (Appendix C for the animation splines).
  *
  * The library never prints: every fallback is one call of desc->warn. The
@@ -20,9 +23,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bn/bn_brdf.h"
 #include "bn/bn_checked.h"
 #include "bn/bn_ext.h"
 #include "bn/bn_exr.h"
+#include "bn/bn_glossy.h"
 #include "bn/bn_gltf.h"
 #include "bn/bn_json.h"
 #include "bn/bn_math.h"
@@ -45,6 +50,7 @@ const char *bn_rt_warning_name(bn_rt_warning w)
     case BN_RT_WARN_NO_PROBE: return "no-probe";
     case BN_RT_WARN_UNSUPPORTED: return "unsupported";
     case BN_RT_WARN_GLTF: return "gltf";
+    case BN_RT_WARN_VPL: return "vpl";
     default: return "?";
     }
 }
@@ -814,6 +820,7 @@ static bn_result load_lut(loader *L, int mi, int acc, rt_material *m, bn_error *
         return BN_OK;
     }
     m->lut_size = (int)n;
+    m->lut_values = f; /* kept for the E_F table (the material frees it) */
     if (L->a->gl) {
         const bn_gl *gl = L->a->gl;
         gl->CreateTextures(GL_TEXTURE_1D, 1, &m->lut_tex);
@@ -822,7 +829,6 @@ static bn_result load_lut(loader *L, int mi, int acc, rt_material *m, bn_error *
         gl->TextureParameteri(m->lut_tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
         gl->TextureParameteri(m->lut_tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     }
-    free(f);
     return L->a->gl ? rt_gl_check(L->a->gl, "lut upload", err) : BN_OK;
 }
 
@@ -1042,6 +1048,16 @@ static GLuint upload_cube(const bn_gl *gl, const bn_cube_chain *c, int levels, G
     return tex;
 }
 
+static GLuint array_view(const bn_gl *gl, GLuint cube, GLenum fmt, int levels)
+{
+    GLuint v = 0;
+    gl->GenTextures(1, &v); /* a view needs a name never bound */
+    gl->TextureView(v, GL_TEXTURE_2D_ARRAY, cube, fmt, 0, (GLuint)levels, 0, 6);
+    gl->TextureParameteri(v, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
+    gl->TextureParameteri(v, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    return v;
+}
+
 static bn_result load_probe(loader *L, int pi, rt_probe *P, bn_error *err)
 {
     const bn_ext_probe *ep = &L->root.probes[pi];
@@ -1089,6 +1105,10 @@ static bn_result load_probe(loader *L, int pi, rt_probe *P, bn_error *err)
     P->radiance_format = info.rgb_type == BN_EXR_PIXEL_HALF ? GL_RGB16F : GL_RGBA32F;
     P->radiance = upload_cube(gl, &c, c.levels, P->radiance_format, 0);
     P->distance = upload_cube(gl, &c, c.levels, GL_R32F, 1);
+    /* the clusters read the chain texel by texel: the same storage seen as
+     * 2D arrays of the six faces (layer f = GL_TEXTURE_CUBE_MAP_POSITIVE_X + f) */
+    P->radiance_layers = array_view(gl, P->radiance, P->radiance_format, c.levels);
+    P->distance_layers = array_view(gl, P->distance, GL_R32F, c.levels);
     bn_cube_chain_free(&c);
     bn_result r = rt_gl_check(gl, "probe upload", err);
     if (r != BN_OK)
@@ -1173,6 +1193,62 @@ static bn_result load_root(loader *L, bn_error *err)
     }
     a->info.probes = a->probe_count;
     return BN_OK;
+}
+
+/* ---- >>VPLs ---- */
+
+/* The VPL set (spec #virtualLights): three VEC3 float accessors of one count
+ * N >= 1, unit normals, fluxes >= 0, clamp > 0. A set that breaks these is
+ * dropped with a warning (no VPL term); the load goes on. */
+static bn_result load_vpls(loader *L, bn_error *err)
+{
+    const bn_ext_vpls *ev = &L->root.vpls;
+    if (!L->ext_ok || !ev->present)
+        return BN_OK;
+    float *arr[3] = {NULL, NULL, NULL};
+    size_t n[3] = {0, 0, 0};
+    int acc[3] = {ev->position, ev->normal, ev->flux};
+    static const char *const what[3] = {"position", "normal", "flux"};
+    char why[BN_ERROR_MSG_MAX + 64] = "";
+    for (int k = 0; k < 3 && !why[0]; k++) {
+        bn_error e2 = {0};
+        if (read_floats(L, acc[k], 3, &arr[k], &n[k], &e2) != BN_OK)
+            snprintf(why, sizeof why, "the %s accessor: %s", what[k], e2.msg);
+    }
+    if (!why[0] && (n[0] < 1 || n[1] != n[0] || n[2] != n[0] || n[0] > (size_t)INT32_MAX / 3))
+        snprintf(why, sizeof why, "the accessors hold %zu, %zu and %zu VPLs (one count >= 1 expected)", n[0], n[1],
+                 n[2]);
+    if (!why[0] && !(ev->clamp_distance > 0.0 && isfinite(ev->clamp_distance)))
+        snprintf(why, sizeof why, "clamp %g is not > 0", ev->clamp_distance);
+    for (size_t j = 0; !why[0] && j < n[0]; j++) {
+        const float *nn = arr[1] + 3 * j, *f = arr[2] + 3 * j;
+        double len = sqrt((double)nn[0] * nn[0] + (double)nn[1] * nn[1] + (double)nn[2] * nn[2]);
+        if (fabs(len - 1.0) > 1e-3) /* spec rule 26's unit-normal tolerance */
+            snprintf(why, sizeof why, "VPL %zu: the normal has length %g", j, len);
+        else if (!(f[0] >= 0.0f && f[1] >= 0.0f && f[2] >= 0.0f))
+            snprintf(why, sizeof why, "VPL %zu: a negative flux", j);
+    }
+    bn_result r = BN_OK;
+    if (why[0]) {
+        warnf(L, BN_RT_WARN_VPL, "virtualLights: %s: no VPL term", why);
+    } else {
+        rt_vpls *V = &L->a->vpls;
+        V->count = (int)n[0];
+        V->clamp_dist = (float)ev->clamp_distance;
+        L->a->info.vpls = V->count;
+        const bn_gl *gl = L->a->gl;
+        if (gl) {
+            GLuint *bufs[3] = {&V->position, &V->normal, &V->flux};
+            for (int k = 0; k < 3; k++) {
+                gl->CreateBuffers(1, bufs[k]);
+                gl->NamedBufferStorage(*bufs[k], (GLsizeiptr)(n[0] * 3 * sizeof(float)), arr[k], 0);
+            }
+            r = rt_gl_check(gl, "VPL upload", err);
+        }
+    }
+    for (int k = 0; k < 3; k++)
+        free(arr[k]);
+    return r;
 }
 
 /* ---- >>nodes, animations ---- */
@@ -1451,6 +1527,92 @@ static bn_result build_draws(loader *L, bn_error *err)
     return BN_OK;
 }
 
+/* ---- >>E_F tables ---- */
+
+void rt_material_fresnel_model(const rt_material *m, int fresnel_mode, bn_fresnel_model *out)
+{
+    memset(out, 0, sizeof *out);
+    out->kind = m->kind;
+    if (fresnel_mode == BN_RT_FRESNEL_SCHLICK)
+        out->kind = BN_FRESNEL_SCHLICK;
+    else if (fresnel_mode == BN_RT_FRESNEL_EXACT && m->nk_valid)
+        out->kind = BN_FRESNEL_CONDUCTOR;
+    for (int c = 0; c < 3; c++) {
+        out->f0[c] = m->f0[c];
+        out->a[c] = m->a[c];
+        out->alpha[c] = m->alpha[c];
+        out->tint[c] = m->tint[c];
+        out->t[c] = m->t[c];
+        out->n[c] = m->ior[c];
+        out->k[c] = m->extinction[c];
+    }
+    if (out->kind == BN_FRESNEL_LUT) {
+        int n = m->lut_size < BN_FRESNEL_LUT_SIZE ? m->lut_size : BN_FRESNEL_LUT_SIZE;
+        out->lut_size = m->lut_values ? n : 0;
+        for (int i = 0; i < out->lut_size; i++)
+            for (int c = 0; c < 3; c++)
+                out->lut[c][i] = m->lut_values[3 * i + c];
+    }
+}
+
+bn_result rt_asset_material_dfg(const bn_rt_asset *ca, int material, int fresnel_mode, GLuint *tex, bn_error *err)
+{
+    bn_rt_asset *a = (bn_rt_asset *)(uintptr_t)ca; /* the tables are a cache of the asset */
+    *tex = 0;
+    if (!a->gl)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "E_F table: the asset has no GL context");
+    rt_material *m = material >= 0 && material < a->material_count ? &a->materials[material] : &a->default_material;
+    int slot = fresnel_mode >= BN_RT_FRESNEL_FITTED && fresnel_mode <= BN_RT_FRESNEL_SCHLICK
+                   ? fresnel_mode - BN_RT_FRESNEL_FITTED
+                   : 0;
+    if (!m->dfg_tex[slot]) {
+        bn_fresnel_model fm;
+        rt_material_fresnel_model(m, slot + BN_RT_FRESNEL_FITTED, &fm);
+        enum { N = BN_GLOSSY_DFG_SIZE };
+        float *t = malloc(sizeof(float) * 3 * N * N);
+        if (!t)
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        bn_glossy_dfg_table(&fm, N, BN_GGX_DFG_SAMPLES, t);
+        const bn_gl *gl = a->gl;
+        gl->CreateTextures(GL_TEXTURE_2D, 1, &m->dfg_tex[slot]);
+        gl->TextureStorage2D(m->dfg_tex[slot], 1, GL_RGB32F, N, N);
+        gl->PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        gl->TextureSubImage2D(m->dfg_tex[slot], 0, 0, 0, N, N, GL_RGB, GL_FLOAT, t);
+        gl->TextureParameteri(m->dfg_tex[slot], GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        gl->TextureParameteri(m->dfg_tex[slot], GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        free(t);
+        bn_result r = rt_gl_check(gl, "E_F table", err);
+        if (r != BN_OK)
+            return r;
+    }
+    *tex = m->dfg_tex[slot];
+    return BN_OK;
+}
+
+/* The E_F tables of the materials whose draws take the prefiltered path by
+ * the spec's rule (the fitted model): computed at load, so that the first
+ * frame does not pay for them (about 0.1 s each, Release). Other modes and
+ * forced paths compute theirs on first use. */
+static bn_result prepare_dfg(loader *L, bn_error *err)
+{
+    bn_rt_asset *a = L->a;
+    if (!a->gl)
+        return BN_OK;
+    for (int k = 0; k < a->draw_count; k++) {
+        const rt_draw *d = &a->draws[k];
+        if (d->kind != BN_RT_DRAW_METAL)
+            continue;
+        const rt_material *m = rt_asset_material(a, d->material);
+        if (bn_glossy_choose_path(m->roughness, a->probes[d->probe].specular != 0) != BN_GLOSSY_PATH_PREFILTERED)
+            continue;
+        GLuint t;
+        bn_result r = rt_asset_material_dfg(a, d->material, BN_RT_FRESNEL_FITTED, &t, err);
+        if (r != BN_OK)
+            return r;
+    }
+    return BN_OK;
+}
+
 static void known_extensions(loader *L)
 {
     static const char *const known[] = {"KHR_draco_mesh_compression", "KHR_lights_punctual",
@@ -1517,7 +1679,11 @@ bn_result bn_rt_asset_load(bn_rt_context *ctx, const bn_rt_asset_desc *desc, bn_
     if (r == BN_OK)
         r = load_lights_cameras(&L, err);
     if (r == BN_OK)
+        r = load_vpls(&L, err);
+    if (r == BN_OK)
         r = build_draws(&L, err);
+    if (r == BN_OK)
+        r = prepare_dfg(&L, err);
     if (r == BN_OK && !a->info.has_extension)
         warnf(&L, BN_RT_WARN_NO_EXTENSION, "no BURNISH_metals: every mesh renders with core glTF PBR");
     if (r == BN_OK) {
@@ -1561,18 +1727,26 @@ void bn_rt_asset_free(bn_rt_asset *a)
             gl->DeleteTextures(a->texture_count, a->textures);
         if (a->sampler_count)
             gl->DeleteSamplers(a->sampler_count, a->samplers);
-        for (int i = 0; i < a->material_count; i++)
+        for (int i = 0; i < a->material_count; i++) {
             gl->DeleteTextures(1, &a->materials[i].lut_tex);
+            gl->DeleteTextures(3, a->materials[i].dfg_tex);
+        }
+        gl->DeleteTextures(3, a->default_material.dfg_tex);
         for (int i = 0; i < a->probe_count; i++) {
             rt_probe *p = &a->probes[i];
-            GLuint t[4] = {p->radiance, p->distance, p->specular, p->specular_roughness};
-            gl->DeleteTextures(4, t);
+            GLuint t[6] = {p->radiance_layers, p->distance_layers, p->radiance, p->distance, p->specular,
+                           p->specular_roughness};
+            gl->DeleteTextures(6, t);
         }
+        GLuint vb[3] = {a->vpls.position, a->vpls.normal, a->vpls.flux};
+        gl->DeleteBuffers(3, vb);
     }
     for (int i = 0; i < a->node_count; i++)
         free(a->nodes[i].name);
-    for (int i = 0; i < a->material_count; i++)
+    for (int i = 0; i < a->material_count; i++) {
         free(a->materials[i].name);
+        free(a->materials[i].lut_values);
+    }
     free(a->default_material.name);
     for (int i = 0; a->probes && i < a->probe_count; i++)
         free(a->probes[i].name);
@@ -1626,6 +1800,18 @@ int bn_rt_asset_find_node(const bn_rt_asset *a, const char *name)
         if (strcmp(a->nodes[i].name, name) == 0)
             return i;
     return -1;
+}
+
+const char *bn_rt_asset_node_name(const bn_rt_asset *a, int node)
+{
+    return a && node >= 0 && node < a->node_count ? a->nodes[node].name : NULL;
+}
+
+const char *bn_rt_asset_material_name(const bn_rt_asset *a, int material)
+{
+    if (!a)
+        return NULL;
+    return material >= 0 && material < a->material_count ? a->materials[material].name : a->default_material.name;
 }
 
 static int is_ancestor(const bn_rt_asset *a, int anc, int n)

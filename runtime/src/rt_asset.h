@@ -104,6 +104,11 @@ typedef struct rt_material {
     float ior[3], extinction[3];
     GLuint lut_tex;          /* lut model: RGB32F 1D, one texel per node */
     int lut_size;
+    float *lut_values;       /* lut model: lut_size RGB nodes (for the E_F table) */
+    /* E_F tables of the prefiltered path (RGB32F, BN_GLOSSY_DFG_SIZE^2) per
+     * Fresnel mode of the frame (bn_rt_fresnel FITTED, EXACT, SCHLICK: index
+     * - 1); 0 until a draw needs one (rt_asset_material_dfg) */
+    GLuint dfg_tex[3];
 } rt_material;
 
 typedef struct rt_probe {
@@ -119,7 +124,17 @@ typedef struct rt_probe {
     GLuint specular;           /* optional GGX chain, 0 when absent or unusable */
     GLuint specular_roughness; /* R32F 1D: roughness of each specular level */
     int specular_levels;
+    GLuint radiance_layers, distance_layers; /* the cubes as 2D arrays of their faces (texture
+                                                views, every level): the clusters' texelFetch */
 } rt_probe;
+
+/* The VPL set (spec #virtualLights), as three std430 storage buffers of
+ * tightly packed VEC3 floats (common_vpl.glsl). count 0: none. */
+typedef struct rt_vpls {
+    int count;
+    float clamp_dist;
+    GLuint position, normal, flux;
+} rt_vpls;
 
 typedef struct rt_light {
     bn_gltf_light_type type;
@@ -170,6 +185,7 @@ struct bn_rt_asset {
     int animation_count;
     rt_draw *draws;
     int draw_count;
+    rt_vpls vpls;
     GLuint *textures;        /* every GL texture of the material textures, for freeing */
     int texture_count, texture_cap;
     GLuint *samplers;
@@ -182,6 +198,15 @@ struct bn_rt_asset {
 void rt_asset_world(const bn_rt_asset *a, double t, double *world);
 /* The material of a draw (the default material for -1). */
 const rt_material *rt_asset_material(const bn_rt_asset *a, int material);
+/* The Fresnel model a metal material evaluates under the frame's Fresnel
+ * mode (bn_rt_fresnel): its fitted model, the exact conductor of its n, k
+ * (when valid; else the fitted model), or Schlick from its F0. */
+void rt_material_fresnel_model(const rt_material *m, int fresnel_mode, bn_fresnel_model *out);
+/* The material's E_F table for the Fresnel mode (bn_glossy_dfg_table of
+ * rt_material_fresnel_model, BN_GLOSSY_DFG_SIZE^2, BN_GGX_DFG_SAMPLES),
+ * computed and uploaded on first use and kept with the asset (the asset is
+ * logically const: the table is a cache). */
+bn_result rt_asset_material_dfg(const bn_rt_asset *a, int material, int fresnel_mode, GLuint *tex, bn_error *err);
 
 #ifdef __cplusplus
 }

@@ -1,24 +1,31 @@
 /* rt_render.c: frames of an asset: the HDR pass (the static scene with core
- * glTF PBR, the dynamic metals with the fitted Fresnel and a probe term, in
- * the permutation each draw needs), the present pass (exposure, sRGB), debug
- * views, per-draw statistics, and on-screen text.
+ * glTF PBR and the VPL term, the dynamic metals with the fitted Fresnel and
+ * the probe term of their glossy path, in the permutation each draw needs),
+ * the present pass (exposure, sRGB), debug views, per-draw statistics, and
+ * on-screen text.
  *
  * Permutations: a program is the vertex shader surface.vert with
  * surface_static.frag or surface_metal.frag and the defines of its draw
- * (material features, Fresnel model, reflection method, debug view), built
- * on first use and kept for the renderer's life. Counts and thresholds are
- * uniforms (frame desc, probe data); constants that the C twins define are
- * injected as defines with the C values (BN_RATIONAL_DIP_EXP, BN_REFLECT_*).
- * docs/runtime.md lists the defines and uniforms.
+ * (material features, Fresnel model, reflection method, glossy path, VPL
+ * mode and lobes, debug view), built on first use and kept for the
+ * renderer's life. A draw's plan (its glossy path by the spec's rule or the
+ * frame's choice, its cluster level, its VPL mode) is made when the frame's
+ * settings change (prepare). Counts and thresholds are uniforms (frame desc,
+ * probe data); constants that the C twins define are injected as defines
+ * with the C values (BN_RATIONAL_DIP_EXP, BN_REFLECT_*, BN_GLOSSY_*,
+ * BN_VPL_*). docs/runtime.md lists the defines and uniforms.
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "bn/bn_brdf.h"
 #include "bn/bn_fresnel.h"
+#include "bn/bn_glossy.h"
 #include "bn/bn_math.h"
 #include "bn/bn_reflect.h"
+#include "bn/bn_vpl.h"
 #include "bn/bn_timer.h"
 #include "rt_asset.h"
 #include "rt_font.h"
@@ -40,7 +47,8 @@ enum {
     U_UV_EMISSIVE, U_LIGHT_COUNT, U_DEBUG_GREY, U_F0, U_FA, U_FALPHA, U_FTINT, U_FT, U_IOR, U_EXTINCTION,
     U_LUT_SIZE, U_PROBE_POSITION, U_PROBE_FAR, U_PROBE_SIZE, U_PROBE_LEVELS, U_BOX_MIN, U_BOX_MAX, U_LINEAR_MIN,
     U_LINEAR_MAX, U_SECANT_STEPS, U_SEARCH_OPTIONS, U_SPECULAR_LEVELS, U_DEBUG_MAX_READS, U_EXPOSURE, U_ORIGIN,
-    U_SCALE, U_LENGTH, U_COUNT
+    U_SCALE, U_LENGTH, U_CLUSTER_LOD, U_CLUSTER_MODE, U_DFG_SIZE, U_VPL_COUNT, U_VPL_CLAMP, U_VPL_TAU,
+    U_VPL_FRESNEL, U_VPL_F0, U_VPL_FA, U_VPL_FB, U_DRAW_INDEX, U_COUNT
 };
 static const char *const u_names[U_COUNT] = {
     "u_model", "u_normal_matrix", "u_view_proj", "u_camera", "u_base_color", "u_metallic", "u_roughness",
@@ -49,14 +57,30 @@ static const char *const u_names[U_COUNT] = {
     "u_falpha", "u_ftint", "u_ft", "u_ior", "u_extinction", "u_lut_size", "u_probe_position", "u_probe_far",
     "u_probe_size", "u_probe_levels", "u_box_min", "u_box_max", "u_linear_min", "u_linear_max",
     "u_secant_steps", "u_search_options", "u_specular_levels", "u_debug_max_reads", "u_exposure", "u_origin",
-    "u_scale", "u_length",
+    "u_scale", "u_length", "u_cluster_lod", "u_cluster_mode", "u_dfg_size", "u_vpl_count", "u_vpl_clamp",
+    "u_vpl_tau", "u_vpl_fresnel", "u_vpl_f0", "u_vpl_fa", "u_vpl_fb", "u_draw_index",
 };
 
 /* Texture units (the shaders' layout(binding = N)). */
 enum {
     T_BASE = 0, T_MR = 1, T_NORMAL = 2, T_OCCLUSION = 3, T_EMISSIVE = 4, T_LUT = 5, T_RADIANCE = 6,
-    T_DISTANCE = 7, T_SPECULAR = 8, T_SPECULAR_ROUGHNESS = 9
+    T_DISTANCE = 7, T_SPECULAR = 8, T_SPECULAR_ROUGHNESS = 9, T_RADIANCE_LAYERS = 10, T_DISTANCE_LAYERS = 11,
+    T_DFG = 12, T_KARIS = 13
 };
+/* Storage buffer bindings: 0 the lights (surface_lights.glsl), the VPL set
+ * at common_vpl.glsl's defaults, the VPL counters (surface_vpl.glsl). */
+enum { B_LIGHTS = 0, B_VPL_POSITION = 8, B_VPL_NORMAL = 9, B_VPL_FLUX = 10, B_VPL_STATS = 11 };
+
+/* What a draw computes under the frame's settings (prepare). */
+typedef struct rt_plan {
+    bn_rt_path path;     /* METAL: the probe term */
+    int define_path;     /* the GLOSSY_PATH_* compiled (bn_rt_path; NONE compiles MIRROR) */
+    int face, lod;       /* CLUSTERS: the level's face size and index */
+    bn_rt_vpl vpl;       /* OFF or the mode run */
+    int diffuse_only;    /* the VPLs light the diffuse lobe only */
+    int dielectric;      /* METAL: metallic can be < 1 */
+    GLuint dfg;          /* PREFILTERED: the material's E_F table */
+} rt_plan;
 
 typedef struct rt_program {
     char *key;   /* vert|frag|define|define... */
@@ -94,11 +118,15 @@ struct bn_rt_frames {
     int world_cap;
     int *blend;
     int blend_cap;
-    /* the programs of the last frame's draws, valid while the asset and
-     * the permutation settings stay the same */
+    /* the programs and plans of the last frame's draws, valid while the
+     * asset and the permutation settings stay the same */
     int *draw_prog;
+    rt_plan *plan;
     unsigned long cache_asset; /* its serial */
-    int cache_key[3], cache_valid;
+    int cache_key[8], cache_valid;
+    GLuint karis_tex;          /* Karis' scale / bias table (RG32F), for dielectric lobes */
+    GLuint vpl_stats_buf;      /* 4 uints per draw (count_vpl) */
+    int vpl_stats_cap;
 };
 
 /* The frame desc with its defaults applied. */
@@ -109,6 +137,11 @@ typedef struct frame {
     bn_rt_fresnel fresnel;
     bn_rt_debug debug;
     int linear, linear_min, secant, options;
+    bn_rt_glossy glossy;
+    int cluster_face, cluster_mode;
+    bn_rt_vpl vpl, vpl_static;
+    float vpl_tau;
+    int vpl_count, count_vpl;
     double exposure;
     float view_proj[16];
     float camera[3];
@@ -120,11 +153,19 @@ typedef struct frame {
 static const char *const method_names[BN_RT_METHOD_COUNT] = {"localized", "none", "classical", "box", "localized",
                                                              "reference"};
 static const char *const fresnel_names[BN_RT_FRESNEL_COUNT] = {"fitted", "fitted", "exact", "schlick"};
-static const char *const debug_names[BN_RT_DEBUG_COUNT] = {"none", "fresnel", "reflection", "iterations", "distance"};
+static const char *const debug_names[BN_RT_DEBUG_COUNT] = {"none",       "fresnel",  "reflection", "iterations",
+                                                            "distance",   "path",     "vpl"};
+static const char *const glossy_names[BN_RT_GLOSSY_COUNT] = {"auto", "auto", "mirror", "prefiltered", "clusters",
+                                                             "vpl"};
+static const char *const vpl_names[BN_RT_VPL_COUNT] = {"ward", "off", "unshadowed", "full", "ward", "roulette"};
+static const char *const path_names[BN_RT_PATH_COUNT] = {"none", "mirror", "prefiltered", "clusters", "vpl"};
 
 const char *bn_rt_method_name(bn_rt_method m) { return (int)m >= 0 && m < BN_RT_METHOD_COUNT ? method_names[m] : "?"; }
 const char *bn_rt_fresnel_name(bn_rt_fresnel f) { return (int)f >= 0 && f < BN_RT_FRESNEL_COUNT ? fresnel_names[f] : "?"; }
 const char *bn_rt_debug_name(bn_rt_debug d) { return (int)d >= 0 && d < BN_RT_DEBUG_COUNT ? debug_names[d] : "?"; }
+const char *bn_rt_glossy_name(bn_rt_glossy g) { return (int)g >= 0 && g < BN_RT_GLOSSY_COUNT ? glossy_names[g] : "?"; }
+const char *bn_rt_vpl_name(bn_rt_vpl v) { return (int)v >= 0 && v < BN_RT_VPL_COUNT ? vpl_names[v] : "?"; }
+const char *bn_rt_path_name(bn_rt_path p) { return (int)p >= 0 && p < BN_RT_PATH_COUNT ? path_names[p] : "?"; }
 
 static int from_name(const char *const *names, int count, const char *s)
 {
@@ -141,18 +182,21 @@ int bn_rt_debug_from_name(const char *s)
         return BN_RT_DEBUG_NONE;
     return from_name(debug_names, BN_RT_DEBUG_COUNT, s);
 }
+int bn_rt_glossy_from_name(const char *s) { return from_name(glossy_names, BN_RT_GLOSSY_COUNT, s); }
+int bn_rt_vpl_from_name(const char *s) { return from_name(vpl_names, BN_RT_VPL_COUNT, s); }
 
 /* ---- >>programs ---- */
 
+enum { RT_MAX_DEFINES = 48 };
 typedef struct defines {
-    char buf[24][72];
-    const char *ptr[24];
+    char buf[RT_MAX_DEFINES][72];
+    const char *ptr[RT_MAX_DEFINES];
     int n;
 } defines;
 
 static void def_add(defines *d, const char *s)
 {
-    if (d->n < 24) {
+    if (d->n < RT_MAX_DEFINES) {
         snprintf(d->buf[d->n], sizeof d->buf[d->n], "%s", s);
         d->ptr[d->n] = d->buf[d->n];
         d->n++;
@@ -175,8 +219,24 @@ static void def_constants(defines *d)
     def_add(d, s);
     snprintf(s, sizeof s, "BN_REFLECT_SECANT_EPS=%.9g", (double)BN_REFLECT_SECANT_EPS);
     def_add(d, s);
+    snprintf(s, sizeof s, "BN_GLOSSY_DISC_K=%.9g", (double)BN_GLOSSY_DISC_K);
+    def_add(d, s);
+    snprintf(s, sizeof s, "BN_GLOSSY_MIN_NOV=%.9g", (double)BN_GLOSSY_MIN_NOV);
+    def_add(d, s);
+    snprintf(s, sizeof s, "BN_GLOSSY_SURFACE_EPS=%.9g", (double)BN_GLOSSY_SURFACE_EPS);
+    def_add(d, s);
+    snprintf(s, sizeof s, "BN_GLOSSY_LEVEL_C=%.9g", (double)BN_GLOSSY_LEVEL_C);
+    def_add(d, s);
+    snprintf(s, sizeof s, "BN_VPL_WARD_BINS=%d", BN_VPL_WARD_BINS);
+    def_add(d, s);
+    snprintf(s, sizeof s, "BN_VPL_WARD_SHIFT=%d", BN_VPL_WARD_SHIFT);
+    def_add(d, s);
+    snprintf(s, sizeof s, "BN_VPL_VIS_EPS=%.9g", (double)BN_VPL_VIS_EPS);
+    def_add(d, s);
+    snprintf(s, sizeof s, "BN_VPL_MIN_CLAMP=%.9g", (double)BN_VPL_MIN_CLAMP);
+    def_add(d, s);
 }
-enum { RT_CONSTANT_DEFINES = 6 };
+enum { RT_CONSTANT_DEFINES = 14 };
 
 static bn_result get_program(bn_rt_frames *r, const char *vert, const char *frag, const defines *d, int *out,
                              bn_error *err)
@@ -266,6 +326,8 @@ static const char *debug_define(bn_rt_debug d)
     case BN_RT_DEBUG_REFLECTION: return "DEBUG_VIEW_REFLECTION";
     case BN_RT_DEBUG_ITERATIONS: return "DEBUG_VIEW_ITERATIONS";
     case BN_RT_DEBUG_HIT_DISTANCE: return "DEBUG_VIEW_HIT_DISTANCE";
+    case BN_RT_DEBUG_PATH: return "DEBUG_VIEW_PATH";
+    case BN_RT_DEBUG_VPL: return "DEBUG_VIEW_VPL";
     default: return "DEBUG_VIEW_NONE";
     }
 }
@@ -294,8 +356,78 @@ static bn_rt_method draw_method(const rt_probe *p, bn_rt_method m)
     return m;
 }
 
-static bn_result draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_draw *dr, const frame *f, int *out,
-                              bn_error *err)
+/* The VPL modes that trace shadow rays need a probe's distance impostor. */
+static int vpl_tests(bn_rt_vpl v) { return v == BN_RT_VPL_FULL || v == BN_RT_VPL_WARD || v == BN_RT_VPL_ROULETTE; }
+
+static int any_probe(const bn_rt_asset *a)
+{
+    for (int i = 0; i < a->probe_count; i++)
+        if (a->probes[i].loaded)
+            return 1;
+    return 0;
+}
+
+/* The draw's plan under the frame's settings (spec #glossy-reflections):
+ *   - a metal's path: the frame's glossy choice, or by the rule from the
+ *     material's roughness factor (bn_glossy_choose_path; the prefiltered
+ *     path needs the probe's GGX chain); method none: no probe term;
+ *   - the clusters' level: the rule's face (or the frame's), the chain's
+ *     level of that face (a probe smaller than it: its level 0);
+ *   - the VPL term: every lobe for the static scene and for fallbacks, the
+ *     diffuse lobe of a metal that can be dielectric somewhere (none for one
+ *     that is metallic everywhere), every lobe on the VPL path; a mode that
+ *     tests visibility runs unshadowed where the asset has no probe. */
+static void draw_plan(const bn_rt_asset *a, const rt_draw *dr, const frame *f, rt_plan *pl)
+{
+    memset(pl, 0, sizeof *pl);
+    pl->vpl = BN_RT_VPL_OFF;
+    const rt_material *m = rt_asset_material(a, dr->material);
+    /* dynamic objects (a probe may serve them) take the frame's vpl, the
+     * static scene vpl_static */
+    bn_rt_vpl mode = dr->kind == BN_RT_DRAW_METAL || a->nodes[dr->node].dynamic ? f->vpl : f->vpl_static;
+    int has_vpl = a->vpls.count > 0 && mode != BN_RT_VPL_OFF;
+    int may_dielectric = m->metallic < 1.0f || m->mr_tex.tex != 0;
+    int vpl_lobes_all = 1;
+    if (dr->kind == BN_RT_DRAW_METAL) {
+        const rt_probe *p = &a->probes[dr->probe];
+        bn_rt_glossy g = f->glossy;
+        if (g == BN_RT_GLOSSY_AUTO) {
+            bn_glossy_path gp = bn_glossy_choose_path(m->roughness, p->specular != 0);
+            g = gp == BN_GLOSSY_PATH_CLUSTERS      ? BN_RT_GLOSSY_CLUSTERS
+                : gp == BN_GLOSSY_PATH_PREFILTERED ? BN_RT_GLOSSY_PREFILTERED
+                                                   : BN_RT_GLOSSY_MIRROR;
+        }
+        if (g == BN_RT_GLOSSY_PREFILTERED && !p->specular)
+            g = BN_RT_GLOSSY_MIRROR;
+        pl->define_path = g == BN_RT_GLOSSY_VPL           ? BN_RT_PATH_VPL
+                          : g == BN_RT_GLOSSY_CLUSTERS    ? BN_RT_PATH_CLUSTERS
+                          : g == BN_RT_GLOSSY_PREFILTERED ? BN_RT_PATH_PREFILTERED
+                                                          : BN_RT_PATH_MIRROR;
+        pl->path = (bn_rt_path)pl->define_path;
+        if (pl->path != BN_RT_PATH_VPL && draw_method(p, f->method) == BN_RT_METHOD_NONE)
+            pl->path = BN_RT_PATH_NONE;
+        if (pl->path == BN_RT_PATH_VPL && !has_vpl)
+            pl->path = BN_RT_PATH_NONE;
+        if (pl->define_path == BN_RT_PATH_CLUSTERS) {
+            int face = f->cluster_face > 0 ? f->cluster_face : bn_glossy_cluster_facef(m->roughness);
+            pl->lod = bn_glossy_cluster_lod(p->size, p->levels, face);
+            pl->face = (p->size >> pl->lod) > 0 ? (p->size >> pl->lod) : 1;
+        }
+        pl->dielectric = may_dielectric;
+        vpl_lobes_all = pl->define_path == BN_RT_PATH_VPL;
+        if (has_vpl && (vpl_lobes_all || may_dielectric)) {
+            pl->vpl = mode;
+            pl->diffuse_only = !vpl_lobes_all;
+        }
+    } else if (has_vpl) {
+        pl->vpl = mode;
+    }
+    if (vpl_tests(pl->vpl) && dr->kind != BN_RT_DRAW_METAL && !any_probe(a))
+        pl->vpl = BN_RT_VPL_UNSHADOWED;
+}
+
+static bn_result draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_draw *dr, const rt_plan *pl,
+                              const frame *f, int *out, bn_error *err)
 {
     const rt_prim *P = &a->prims[dr->prim];
     const rt_material *m = rt_asset_material(a, dr->material);
@@ -311,8 +443,29 @@ static bn_result draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_dr
                     : meth == BN_RT_METHOD_CLASSICAL ? "REFLECT_METHOD_CLASSICAL"
                     : meth == BN_RT_METHOD_BOX       ? "REFLECT_METHOD_BOX"
                                                      : "REFLECT_METHOD_LOCALIZED");
-        if (p->specular && (meth == BN_RT_METHOD_CLASSICAL || meth == BN_RT_METHOD_BOX))
+        def_add(&d, pl->define_path == BN_RT_PATH_VPL           ? "GLOSSY_PATH_VPL"
+                    : pl->define_path == BN_RT_PATH_CLUSTERS    ? "GLOSSY_PATH_CLUSTERS"
+                    : pl->define_path == BN_RT_PATH_PREFILTERED ? "GLOSSY_PATH_PREFILTERED"
+                                                                : "GLOSSY_PATH_MIRROR");
+        if (pl->define_path == BN_RT_PATH_MIRROR && p->specular &&
+            (meth == BN_RT_METHOD_CLASSICAL || meth == BN_RT_METHOD_BOX))
             def_add(&d, "BN_HAS_SPECULAR_CHAIN");
+        if (pl->dielectric && (pl->define_path == BN_RT_PATH_PREFILTERED || pl->define_path == BN_RT_PATH_CLUSTERS))
+            def_add(&d, "BN_METAL_DIELECTRIC");
+    }
+    if (pl->vpl != BN_RT_VPL_OFF) {
+        char s[72];
+        def_add(&d, "BN_HAS_VPL");
+        int mode = pl->vpl == BN_RT_VPL_FULL ? BN_VPL_FULL
+                   : pl->vpl == BN_RT_VPL_WARD ? BN_VPL_WARD
+                   : pl->vpl == BN_RT_VPL_ROULETTE ? BN_VPL_ROULETTE
+                                                   : BN_VPL_UNSHADOWED;
+        snprintf(s, sizeof s, "BN_VPL_MODE=%d", mode);
+        def_add(&d, s);
+        snprintf(s, sizeof s, "BN_VPL_LOBES=%d", pl->diffuse_only ? BN_VPL_LOBES_DIFFUSE : BN_VPL_LOBES_ALL);
+        def_add(&d, s);
+        if (f->count_vpl)
+            def_add(&d, "BN_VPL_STATS");
     }
     def_add(&d, debug_define(f->debug));
     if (m->base_tex.tex)
@@ -324,9 +477,9 @@ static bn_result draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_dr
         if (P->has_tangents)
             def_add(&d, "BN_HAS_TANGENTS");
     }
-    /* glTF applies occlusion to indirect light only: the static scene has
-     * none yet (part 2), so only metals read the texture */
-    if (metal && m->occlusion_tex.tex)
+    /* glTF applies occlusion to indirect light only: the probe term of a
+     * metal, the VPL term */
+    if ((metal || pl->vpl != BN_RT_VPL_OFF) && m->occlusion_tex.tex)
         def_add(&d, "BN_HAS_OCCLUSION_TEXTURE");
     if (m->emissive_tex.tex)
         def_add(&d, "BN_HAS_EMISSIVE_TEXTURE");
@@ -404,6 +557,9 @@ void bn_rt_frames_destroy(bn_rt_frames *r)
     free(r->world);
     free(r->blend);
     free(r->draw_prog);
+    free(r->plan);
+    gl->DeleteTextures(1, &r->karis_tex);
+    gl->DeleteBuffers(1, &r->vpl_stats_buf);
     free(r);
 }
 
@@ -456,6 +612,17 @@ static bn_result resolve_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_r
         d->fresnel >= BN_RT_FRESNEL_COUNT || (int)d->debug < 0 || d->debug >= BN_RT_DEBUG_COUNT)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "render: method %d, fresnel %d, debug %d", (int)d->method,
                             (int)d->fresnel, (int)d->debug);
+    if ((int)d->glossy < 0 || d->glossy >= BN_RT_GLOSSY_COUNT || (int)d->vpl < 0 || d->vpl >= BN_RT_VPL_COUNT ||
+        (int)d->vpl_static < 0 || d->vpl_static >= BN_RT_VPL_COUNT ||
+        !(d->cluster_face == 0 || d->cluster_face == 2 || d->cluster_face == 4 || d->cluster_face == 8 ||
+          d->cluster_face == 16) ||
+        d->cluster_mode < 0 || d->cluster_mode > BN_GLOSSY_UNLOCALIZED || d->vpl_count < 0 ||
+        !(d->vpl_threshold >= 0.0 && d->vpl_threshold <= 1e30))
+        return bn_error_set(err, BN_ERR_INVALID_ARG,
+                            "render: glossy %d, cluster face %d (0, 2, 4, 8, 16), cluster mode %d, vpl %d, "
+                            "vpl threshold %g, vpl count %d",
+                            (int)d->glossy, d->cluster_face, d->cluster_mode, (int)d->vpl, d->vpl_threshold,
+                            d->vpl_count);
     if (d->linear_steps < 0 || d->linear_steps > BN_REFLECT_MAX_LIN || d->linear_min < 0 ||
         d->linear_min > BN_REFLECT_MAX_LIN || d->secant_steps < BN_RT_SECANT_NONE ||
         d->secant_steps > BN_REFLECT_MAX_SECANT)
@@ -469,6 +636,14 @@ static bn_result resolve_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_r
     f->secant = d->secant_steps == 0 ? BN_RT_DEFAULT_SECANT : (d->secant_steps < 0 ? 0 : d->secant_steps);
     f->options = (d->search_flags & BN_RT_SEARCH_NO_END_BRACKET) ? BN_REFLECT_OPT_2007 : 0;
     f->exposure = d->exposure > 0.0 ? d->exposure : 1.0;
+    f->glossy = d->glossy == BN_RT_GLOSSY_DEFAULT ? BN_RT_GLOSSY_AUTO : d->glossy;
+    f->cluster_face = d->cluster_face;
+    f->cluster_mode = d->cluster_mode;
+    f->vpl = d->vpl == BN_RT_VPL_DEFAULT ? BN_RT_VPL_WARD : d->vpl;
+    f->vpl_static = d->vpl_static == BN_RT_VPL_DEFAULT ? BN_RT_VPL_UNSHADOWED : d->vpl_static;
+    f->vpl_tau = (float)(d->vpl_threshold > 0.0 ? d->vpl_threshold : BN_RT_DEFAULT_VPL_TAU);
+    f->vpl_count = d->vpl_count;
+    f->count_vpl = d->count_vpl != 0;
     double proj[16];
     bn_rt_camera_view_matrix(d->camera, f->view);
     bn_rt_camera_proj_matrix(d->camera, (double)f->w / (double)f->h, proj);
@@ -540,7 +715,7 @@ static bn_result upload_lights(bn_rt_frames *r, const bn_rt_asset *a, const fram
     }
     gl->NamedBufferSubData(r->lights_buf, 0, (GLsizeiptr)(want * sizeof *L), L);
     free(L);
-    gl->BindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, r->lights_buf);
+    gl->BindBufferBase(GL_SHADER_STORAGE_BUFFER, B_LIGHTS, r->lights_buf);
     *count = (int)n;
     return BN_OK;
 }
@@ -591,7 +766,8 @@ static void set_material(const bn_gl *gl, const rt_program *p, const rt_material
     bind_tex(gl, T_EMISSIVE, &m->emissive_tex);
 }
 
-static void set_metal(const bn_gl *gl, const rt_program *p, const rt_material *m, const rt_probe *pr, const frame *f)
+static void set_metal(const bn_gl *gl, const rt_program *p, const rt_material *m, const rt_probe *pr, const frame *f,
+                      const rt_plan *pl, GLuint karis)
 {
     set3(gl, p->loc[U_F0], m->f0);
     set3(gl, p->loc[U_FA], m->a);
@@ -632,9 +808,100 @@ static void set_metal(const bn_gl *gl, const rt_program *p, const rt_material *m
     set1i(gl, p->loc[U_SECANT_STEPS], sec);
     set1i(gl, p->loc[U_SEARCH_OPTIONS], f->options);
     /* the most reads a lookup makes: linear samples, secant reads, the
-     * classical distance, the radiance, the roughness re-read */
+     * classical distance, the radiance, the roughness re-read (the
+     * prefiltered path: two chain levels instead of the re-read); the
+     * clusters: radiance and distance of every texel of the level */
     bn_rt_method meth = draw_method(pr, f->method);
-    set1f(gl, p->loc[U_DEBUG_MAX_READS], meth == BN_RT_METHOD_LOCALIZED ? (float)(lin + sec + 3) : 2.0f);
+    float reads = meth == BN_RT_METHOD_LOCALIZED ? (float)(lin + sec + 3) : 2.0f;
+    if (pl->define_path == BN_RT_PATH_PREFILTERED)
+        reads += 1.0f;
+    if (pl->define_path == BN_RT_PATH_CLUSTERS)
+        reads = (float)(12 * pl->face * pl->face);
+    set1f(gl, p->loc[U_DEBUG_MAX_READS], reads);
+    if (pl->define_path == BN_RT_PATH_CLUSTERS) {
+        set1i(gl, p->loc[U_CLUSTER_LOD], pl->lod);
+        set1i(gl, p->loc[U_CLUSTER_MODE], f->cluster_mode);
+        gl->BindTextureUnit(T_RADIANCE_LAYERS, pr->radiance_layers);
+        gl->BindSampler(T_RADIANCE_LAYERS, 0);
+        gl->BindTextureUnit(T_DISTANCE_LAYERS, pr->distance_layers);
+        gl->BindSampler(T_DISTANCE_LAYERS, 0);
+    }
+    if (pl->define_path == BN_RT_PATH_PREFILTERED) {
+        set1i(gl, p->loc[U_DFG_SIZE], BN_GLOSSY_DFG_SIZE);
+        gl->BindTextureUnit(T_DFG, pl->dfg);
+        gl->BindSampler(T_DFG, 0);
+        if (karis) {
+            gl->BindTextureUnit(T_KARIS, karis);
+            gl->BindSampler(T_KARIS, 0);
+        }
+    }
+}
+
+/* The VPL material's metal-lobe Fresnel (bn_vpl_material.fresnel, f0, fa,
+ * fb) of a draw: core Schlick from the base colour for the static scene;
+ * for a metal lit on every lobe, its model under the frame's Fresnel mode
+ * (a LUT, which bn_vpl does not take: the exact conductor when the material
+ * has n, k, else Schlick from F0). A diffuse-only term needs none. */
+static void set_vpl(const bn_gl *gl, const rt_program *p, const bn_rt_asset *a, const rt_draw *dr, const rt_plan *pl,
+                    const frame *f)
+{
+    const rt_material *m = rt_asset_material(a, dr->material);
+    int count = f->vpl_count > 0 && f->vpl_count < a->vpls.count ? f->vpl_count : a->vpls.count;
+    set1i(gl, p->loc[U_VPL_COUNT], count);
+    set1f(gl, p->loc[U_VPL_CLAMP], a->vpls.clamp_dist);
+    set1f(gl, p->loc[U_VPL_TAU], f->vpl_tau);
+    int fr = BN_VPL_FRESNEL_CORE;
+    float zero[3] = {0, 0, 0};
+    const float *f0 = zero, *fa = zero, *fb = zero;
+    if (dr->kind == BN_RT_DRAW_METAL && !pl->diffuse_only) {
+        bn_fresnel_kind k = draw_fresnel(m, f->fresnel);
+        if (k == BN_FRESNEL_LUT)
+            k = m->nk_valid ? BN_FRESNEL_CONDUCTOR : BN_FRESNEL_SCHLICK;
+        f0 = m->f0;
+        switch (k) {
+        case BN_FRESNEL_SCHLICK: fr = BN_VPL_FRESNEL_SCHLICK; break;
+        case BN_FRESNEL_LAZANYI: fr = BN_VPL_FRESNEL_LAZANYI, fa = m->a, fb = m->alpha; break;
+        case BN_FRESNEL_F82_TINT: fr = BN_VPL_FRESNEL_F82TINT, fa = m->tint; break;
+        case BN_FRESNEL_RATIONAL: fr = BN_VPL_FRESNEL_RATIONAL, fa = m->t, fb = m->a; break;
+        default: fr = BN_VPL_FRESNEL_CONDUCTOR, f0 = m->ior, fa = m->extinction; break;
+        }
+    }
+    set1i(gl, p->loc[U_VPL_FRESNEL], fr);
+    set3(gl, p->loc[U_VPL_F0], f0);
+    set3(gl, p->loc[U_VPL_FA], fa);
+    set3(gl, p->loc[U_VPL_FB], fb);
+}
+
+/* The probe whose impostor gives a non-metal draw's VPL visibility: the one
+ * whose influence box holds the draw's world bounds centre, else the one
+ * whose reference point is nearest to it; -1 when no probe loaded. */
+static int visibility_probe(const bn_rt_asset *a, const rt_draw *dr, const double *world)
+{
+    const rt_prim *P = &a->prims[dr->prim];
+    const double *w = world + (size_t)dr->node * 16;
+    double c[3] = {0.5 * (P->bmin[0] + P->bmax[0]), 0.5 * (P->bmin[1] + P->bmax[1]), 0.5 * (P->bmin[2] + P->bmax[2])};
+    double x[3];
+    for (int k = 0; k < 3; k++)
+        x[k] = w[k] * c[0] + w[4 + k] * c[1] + w[8 + k] * c[2] + w[12 + k];
+    int best = -1, inside = 0;
+    double bd = INFINITY;
+    for (int i = 0; i < a->probe_count; i++) {
+        const rt_probe *p = &a->probes[i];
+        if (!p->loaded)
+            continue;
+        int in = p->has_box;
+        for (int k = 0; k < 3 && in; k++)
+            in = x[k] >= p->box_min[k] && x[k] <= p->box_max[k];
+        double d = 0.0;
+        for (int k = 0; k < 3; k++)
+            d += (x[k] - p->position[k]) * (x[k] - p->position[k]);
+        if ((in && !inside) || (in == inside && d < bd)) {
+            best = i;
+            bd = d;
+            inside = in;
+        }
+    }
+    return best;
 }
 
 /* 3 x 3 inverse transpose of the model matrix's upper left (for normals);
@@ -740,8 +1007,25 @@ static void draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame 
     set3(gl, p->loc[U_CAMERA], f->camera);
     set1f(gl, p->loc[U_DEBUG_GREY], RT_DEBUG_STATIC_GREY);
     set_material(gl, p, m);
+    const rt_plan *pl = &r->plan[di];
     if (dr->kind == BN_RT_DRAW_METAL)
-        set_metal(gl, p, m, &a->probes[dr->probe], f);
+        set_metal(gl, p, m, &a->probes[dr->probe], f, pl, r->karis_tex);
+    int vprobe = -1;
+    if (pl->vpl != BN_RT_VPL_OFF) {
+        set_vpl(gl, p, a, dr, pl, f);
+        set1i(gl, p->loc[U_DRAW_INDEX], (int)(st - r->stats));
+        if (dr->kind == BN_RT_DRAW_METAL) {
+            vprobe = vpl_tests(pl->vpl) ? dr->probe : -1;
+        } else if (vpl_tests(pl->vpl)) {
+            /* the probe nearest to the draw now (dynamic draws move) */
+            vprobe = visibility_probe(a, dr, r->world);
+            const rt_probe *vp = &a->probes[vprobe];
+            set3(gl, p->loc[U_PROBE_POSITION], vp->position);
+            set1f(gl, p->loc[U_PROBE_FAR], vp->far_distance);
+            gl->BindTextureUnit(T_DISTANCE, vp->distance);
+            gl->BindSampler(T_DISTANCE, 0);
+        }
+    }
     if (m->double_sided)
         gl->Disable(GL_CULL_FACE);
     else
@@ -762,6 +1046,12 @@ static void draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame 
     st->triangles = P->triangles;
     st->program = pi;
     st->samples = -1;
+    st->path = pl->path;
+    st->cluster_face = pl->path == BN_RT_PATH_CLUSTERS ? pl->face : 0;
+    st->vpl = pl->vpl;
+    st->vpl_diffuse_only = pl->diffuse_only;
+    st->vpl_probe = vprobe;
+    st->vpl_active = st->vpl_tested = -1;
 }
 
 static bn_result light_count_uniforms(bn_rt_frames *r, int n)
@@ -805,18 +1095,55 @@ static bn_result present(bn_rt_frames *r, const frame *f, bn_error *err)
     return rt_gl_check(gl, "present", err);
 }
 
+/* Karis' F0 scale and bias (bn_ggx_dfg_table) for the dielectric lobe of
+ * prefiltered metals, made on first use. */
+static bn_result karis_table(bn_rt_frames *r, bn_error *err)
+{
+    if (r->karis_tex)
+        return BN_OK;
+    enum { N = BN_GLOSSY_DFG_SIZE };
+    float *t = malloc(sizeof(float) * 2 * N * N);
+    if (!t)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    bn_ggx_dfg_table(N, BN_GGX_DFG_SAMPLES, t);
+    const bn_gl *gl = r->gl;
+    gl->CreateTextures(GL_TEXTURE_2D, 1, &r->karis_tex);
+    gl->TextureStorage2D(r->karis_tex, 1, GL_RG32F, N, N);
+    gl->PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    gl->TextureSubImage2D(r->karis_tex, 0, 0, 0, N, N, GL_RG, GL_FLOAT, t);
+    gl->TextureParameteri(r->karis_tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl->TextureParameteri(r->karis_tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    free(t);
+    return rt_gl_check(gl, "Karis table", err);
+}
+
 static bn_result prepare(bn_rt_frames *r, const bn_rt_asset *a, const frame *f, bn_error *err)
 {
-    int key[3] = {(int)f->method, (int)f->fresnel, (int)f->debug};
+    int key[8] = {(int)f->method, (int)f->fresnel, (int)f->debug, (int)f->glossy, f->cluster_face, (int)f->vpl,
+                  (int)f->vpl_static, f->count_vpl};
     if (r->cache_valid && r->cache_asset == a->serial && memcmp(key, r->cache_key, sizeof key) == 0)
         return BN_OK;
     r->cache_valid = 0;
-    int *dp = realloc(r->draw_prog, (size_t)(a->draw_count ? a->draw_count : 1) * sizeof *dp);
+    size_t n = (size_t)(a->draw_count ? a->draw_count : 1);
+    int *dp = realloc(r->draw_prog, n * sizeof *dp);
     if (!dp)
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
     r->draw_prog = dp;
+    rt_plan *pl = realloc(r->plan, n * sizeof *pl);
+    if (!pl)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    r->plan = pl;
     for (int k = 0; k < a->draw_count; k++) {
-        bn_result res = draw_program(r, a, &a->draws[k], f, &r->draw_prog[k], err);
+        const rt_draw *dr = &a->draws[k];
+        draw_plan(a, dr, f, &r->plan[k]);
+        bn_result res = BN_OK;
+        if (r->plan[k].define_path == BN_RT_PATH_PREFILTERED && dr->kind == BN_RT_DRAW_METAL) {
+            res = rt_asset_material_dfg(a, dr->material, (int)f->fresnel, &r->plan[k].dfg, err);
+            if (res == BN_OK && r->plan[k].dielectric)
+                res = karis_table(r, err);
+        }
+        if (res == BN_OK)
+            res = draw_program(r, a, dr, &r->plan[k], f, &r->draw_prog[k], err);
         if (res != BN_OK)
             return res;
     }
@@ -866,6 +1193,24 @@ bn_result bn_rt_render_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_
     if (res != BN_OK)
         return res;
     light_count_uniforms(r, nlights);
+    if (a->vpls.count > 0) {
+        gl->BindBufferBase(GL_SHADER_STORAGE_BUFFER, B_VPL_POSITION, a->vpls.position);
+        gl->BindBufferBase(GL_SHADER_STORAGE_BUFFER, B_VPL_NORMAL, a->vpls.normal);
+        gl->BindBufferBase(GL_SHADER_STORAGE_BUFFER, B_VPL_FLUX, a->vpls.flux);
+    }
+    if (f.count_vpl) {
+        int want = a->draw_count ? a->draw_count : 1;
+        if (r->vpl_stats_cap < want) {
+            gl->DeleteBuffers(1, &r->vpl_stats_buf);
+            gl->CreateBuffers(1, &r->vpl_stats_buf);
+            gl->NamedBufferStorage(r->vpl_stats_buf, (GLsizeiptr)((size_t)want * 4 * sizeof(GLuint)), NULL,
+                                   GL_DYNAMIC_STORAGE_BIT);
+            r->vpl_stats_cap = want;
+        }
+        GLuint zero = 0;
+        gl->ClearNamedBufferData(r->vpl_stats_buf, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+        gl->BindBufferBase(GL_SHADER_STORAGE_BUFFER, B_VPL_STATS, r->vpl_stats_buf);
+    }
 
     gl->BindFramebuffer(GL_FRAMEBUFFER, r->fbo);
     gl->Viewport(0, 0, f.w, f.h);
@@ -912,6 +1257,20 @@ bn_result bn_rt_render_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_
             gl->GetQueryObjectui64v(r->queries[k], GL_QUERY_RESULT, &v);
             r->stats[k].samples = (long long)v;
         }
+    if (res == BN_OK && f.count_vpl && nstat > 0) {
+        GLuint *c = malloc((size_t)nstat * 4 * sizeof *c);
+        if (!c)
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        gl->MemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+        gl->GetNamedBufferSubData(r->vpl_stats_buf, 0, (GLsizeiptr)((size_t)nstat * 4 * sizeof *c), c);
+        for (int k = 0; k < nstat; k++)
+            if (r->stats[k].vpl != BN_RT_VPL_OFF) {
+                r->stats[k].vpl_active = (long long)c[4 * k] + ((long long)c[4 * k + 1] << 32);
+                r->stats[k].vpl_tested = (long long)c[4 * k + 2] + ((long long)c[4 * k + 3] << 32);
+            }
+        free(c);
+        res = rt_gl_check(gl, "VPL counters", err);
+    }
     if (res == BN_OK && !desc->present)
         res = present(r, &f, err);
     if (res != BN_OK)

@@ -36,16 +36,22 @@
  *   bn_rt_render_frame(r, a, &f, &stats, &e); // HDR target, then the default framebuffer
  *   bn_rt_frame_read_rgba32f(r, pixels, NULL, NULL, &e); // linear radiance of that frame
  *   bn_rt_frames_destroy(r); bn_rt_asset_free(a);
- * The static scene is shaded with core glTF PBR (punctual lights, emissive);
- * meshes with a BURNISH_metals material and a probe ("dynamic metals") with
- * the material's fitted Fresnel (Thesis I) and a probe lookup: classical,
- * box-projected, or the localized distance-impostor search (Thesis II).
- * Fallbacks (no extension, missing or corrupt probe) render core PBR and
- * report a warning through the asset desc's callback. docs/runtime.md.
+ * The static scene is shaded with core glTF PBR (punctual lights, emissive)
+ * and the indirect light of the asset's VPLs (Thesis IV, priority
+ * visibility in a probe's distance impostor); meshes with a BURNISH_metals
+ * material and a probe ("dynamic metals") with the material's fitted Fresnel
+ * (Thesis I) and a probe term chosen per material (spec #glossy-reflections):
+ * the reflection ray's lookup (classical, box-projected, or the localized
+ * distance-impostor search: Thesis II) for mirror-like metals, the GGX chain
+ * x the material's own E_F table (split sum) for smooth ones, the localized
+ * light clusters of Thesis III for rough ones; the VPLs light their diffuse
+ * lobe. Fallbacks (no extension, missing or corrupt probe or VPLs) render
+ * core PBR and report a warning through the asset desc's callback.
+ * docs/runtime.md.
  *
- * DOES NOT (yet): the VPL indirect term (part 2), glossy Thesis III
- * lookups, skins and morph targets (ignored with a warning), a null
- * (GL-free) backend.
+ * DOES NOT (yet): skins and morph targets (ignored with a warning), a null
+ * (GL-free) backend, several probes blended, the clamp's energy
+ * compensation of the VPLs.
  */
 #ifndef BN_RUNTIME_H
 #define BN_RUNTIME_H
@@ -228,6 +234,7 @@ typedef enum bn_rt_warning {
     BN_RT_WARN_NO_PROBE,          /* a metal mesh has no probe: core PBR for it */
     BN_RT_WARN_UNSUPPORTED,       /* a feature the runtime skips */
     BN_RT_WARN_GLTF,              /* a warning of the glTF loader (an image that did not decode, ...) */
+    BN_RT_WARN_VPL,               /* the VPL set is unusable: no VPL term */
     BN_RT_WARN_COUNT
 } bn_rt_warning;
 
@@ -266,6 +273,7 @@ typedef struct bn_rt_asset_info {
     int probes, probes_loaded;      /* probes of the root; those whose images loaded */
     int lights, cameras, animations;
     int draws_static, draws_metal, draws_fallback; /* draw items of the default scene */
+    int vpls;                 /* VPLs of the set on the GPU (0: none, or unusable) */
     double duration;          /* longest animation, seconds (0: none) */
     double bounds_min[3], bounds_max[3]; /* world bounds of the default scene at t = 0 */
 } bn_rt_asset_info;
@@ -278,6 +286,10 @@ void bn_rt_asset_get_info(const bn_rt_asset *a, bn_rt_asset_info *info);
 bn_result bn_rt_asset_node_world(const bn_rt_asset *a, int node, double t, double m[16], bn_error *err);
 /* Node index by name (-1 when none). */
 int bn_rt_asset_find_node(const bn_rt_asset *a, const char *name);
+/* A node's name ("" when it has none; NULL for a bad index), a material's
+ * name (-1: the default material's "(default)"; NULL for no asset). */
+const char *bn_rt_asset_node_name(const bn_rt_asset *a, int node);
+const char *bn_rt_asset_material_name(const bn_rt_asset *a, int material);
 /* World-space bounds of node `node`'s subtree at time t (its meshes'
  * accessor min/max, transformed); 0 when the subtree has no mesh. */
 int bn_rt_asset_node_bounds(const bn_rt_asset *a, int node, double t, double mn[3], double mx[3]);
@@ -363,8 +375,36 @@ typedef enum bn_rt_debug {
     BN_RT_DEBUG_REFLECTION,     /* the probe radiance alone (before Fresnel) */
     BN_RT_DEBUG_ITERATIONS,     /* heat map of the texture reads of the lookup (blue 0 .. red the maximum) */
     BN_RT_DEBUG_HIT_DISTANCE,   /* distance from x to the hit along R, log-scaled to [0, far]; magenta: fallback */
+    BN_RT_DEBUG_PATH,           /* each metal's glossy path: mirror blue, prefiltered green, clusters orange,
+                                   VPL magenta; VPL-lit static surfaces violet grey */
+    BN_RT_DEBUG_VPL,            /* heat map of the share of active VPLs whose visibility was tested */
     BN_RT_DEBUG_COUNT
 } bn_rt_debug;
+
+/* The probe term of dynamic metals per material (spec #glossy-reflections). */
+typedef enum bn_rt_glossy {
+    BN_RT_GLOSSY_DEFAULT = 0,   /* = AUTO */
+    BN_RT_GLOSSY_AUTO,          /* the spec's rule from the roughness: mirror < 0.2 <= prefiltered (with a
+                                   GGX chain) < 0.39 <= clusters (bn_glossy_choose_path) */
+    BN_RT_GLOSSY_MIRROR,        /* every metal: the reflection ray's lookup of the method (part 1) */
+    BN_RT_GLOSSY_PREFILTERED,   /* every metal with a GGX chain: the chain x E_F along the method's direction */
+    BN_RT_GLOSSY_CLUSTERS,      /* every metal: the Thesis III cluster sum (no reflection ray) */
+    BN_RT_GLOSSY_VPL,           /* every metal: no probe term, the VPLs light every lobe (an asset without
+                                   VPLs: no environment term) */
+    BN_RT_GLOSSY_COUNT
+} bn_rt_glossy;
+
+/* The VPL term (Thesis IV) of the static scene and of dynamic objects. */
+typedef enum bn_rt_vpl {
+    BN_RT_VPL_DEFAULT = 0,      /* = WARD (dynamic objects), UNSHADOWED (the static scene) */
+    BN_RT_VPL_OFF,              /* no VPL term (no VPL code compiled) */
+    BN_RT_VPL_UNSHADOWED,       /* every VPL, visibility 1 */
+    BN_RT_VPL_FULL,             /* every active VPL tested (the reference) */
+    BN_RT_VPL_WARD,             /* priority: tests in decreasing contribution until the rest is below tau
+                                   times the tested sum, the rest scaled by the visible share (Ward 1991) */
+    BN_RT_VPL_ROULETTE,         /* priority: a test with p = min(1, c / (tau C)), weight 1 / p (unbiased) */
+    BN_RT_VPL_COUNT
+} bn_rt_vpl;
 
 /* Options of the localized search (bn_rt_frame_desc.search_flags). */
 enum {
@@ -389,8 +429,25 @@ enum {
  *                   looking at assets without lights; not part of any asset)
  *   present         0: tonemap (clamp + sRGB) into the default framebuffer after the HDR pass;
  *                   1: do not (the HDR target only)
- *   count_samples   1: an occlusion query per draw (bn_rt_draw_stats.samples; stalls) */
+ *   count_samples   1: an occlusion query per draw (bn_rt_draw_stats.samples; stalls)
+ *   glossy          AUTO (bn_rt_glossy)
+ *   cluster_face    0: the level rule's face size (bn_glossy_cluster_facef); 2, 4, 8 or 16:
+ *                   the clusters read the level with faces of that size (6 x face^2 lights)
+ *   cluster_mode    0: AUTO (disc within 8 projected radii, far field beyond); 1 far field,
+ *                   2 disc, 3 unlocalized (bn_glossy_mode)
+ *   vpl             WARD (bn_rt_vpl): the VPL term of dynamic objects (those near a probe);
+ *                   ignored for an asset without VPLs
+ *   vpl_static      UNSHADOWED: the VPL term of the static scene (bn_vpl.h measured what
+ *                   impostor visibility buys on walls far from the probe: rel RMSE 0.27
+ *                   against 0.28 without it, for about 18 fetches per test)
+ *   vpl_threshold   0: BN_RT_DEFAULT_VPL_TAU; the priority threshold tau (a uniform)
+ *   vpl_count       0: every VPL of the set; else the first vpl_count (the set is sorted by
+ *                   flux: the strongest)
+ *   count_vpl       1: count, per draw, the active VPLs and the visibility tests of its
+ *                   fragments (bn_rt_draw_stats.vpl_*; atomics in a permutation of their own) */
 enum { BN_RT_SECANT_NONE = -1, BN_RT_DEFAULT_LINEAR = 16, BN_RT_DEFAULT_SECANT = 1 };
+/* Ward's classic 10 % (Ward 1991; METHODS.md 4.3). */
+#define BN_RT_DEFAULT_VPL_TAU 0.1
 typedef struct bn_rt_frame_desc {
     const bn_rt_camera *camera;
     int width, height;
@@ -405,6 +462,12 @@ typedef struct bn_rt_frame_desc {
     double headlight;
     int present;
     int count_samples;
+    bn_rt_glossy glossy;
+    int cluster_face, cluster_mode;
+    bn_rt_vpl vpl, vpl_static;
+    double vpl_threshold;
+    int vpl_count;
+    int count_vpl;
 } bn_rt_frame_desc;
 
 typedef enum bn_rt_draw_kind {
@@ -413,12 +476,30 @@ typedef enum bn_rt_draw_kind {
     BN_RT_DRAW_FALLBACK         /* a metal without a usable probe: core PBR */
 } bn_rt_draw_kind;
 
+/* The probe term a metal draw used (bn_rt_draw_stats.path). */
+typedef enum bn_rt_path {
+    BN_RT_PATH_NONE = 0,        /* not a metal, or no probe term (method none) */
+    BN_RT_PATH_MIRROR,          /* the reflection ray's lookup (Thesis II or a baseline) */
+    BN_RT_PATH_PREFILTERED,     /* the GGX chain x E_F */
+    BN_RT_PATH_CLUSTERS,        /* the Thesis III cluster sum */
+    BN_RT_PATH_VPL,             /* the VPLs, every lobe */
+    BN_RT_PATH_COUNT
+} bn_rt_path;
+
 typedef struct bn_rt_draw_stats {
     int node, mesh, primitive, material;
     bn_rt_draw_kind kind;
     int triangles;
     int program;                /* index into the renderer's programs (bn_rt_frames_program_name) */
     long long samples;          /* samples passed (count_samples), else -1 */
+    bn_rt_path path;            /* METAL: the probe term */
+    int cluster_face;           /* CLUSTERS: the level's face size (6 x face^2 lights), else 0 */
+    bn_rt_vpl vpl;              /* the VPL term of the draw: OFF, or the mode it ran (UNSHADOWED where
+                                   no probe gives visibility) */
+    int vpl_diffuse_only;       /* the VPLs lit the diffuse lobe only (a dynamic metal) */
+    int vpl_probe;              /* the probe whose impostor gave visibility, -1: none */
+    long long vpl_active, vpl_tested; /* count_vpl: active VPLs and tests summed over the draw's
+                                         fragments; else -1 */
 } bn_rt_draw_stats;
 
 typedef struct bn_rt_frame_stats {
@@ -468,13 +549,20 @@ bn_result bn_rt_draw_text(bn_rt_frames *r, int x, int y, int scale, const char *
 
 /* Short names for the CLI: "none", "classical", "box", "localized", "reference";
  * "fitted", "exact", "schlick"; "none", "fresnel", "reflection", "iterations",
- * "distance". *_from_name returns -1 for an unknown name. */
+ * "distance", "path", "vpl"; "auto", "mirror", "prefiltered", "clusters", "vpl";
+ * "off", "unshadowed", "full", "ward", "roulette"; paths "none", "mirror",
+ * "prefiltered", "clusters", "vpl". *_from_name returns -1 for an unknown name. */
 const char *bn_rt_method_name(bn_rt_method m);
 const char *bn_rt_fresnel_name(bn_rt_fresnel f);
 const char *bn_rt_debug_name(bn_rt_debug d);
+const char *bn_rt_glossy_name(bn_rt_glossy g);
+const char *bn_rt_vpl_name(bn_rt_vpl v);
+const char *bn_rt_path_name(bn_rt_path p);
 int bn_rt_method_from_name(const char *s);
 int bn_rt_fresnel_from_name(const char *s);
 int bn_rt_debug_from_name(const char *s);
+int bn_rt_glossy_from_name(const char *s);
+int bn_rt_vpl_from_name(const char *s);
 
 #ifdef __cplusplus
 }
