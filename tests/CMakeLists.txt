@@ -83,18 +83,41 @@ add_test(NAME bake_golden_sample COMMAND burnish bake ${PROJECT_SOURCE_DIR}/samp
 set_tests_properties(bake_golden_sample PROPERTIES FIXTURES_SETUP golden_sample LABELS "gpu;golden" TIMEOUT 300)
 bn_add_test(test_golden LABELS "gpu;golden" LIBS bn_runtime_internal ${BN_RT_STB_LIBRARY})
 target_include_directories(test_golden SYSTEM PRIVATE ${BN_RT_STB_INCLUDE_DIR})
-target_compile_definitions(test_golden PRIVATE BN_GOLDEN_SAMPLE="${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf")
-set_tests_properties(test_golden PROPERTIES FIXTURES_REQUIRED golden_sample
+target_compile_definitions(test_golden PRIVATE BN_GOLDEN_SAMPLE="${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf"
+  BN_GLOSSY_SAMPLE="${CMAKE_CURRENT_BINARY_DIR}/tmp/glossy_sample/rough.gltf")
+set_tests_properties(test_golden PROPERTIES FIXTURES_REQUIRED "golden_sample;glossy_sample"
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 bn_add_test(test_twin_render LABELS "gpu;render" LIBS bn_runtime_internal)
 target_compile_definitions(test_twin_render PRIVATE BN_GOLDEN_SAMPLE="${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf")
 set_tests_properties(test_twin_render PROPERTIES FIXTURES_REQUIRED golden_sample
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
-add_test(NAME cli_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_render.sh $<TARGET_FILE:burnish> ${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf)
-set_tests_properties(cli_render PROPERTIES LABELS "cli;render;gpu" TIMEOUT 600 FIXTURES_REQUIRED golden_sample
+add_test(NAME cli_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_render.sh $<TARGET_FILE:burnish> ${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf
+  ${CMAKE_CURRENT_BINARY_DIR}/tmp/glossy_sample/rough.gltf)
+set_tests_properties(cli_render PROPERTIES LABELS "cli;render;gpu" TIMEOUT 600 FIXTURES_REQUIRED "golden_sample;glossy_sample"
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 bn_add_test(unit_glossy LABELS unit)
 bn_add_test(test_parity_glossy_gpu LABELS "gpu;parity" LIBS bn_runtime_internal)
 set_tests_properties(test_parity_glossy_gpu PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 # The reference renderer (burnish reference): white furnace, convergence, determinism, full mode.
 bn_add_test(test_reference LABELS "unit;baker;reference" LIBS bn_baker)
+# Runtime part 2 (Thesis III, IV): variants of the sample level (tests/cornell_variant.cmake) baked small: the
+# sphere rough (clusters, a GGX chain and VPLs baked), moved into the back wall, and with its probe on its surface.
+set(BN_GLOSSY_SAMPLE_DIR ${CMAKE_CURRENT_BINARY_DIR}/tmp/glossy_sample)
+set(BN_GLOSSY_BAKE "--metal;silver=Ag;--probe-size;32;--probe-spp;1;--vpl-paths;2000;--vpl-bake;256;--vpl-out;128;--threads;2;-q")
+add_test(NAME bake_glossy_sample COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/samples/cornell/cornell_sphere.gltf
+  -DOUT=${BN_GLOSSY_SAMPLE_DIR}/src_rough/rough.gltf -DROUGHNESS=0.5 -DBURNISH=$<TARGET_FILE:burnish>
+  -DBAKED=${BN_GLOSSY_SAMPLE_DIR}/rough.gltf "-DBAKE_ARGS=${BN_GLOSSY_BAKE}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cornell_variant.cmake)
+add_test(NAME bake_wall_sample COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/samples/cornell/cornell_sphere.gltf
+  -DOUT=${BN_GLOSSY_SAMPLE_DIR}/src_wall/wall.gltf -DROUGHNESS=0.5 -DTRANSLATION=0,0,1.9 -DBURNISH=$<TARGET_FILE:burnish>
+  -DBAKED=${BN_GLOSSY_SAMPLE_DIR}/wall.gltf "-DBAKE_ARGS=${BN_GLOSSY_BAKE}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cornell_variant.cmake)
+add_test(NAME bake_ato_sample COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/samples/cornell/cornell_sphere.gltf
+  -DOUT=${BN_GLOSSY_SAMPLE_DIR}/src_ato/ato.gltf -DROUGHNESS=0.5 -DBURNISH=$<TARGET_FILE:burnish>
+  -DBAKED=${BN_GLOSSY_SAMPLE_DIR}/ato.gltf "-DBAKE_ARGS=${BN_GLOSSY_BAKE};--probe-at;sphere=1.5,2.4,3.0"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cornell_variant.cmake)
+set_tests_properties(bake_glossy_sample bake_wall_sample bake_ato_sample PROPERTIES FIXTURES_SETUP glossy_sample
+  LABELS "gpu;golden" TIMEOUT 300)
+bn_add_test(test_glossy_render_gpu LABELS "gpu;render" LIBS bn_runtime_internal)
+target_compile_definitions(test_glossy_render_gpu PRIVATE BN_GLOSSY_SAMPLE_DIR="${BN_GLOSSY_SAMPLE_DIR}"
+  BN_GOLDEN_SAMPLE="${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf")
+set_tests_properties(test_glossy_render_gpu PROPERTIES FIXTURES_REQUIRED "golden_sample;glossy_sample"
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# cli_render.sh BURNISH BAKED.gltf: burnish render, view and bench render end
-# to end: help, exit codes, errors naming the file, outputs (PNG, EXR, atomic),
-# --frames; view in a window under Xvfb (tests/xvfb_run.sh), keys scripted.
+# cli_render.sh BURNISH BAKED.gltf [ROUGH.gltf]: burnish render, view and bench
+# render end to end: help, exit codes, errors naming the file, outputs (PNG,
+# EXR, atomic), --frames, the glossy and VPL options and --stats (on ROUGH, a
+# bake with a rough metal and VPLs); view in a window under Xvfb
+# (tests/xvfb_run.sh), keys scripted.
 #
 # LSan: the GPU tests' suppressions (libOSMesa's context allocations) come
 # from $LSAN_OPTIONS (ctest sets it). `view` under GLFW runs with leak
@@ -11,6 +13,7 @@
 set -u
 bin=$1
 baked=$2
+rough=${3:-}
 here=$(cd "$(dirname "$0")/.." && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -50,6 +53,35 @@ check "render --frames" 0 $?
 grep -q "median .* ms" "$tmp/out" || { echo "FAIL: --frames prints no median: $(cat "$tmp/out")"; fail=1; }
 "$bin" render "$examples/room.gltf" -o "$tmp/room.png" --size 32x32 --headlight 2 >/dev/null 2>"$tmp/err"
 check "render room example" 0 $?
+
+# The glossy paths and the VPL term: bad values, --stats naming each draw's path.
+"$bin" render "$baked" -o "$tmp/x.png" --glossy shiny >/dev/null 2>&1; check "render: bad --glossy" 1 $?
+"$bin" render "$baked" -o "$tmp/x.png" --cluster-face 3 >/dev/null 2>&1; check "render: bad --cluster-face" 1 $?
+"$bin" render "$baked" -o "$tmp/x.png" --cluster-mode near >/dev/null 2>&1; check "render: bad --cluster-mode" 1 $?
+"$bin" render "$baked" -o "$tmp/x.png" --vpl some >/dev/null 2>&1; check "render: bad --vpl" 1 $?
+"$bin" render "$baked" -o "$tmp/x.png" --vpl-static all >/dev/null 2>&1; check "render: bad --vpl-static" 1 $?
+"$bin" render "$baked" -o "$tmp/x.png" --vpl-threshold 0 >/dev/null 2>&1; check "render: bad --vpl-threshold" 1 $?
+"$bin" render "$baked" -o "$tmp/x.png" --debug shade >/dev/null 2>&1; check "render: bad --debug" 1 $?
+"$bin" render "$baked" -o "$tmp/s.png" --size 48x48 --frame-metal --stats >"$tmp/out" 2>&1
+check "render --stats (no VPLs)" 0 $?
+grep -q "sphere .* metal *mirror" "$tmp/out" || { echo "FAIL: --stats: no mirror metal: $(cat "$tmp/out")"; fail=1; }
+if [ -n "$rough" ]; then
+    "$bin" render "$rough" -o "$tmp/r.png" --size 48x48 --frame-metal --stats >"$tmp/out" 2>&1
+    check "render --stats (rough, VPLs)" 0 $?
+    grep -q "sphere .* metal *clusters *6x16^2" "$tmp/out" || { echo "FAIL: --stats: $(cat "$tmp/out")"; fail=1; }
+    grep -q "floor .* unshadowed" "$tmp/out" || { echo "FAIL: --stats: the floor's VPL term: $(cat "$tmp/out")"; fail=1; }
+    "$bin" render "$rough" -o "$tmp/r.png" --size 48x48 --frame-metal --glossy vpl --vpl roulette \
+        --vpl-threshold 0.05 --vpl-count 64 --stats >"$tmp/out" 2>&1
+    check "render --glossy vpl --vpl roulette --stats" 0 $?
+    grep -q "sphere .* metal *vpl .*roulette (probe) .*% of" "$tmp/out" ||
+        { echo "FAIL: --stats: the metal's VPL tests: $(cat "$tmp/out")"; fail=1; }
+    grep -q "^VPL visibility tests .*% skipped" "$tmp/out" || { echo "FAIL: --stats: no total: $(cat "$tmp/out")"; fail=1; }
+    for g in mirror prefiltered clusters; do
+        "$bin" render "$rough" -o "$tmp/g.exr" --size 32x32 --frame-metal --glossy $g --cluster-face 8 \
+            --cluster-mode disc --debug path -q
+        check "render --glossy $g --debug path" 0 $?
+    done
+fi
 
 # view: a window under Xvfb, every key once, then quit
 if [ -x "$here/tests/xvfb_run.sh" ]; then
