@@ -7,6 +7,11 @@
  * median of --runs runs; each model's cost also as a ratio to Schlick measured
  * in the same run. The parameters are those fitted to chromium (a typical
  * low-F0 metal); the cost of these forms does not depend on the values.
+ * Every kernel is the same loop: per mu, three per-channel calls whose
+ * results are stored (the loop bodies are noinline, the stores are kept by an
+ * asm barrier). "Where the time goes" times parts and variants in the same
+ * runs: the loop alone, Schlick without its clamps, powf alone, the fast pow
+ * alone, Lazanyi with powf (the form before bn_fastmath.h) and the RGB form.
  */
 #include <getopt.h>
 #include <math.h>
@@ -65,6 +70,38 @@ KERNEL(k_lazanyi, bn_fresnel_lazanyi_f(p->f0[c], p->a[c], p->alpha[c], m))
 KERNEL(k_rational, bn_fresnel_rational_f(p->f0[c], p->t[c], p->ra[c], m))
 KERNEL(k_lut, bn_fresnel_lut_f(p->lut[c], BN_FRESNEL_LUT_SIZE, m))
 KERNEL(k_conductor, bn_fresnel_conductor_f(p->n[c], p->k[c], m))
+
+/* ---- where the time goes: parts and variants, timed in the same loop ---- */
+
+/* The Lazanyi float form as it was before bn_fastmath.h: glibc powf per
+ * channel, the same guards and clamps. */
+static inline float lazanyi_powf_f(float f0, float a, float alpha, float mu)
+{
+    mu = bn__clamp_mu_f(mu);
+    float x = 1.0f - mu, x2 = x * x;
+    float corr = (alpha > 0.0f && a - a == 0.0f) ? a * mu * powf(x, alpha) : 0.0f;
+    return bn__clamp_out_f(f0 + (1.0f - f0) * (x2 * x2 * x) - corr, f0);
+}
+/* Schlick's arithmetic alone: no clamp of mu, no clamp of the result. */
+static inline float schlick_raw_f(float f0, float mu)
+{
+    float x = 1.0f - mu, x2 = x * x;
+    return f0 + (1.0f - f0) * (x2 * x2 * x);
+}
+
+KERNEL(k_loop, ((void)p, m))
+KERNEL(k_schlick_raw, schlick_raw_f(p->f0[c], m))
+KERNEL(k_powf, powf(1.0f - m, p->alpha[c]))
+KERNEL(k_pow_fast, bn__exp2x64_f(p->alpha[c] * bn__log2x64_f(1.0f - m)))
+KERNEL(k_lazanyi_powf, lazanyi_powf_f(p->f0[c], p->a[c], p->alpha[c], m))
+
+/* The RGB form: one call per mu instead of three (the only kernel here that
+ * is not a per-channel call). */
+__attribute__((noinline)) static void k_lazanyi_rgb(const cost_params *p, const float *mu, float *out)
+{
+    for (int i = 0; i < NMU; i++)
+        bn_fresnel_lazanyi_rgb_f(p->f0, p->a, p->alpha, mu[i], out + 3 * i);
+}
 
 typedef struct cost_row {
     const char *name;
@@ -346,27 +383,43 @@ int bn_bench_fresnel(int argc, char **argv)
         for (int i = 0; i < BN_FRESNEL_LUT_SIZE; i++)
             p.lut[ch][i] = (float)crs->model[BN_FIT_LUT].lut[ch][i];
     }
+    /* rows[0 .. NR-1]: the models (the table, the targets, the plot);
+     * rows[NR ..]: parts and variants, timed in the same runs (ratios to the
+     * same Schlick). */
     cost_row rows[] = {
         {"schlick", "F0 + (1-F0)(1-mu)^5", k_schlick, 0, 0, 0, BN_FIT_SCHLICK},
         {"f82tint", "OpenPBR F82-tint (= lazanyi, alpha 6, x^6 by products)", k_f82tint, 0, 0, 0, BN_FIT_F82_TINT},
-        {"lazanyi", "schlick - a mu (1-mu)^alpha, powf", k_lazanyi, 0, 0, 0, BN_FIT_LAZANYI_MINIMAX},
+        {"lazanyi", "schlick - a mu (1-mu)^alpha, log2 once per mu + exp2 per channel", k_lazanyi, 0, 0, 0,
+         BN_FIT_LAZANYI_MINIMAX},
         {"rational", "ours: rational + dip, 1 division", k_rational, 0, 0, 0, BN_FIT_RATIONAL},
         {"lut64", "64 entries in sqrt(mu), 1 sqrt", k_lut, 0, 0, 0, BN_FIT_LUT},
-        {"exact", "exact conductor Fresnel, 3 sqrt + 2 div", k_conductor, 0, 0, 0, BN_FIT_CONDUCTOR},
+        {"exact", "exact conductor Fresnel, 2 sqrt + 3 div (k > n)", k_conductor, 0, 0, 0, BN_FIT_CONDUCTOR},
+        {"loop", "the loop alone: out = mu (one load, three stores)", k_loop, 0, 0, 0, BN_FIT_SCHLICK},
+        {"schlick-raw", "schlick without the clamps of mu and of the result", k_schlick_raw, 0, 0, 0, BN_FIT_SCHLICK},
+        {"powf", "powf(1-mu, alpha) alone (glibc)", k_powf, 0, 0, 0, BN_FIT_LAZANYI_MINIMAX},
+        {"pow-fast", "exp2(alpha log2(1-mu)) alone (bn_fastmath.h)", k_pow_fast, 0, 0, 0, BN_FIT_LAZANYI_MINIMAX},
+        {"lazanyi-powf", "lazanyi with glibc powf per channel (the form before bn_fastmath.h)", k_lazanyi_powf, 0, 0,
+         0, BN_FIT_LAZANYI_MINIMAX},
+        {"lazanyi-rgb", "bn_fresnel_lazanyi_rgb_f: one call per mu for the three channels", k_lazanyi_rgb, 0, 0, 0,
+         BN_FIT_LAZANYI_MINIMAX},
     };
-    enum { NR = (int)(sizeof rows / sizeof rows[0]) };
+    enum { NR = 6, NALL = (int)(sizeof rows / sizeof rows[0]) };
     for (int k = 0; k < NR; k++)
         for (int i = 0; i < BN_METAL_COUNT; i++)
             rows[k].worst = fmax(rows[k].worst, st.s[i].error[rows[k].fit].max_all);
     if (evals < 10000000)
         fprintf(stderr, "burnish bench fresnel: note: --evals %ld is below the 1e7 the published figures use\n",
                 evals);
-    measure_costs(rows, NR, &p, evals, runs);
+    measure_costs(rows, NALL, &p, evals, runs);
     fprintf(out, "CPU cost per RGB evaluation (float, %ld evaluations per run, median of %d runs):\n", evals, runs);
     fprintf(out, "%-9s %10s %10s %12s  %s\n", "model", "ns/RGB", "x schlick", "worst error", "form");
     for (int k = 0; k < NR; k++)
         fprintf(out, "%-9s %10.3f %10.2f %12.5f  %s\n", rows[k].name, rows[k].ns, rows[k].ratio, rows[k].worst,
                 rows[k].what);
+    fprintf(out, "\nWhere the time goes (the same loop, inputs and runs; ratios to the same schlick):\n");
+    fprintf(out, "%-13s %10s %10s  %s\n", "part", "ns/RGB", "x schlick", "what");
+    for (int k = NR; k < NALL; k++)
+        fprintf(out, "%-13s %10.3f %10.2f  %s\n", rows[k].name, rows[k].ns, rows[k].ratio, rows[k].what);
     fputc('\n', out);
 
     /* Targets. */
@@ -401,7 +454,7 @@ int bn_bench_fresnel(int argc, char **argv)
         tg[nt].pass = w <= 0.010;
         tg[nt++].stretch = 0;
     }
-    snprintf(tg[nt].text, sizeof tg[nt].text, "Lazanyi (fitted alpha, powf) costs <= 1.5x Schlick");
+    snprintf(tg[nt].text, sizeof tg[nt].text, "Lazanyi (fitted alpha) costs <= 1.5x Schlick");
     snprintf(tg[nt].value, sizeof tg[nt].value, "%.2fx", rows[2].ratio);
     tg[nt].pass = rows[2].ratio <= 1.5;
     tg[nt++].stretch = 0;
@@ -454,6 +507,8 @@ int bn_bench_fresnel(int argc, char **argv)
                     }
             for (int k = 0; k < NR; k++)
                 fprintf(af.f, "cost,,%s,,%.9g,,,%.6g,%.6g\n", rows[k].name, rows[k].worst, rows[k].ns, rows[k].ratio);
+            for (int k = NR; k < NALL; k++)
+                fprintf(af.f, "cost_part,,%s,,,,,%.6g,%.6g\n", rows[k].name, rows[k].ns, rows[k].ratio);
             if (bn_atomic_commit(&af, &err) != BN_OK) {
                 bn_cli_error("bench fresnel", "%s", err.msg);
                 rc = BN_EXIT_OUTPUT;
@@ -490,6 +545,10 @@ int bn_bench_fresnel(int argc, char **argv)
             for (int k = 0; k < NR; k++)
                 fprintf(f, "| %s | %.3f | %.2f | %.5f | %s |\n", rows[k].name, rows[k].ns, rows[k].ratio, rows[k].worst,
                         rows[k].what);
+            fprintf(f, "\nWhere the time goes (the same loop, inputs and runs; ratios to the same schlick):\n\n");
+            fprintf(f, "| part | ns / RGB | × Schlick | what |\n|---|---|---|---|\n");
+            for (int k = NR; k < NALL; k++)
+                fprintf(f, "| %s | %.3f | %.2f | %s |\n", rows[k].name, rows[k].ns, rows[k].ratio, rows[k].what);
             fprintf(f, "\nTargets:\n\n| | target | measured |\n|---|---|---|\n");
             for (int i = 0; i < nt; i++)
                 fprintf(f, "| %s | %s | %s |\n", target_pass[tg[i].pass], tg[i].text, tg[i].value);

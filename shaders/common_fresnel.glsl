@@ -108,8 +108,9 @@ float fresnel_lazanyi(float f0, float a, float alpha, float mu)
 {
     mu = fresnel__clamp_mu(mu);
     float x = 1.0 - mu, x2 = x * x;
-    // pow(0, alpha) is 0 for alpha > 0 (C powf); GLSL's pow is exp2(alpha log2 x)
-    // on most hardware, so x = 0 is taken out explicitly.
+    // 0^alpha is 0 for alpha > 0 (the C twin masks mu = 1 the same way; its
+    // power is exp2(alpha log2 x) from bn_fastmath.h); GLSL's pow is also
+    // exp2(alpha log2 x) on most hardware, so x = 0 is taken out explicitly.
     float corr = (alpha > 0.0 && !isnan(a) && !isinf(a)) ? a * mu * (x > 0.0 ? pow(x, alpha) : 0.0) : 0.0;
     return fresnel__clamp_out(f0 + (1.0 - f0) * (x2 * x2 * x) - corr, f0);
 }

@@ -13,9 +13,12 @@
  *    evaluation can meet 1e-5, and this term is what float input rounding
  *    alone already causes; the count of such cases is printed;
  *  - the real and complex exact forms agree within 1e-9 (plus the same
- *    conditioning term at double precision).
+ *    conditioning term at double precision);
+ *  - the Lazanyi RGB form: the same checks per channel, and bit-identical
+ *    to the per-channel form.
  */
 #include <stdlib.h>
+#include <string.h>
 
 #include "bn/bn_fresnel.h"
 #include "bn/bn_fresnel_fit.h"
@@ -160,6 +163,54 @@ static void stress_approx(bn_test_rng *r, const approx *a)
     }
 }
 
+/* The Lazanyi RGB form: three channels with their own f0, a, alpha at one mu;
+ * each channel checked as stress_approx checks the per-channel form, and
+ * bit-identical to it. */
+static void stress_lazanyi_rgb(bn_test_rng *r)
+{
+    for (long i = 0; i < g_cases; i++) {
+        float f0[3], a[3], al[3], F[3], F1[3], F0g[3];
+        double pd[3][3];
+        for (int c = 0; c < 3; c++) {
+            double n = log_uniform(r, 0.01, 50.0);
+            double k = bn_test_uniform(r) < 0.1 ? 0.0 : log_uniform(r, 1e-3, 100.0);
+            double p[4];
+            lazanyi_p(r, bn_fresnel_f0_d(n, k), p);
+            f0[c] = (float)p[0];
+            a[c] = (float)p[1];
+            al[c] = (float)p[2];
+            pd[c][0] = f0[c];
+            pd[c][1] = a[c];
+            pd[c][2] = al[c];
+        }
+        float muf = (float)pick_mu(r);
+        bn_fresnel_lazanyi_rgb_f(f0, a, al, muf, F);
+        bn_fresnel_lazanyi_rgb_f(f0, a, al, 1.0f, F1);
+        bn_fresnel_lazanyi_rgb_f(f0, a, al, 0.0f, F0g);
+        double mc = muf < 0 ? 0 : (muf > 1 ? 1 : muf), e = 2.384185791015625e-7;
+        for (int c = 0; c < 3; c++) {
+            double Fd = bn_fresnel_lazanyi_d(pd[c][0], pd[c][1], pd[c][2], (double)muf);
+            float one = bn_fresnel_lazanyi_f(f0[c], a[c], al[c], muf);
+            bn_test_checks += 4;
+            if (!in01(F[c]))
+                FAIL_INPUT("lazanyi-rgb", "channel %d f0=%.9g a=%.9g alpha=%.9g mu=%.9g: %.9g out of [0,1]", c, pd[c][0],
+                           pd[c][1], pd[c][2], (double)muf, (double)F[c]);
+            double h = 0.0;
+            for (int sg = -1; sg <= 1; sg += 2)
+                h = fmax(h, fabs(bn_fresnel_lazanyi_d(pd[c][0], pd[c][1], pd[c][2], mc + sg * e) - Fd));
+            if (!(fabs((double)F[c] - Fd) <= 1e-5 + h))
+                FAIL_INPUT("lazanyi-rgb", "channel %d f0=%.9g a=%.9g alpha=%.9g mu=%.9g: float %.9g vs double %.9g", c,
+                           pd[c][0], pd[c][1], pd[c][2], (double)muf, (double)F[c], Fd);
+            if (!(fabs(F1[c] - pd[c][0]) <= 1e-6 && fabs(F0g[c] - 1.0f) <= 1e-6))
+                FAIL_INPUT("lazanyi-rgb", "channel %d f0=%.9g a=%.9g alpha=%.9g: F(1) %.9g, F(0) %.9g", c, pd[c][0],
+                           pd[c][1], pd[c][2], (double)F1[c], (double)F0g[c]);
+            if (memcmp(&one, &F[c], sizeof one) != 0)
+                FAIL_INPUT("lazanyi-rgb", "channel %d f0=%.9g a=%.9g alpha=%.9g mu=%.9g: RGB %a, per channel %a", c,
+                           pd[c][0], pd[c][1], pd[c][2], (double)muf, (double)F[c], (double)one);
+        }
+    }
+}
+
 static void stress_lut(bn_test_rng *r)
 {
     long tables = g_cases / 1000;
@@ -235,6 +286,14 @@ static void stress_nonfinite(void)
                     if (!range_ok || !isfinite(v[i]))
                         FAIL_INPUT("nonfinite", "function %zu at (%g, %g, %g) gave %g", i, x, y, z, v[i]);
                 }
+                /* the RGB form with the bad values in every parameter of one channel */
+                float bf[3] = {0.5f, 0.5f, 0.5f}, ba[3] = {1.0f, (float)x, 1.0f}, bl[3] = {5.0f, 5.0f, (float)y}, F[3];
+                bn_fresnel_lazanyi_rgb_f(bf, ba, bl, (float)z, F);
+                for (int ch = 0; ch < 3; ch++) {
+                    bn_test_checks++;
+                    if (!in01(F[ch]))
+                        FAIL_INPUT("nonfinite", "lazanyi rgb channel %d at (%g, %g, %g) gave %g", ch, x, y, z, (double)F[ch]);
+                }
                 double n, k;
                 bn_gulbrandsen_to_nk(x, y, &n, &k);
                 bn_test_checks++;
@@ -263,6 +322,7 @@ int main(void)
     };
     for (size_t i = 0; i < sizeof models / sizeof models[0]; i++)
         stress_approx(&r, &models[i]);
+    stress_lazanyi_rgb(&r);
     stress_lut(&r);
     stress_gulbrandsen(&r);
     stress_nonfinite();

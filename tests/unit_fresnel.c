@@ -1,6 +1,11 @@
 /* unit_fresnel.c: the exact conductor Fresnel and the approximations:
- * agreement of the two exact forms, limits, Gulbrandsen's mapping, and the
- * error anchors of docs METHODS.md 1.5 (pbrt-v4 n, k, monochromatic). */
+ * agreement of the two exact forms, limits, Gulbrandsen's mapping, the error
+ * anchors of docs METHODS.md 1.5 (pbrt-v4 n, k, monochromatic), and the float
+ * log2/exp2 of the Lazanyi float form (bn_fastmath.h) over every float of the
+ * domain that form uses, with its RGB form. */
+#include <stdint.h>
+#include <string.h>
+
 #include "bn/bn_fresnel.h"
 #include "bn/bn_fresnel_fit.h"
 #include "bn/bn_math.h"
@@ -154,8 +159,149 @@ static void check_methods_anchors(void)
     }
 }
 
+/* ---- bn_fastmath.h: the float log2/exp2 of the Lazanyi float form ----
+ * ulp(v) = 2^(floor(log2 |v|) - 23), the spacing of floats at v. */
+static double ulp_of(double v) { return ldexp(1.0, ilogb(v != 0.0 ? v : 1.0) - 23); }
+
+/* Every float x in [2^-24, 1]: the values of 1 - mu for float mu in [0, 1)
+ * (x = 0, mu = 1, is masked by the caller). Bound 3 ulp of the result: the
+ * two roundings in s = (m - 1)/(m + 1) (m - 1 is exact) give s, and so
+ * log2 m, a relative error up to 2^-23; the Estrin sum rounds twice and the
+ * addition of 64 e once (up to 1.5 ulp together), and the minimax error of
+ * the float coefficients adds 1.3e-8 relative (0.22 ulp): 2.8 ulp. */
+static void check_fast_log2(void)
+{
+    double worst_ulp = 0.0, worst_rel = 0.0, worst_abs = 0.0;
+    float at = 0.0f;
+    long bad_sign = 0;
+    for (uint32_t b = 0x33800000u; b <= 0x3f800000u; b++) {
+        float x = bn__u2f(b);
+        double ref = 64.0 * log2((double)x), got = bn__log2x64_f(x), d = fabs(got - ref);
+        double u = d / ulp_of(ref);
+        if (u > worst_ulp) {
+            worst_ulp = u;
+            at = x;
+        }
+        if (ref != 0.0 && d / fabs(ref) > worst_rel)
+            worst_rel = d / fabs(ref);
+        worst_abs = fmax(worst_abs, d / 64.0);
+        bad_sign += x < 1.0f ? !(got < 0.0f) : !(got == 0.0f);
+    }
+    printf("fast log2 over every float in [2^-24, 1]: max error %.2f ulp (at %a), relative %.3g, absolute %.3g\n",
+           worst_ulp, (double)at, worst_rel, worst_abs);
+    CHECK_MSG(worst_ulp <= 3.0, "log2 error %.3f ulp at x = %a", worst_ulp, (double)at);
+    CHECK_MSG(bad_sign == 0, "%ld values with log2 x of the wrong sign (or log2 1 != 0)", bad_sign);
+}
+
+/* y64 in [-8064, 0] (2^(y64/64) down to 2^-126; the Lazanyi form clamps
+ * there): every float with |y64| >= 2^-10, every 256th below. Bound 2e-7
+ * relative: the table entry's rounding (2^-24), the final addition (2^-24),
+ * s (f q) when it is subnormal at the bottom of the range (2^-24 at most) and
+ * the minimax error of the float coefficients (6.7e-9): 1.86e-7. */
+static void check_fast_exp2(void)
+{
+    double worst = 0.0;
+    float at = 0.0f;
+    for (uint32_t b = 0x80000000u; b <= 0xc5fc0000u; b += b < 0xba800000u ? 256u : 1u) {
+        float y = bn__u2f(b);
+        double ref = exp2((double)y / 64.0), got = bn__exp2x64_f(y), rel = fabs(got - ref) / ref;
+        if (rel > worst) {
+            worst = rel;
+            at = y;
+        }
+    }
+    printf("fast exp2 over y64 in [-8064, 0]: max relative error %.3g (at y64 = %a)\n", worst, (double)at);
+    CHECK_MSG(worst <= 2e-7, "exp2 relative error %.3g at y64 = %a", worst, (double)at);
+    /* integers are exact table entries; below the range, the clamp */
+    CHECK(bn__exp2x64_f(0.0f) == 1.0f);
+    CHECK(bn__exp2x64_f(-64.0f) == 0.5f);
+    CHECK(bn__exp2x64_f(-8064.0f) == 0x1p-126f);
+    CHECK(bn__exp2x64_f(-1e30f) == 0x1p-126f && bn__exp2x64_f(-INFINITY) == 0x1p-126f);
+    CHECK(bn__exp2x64_f(NAN) == 0x1p-126f);
+}
+
+/* mu (1 - mu)^alpha as the Lazanyi float form computes it, against double,
+ * alpha from 0.05 to 20. Bound 5e-7, from the use: Lazanyi's float-vs-double
+ * bound is 1e-5 (tests/stress_fresnel.c) with |a| up to 5 there and up to 10
+ * in the GPU parity grid, whose absolute floor is 2e-6 (tests/
+ * test_parity_gpu.c); 5e-7 keeps a times this error within those. The
+ * expected size: the log2 error (3 ulp of 64 log2 x) times alpha ln 2 / 64,
+ * plus the exp2 error (2e-7), times mu (1 - mu)^alpha <= 1. */
+static void check_fast_pow(void)
+{
+    double worst = 0.0, wa = 0.0, wm = 0.0;
+    for (int ia = 0; ia <= 60; ia++) {
+        float alpha = (float)(0.05 * pow(400.0, ia / 60.0));
+        for (int i = 0; i <= 100000; i++) {
+            float mu = (float)i / 100000.0f, x = 1.0f - mu;
+            if (!(x > 0.0f))
+                continue;
+            double ref = (double)mu * pow((double)x, (double)alpha);
+            double got = (double)mu * (double)bn__exp2x64_f(alpha * bn__log2x64_f(x));
+            if (fabs(got - ref) > worst) {
+                worst = fabs(got - ref);
+                wa = alpha;
+                wm = mu;
+            }
+        }
+    }
+    printf("fast pow: max |mu (1-mu)^alpha error| %.3g (alpha %.4g, mu %.6g)\n", worst, wa, wm);
+    CHECK_MSG(worst <= 5e-7, "mu (1-mu)^alpha error %.3g at alpha %g mu %g", worst, wa, wm);
+}
+
+/* The RGB form is the per-channel form, bit for bit, also for hazardous
+ * parameters and mu. */
+static void check_lazanyi_rgb(void)
+{
+    static const float f0s[] = {0.0f, 0.04f, 0.55f, 0.98f, 1.0376f, -0.1f, 2.0f, NAN, INFINITY};
+    static const float as[] = {0.0f, 0.3f, -0.8f, 3.9f, 1e-40f, 1e30f, NAN, INFINITY, -INFINITY};
+    static const float alphas[] = {0.0f, 0.05f, 1.0f, 5.84f, 6.48f, 20.0f, 1e-40f, -1.0f, NAN, INFINITY};
+    static const float mus[] = {0.0f, 1e-45f, 1e-8f, 1.0f / 7.0f, 0.5f, 0.9f, 0.99999994f, 1.0f, -0.5f, 1.5f, NAN};
+    long diff = 0, checks = 0;
+    const int nf = (int)(sizeof f0s / sizeof f0s[0]), na = (int)(sizeof as / sizeof as[0]);
+    const int nl = (int)(sizeof alphas / sizeof alphas[0]), nm = (int)(sizeof mus / sizeof mus[0]);
+    for (int i = 0; i < nf * na * nl; i++) {
+        /* channel c takes the combination i shifted by c, so the three differ */
+        float f0[3], a[3], al[3], F[3];
+        for (int c = 0; c < 3; c++) {
+            int j = (i + 37 * c) % (nf * na * nl);
+            f0[c] = f0s[j % nf];
+            a[c] = as[(j / nf) % na];
+            al[c] = alphas[j / (nf * na)];
+        }
+        for (int m = 0; m < nm; m++) {
+            bn_fresnel_lazanyi_rgb_f(f0, a, al, mus[m], F);
+            for (int c = 0; c < 3; c++) {
+                float one = bn_fresnel_lazanyi_f(f0[c], a[c], al[c], mus[m]);
+                checks++;
+                if (memcmp(&one, &F[c], sizeof one) != 0 && diff++ < 5)
+                    fprintf(stderr, "lazanyi rgb: f0 %g a %g alpha %g mu %g: rgb %a, per channel %a\n", (double)f0[c],
+                            (double)a[c], (double)al[c], (double)mus[m], (double)F[c], (double)one);
+            }
+        }
+    }
+    CHECK_MSG(diff == 0, "%ld of %ld RGB-form values differ from the per-channel form", diff, checks);
+    /* chromium's fit on a grid of mu: the float form against the double
+     * reference. Bound: the float rounding of the O(1) terms of Schlick's
+     * part (4 ulp of 1, 2.4e-7) plus |a| times check_fast_pow's bound. */
+    float f0c[3] = {0.5496f, 0.556f, 0.5542f}, ac[3] = {3.902f, 3.717f, 2.466f}, alc[3] = {6.481f, 6.372f, 5.837f};
+    double worst = 0.0;
+    for (int i = 0; i <= 1000; i++) {
+        float mu = (float)i / 1000.0f, F[3];
+        bn_fresnel_lazanyi_rgb_f(f0c, ac, alc, mu, F);
+        for (int c = 0; c < 3; c++)
+            worst = fmax(worst, fabs(F[c] - bn_fresnel_lazanyi_d(f0c[c], ac[c], alc[c], mu)));
+    }
+    printf("lazanyi float (RGB form) vs double, chromium's fit: max |diff| %.3g\n", worst);
+    CHECK_MSG(worst <= 2.4e-7 + 3.902 * 5e-7, "lazanyi float vs double %.3g", worst);
+}
+
 int main(void)
 {
+    check_fast_log2();
+    check_fast_exp2();
+    check_fast_pow();
+    check_lazanyi_rgb();
     check_exact_forms_agree();
     check_limits();
     check_gulbrandsen();

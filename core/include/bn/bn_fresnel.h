@@ -13,6 +13,8 @@
  * Approximations, each fitted from the spectral truth (bn_fresnel_fit.h):
  *   schlick   F0 + (1-F0)(1-mu)^5                               (Schlick 1994)
  *   lazanyi   F0 + (1-F0)(1-mu)^5 - a mu (1-mu)^alpha           (Lazanyi & Szirmay-Kalos 2005)
+ *             (float: bn_fastmath.h's log2/exp2, and an RGB form that
+ *             shares log2(1 - mu) across the channels)
  *   f82tint   OpenPBR's F82-tint: lazanyi with alpha = 6 and
  *             a = F_S(1/7)(1 - tint) / ((1/7)(6/7)^6), clamped to [0, 1]  (Hoffman 2019)
  *   rational  the project's fitted rational form (bn_fresnel_rational_*)
@@ -31,6 +33,8 @@
 #define BN_FRESNEL_H
 
 #include <math.h>
+
+#include "bn/bn_fastmath.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -156,12 +160,37 @@ static inline float bn_fresnel_schlick_f(float f0, float mu)
     return bn__clamp_out_f(f0 + (1.0f - f0) * (x2 * x2 * x), f0);
 }
 
+/* Lazanyi, float: (1 - mu)^alpha = exp2(alpha log2(1 - mu)) with the table-driven
+ * log2/exp2 of bn_fastmath.h (no libm call; the double form keeps pow as the
+ * reference). One channel given what depends on mu alone: x5 = (1 - mu)^5,
+ * mz = mu except 0 at mu = 1 (there 0^alpha = 0 and log2 0 is not computed)
+ * and l64 = 64 log2(1 - mu). The guard is a select, not a branch: the
+ * correction is 0 unless alpha > 0 and a is finite. */
+static inline float bn__lazanyi_chan_f(float f0, float a, float alpha, float x5, float mz, float l64)
+{
+    float pw = bn__exp2x64_f(alpha * l64);
+    float corr = ((alpha > 0.0f) & (a - a == 0.0f)) ? a * mz * pw : 0.0f;
+    return bn__clamp_out_f(f0 + (1.0f - f0) * x5 - corr, f0);
+}
+
 static inline float bn_fresnel_lazanyi_f(float f0, float a, float alpha, float mu)
 {
     mu = bn__clamp_mu_f(mu);
     float x = 1.0f - mu, x2 = x * x;
-    float corr = (alpha > 0.0f && a - a == 0.0f) ? a * mu * powf(x, alpha) : 0.0f;
-    return bn__clamp_out_f(f0 + (1.0f - f0) * (x2 * x2 * x) - corr, f0);
+    return bn__lazanyi_chan_f(f0, a, alpha, x2 * x2 * x, x > 0.0f ? mu : 0.0f, bn__log2x64_f(x));
+}
+
+/* All three channels at one mu: log2(1 - mu) is computed once and each channel
+ * pays one exp2. F[c] is bit-identical to bn_fresnel_lazanyi_f(f0[c], a[c],
+ * alpha[c], mu) (tests/unit_fresnel.c, tests/stress_fresnel.c). */
+static inline void bn_fresnel_lazanyi_rgb_f(const float f0[3], const float a[3], const float alpha[3], float mu,
+                                            float F[3])
+{
+    mu = bn__clamp_mu_f(mu);
+    float x = 1.0f - mu, x2 = x * x, x5 = x2 * x2 * x, mz = x > 0.0f ? mu : 0.0f;
+    float l64 = bn__log2x64_f(x);
+    for (int c = 0; c < 3; c++)
+        F[c] = bn__lazanyi_chan_f(f0[c], a[c], alpha[c], x5, mz, l64);
 }
 
 /* 1 / (mu_bar (1 - mu_bar)^6) = 7^7 / 6^6 for mu_bar = 1/7. */
