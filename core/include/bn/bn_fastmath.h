@@ -1,5 +1,5 @@
 /* bn_fastmath.h: float log2 and exp2 for the Lazanyi float form (bn_fresnel.h),
- * static inline, no branches on the data and no libm call.
+ * static inline, no libm call.
  *
  * (1 - mu)^alpha = exp2(alpha log2(1 - mu)). glibc's powf is accurate but a
  * call per channel that recomputes the logarithm of the same 1 - mu three
@@ -25,9 +25,10 @@
  *         (a table load after a store through a float pointer may not be
  *         reused; the RGB form shares it explicitly anyway).
  * Errors: the polynomials' minimax errors are in the generated comments;
- * tests/unit_fresnel.c measures the float functions over every float of the
- * domain the Lazanyi form uses (x in [2^-24, 1], y64 in [-8064, 0]) and checks
- * them against stated bounds.
+ * tests/unit_fresnel.c measures the float functions over the domain the
+ * Lazanyi form uses (every float x in [2^-24, 1]: 2.5 ulp; y64 in [-8064, 0],
+ * every float with |y64| >= 2^-10 and every 256th below: 1.45e-7 relative)
+ * and checks them against stated bounds (3 ulp, 2e-7).
  *
  * Domains (the only ones the Fresnel code uses):
  *   bn__log2x64_f(x):   normal x > 0; any other input gives a finite value

@@ -164,8 +164,8 @@ static inline float bn_fresnel_schlick_f(float f0, float mu)
  * log2/exp2 of bn_fastmath.h (no libm call; the double form keeps pow as the
  * reference). One channel given what depends on mu alone: x5 = (1 - mu)^5,
  * mz = mu except 0 at mu = 1 (there 0^alpha = 0 and log2 0 is not computed)
- * and l64 = 64 log2(1 - mu). The guard is a select, not a branch: the
- * correction is 0 unless alpha > 0 and a is finite. */
+ * and l64 = 64 log2(1 - mu). The guard is a select without short-circuit
+ * evaluation: the correction is 0 unless alpha > 0 and a is finite. */
 static inline float bn__lazanyi_chan_f(float f0, float a, float alpha, float x5, float mz, float l64)
 {
     float pw = bn__exp2x64_f(alpha * l64);
