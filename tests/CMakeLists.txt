@@ -121,3 +121,7 @@ target_compile_definitions(test_glossy_render_gpu PRIVATE BN_GLOSSY_SAMPLE_DIR="
   BN_GOLDEN_SAMPLE="${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf")
 set_tests_properties(test_glossy_render_gpu PROPERTIES FIXTURES_REQUIRED "golden_sample;glossy_sample"
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+# Scene-level numerical stability (issue 7 section 3): scaled levels, adversarial placements (GL: OSMesa).
+bn_add_test(test_stability_scene LABELS "gpu;stability;baker" LIBS bn_baker bn_runtime_internal)
+target_include_directories(test_stability_scene PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
+set_tests_properties(test_stability_scene PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
