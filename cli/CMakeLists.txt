@@ -15,6 +15,7 @@ add_executable(burnish
   bench_render.c
   cmd_reference.c
   bench_reflection.c
+  bench_vpl.c
 )
 target_link_libraries(burnish PRIVATE bn_core bn_validate bn_baker bn_runtime)
 target_compile_definitions(burnish PRIVATE BN_SOURCE_DATA_DIR="${BN_SOURCE_DATA_DIR}")

@@ -66,6 +66,8 @@ static const char help[] =
     "  --spp N             reference samples per pixel per seed (default 64; two seeds)\n"
     "  --frames N          timed rounds (default 21)\n"
     "  --fill F            the object's bounds span F x the field of view (default 1.2)\n"
+    "  --view DX,DY,DZ     the direction from the object to the camera (default -0.3,-0.6,-0.75:\n"
+    "                      from the front, below: the object reflects the floor and both blocks)\n"
     "  --threads N         bake and reference threads (default: all cores)\n"
     "  --work DIR          bake and image folder (default: a temporary folder, removed)\n"
     "  --csv FILE          every row as CSV\n"
@@ -96,6 +98,7 @@ typedef struct variant {
 
 typedef struct result {
     double rel, maxabs, ms;  /* error vs the reference, median frame time */
+    double rel_ldr;          /* the same on min(L, 1) (what the present pass shows at exposure 1) */
 } result;
 
 typedef struct objdata {
@@ -115,6 +118,7 @@ typedef struct objdata {
 typedef struct bench {
     int size, spp, frames, probe_size, probe_spp, threads, quiet;
     double fill;
+    double view[3];          /* from the object toward the camera */
     const char *data_dir;
     char work[PATH_MAX];
     variant var[NVAR_MAX];
@@ -236,6 +240,26 @@ static void error_of(const float *x, const float *ref, const unsigned char *mask
     }
     *rel = den > 0 ? sqrt(num / den) : NAN;
     *maxabs = mx;
+}
+
+/* The relative RMSE of min(L, 1): the error of what the present pass shows at
+ * exposure 1 (the emitter's reflection, 17 x brighter than the walls, no
+ * longer dominates). */
+static double error_ldr(const float *x, const float *ref, const unsigned char *mask, int n)
+{
+    double num = 0, den = 0;
+    for (int p = 0; p < n; p++) {
+        if (!mask[p])
+            continue;
+        for (int k = 0; k < 3; k++) {
+            double a = x[4 * p + k], r = ref[4 * p + k];
+            a = isfinite(a) ? fmin(fmax(a, 0.0), 1.0) : 1e30;
+            r = fmin(fmax(r, 0.0), 1.0);
+            num += (a - r) * (a - r);
+            den += r * r;
+        }
+    }
+    return den > 0 ? sqrt(num / den) : NAN;
 }
 
 /* ---- the HALF distance copy of a baked level ---- */
@@ -369,7 +393,7 @@ static bn_result view_camera(const bench *b, const bn_rt_asset *a, int node, dou
     double mn[3], mx[3];
     if (!bn_rt_asset_node_bounds(a, node, t, mn, mx))
         return bn_error_set(err, BN_ERR_INVALID, "the dynamic metal has no bounds");
-    double c[3], eye[3], u[3] = {0.45, 0.2, 0.87};
+    double c[3], eye[3], u[3] = {b->view[0], b->view[1], b->view[2]};
     double ul = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     for (int k = 0; k < 3; k++) {
         c[k] = 0.5 * (mn[k] + mx[k]);
@@ -535,6 +559,7 @@ static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_fram
         r = runtime_view(b, ctx, fr, a, &cam, t, imgs, ms, 1, err);
         for (int v = 0; v < b->nvar && r == BN_OK; v++) {
             error_of(imgs + (size_t)v * n * 4, ref, mask, n, &o->res[ci][v].rel, &o->res[ci][v].maxabs);
+            o->res[ci][v].rel_ldr = error_ldr(imgs + (size_t)v * n * 4, ref, mask, n);
             o->res[ci][v].ms = ms[v];
         }
         if (r == BN_OK && b->images) {
@@ -544,6 +569,15 @@ static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_fram
                            var_index(b, BN_RT_METHOD_REFERENCE, 0, 0)};
             for (int k = 0; k < 5; k++)
                 save_png(b, o->name, ci, b->var[keep[k]].name, imgs + (size_t)keep[k] * n * 4);
+            /* |converged search - reference| x 4 over the mask (out of it: dark blue) */
+            float *df = malloc((size_t)n * 4 * sizeof(float));
+            const float *cv = imgs + (size_t)keep[4] * n * 4;
+            for (int p = 0; df && p < n; p++)
+                for (int k = 0; k < 4; k++)
+                    df[4 * p + k] = mask[p] ? 4.0f * fabsf(cv[4 * p + k] - ref[4 * p + k]) : (k == 2 ? 0.05f : 0.0f);
+            if (df)
+                save_png(b, o->name, ci, "diff converged x4", df);
+            free(df);
         }
         if (r == BN_OK && ci == 4) {
             /* agreement at the centre: the largest difference between two runtime images */
@@ -652,6 +686,10 @@ static void print_report(const bench *b, FILE *f, int md)
         fprintf(f, "Machine: %s; renderer %s. Frames %dx%d; probe %d^2 x 6, %d rays per texel; reference %d spp x 2 "
                    "seeds; median of %d round-robin frames.\n\n",
                 b->machine, b->renderer, b->size, b->size, b->probe_size, b->probe_spp, b->spp, b->frames);
+        fprintf(f, "Command: `burnish bench reflection --sphere samples/cornell/cornell_refl_sphere.gltf --cube "
+                   "samples/cornell/cornell_refl_cube.gltf --probe-size %d --probe-spp %d --size %d --spp %d --frames %d "
+                   "--fill %g --view %g,%g,%g` (`make bench` adds the outputs).\n\n",
+                b->probe_size, b->probe_spp, b->size, b->spp, b->frames, b->fill, b->view[0], b->view[1], b->view[2]);
     } else {
         fprintf(f, "machine: %s\nrenderer: %s\n", b->machine, b->renderer);
     }
@@ -662,30 +700,30 @@ static void print_report(const bench *b, FILE *f, int md)
             fprintf(f, "**%s** (bake %.1f s). Relative RMSE over the metal pixels against the reference, per "
                        "displacement from the probe centre; max abs error and median frame time at 50 %%.\n\n",
                     o->name, o->bake_s);
-            fprintf(f, "| method | reads | 0 %% | 10 %% | 25 %% | 50 %% | centre | max abs 50 %% | ms 50 %% | x classical |"
-                       " 50 %%, HALF distance |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+            fprintf(f, "| method | reads | 0 %% | 10 %% | 25 %% | 50 %% | centre | 50 %%, min(L, 1) | max abs 50 %% | ms 50 %% |"
+                       " x classical | 50 %%, HALF distance |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
         } else {
             fprintf(f, "\n%s (bake %.1f s): relative RMSE vs the reference; max abs and median ms at 50 %%\n", o->name,
                     o->bake_s);
-            fprintf(f, "%-20s %6s %8s %8s %8s %8s %8s %10s %8s %8s %10s\n", "method", "reads", "0%", "10%", "25%", "50%",
-                    "centre", "max abs", "ms", "x class", "50% HALF");
+            fprintf(f, "%-20s %6s %8s %8s %8s %8s %8s %8s %10s %8s %8s %10s\n", "method", "reads", "0%", "10%", "25%",
+                    "50%", "centre", "50% LDR", "max abs", "ms", "x class", "50% HALF");
         }
         for (int v = 0; v < b->nvar; v++) {
             const result *r = o->res[0] + v;
             (void)r;
             if (md)
-                fprintf(f, "| %s | %d | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.2f | %.2f | %.4f |\n", b->var[v].name,
-                        b->var[v].reads, o->res[0][v].rel, o->res[1][v].rel, o->res[2][v].rel, o->res[3][v].rel,
-                        o->res[4][v].rel, o->res[3][v].maxabs, o->res[3][v].ms, o->res[3][v].ms / o->res[3][cl].ms,
-                        o->half[v].rel);
+                fprintf(f, "| %s | %d | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.2f | %.2f | %.4f |\n",
+                        b->var[v].name, b->var[v].reads, o->res[0][v].rel, o->res[1][v].rel, o->res[2][v].rel,
+                        o->res[3][v].rel, o->res[4][v].rel, o->res[3][v].rel_ldr, o->res[3][v].maxabs, o->res[3][v].ms,
+                        o->res[3][v].ms / o->res[3][cl].ms, o->half[v].rel);
             else
-                fprintf(f, "%-20s %6d %8.4f %8.4f %8.4f %8.4f %8.4f %10.4f %8.2f %8.2f %10.4f\n", b->var[v].name,
-                        b->var[v].reads, o->res[0][v].rel, o->res[1][v].rel, o->res[2][v].rel, o->res[3][v].rel,
-                        o->res[4][v].rel, o->res[3][v].maxabs, o->res[3][v].ms, o->res[3][v].ms / o->res[3][cl].ms,
-                        o->half[v].rel);
+                fprintf(f, "%-20s %6d %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %10.4f %8.2f %8.2f %10.4f\n",
+                        b->var[v].name, b->var[v].reads, o->res[0][v].rel, o->res[1][v].rel, o->res[2][v].rel,
+                        o->res[3][v].rel, o->res[4][v].rel, o->res[3][v].rel_ldr, o->res[3][v].maxabs, o->res[3][v].ms,
+                        o->res[3][v].ms / o->res[3][cl].ms, o->half[v].rel);
         }
         if (md)
-            fprintf(f, "| *reference noise* | | %.4f | %.4f | %.4f | %.4f | %.4f | | | | |\n\n"
+            fprintf(f, "| *reference noise* | | %.4f | %.4f | %.4f | %.4f | %.4f | | | | | |\n\n"
                        "Metal pixels: %d, %d, %d, %d, %d; reference time (both seeds): %.0f, %.0f, %.0f, %.0f, %.0f s.\n\n",
                     o->noise[0], o->noise[1], o->noise[2], o->noise[3], o->noise[4], o->pixels[0], o->pixels[1],
                     o->pixels[2], o->pixels[3], o->pixels[4], o->ref_s[0], o->ref_s[1], o->ref_s[2], o->ref_s[3],
@@ -717,18 +755,19 @@ static int write_text(const bench *b, const char *path, int csv)
     }
     if (csv) {
         fprintf(af.f, "object,case,displacement_pct,method,linear,secant,reads,median_ms,rel_rmse,max_abs,ref_noise,"
-                      "metal_pixels\n");
+                      "metal_pixels,rel_rmse_ldr\n");
         for (int oi = 0; oi < NOBJ; oi++)
             for (int ci = 0; ci < NCASE; ci++)
                 for (int v = 0; v < b->nvar; v++) {
                     const objdata *o = &b->obj[oi];
-                    fprintf(af.f, "%s,%s,%g,%s,%d,%d,%d,%.4f,%.6g,%.6g,%.6g,%d\n", o->name, case_name[ci], case_disp[ci],
-                            b->var[v].name, b->var[v].linear, b->var[v].secant, b->var[v].reads, o->res[ci][v].ms,
-                            o->res[ci][v].rel, o->res[ci][v].maxabs, o->noise[ci], o->pixels[ci]);
+                    fprintf(af.f, "%s,%s,%g,%s,%d,%d,%d,%.4f,%.6g,%.6g,%.6g,%d,%.6g\n", o->name, case_name[ci],
+                            case_disp[ci], b->var[v].name, b->var[v].linear, b->var[v].secant, b->var[v].reads,
+                            o->res[ci][v].ms, o->res[ci][v].rel, o->res[ci][v].maxabs, o->noise[ci], o->pixels[ci],
+                            o->res[ci][v].rel_ldr);
                 }
         for (int oi = 0; oi < NOBJ; oi++)
             for (int v = 0; v < b->nvar; v++)
-                fprintf(af.f, "%s,50%% half distance,50,%s,%d,%d,%d,,%.6g,%.6g,%.6g,%d\n", b->obj[oi].name,
+                fprintf(af.f, "%s,50%% half distance,50,%s,%d,%d,%d,,%.6g,%.6g,%.6g,%d,\n", b->obj[oi].name,
                         b->var[v].name, b->var[v].linear, b->var[v].secant, b->var[v].reads, b->obj[oi].half[v].rel,
                         b->obj[oi].half[v].maxabs, b->obj[oi].noise[3], b->obj[oi].pixels[3]);
     } else {
@@ -790,7 +829,7 @@ static int plot_pareto(const bench *b, const char *png, bn_error *err)
     char body[4096];
     snprintf(body, sizeof body,
              "set title 'Thesis II at 50 %% displacement: error against frame time (llvmpipe, %dx%d)'\n"
-             "set logscale y\nset grid\nset xlabel 'median frame time (ms)'\n"
+             "set logscale xy\nset grid\nset xlabel 'median frame time (ms, log scale)'\n"
              "set ylabel 'relative RMSE over the metal pixels vs the reference'\nset key top right\n"
              "plot '%s' index 0 using 1:2 with points pt 7 ps 1.2 title 'sphere', "
              "'' index 0 using 1:2:3 with labels offset 0,0.8 font ',7' notitle, "
@@ -849,7 +888,7 @@ static int plot_displacement(const bench *b, const char *png, bn_error *err)
 int bn_bench_reflection(int argc, char **argv)
 {
     enum { O_SPHERE = 256, O_CUBE, O_PSIZE, O_PSPP, O_SIZE, O_SPP, O_FRAMES, O_FILL, O_THREADS, O_WORK, O_CSV, O_MD,
-           O_PARETO, O_DISP, O_DATA, O_IMAGES };
+           O_PARETO, O_DISP, O_DATA, O_IMAGES, O_VIEW };
     static const struct option opts[] = {
         {"sphere", required_argument, 0, O_SPHERE}, {"cube", required_argument, 0, O_CUBE},
         {"probe-size", required_argument, 0, O_PSIZE}, {"probe-spp", required_argument, 0, O_PSPP},
@@ -859,12 +898,14 @@ int bn_bench_reflection(int argc, char **argv)
         {"csv", required_argument, 0, O_CSV},       {"markdown", required_argument, 0, O_MD},
         {"plot-pareto", required_argument, 0, O_PARETO}, {"plot-displacement", required_argument, 0, O_DISP},
         {"data-dir", required_argument, 0, O_DATA}, {"images", required_argument, 0, O_IMAGES},
+        {"view", required_argument, 0, O_VIEW},
         {"quiet", no_argument, 0, 'q'},
         {"help", no_argument, 0, 'h'},              {0, 0, 0, 0},
     };
     static bench b; /* large: the results of every case */
     memset(&b, 0, sizeof b);
     b.size = 160, b.spp = 64, b.frames = 21, b.probe_size = 128, b.probe_spp = 16, b.fill = 1.2;
+    b.view[0] = -0.3, b.view[1] = -0.6, b.view[2] = -0.75;
     const char *csv = NULL, *md = NULL, *pareto = NULL, *disp = NULL, *work = NULL, *data = NULL;
     b.obj[0].name = "sphere";
     b.obj[1].name = "cube";
@@ -895,6 +936,15 @@ int bn_bench_reflection(int argc, char **argv)
         case O_DISP: disp = optarg; break;
         case O_DATA: data = optarg; break;
         case O_IMAGES: b.images = optarg; break;
+        case O_VIEW: {
+            int used = 0;
+            if (sscanf(optarg, "%lf,%lf,%lf%n", &b.view[0], &b.view[1], &b.view[2], &used) != 3 || optarg[used] ||
+                !(b.view[0] * b.view[0] + b.view[1] * b.view[1] + b.view[2] * b.view[2] > 0)) {
+                bn_cli_error(CMD, "--view: expected DX,DY,DZ (not all 0), got \"%s\"", optarg);
+                return BN_EXIT_USAGE;
+            }
+            break;
+        }
         case 'q': b.quiet = 1; break;
         case 'h': fputs(help, stdout); return BN_EXIT_OK;
         default: fputs(help, stderr); return BN_EXIT_USAGE;

@@ -58,5 +58,6 @@ int bn_cmd_view(int argc, char **argv);
 int bn_bench_render(int argc, char **argv);
 int bn_cmd_reference(int argc, char **argv);
 int bn_bench_reflection(int argc, char **argv);
+int bn_bench_vpl(int argc, char **argv);
 
 #endif

@@ -56,3 +56,26 @@ fi
 "$bin" bench bake "${args[@]}" --runs "${BENCH_BAKE_RUNS:-3}" --csv "$out/bake.csv" --markdown "$out/bake.md" \
     --plot "$here/docs/img/bake_priority.png" | tee "$out/bake.txt"
 splice "$here/docs/baking.md" bake "$out/bake.md"
+
+echo "== bench reflection: Thesis II run time against error, against the reference renderer"
+"$bin" bench reflection --sphere "$here/samples/cornell/cornell_refl_sphere.gltf" \
+    --cube "$here/samples/cornell/cornell_refl_cube.gltf" --csv "$out/reflection.csv" --markdown "$out/reflection.md" \
+    --plot-pareto "$here/docs/img/bench_reflection_pareto.png" \
+    --plot-displacement "$here/docs/img/bench_reflection_displacement.png" | tee "$out/reflection.txt"
+splice "$here/docs/BENCHMARKS.md" reflection "$out/reflection.md"
+
+echo "== bench vpl: Thesis IV in the runtime, visibility tests per pixel against error"
+"$bin" bench vpl --level "$here/samples/cornell/cornell_sphere.gltf" --csv "$out/vpl.csv" --markdown "$out/vpl.md" \
+    --plot "$here/docs/img/bench_vpl.png" | tee "$out/vpl.txt"
+splice "$here/docs/BENCHMARKS.md" vpl "$out/vpl.md"
+
+echo "== docs/BENCHMARKS.md: the machine, and the tables above gathered"
+{
+    echo "Machine of the last \`make bench\`: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'),"
+    echo "$(nproc) cores, $(uname -sr), $(cc --version | head -1); no GPU (the runtime on llvmpipe through OSMesa)."
+    echo "Commands: \`make bench\` (tests/bench/run.sh $(basename "$build")); each study's command is in its section."
+} >"$out/machine.md"
+splice "$here/docs/BENCHMARKS.md" machine "$out/machine.md"
+for part in fresnel bake prefilter; do
+    if [ -f "$out/$part.md" ]; then splice "$here/docs/BENCHMARKS.md" "$part" "$out/$part.md"; fi
+done
