@@ -101,7 +101,18 @@ fi
 "$bin" bench render "$baked" --size 64x64 --frames 20 --warmup 1 --csv "$tmp/r.csv" \
     --markdown "$tmp/r.md" -q >"$tmp/bench.txt" 2>&1
 check "bench render" 0 $?
-[ "$(grep -c '^"' "$tmp/r.csv")" = 15 ] || { echo "FAIL: bench render csv rows: $(cat "$tmp/r.csv")"; fail=1; }
+# 15 rows of part 1, the clusters at 4, 8, 16, the full shading (no GGX chain, no VPLs in this bake)
+[ "$(grep -c '^"' "$tmp/r.csv")" = 19 ] || { echo "FAIL: bench render csv rows: $(cat "$tmp/r.csv")"; fail=1; }
+grep -q "^target: the full metal shading .*\(PASS\|FAIL\)" "$tmp/bench.txt" ||
+    { echo "FAIL: bench render has no full-shading target line"; fail=1; }
+if [ -n "$rough" ]; then
+    "$bin" bench render "$rough" --size 32x32 --frames 20 --warmup 0 --slow-frames 1 --csv "$tmp/g.csv" -q \
+        >"$tmp/bench2.txt" 2>&1
+    check "bench render (rough, VPLs)" 0 $?
+    grep -q "prefiltered" "$tmp/g.csv" || { echo "FAIL: bench render: no prefiltered row: $(cat "$tmp/g.csv")"; fail=1; }
+    grep -q "^VPL block" "$tmp/bench2.txt" || { echo "FAIL: bench render: no VPL block: $(cat "$tmp/bench2.txt")"; fail=1; }
+fi
+"$bin" bench render "$baked" --slow-frames 0 >/dev/null 2>&1; check "bench render: bad --slow-frames" 1 $?
 grep -q "no GPU machine was lent" "$tmp/bench.txt" || { echo "FAIL: bench render does not say no GPU was lent"; fail=1; }
 grep -q "^target: .*\(PASS\|FAIL\)" "$tmp/bench.txt" || { echo "FAIL: bench render has no target line"; fail=1; }
 "$bin" bench render "$examples/fresnel_models.gltf" --size 16x16 --frames 20 --warmup 0 -q >/dev/null 2>&1
