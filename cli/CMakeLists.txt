@@ -16,6 +16,7 @@ add_executable(burnish
   cmd_reference.c
   bench_reflection.c
   bench_vpl.c
+  bench_glossy.c
 )
 target_link_libraries(burnish PRIVATE bn_core bn_validate bn_baker bn_runtime)
 target_compile_definitions(burnish PRIVATE BN_SOURCE_DATA_DIR="${BN_SOURCE_DATA_DIR}")

@@ -59,5 +59,6 @@ int bn_bench_render(int argc, char **argv);
 int bn_cmd_reference(int argc, char **argv);
 int bn_bench_reflection(int argc, char **argv);
 int bn_bench_vpl(int argc, char **argv);
+int bn_bench_glossy(int argc, char **argv);
 
 #endif

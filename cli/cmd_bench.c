@@ -15,7 +15,9 @@ static const char help[] =
     "  reflection  Thesis II run time against error: classical, box projection, impostor\n"
     "            settings vs the reference renderer (see burnish bench reflection --help)\n"
     "  vpl       Thesis IV in the runtime: VPL visibility tests per pixel against error\n"
-    "            (full, unshadowed, Ward, Russian roulette; see burnish bench vpl --help)\n";
+    "            (full, unshadowed, Ward, Russian roulette; see burnish bench vpl --help)\n"
+    "  glossy    Thesis III run time against error: clusters, prefiltered (unlocalized,\n"
+    "            localized), the runtime's choice vs the reference (burnish bench glossy --help)\n";
 
 int bn_cmd_bench(int argc, char **argv)
 {
@@ -35,6 +37,8 @@ int bn_cmd_bench(int argc, char **argv)
         return bn_bench_reflection(argc - 1, argv + 1);
     if (strcmp(argv[1], "vpl") == 0)
         return bn_bench_vpl(argc - 1, argv + 1);
+    if (strcmp(argv[1], "glossy") == 0)
+        return bn_bench_glossy(argc - 1, argv + 1);
     if (strcmp(argv[1], "bake") == 0)
         return bn_bench_bake(argc - 1, argv + 1);
     bn_cli_error("bench", "unknown study \"%s\" (see burnish bench --help)", argv[1]);

@@ -69,6 +69,15 @@ echo "== bench vpl: Thesis IV in the runtime, visibility tests per pixel against
     --plot "$here/docs/img/bench_vpl.png" | tee "$out/vpl.txt"
 splice "$here/docs/BENCHMARKS.md" vpl "$out/vpl.md"
 
+echo "== bench glossy: Thesis III run time against error (copper at four roughnesses)"
+node "$here/samples/cornell/make_cornell_reflection.mjs" --glossy "$scenes" >/dev/null
+glossy=()
+for r in 20 40 70 100; do glossy+=(--level "$(awk "BEGIN { print $r / 100 }")=$scenes/cornell_glossy_r$r.gltf"); done
+"$bin" bench glossy "${glossy[@]}" --csv "$out/glossy.csv" --markdown "$out/glossy.md" \
+    --plot-pareto "$here/docs/img/bench_glossy_pareto.png" --plot-displacement "$here/docs/img/bench_glossy_displacement.png" \
+    | tee "$out/glossy.txt"
+splice "$here/docs/BENCHMARKS.md" glossy "$out/glossy.md"
+
 echo "== docs/BENCHMARKS.md: the machine, and the tables above gathered"
 {
     echo "Machine of the last \`make bench\`: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'),"
