@@ -125,3 +125,7 @@ set_tests_properties(test_glossy_render_gpu PROPERTIES FIXTURES_REQUIRED "golden
 bn_add_test(test_stability_scene LABELS "gpu;stability;baker" LIBS bn_baker bn_runtime_internal)
 target_include_directories(test_stability_scene PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
 set_tests_properties(test_stability_scene PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+add_test(NAME cli_reference COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_reference.sh $<TARGET_FILE:burnish>
+  ${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf)
+set_tests_properties(cli_reference PROPERTIES LABELS "cli;reference" TIMEOUT 300 FIXTURES_REQUIRED golden_sample
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
