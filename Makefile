@@ -41,14 +41,14 @@ demo: build-release
 	@$(BURNISH) bench fresnel --plot $(DEMO)/fresnel.png --csv $(DEMO)/fresnel.csv --evals 1000000 --runs 3 >/dev/null
 	@echo "demo: Fresnel error/cost plot: $(DEMO)/fresnel.png"
 	@echo
-	@$(BURNISH) bake samples/cornell/cornell_sphere.gltf -o $(DEMO)/cornell_baked.gltf --metal silver=Ag \
+	@$(BURNISH) bake samples/cornell/cornell_sphere.gltf -o $(DEMO)/cornell_baked.gltf --metal silver=Ag --static-gi \
 	    -r $(DEMO)/cornell_report.json
 	@$(BURNISH) validate $(DEMO)/cornell_baked.gltf
 	@echo
 	@echo
-	@$(BURNISH) render $(DEMO)/cornell_baked.gltf -o $(DEMO)/cornell.png --size 512x512 --headlight 1 --frames 5
-	@$(BURNISH) render $(DEMO)/cornell_baked.gltf -o $(DEMO)/cornell.exr --size 512x512 --headlight 1 -q
-	@$(BURNISH) render $(DEMO)/cornell_baked.gltf -o $(DEMO)/cornell_sphere.png --size 512x512 --headlight 1 \
+	@$(BURNISH) render $(DEMO)/cornell_baked.gltf -o $(DEMO)/cornell.png --size 512x512 --frames 1
+	@$(BURNISH) render $(DEMO)/cornell_baked.gltf -o $(DEMO)/cornell.exr --size 512x512 -q
+	@$(BURNISH) render $(DEMO)/cornell_baked.gltf -o $(DEMO)/cornell_sphere.png --size 512x512 \
 	    --look-at 2.5,3.0,1.0,1.5,2.4,3.6 --yfov 40 -q
 	@echo
 	@echo "demo: baked level $(DEMO)/cornell_baked.gltf (report $(DEMO)/cornell_report.json)"
