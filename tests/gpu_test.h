@@ -41,9 +41,10 @@ static inline void gpu_test_pin_gl_drivers(void)
         fclose(f);
 }
 
-/* Create a context of the backend (OSMesa when 0) and print what it is.
- * Exits 1 when that fails: the test's backend is a build dependency. */
-static inline bn_rt_context *gpu_test_context(bn_rt_backend backend, const char *test)
+/* Create a context of the backend (OSMesa when 0) whose shaders come from
+ * shader_dir, and print what it is. Exits 1 when that fails: the test's
+ * backend is a build dependency. */
+static inline bn_rt_context *gpu_test_context_in(bn_rt_backend backend, const char *test, const char *shader_dir)
 {
     /* Line-buffered: a sanitizer that ends the process at exit keeps the report. */
     setvbuf(stdout, NULL, _IOLBF, 0);
@@ -51,7 +52,7 @@ static inline bn_rt_context *gpu_test_context(bn_rt_backend backend, const char 
     d.backend = backend;
     d.width = 64;
     d.height = 64;
-    d.shader_dir = GPU_TEST_SHADER_DIR;
+    d.shader_dir = shader_dir;
     bn_rt_context *ctx = NULL;
     bn_error e = {0};
     if (bn_rt_context_create(&d, &ctx, &e) != BN_OK) {
@@ -64,6 +65,45 @@ static inline bn_rt_context *gpu_test_context(bn_rt_backend backend, const char 
         gpu_test_pin_gl_drivers();
     return ctx;
 }
+
+/* The same with the source tree's shaders/. */
+static inline bn_rt_context *gpu_test_context(bn_rt_backend backend, const char *test)
+{
+    return gpu_test_context_in(backend, test, GPU_TEST_SHADER_DIR);
+}
+
+#ifdef BN_TEST_TMP_DIR
+#include <errno.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* A shader directory of the test's own, BN_TEST_TMP_DIR/name: the entry file
+ * `entry` holding the test's fragment shader source `frag`, and links to the
+ * source tree's files that it includes. 0 when a step fails (dir names it). */
+static inline int gpu_test_shader_dir(char *dir, size_t cap, const char *name, const char *const *links, int nlinks,
+                                      const char *entry, const char *frag)
+{
+    snprintf(dir, cap, "%s/%s", BN_TEST_TMP_DIR, name);
+    (void)mkdir(BN_TEST_TMP_DIR, 0755);
+    if (mkdir(dir, 0755) != 0 && errno != EEXIST)
+        return 0;
+    for (int i = 0; i < nlinks; i++) {
+        char src[1024], dst[1024];
+        snprintf(src, sizeof src, "%s/%s", GPU_TEST_SHADER_DIR, links[i]);
+        snprintf(dst, sizeof dst, "%s/%s", dir, links[i]);
+        (void)unlink(dst);
+        if (symlink(src, dst) != 0)
+            return 0;
+    }
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", dir, entry);
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return 0;
+    int ok = fputs(frag, f) >= 0;
+    return fclose(f) == 0 && ok;
+}
+#endif
 
 /* A w x h RGBA32F 2D texture (nearest, clamped) holding data (w * h * 4 floats). */
 static inline GLuint gpu_test_texture_rgba32f(const bn_gl *gl, int w, int h, const float *data)

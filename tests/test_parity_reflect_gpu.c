@@ -186,29 +186,10 @@ static GLuint upload_cube(const bn_gl *gl, const bn_cube_level *L, int distance,
     return tex;
 }
 
-/* A shader directory of our own: the entry file, and links to the source tree's files. */
 static int make_shader_dir(char *dir, size_t cap)
 {
-    snprintf(dir, cap, "%s/reflect_shaders", BN_TEST_TMP_DIR);
-    (void)mkdir(BN_TEST_TMP_DIR, 0755);
-    if (mkdir(dir, 0755) != 0 && errno != EEXIST)
-        return 0;
-    static const char *links[] = {"common_reflect.glsl", "fullscreen.vert"};
-    for (size_t i = 0; i < sizeof links / sizeof links[0]; i++) {
-        char src[1024], dst[1024];
-        snprintf(src, sizeof src, "%s/%s", GPU_TEST_SHADER_DIR, links[i]);
-        snprintf(dst, sizeof dst, "%s/%s", dir, links[i]);
-        (void)unlink(dst);
-        if (symlink(src, dst) != 0)
-            return 0;
-    }
-    char path[1024];
-    snprintf(path, sizeof path, "%s/test_reflect.frag", dir);
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return 0;
-    int ok = fputs(FRAG, f) >= 0;
-    return fclose(f) == 0 && ok;
+    static const char *const links[] = {"common_reflect.glsl", "fullscreen.vert"};
+    return gpu_test_shader_dir(dir, cap, "reflect_shaders", links, (int)(sizeof links / sizeof links[0]), "test_reflect.frag", FRAG);
 }
 
 typedef struct draw {
@@ -356,18 +337,7 @@ int main(void)
         fprintf(stderr, "test_parity_reflect_gpu: cannot write the shader directory %s\n", dir);
         return 1;
     }
-    bn_rt_context_desc d = {0};
-    d.backend = BN_RT_BACKEND_OSMESA;
-    d.width = 64;
-    d.height = 64;
-    d.shader_dir = dir;
-    bn_rt_context *ctx = NULL;
-    bn_error e = {0};
-    if (bn_rt_context_create(&d, &ctx, &e) != BN_OK) {
-        fprintf(stderr, "test_parity_reflect_gpu: no OSMesa context: %s\n", e.msg);
-        return 1;
-    }
-    printf("test_parity_reflect_gpu: osmesa context: %s, %s\n", bn_rt_renderer(ctx), bn_rt_version(ctx));
+    bn_rt_context *ctx = gpu_test_context_in(BN_RT_BACKEND_OSMESA, "test_parity_reflect_gpu", dir);
     const bn_gl *gl = bn_rt_gl(ctx);
     gl->Enable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
 
