@@ -6,8 +6,9 @@
  * probe centre (samples/cornell/make_cornell_reflection.mjs), and shrunk to
  * 2 % at the centre (its shaded points then sit at the probe centre).
  *
- * Per object and displacement, the same view (looking at the object from
- * behind and above, framed by its bounds) is rendered
+ * Per object and displacement, the same view (looking at the object from the
+ * front and below along --view, framed by its bounds: the object reflects the
+ * floor and both blocks) is rendered
  *   - by the runtime (OSMesa, llvmpipe): classical environment mapping, box
  *     projection, the localized impostor search at linear {4, 8, 16, 32} x
  *     secant {0, 1, 2, 4}, and the runtime's converged search ("reference"
@@ -16,8 +17,10 @@
  *     truth, their difference its noise).
  * Error over the metal pixels (the reference's primary hits on the object,
  * eroded by a pixel so that silhouettes do not count): relative RMSE =
- * sqrt(sum (x - r)^2 / sum r^2) over the pixels' RGB, and the largest
- * absolute difference. Time: the median over --frames rounds of one frame of
+ * sqrt(sum (x - r)^2 / sum r^2) over the pixels' RGB (also on min(L, 1), what
+ * the present pass shows at exposure 1, where the ceiling light's reflection,
+ * 17 x the walls' radiance, no longer dominates), and the largest absolute
+ * difference. Time: the median over --frames rounds of one frame of
  * every variant in turn (round robin) of bn_rt_render_frame + glFinish,
  * wall clock; ratios against classical in the same run.
  *
