@@ -96,27 +96,6 @@ typedef struct gbench {
     char machine[300], renderer[300];
 } gbench;
 
-static void machine_string(char *out, size_t cap)
-{
-    char model[256] = "unknown CPU", line[512];
-    FILE *f = fopen("/proc/cpuinfo", "r");
-    while (f && fgets(line, sizeof line, f)) {
-        char *c = strchr(line, ':');
-        if (strncmp(line, "model name", 10) == 0 && c) {
-            c++;
-            while (*c == ' ' || *c == '\t')
-                c++;
-            c[strcspn(c, "\n")] = '\0';
-            snprintf(model, sizeof model, "%s", c);
-            break;
-        }
-    }
-    if (f)
-        fclose(f);
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    snprintf(out, cap, "%s, %ld core%s", model, n, n == 1 ? "" : "s");
-}
-
 static void make_variants(gbench *b)
 {
     int k = 0;
@@ -447,23 +426,9 @@ static int write_out(const gbench *b, const char *path, int csv)
 
 static int gnuplot_run(const gbench *b, const char *png, const char *body, bn_error *err)
 {
-    char gp[PATH_MAX + 32], tmp[PATH_MAX + 32];
+    char gp[PATH_MAX + 32];
     snprintf(gp, sizeof gp, "%s/glossy.gp", b->work);
-    snprintf(tmp, sizeof tmp, "%s.tmp.png", png);
-    FILE *f = fopen(gp, "w");
-    if (!f) {
-        bn_error_set(err, BN_ERR_IO, "%s: %s", gp, strerror(errno));
-        return -1;
-    }
-    fprintf(f, "set terminal pngcairo size 1100,700 font 'sans,10'\nset output '%s'\n%s", tmp, body);
-    fclose(f);
-    if (bn_cli_gnuplot(gp, err) != 0)
-        return -1;
-    if (rename(tmp, png) != 0) {
-        bn_error_set(err, BN_ERR_IO, "%s: %s", png, strerror(errno));
-        return -1;
-    }
-    return 0;
+    return bn_cli_gnuplot_png(gp, png, 1100, 700, body, err);
 }
 
 static int plots(const gbench *b, const char *pareto, const char *disp, bn_error *err)
@@ -610,7 +575,7 @@ int bn_bench_glossy(int argc, char **argv)
         return BN_EXIT_INTERNAL;
     }
     make_variants(&b);
-    machine_string(b.machine, sizeof b.machine);
+    bn_cli_machine(b.machine, sizeof b.machine);
     int rc = BN_EXIT_INTERNAL;
     bn_error err = {0};
     bn_rt_context *ctx = NULL;

@@ -131,27 +131,6 @@ typedef struct bench {
     const char *images;
 } bench;
 
-static void machine_string(char *out, size_t cap)
-{
-    char model[256] = "unknown CPU", line[512];
-    FILE *f = fopen("/proc/cpuinfo", "r");
-    while (f && fgets(line, sizeof line, f)) {
-        char *c = strchr(line, ':');
-        if (strncmp(line, "model name", 10) == 0 && c) {
-            c++;
-            while (*c == ' ' || *c == '\t')
-                c++;
-            c[strcspn(c, "\n")] = '\0';
-            snprintf(model, sizeof model, "%s", c);
-            break;
-        }
-    }
-    if (f)
-        fclose(f);
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    snprintf(out, cap, "%s, %ld core%s", model, n, n == 1 ? "" : "s");
-}
-
 static void make_variants(bench *b, int probe_size)
 {
     b->nvar = 0;
@@ -785,23 +764,9 @@ static int write_text(const bench *b, const char *path, int csv)
 
 static int run_gnuplot(const bench *b, const char *png, const char *script_body, bn_error *err)
 {
-    char gp[PATH_MAX + 32], tmp[PATH_MAX + 32];
+    char gp[PATH_MAX + 32];
     snprintf(gp, sizeof gp, "%s/plot.gp", b->work);
-    snprintf(tmp, sizeof tmp, "%s.tmp.png", png);
-    FILE *f = fopen(gp, "w");
-    if (!f) {
-        bn_error_set(err, BN_ERR_IO, "%s: %s", gp, strerror(errno));
-        return -1;
-    }
-    fprintf(f, "set terminal pngcairo size 1000,620 font 'sans,10'\nset output '%s'\n%s", tmp, script_body);
-    fclose(f);
-    if (bn_cli_gnuplot(gp, err) != 0)
-        return -1;
-    if (rename(tmp, png) != 0) {
-        bn_error_set(err, BN_ERR_IO, "%s: %s", png, strerror(errno));
-        return -1;
-    }
-    return 0;
+    return bn_cli_gnuplot_png(gp, png, 1000, 620, script_body, err);
 }
 
 static int plot_pareto(const bench *b, const char *png, bn_error *err)
@@ -984,7 +949,7 @@ int bn_bench_reflection(int argc, char **argv)
         return BN_EXIT_OUTPUT;
     }
     make_variants(&b, b.probe_size);
-    machine_string(b.machine, sizeof b.machine);
+    bn_cli_machine(b.machine, sizeof b.machine);
     int rc = BN_EXIT_INTERNAL;
     bn_error err = {0};
     bn_rt_context *ctx = NULL;

@@ -111,28 +111,6 @@ static bn_result render_timed(bn_rt_context *ctx, bn_rt_frames *fr, const bn_rt_
     return r;
 }
 
-/* "model name, N cores" from /proc/cpuinfo and sysconf (Linux). */
-static void machine_string(char *out, size_t cap)
-{
-    char model[256] = "unknown CPU", line[512];
-    FILE *f = fopen("/proc/cpuinfo", "r");
-    while (f && fgets(line, sizeof line, f)) {
-        char *c = strchr(line, ':');
-        if (strncmp(line, "model name", 10) == 0 && c) {
-            c++;
-            while (*c == ' ' || *c == '\t')
-                c++;
-            c[strcspn(c, "\n")] = '\0';
-            snprintf(model, sizeof model, "%s", c);
-            break;
-        }
-    }
-    if (f)
-        fclose(f);
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    snprintf(out, cap, "%s, %ld core%s", model, n, n == 1 ? "" : "s");
-}
-
 /* The configuration's frame settings. The rows of the first block render
  * no VPL term anywhere (its cost is the VPL block's); the full rows take the
  * frame's defaults for the metals' Fresnel, method and glossy path, and the
@@ -565,7 +543,7 @@ int bn_bench_render(int argc, char **argv)
 
     /* ---- the table ---- */
     char machine[320];
-    machine_string(machine, sizeof machine);
+    bn_cli_machine(machine, sizeof machine);
     printf("burnish bench render: %s at %dx%d through OSMesa\n", file, w, h);
     printf("machine: %s\nrenderer: %s; %s\n", machine, bn_rt_renderer(ctx), bn_rt_version(ctx));
     printf("no GPU machine was lent for this run: llvmpipe (CPU rasterizer) only; the EGL table at\n"

@@ -84,27 +84,6 @@ typedef struct vbench {
     char machine[300], renderer[300];
 } vbench;
 
-static void machine_string(char *out, size_t cap)
-{
-    char model[256] = "unknown CPU", line[512];
-    FILE *f = fopen("/proc/cpuinfo", "r");
-    while (f && fgets(line, sizeof line, f)) {
-        char *c = strchr(line, ':');
-        if (strncmp(line, "model name", 10) == 0 && c) {
-            c++;
-            while (*c == ' ' || *c == '\t')
-                c++;
-            c[strcspn(c, "\n")] = '\0';
-            snprintf(model, sizeof model, "%s", c);
-            break;
-        }
-    }
-    if (f)
-        fclose(f);
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    snprintf(out, cap, "%s, %ld core%s", model, n, n == 1 ? "" : "s");
-}
-
 static void add_var(vbench *b, const char *name, bn_rt_vpl mode, double tau)
 {
     vvar *v = &b->var[b->nvar++];
@@ -452,7 +431,7 @@ int bn_bench_vpl(int argc, char **argv)
     }
     snprintf(b.baked, sizeof b.baked, "%s/level.gltf", b.work);
     make_variants(&b);
-    machine_string(b.machine, sizeof b.machine);
+    bn_cli_machine(b.machine, sizeof b.machine);
     bn_error err = {0};
     int rc = BN_EXIT_OK;
     bn_result r = run(&b, &err);

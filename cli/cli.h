@@ -40,6 +40,13 @@ int bn_cli_parse_int(const char *cmd, const char *opt, const char *s, long lo, l
 int bn_cli_run(char *const argv[], const char *log_path, bn_error *err);
 /* Run gnuplot on a script file; returns 0 on success. */
 int bn_cli_gnuplot(const char *script_path, bn_error *err);
+/* Write script_path with a pngcairo terminal of w x h pixels, its output a
+ * temporary next to png, then body; run gnuplot on it and rename the image
+ * to png (no partial image at png on failure). Returns 0 on success. */
+int bn_cli_gnuplot_png(const char *script_path, const char *png, int w, int h, const char *body, bn_error *err);
+/* "model name, N cores" from /proc/cpuinfo and sysconf (Linux), for the
+ * benchmarks' machine line. */
+void bn_cli_machine(char *out, size_t cap);
 
 /* Make a private temporary directory (mkdtemp); returns 0 on success. */
 int bn_cli_tempdir(char *out, size_t cap);

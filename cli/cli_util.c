@@ -148,6 +148,53 @@ int bn_cli_gnuplot(const char *script_path, bn_error *err)
     return 0;
 }
 
+int bn_cli_gnuplot_png(const char *script_path, const char *png, int w, int h, const char *body, bn_error *err)
+{
+    char tmp[PATH_MAX + 32];
+    snprintf(tmp, sizeof tmp, "%s.tmp.png", png);
+    FILE *f = fopen(script_path, "w");
+    if (!f) {
+        bn_error_set(err, BN_ERR_IO, "%s: %s", script_path, strerror(errno));
+        return -1;
+    }
+    fprintf(f, "set terminal pngcairo size %d,%d font 'sans,10'\nset output '%s'\n%s", w, h, tmp, body);
+    if (fclose(f) != 0) {
+        bn_error_set(err, BN_ERR_IO, "%s: %s", script_path, strerror(errno));
+        return -1;
+    }
+    if (bn_cli_gnuplot(script_path, err) != 0) {
+        unlink(tmp);
+        return -1;
+    }
+    if (rename(tmp, png) != 0) {
+        bn_error_set(err, BN_ERR_IO, "%s: %s", png, strerror(errno));
+        unlink(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+void bn_cli_machine(char *out, size_t cap)
+{
+    char model[256] = "unknown CPU", line[512];
+    FILE *f = fopen("/proc/cpuinfo", "r");
+    while (f && fgets(line, sizeof line, f)) {
+        char *c = strchr(line, ':');
+        if (strncmp(line, "model name", 10) == 0 && c) {
+            c++;
+            while (*c == ' ' || *c == '\t')
+                c++;
+            c[strcspn(c, "\n")] = '\0';
+            snprintf(model, sizeof model, "%s", c);
+            break;
+        }
+    }
+    if (f)
+        fclose(f);
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    snprintf(out, cap, "%s, %ld core%s", model, n, n == 1 ? "" : "s");
+}
+
 int bn_cli_tempdir(char *out, size_t cap)
 {
     const char *t = getenv("TMPDIR");
