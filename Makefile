@@ -56,7 +56,7 @@ demo: build-release
 	@echo "      the sphere close up: $(DEMO)/cornell_sphere.png)"
 
 bench: build-release
-	@tests/bench/run.sh $(REL_DIR)
+	@$(BURNISH) bench all
 
 # libFuzzer targets (tests/fuzz): JSON -> extension model -> validator, and the
 # EXR reader. Each runs FUZZ_TIME seconds on a corpus under build/fuzz-corpus

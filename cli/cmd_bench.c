@@ -1,6 +1,8 @@
 /* cmd_bench.c: `burnish bench <study>`: dispatch to the benchmarks. */
+#include <limits.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 
@@ -17,7 +19,61 @@ static const char help[] =
     "  vpl       Thesis IV in the runtime: VPL visibility tests per pixel against error\n"
     "            (full, unshadowed, Ward, Russian roulette; see burnish bench vpl --help)\n"
     "  glossy    Thesis III run time against error: clusters, prefiltered (unlocalized,\n"
-    "            localized), the runtime's choice vs the reference (burnish bench glossy --help)\n";
+    "            localized), the runtime's choice vs the reference (burnish bench glossy --help)\n"
+    "  bake      the baker's cost per level and its VPL shadow-ray priority scheme\n"
+    "            (see burnish bench bake --help)\n"
+    "  all       every study in turn on the project's levels, as `make bench` runs them:\n"
+    "            the source tree's tests/bench/run.sh with this binary's build folder;\n"
+    "            rewrites the generated tables of docs/*.md and docs/BENCHMARKS.md and the\n"
+    "            plots in docs/img/ (needs the source tree, node and ../shared/data)\n";
+
+/* `bench all`: tests/bench/run.sh of the source tree this binary was built
+ * from, on the build folder that holds this binary (BUILD/cli/burnish). */
+static int bench_all(int argc, char **argv)
+{
+    if (argc > 1) {
+        if (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
+            fputs("usage: burnish bench all\n\nRuns every study as `make bench` does (tests/bench/run.sh).\n"
+                  "exit codes: 0 done, 1 usage, 5 a study failed or the source tree is missing.\n",
+                  stdout);
+            return BN_EXIT_OK;
+        }
+        bn_cli_error("bench all", "unexpected argument \"%s\"", argv[1]);
+        return BN_EXIT_USAGE;
+    }
+    char script[PATH_MAX] = "", exe[PATH_MAX];
+#ifdef BN_SOURCE_DATA_DIR
+    snprintf(script, sizeof script, "%s/../tests/bench/run.sh", BN_SOURCE_DATA_DIR);
+#endif
+    if (!script[0] || access(script, R_OK) != 0) {
+        bn_cli_error("bench all", "the source tree's tests/bench/run.sh is not there (%s): run `make bench` in a checkout",
+                     script[0] ? script : "no source tree known");
+        return BN_EXIT_INTERNAL;
+    }
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0) {
+        bn_cli_error("bench all", "cannot find this binary (/proc/self/exe)");
+        return BN_EXIT_INTERNAL;
+    }
+    exe[n] = '\0';
+    /* BUILD/cli/burnish -> BUILD */
+    for (int up = 0; up < 2; up++) {
+        char *slash = strrchr(exe, '/');
+        if (!slash) {
+            bn_cli_error("bench all", "unexpected binary path %s", exe);
+            return BN_EXIT_INTERNAL;
+        }
+        *slash = '\0';
+    }
+    char *av[] = {(char *)"bash", script, exe, NULL};
+    bn_error err = {0};
+    int rc = bn_cli_run(av, NULL, &err);
+    if (rc != 0) {
+        bn_cli_error("bench all", "%s", rc < 0 ? err.msg : "a study failed (its output is above)");
+        return BN_EXIT_INTERNAL;
+    }
+    return BN_EXIT_OK;
+}
 
 int bn_cmd_bench(int argc, char **argv)
 {
@@ -41,6 +97,8 @@ int bn_cmd_bench(int argc, char **argv)
         return bn_bench_glossy(argc - 1, argv + 1);
     if (strcmp(argv[1], "bake") == 0)
         return bn_bench_bake(argc - 1, argv + 1);
+    if (strcmp(argv[1], "all") == 0)
+        return bench_all(argc - 1, argv + 1);
     bn_cli_error("bench", "unknown study \"%s\" (see burnish bench --help)", argv[1]);
     return BN_EXIT_USAGE;
 }

@@ -50,5 +50,7 @@ for s in reflection vpl glossy; do
 done
 "$bin" bench reflection --sphere "$tmp/none.gltf" --cube "$tmp/none.gltf" >/dev/null 2>&1; check "bench reflection: missing level" 2 $?
 "$bin" bench glossy --level 2=x.gltf >/dev/null 2>&1; check "bench glossy: bad roughness" 1 $?
+"$bin" bench all --help >/dev/null 2>&1; check "bench all --help" 0 $?
+"$bin" bench all extra >/dev/null 2>&1; check "bench all: unexpected argument" 1 $?
 "$bin" bench reflection --sphere "$baked" --cube "$baked" --view 0,0,0 >/dev/null 2>&1; check "bench reflection: bad --view" 1 $?
 exit $fail
