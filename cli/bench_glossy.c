@@ -127,37 +127,6 @@ static void set_var(bn_rt_frame_desc *fd, const gvar *v)
     fd->vpl_static = BN_RT_VPL_OFF;
 }
 
-typedef struct cam_user {
-    const bn_rt_camera *cam;
-    const bn_rt_asset *asset;
-    double t;
-} cam_user;
-
-static void cam_ray(void *user, int w, int h, double px, double py, double o[3], double d[3])
-{
-    const cam_user *c = user;
-    bn_rt_camera_ray(c->cam, w, h, px, py, o, d);
-}
-
-static int node_world(void *user, int node, double m[16])
-{
-    const cam_user *c = user;
-    return bn_rt_asset_node_world(c->asset, node, c->t, m, NULL) == BN_OK;
-}
-
-static int make_mask(const bn_ref_image *r, unsigned char *mask)
-{
-    int w = r->width, h = r->height, n = 0;
-    for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++) {
-            int ok = x > 0 && y > 0 && x < w - 1 && y < h - 1 && r->metal[y * w + x] && r->metal[y * w + x - 1] &&
-                     r->metal[y * w + x + 1] && r->metal[(y - 1) * w + x] && r->metal[(y + 1) * w + x];
-            mask[y * w + x] = (unsigned char)ok;
-            n += ok;
-        }
-    return n;
-}
-
 static double rel_err(const float *x, const float *ref, const unsigned char *mask, int n)
 {
     double num = 0, den = 0;
@@ -248,15 +217,15 @@ static bn_result run_level(gbench *b, glev *L, int li, bn_rt_context *ctx, bn_rt
         bn_rt_camera cam;
         bn_rt_camera_look_at(&cam, eye, c, NULL, 45.0 * 3.14159265358979323846 / 180.0);
         bn_rt_camera_frame_bounds(&cam, mn, mx, 1.2, 1.0);
-        cam_user cu = {&cam, a, t};
+        bn_cli_ref_view cu = {&cam, a, t};
         bn_ref_frame_desc fd;
         bn_ref_frame_desc_defaults(&fd);
         fd.width = fd.height = b->size;
         fd.spp = b->spp;
         fd.metal_only = 1;
-        fd.ray = cam_ray;
+        fd.ray = bn_cli_ref_cam_ray;
         fd.ray_user = &cu;
-        fd.node_world = node_world;
+        fd.node_world = bn_cli_ref_node_world;
         fd.node_user = &cu;
         fd.znear = cam.znear;
         fd.forward = cam.forward;
@@ -272,7 +241,7 @@ static bn_result run_level(gbench *b, glev *L, int li, bn_rt_context *ctx, bn_rt
             bn_ref_image_free(&ra);
             break;
         }
-        L->pixels = make_mask(&ra, mask);
+        L->pixels = bn_cli_ref_metal_mask(&ra, mask);
         double nn = 0, den = 0;
         for (int p = 0; p < n; p++)
             for (int k = 0; k < 4; k++) {

@@ -164,24 +164,6 @@ static void set_variant(bn_rt_frame_desc *fd, const variant *v)
 
 /* ---- callbacks for the reference ---- */
 
-typedef struct cam_user {
-    const bn_rt_camera *cam;
-    const bn_rt_asset *asset;
-    double t;
-} cam_user;
-
-static void cam_ray(void *user, int w, int h, double px, double py, double o[3], double d[3])
-{
-    const cam_user *c = user;
-    bn_rt_camera_ray(c->cam, w, h, px, py, o, d);
-}
-
-static int node_world(void *user, int node, double m[16])
-{
-    const cam_user *c = user;
-    return bn_rt_asset_node_world(c->asset, node, c->t, m, NULL) == BN_OK;
-}
-
 static void bake_log(void *user, int verbose, const char *line)
 {
     (void)user;
@@ -192,19 +174,6 @@ static void bake_log(void *user, int verbose, const char *line)
 /* ---- errors ---- */
 
 /* The eroded metal mask: a pixel and its 4 neighbours are metal in the reference. */
-static int make_mask(const bn_ref_image *r, unsigned char *mask)
-{
-    int w = r->width, h = r->height, n = 0;
-    for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++) {
-            int ok = x > 0 && y > 0 && x < w - 1 && y < h - 1 && r->metal[y * w + x] && r->metal[y * w + x - 1] &&
-                     r->metal[y * w + x + 1] && r->metal[(y - 1) * w + x] && r->metal[(y + 1) * w + x];
-            mask[y * w + x] = (unsigned char)ok;
-            n += ok;
-        }
-    return n;
-}
-
 static void error_of(const float *x, const float *ref, const unsigned char *mask, int n, double *rel, double *maxabs)
 {
     double num = 0, den = 0, mx = 0;
@@ -488,15 +457,15 @@ static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_fram
         if ((r = view_camera(b, a, node, t, &cam, err)) != BN_OK)
             break;
         /* the reference: two seeds */
-        cam_user cu = {&cam, a, t};
+        bn_cli_ref_view cu = {&cam, a, t};
         bn_ref_frame_desc fd;
         bn_ref_frame_desc_defaults(&fd);
         fd.width = fd.height = b->size;
         fd.spp = b->spp;
         fd.metal_only = 1;
-        fd.ray = cam_ray;
+        fd.ray = bn_cli_ref_cam_ray;
         fd.ray_user = &cu;
-        fd.node_world = node_world;
+        fd.node_world = bn_cli_ref_node_world;
         fd.node_user = &cu;
         fd.znear = cam.znear;
         fd.forward = cam.forward;
@@ -521,7 +490,7 @@ static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_fram
             break;
         }
         double nn = 0, den = 0;
-        o->pixels[ci] = make_mask(&ra, mask);
+        o->pixels[ci] = bn_cli_ref_metal_mask(&ra, mask);
         for (int p = 0; p < n; p++)
             for (int k = 0; k < 4; k++) {
                 ref[4 * p + k] = 0.5f * (ra.rgba[4 * p + k] + rb.rgba[4 * p + k]);

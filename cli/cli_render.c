@@ -207,3 +207,28 @@ void bn_cli_print_draw_stats(const bn_rt_asset *a, const bn_rt_frame_stats *st)
                "contributions tested over %d draws: %.1f %% skipped\n",
                tested, active, counted, 100.0 * (1.0 - (double)tested / (double)active));
 }
+
+void bn_cli_ref_cam_ray(void *user, int w, int h, double px, double py, double o[3], double d[3])
+{
+    const bn_cli_ref_view *c = user;
+    bn_rt_camera_ray(c->cam, w, h, px, py, o, d);
+}
+
+int bn_cli_ref_node_world(void *user, int node, double m[16])
+{
+    const bn_cli_ref_view *c = user;
+    return bn_rt_asset_node_world(c->asset, node, c->t, m, NULL) == BN_OK;
+}
+
+int bn_cli_ref_metal_mask(const bn_ref_image *r, unsigned char *mask)
+{
+    int w = r->width, h = r->height, n = 0;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            int ok = x > 0 && y > 0 && x < w - 1 && y < h - 1 && r->metal[y * w + x] && r->metal[y * w + x - 1] &&
+                     r->metal[y * w + x + 1] && r->metal[(y - 1) * w + x] && r->metal[(y + 1) * w + x];
+            mask[y * w + x] = (unsigned char)ok;
+            n += ok;
+        }
+    return n;
+}

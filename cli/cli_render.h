@@ -4,6 +4,7 @@
 #ifndef BN_CLI_RENDER_H
 #define BN_CLI_RENDER_H
 
+#include "bn/bn_reference.h"
 #include "bn/bn_runtime.h"
 
 /* Camera options: --camera N, --look-at, --yfov, --frame-metal. */
@@ -63,5 +64,20 @@ void bn_cli_print_warning(void *user, bn_rt_warning code, const char *message);
 
 /* Exit code of a failed bn_rt_asset_load. */
 int bn_cli_asset_exit_code(bn_result r);
+
+/* The reference renderer's view of the runtime's frame (burnish reference and
+ * the studies): a bn_ref frame desc's `ray` and `node_world` callbacks with
+ * user = a bn_cli_ref_view, so both renderers see the same camera and the
+ * same animated nodes at time t. */
+typedef struct bn_cli_ref_view {
+    const bn_rt_camera *cam;
+    const bn_rt_asset *asset;
+    double t;
+} bn_cli_ref_view;
+void bn_cli_ref_cam_ray(void *user, int w, int h, double px, double py, double o[3], double d[3]);
+int bn_cli_ref_node_world(void *user, int node, double m[16]);
+/* The metal pixels of a reference image whose four neighbours are metal too
+ * (no silhouette pixels); returns their count. */
+int bn_cli_ref_metal_mask(const bn_ref_image *r, unsigned char *mask);
 
 #endif

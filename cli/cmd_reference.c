@@ -99,24 +99,6 @@ static void on_signal(int sig)
     bn_ref_cancel();
 }
 
-typedef struct cam_user {
-    const bn_rt_camera *cam;
-    const bn_rt_asset *asset;
-    double t;
-} cam_user;
-
-static void cam_ray(void *user, int w, int h, double px, double py, double o[3], double d[3])
-{
-    const cam_user *c = user;
-    bn_rt_camera_ray(c->cam, w, h, px, py, o, d);
-}
-
-static int node_world(void *user, int node, double m[16])
-{
-    const cam_user *c = user;
-    return bn_rt_asset_node_world(c->asset, node, c->t, m, NULL) == BN_OK;
-}
-
 static int ends_with(const char *s, const char *suffix)
 {
     size_t n = strlen(s), m = strlen(suffix);
@@ -268,12 +250,12 @@ int bn_cmd_reference(int argc, char **argv)
         rc = r == BN_ERR_INVALID_ARG ? BN_EXIT_USAGE : BN_EXIT_INVALID;
         goto done;
     }
-    cam_user cu = {&cam, asset, t};
+    bn_cli_ref_view cu = {&cam, asset, t};
     fd.width = w;
     fd.height = h;
-    fd.ray = cam_ray;
+    fd.ray = bn_cli_ref_cam_ray;
     fd.ray_user = &cu;
-    fd.node_world = node_world;
+    fd.node_world = bn_cli_ref_node_world;
     fd.node_user = &cu;
     fd.znear = cam.znear > 0 ? cam.znear : 0.0;
     fd.forward = cam.forward;
