@@ -30,6 +30,7 @@
 #include "bn/bn_exr.h"
 #include "bn/bn_ext.h"
 #include "bn/bn_gltf.h"
+#include "bn/bn_math.h"
 
 /* ---- shared utilities (bake_util.c) ---- */
 
@@ -220,6 +221,11 @@ void bake_sky_radiance(const bake_scene *s, const float dir[3], float out[3]);
 /* ---- the stages ---- */
 
 bn_result bake_load(bake_ctx *c, bn_error *err);             /* bake_load.c */
+/* bake_load.c's glTF helpers, shared with the reference renderer: a node's
+ * local matrix (matrix, else TRS), and an accessor read as floats with
+ * `comps` components (malloc'd, *count elements; NULL with err set). */
+bn_mat4d bake_node_local(const bn_gltf_node *n);
+float *bake_read_floats(const bake_ctx *c, int acc, int comps, size_t *count, bn_error *err);
 bn_result bake_analyse(bake_ctx *c, bn_error *err);          /* bake_analyse.c */
 bn_result bake_vpl(bake_ctx *c, bn_error *err);              /* bake_vpl.c */
 

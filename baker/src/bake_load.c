@@ -22,7 +22,7 @@ static void gltf_warn(void *user, const char *msg)
     bake_log((const bake_ctx *)user, 0, "warning: %s", msg);
 }
 
-static bn_mat4d node_local(const bn_gltf_node *n)
+bn_mat4d bake_node_local(const bn_gltf_node *n)
 {
     bn_mat4d m;
     if (n->has_matrix) {
@@ -62,7 +62,7 @@ static void walk_nodes(walk *w, int node, bn_mat4d parent_world, int depth)
     if (node < 0 || (size_t)node >= v->node_count || depth > 1000 || w->in_scene[node])
         return;
     w->in_scene[node] = 1;
-    w->world[node] = bn_mat4_muld(parent_world, node_local(&v->nodes[node]));
+    w->world[node] = bn_mat4_muld(parent_world, bake_node_local(&v->nodes[node]));
     for (size_t k = 0; k < v->nodes[node].child_count; k++) {
         int ch = v->nodes[node].children[k];
         if (ch >= 0 && (size_t)ch < v->node_count && w->parent[ch] < 0)
@@ -206,7 +206,7 @@ static int tri_reserve(tri_buf *b, size_t more)
 }
 
 /* Read an accessor of `comps` floats per element; NULL (+ error) on failure. */
-static float *read_floats(const bake_ctx *c, int acc, int comps, size_t *count, bn_error *err)
+float *bake_read_floats(const bake_ctx *c, int acc, int comps, size_t *count, bn_error *err)
 {
     const bn_gltf_accessor *a = &c->view->accessors[acc];
     if (a->components != comps) {
@@ -243,12 +243,12 @@ static bn_result add_primitive(bake_ctx *c, tri_buf *b, const bn_gltf_primitive 
         return BN_OK;
     }
     size_t nv = 0, nn = 0, nt0 = 0, nt1 = 0;
-    float *pos = read_floats(c, pr->position, 3, &nv, err);
+    float *pos = bake_read_floats(c, pr->position, 3, &nv, err);
     if (!pos)
         return err ? err->code : BN_ERR_INVALID;
-    float *nrm = pr->normal >= 0 ? read_floats(c, pr->normal, 3, &nn, err) : NULL;
-    float *t0 = pr->texcoord0 >= 0 ? read_floats(c, pr->texcoord0, 2, &nt0, err) : NULL;
-    float *t1 = pr->texcoord1 >= 0 ? read_floats(c, pr->texcoord1, 2, &nt1, err) : NULL;
+    float *nrm = pr->normal >= 0 ? bake_read_floats(c, pr->normal, 3, &nn, err) : NULL;
+    float *t0 = pr->texcoord0 >= 0 ? bake_read_floats(c, pr->texcoord0, 2, &nt0, err) : NULL;
+    float *t1 = pr->texcoord1 >= 0 ? bake_read_floats(c, pr->texcoord1, 2, &nt1, err) : NULL;
     uint32_t *idx = NULL;
     size_t ni = nv;
     bn_result r = BN_OK;
@@ -592,7 +592,7 @@ bn_result bake_load(bake_ctx *c, bn_error *err)
                 if (pr->position < 0)
                     continue;
                 size_t cnt;
-                float *pos = read_floats(c, pr->position, 3, &cnt, err);
+                float *pos = bake_read_floats(c, pr->position, 3, &cnt, err);
                 if (!pos) {
                     r = err ? err->code : BN_ERR_INVALID;
                     break;

@@ -144,25 +144,13 @@ static bn_result read_settings(const char *path, bn_bake_desc *bd, int *found, c
 
 /* ---- rest pose ---- */
 
-static bn_mat4d node_local(const bn_gltf_node *n)
-{
-    bn_mat4d m;
-    if (n->has_matrix) {
-        for (int c = 0; c < 4; c++)
-            for (int r = 0; r < 4; r++)
-                m.m[c][r] = n->matrix[c * 4 + r];
-        return m;
-    }
-    return bn_mat4_trsd(n->translation, n->rotation, n->scale);
-}
-
 static void walk(bn_ref_scene *s, int node, bn_mat4d parent, int depth)
 {
     const bn_gltf_view *v = s->ctx.view;
     if (node < 0 || (size_t)node >= v->node_count || depth > 1000 || s->in_scene[node])
         return;
     s->in_scene[node] = 1;
-    bn_mat4d w = bn_mat4_muld(parent, node_local(&v->nodes[node]));
+    bn_mat4d w = bn_mat4_muld(parent, bake_node_local(&v->nodes[node]));
     for (int c = 0; c < 4; c++)
         for (int r = 0; r < 4; r++)
             s->world_rest[(size_t)node * 16 + (size_t)c * 4 + r] = w.m[c][r];
@@ -171,32 +159,6 @@ static void walk(bn_ref_scene *s, int node, bn_mat4d parent, int depth)
 }
 
 /* ---- dynamic meshes ---- */
-
-static float *read_acc(const bn_ref_scene *s, int acc, int comps, size_t *count, bn_error *err)
-{
-    const bn_gltf_accessor *a = &s->ctx.view->accessors[acc];
-    if (a->components != comps) {
-        bn_error_set(err, BN_ERR_INVALID, "%s: accessor %d has %d components, expected %d", s->bdesc.input, acc,
-                     a->components, comps);
-        return NULL;
-    }
-    size_t n;
-    if (!bn_size_mul(a->count, (size_t)comps, &n)) {
-        bn_error_set(err, BN_ERR_OVERFLOW, "%s: accessor %d is too large", s->bdesc.input, acc);
-        return NULL;
-    }
-    float *out = bn_calloc_array(n ? n : 1, sizeof(float));
-    if (!out) {
-        bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory reading accessor %d", acc);
-        return NULL;
-    }
-    if (bn_gltf_accessor_read_float(s->ctx.doc, acc, out, n, err) != BN_OK) {
-        free(out);
-        return NULL;
-    }
-    *count = a->count;
-    return out;
-}
 
 static int dyn_reserve(ref_dynamic *d, size_t *cap, size_t more)
 {
@@ -241,11 +203,11 @@ static bn_result add_dynamic_primitive(bn_ref_scene *s, size_t *cap, const bn_gl
                              pr->mode != BN_GLTF_MODE_TRIANGLE_FAN))
         return BN_OK;
     size_t nv = 0, nn = 0, nt = 0;
-    float *pos = read_acc(s, pr->position, 3, &nv, err);
+    float *pos = bake_read_floats(&s->ctx, pr->position, 3, &nv, err);
     if (!pos)
         return err ? err->code : BN_ERR_INVALID;
-    float *nrm = pr->normal >= 0 ? read_acc(s, pr->normal, 3, &nn, err) : NULL;
-    float *tc = pr->texcoord0 >= 0 ? read_acc(s, pr->texcoord0, 2, &nt, err) : NULL;
+    float *nrm = pr->normal >= 0 ? bake_read_floats(&s->ctx, pr->normal, 3, &nn, err) : NULL;
+    float *tc = pr->texcoord0 >= 0 ? bake_read_floats(&s->ctx, pr->texcoord0, 2, &nt, err) : NULL;
     uint32_t *idx = NULL;
     size_t ni = nv;
     bn_result r = BN_OK;
