@@ -335,17 +335,9 @@ int bn_bench_render(int argc, char **argv)
         goto done;
     }
     bn_cli_warn_ctx wc = {cmd, quiet, 0};
-    bn_rt_asset_desc ad;
-    memset(&ad, 0, sizeof ad);
-    ad.path = file;
-    ad.warn = bn_cli_print_warning;
-    ad.warn_user = &wc;
-    r = bn_rt_asset_load(ctx, &ad, &asset, &err);
-    if (r != BN_OK) {
-        bn_cli_error(cmd, "%s", err.msg);
-        rc = bn_cli_asset_exit_code(r);
+    if ((rc = bn_cli_load_asset(cmd, ctx, file, 0, &wc, &asset)) != BN_EXIT_OK)
         goto done;
-    }
+    rc = BN_EXIT_INTERNAL;
     bn_rt_asset_info info;
     bn_rt_asset_get_info(asset, &info);
     bn_rt_camera cam, vcam;

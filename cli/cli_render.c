@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "bn/bn_math.h"
 #include "cli.h"
@@ -231,4 +232,56 @@ int bn_cli_ref_metal_mask(const bn_ref_image *r, unsigned char *mask)
             n += ok;
         }
     return n;
+}
+
+static int ends_with(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), m = strlen(suffix);
+    return n >= m && strcasecmp(s + n - m, suffix) == 0;
+}
+
+const char *bn_cli_render_operands(const char *cmd, int argc, char **argv, int optind, const char *out, int out_required,
+                                   const bn_cli_camera_opts *cam, int *exr)
+{
+    if (optind + 1 != argc) {
+        if (optind >= argc)
+            bn_cli_error(cmd, "no asset given (see burnish %s --help)", cmd);
+        else
+            bn_cli_error(cmd, "one asset at a time");
+        return NULL;
+    }
+    if (out_required) {
+        if (!out) {
+            bn_cli_error(cmd, "-o OUT.png|OUT.exr is required");
+            return NULL;
+        }
+        *exr = ends_with(out, ".exr");
+        if (!*exr && !ends_with(out, ".png")) {
+            bn_cli_error(cmd, "%s: the output must end in .png or .exr", out);
+            return NULL;
+        }
+    }
+    if (cam->look_at && cam->camera >= 0) {
+        bn_cli_error(cmd, "--camera and --look-at exclude each other");
+        return NULL;
+    }
+    return argv[optind];
+}
+
+int bn_cli_load_asset(const char *cmd, bn_rt_context *ctx, const char *file, int allow_outside_uris,
+                      bn_cli_warn_ctx *wc, bn_rt_asset **asset)
+{
+    bn_rt_asset_desc ad;
+    memset(&ad, 0, sizeof ad);
+    ad.path = file;
+    ad.allow_outside_uris = allow_outside_uris;
+    ad.warn = bn_cli_print_warning;
+    ad.warn_user = wc;
+    bn_error err = {0};
+    bn_result r = bn_rt_asset_load(ctx, &ad, asset, &err);
+    if (r != BN_OK) {
+        bn_cli_error(cmd, "%s", err.msg);
+        return bn_cli_asset_exit_code(r);
+    }
+    return BN_EXIT_OK;
 }

@@ -65,6 +65,18 @@ void bn_cli_print_warning(void *user, bn_rt_warning code, const char *message);
 /* Exit code of a failed bn_rt_asset_load. */
 int bn_cli_asset_exit_code(bn_result r);
 
+/* The operands of render, view and reference: exactly one asset (returned),
+ * an output -o ending in .png or .exr where `out_required` (*exr tells
+ * which), --camera and --look-at not both. NULL after printing the error:
+ * the caller exits BN_EXIT_USAGE. */
+const char *bn_cli_render_operands(const char *cmd, int argc, char **argv, int optind, const char *out, int out_required,
+                                   const bn_cli_camera_opts *cam, int *exr);
+/* Load an asset for the apps (ctx NULL: without GL), warnings printed through
+ * wc (which must outlive the asset). Returns BN_EXIT_OK, or the exit code
+ * after printing the error. */
+int bn_cli_load_asset(const char *cmd, bn_rt_context *ctx, const char *file, int allow_outside_uris,
+                      bn_cli_warn_ctx *wc, bn_rt_asset **asset);
+
 /* The reference renderer's view of the runtime's frame (burnish reference and
  * the studies): a bn_ref frame desc's `ray` and `node_world` callbacks with
  * user = a bn_cli_ref_view, so both renderers see the same camera and the

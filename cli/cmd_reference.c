@@ -99,12 +99,6 @@ static void on_signal(int sig)
     bn_ref_cancel();
 }
 
-static int ends_with(const char *s, const char *suffix)
-{
-    size_t n = strlen(s), m = strlen(suffix);
-    return n >= m && strcasecmp(s + n - m, suffix) == 0;
-}
-
 static unsigned char srgb8(double x)
 {
     x = x > 0 ? (x < 1 ? x : 1) : 0; /* NaN -> 0 */
@@ -171,24 +165,10 @@ int bn_cmd_reference(int argc, char **argv)
         default: fputs(help, stderr); return BN_EXIT_USAGE;
         }
     }
-    if (optind + 1 != argc) {
-        bn_cli_error(cmd, optind >= argc ? "no asset given (see burnish reference --help)" : "one asset at a time");
+    int exr = 0;
+    const char *file = bn_cli_render_operands(cmd, argc, argv, optind, out, 1, &cam_opts, &exr);
+    if (!file)
         return BN_EXIT_USAGE;
-    }
-    const char *file = argv[optind];
-    if (!out) {
-        bn_cli_error(cmd, "-o OUT.exr|OUT.png is required");
-        return BN_EXIT_USAGE;
-    }
-    int exr = ends_with(out, ".exr");
-    if (!exr && !ends_with(out, ".png")) {
-        bn_cli_error(cmd, "%s: the output must end in .exr or .png", out);
-        return BN_EXIT_USAGE;
-    }
-    if (cam_opts.look_at && cam_opts.camera >= 0) {
-        bn_cli_error(cmd, "--camera and --look-at exclude each other");
-        return BN_EXIT_USAGE;
-    }
     if (sd.sky && access(sd.sky, R_OK) != 0) {
         bn_cli_error(cmd, "--sky %s: cannot be read", sd.sky);
         return BN_EXIT_INPUT;
@@ -204,18 +184,10 @@ int bn_cmd_reference(int argc, char **argv)
     unsigned char *ldr = NULL;
     /* the runtime's view of the asset without GL: cameras, animations */
     bn_cli_warn_ctx wc = {cmd, 1, 0};
-    bn_rt_asset_desc ad;
-    memset(&ad, 0, sizeof ad);
-    ad.path = file;
-    ad.allow_outside_uris = sd.allow_outside_uris;
-    ad.warn = bn_cli_print_warning;
-    ad.warn_user = &wc;
-    bn_result r = bn_rt_asset_load(NULL, &ad, &asset, &err);
-    if (r != BN_OK) {
-        bn_cli_error(cmd, "%s", err.msg);
-        rc = bn_cli_asset_exit_code(r);
+    if ((rc = bn_cli_load_asset(cmd, NULL, file, sd.allow_outside_uris, &wc, &asset)) != BN_EXIT_OK)
         goto done;
-    }
+    rc = BN_EXIT_INTERNAL;
+    bn_result r;
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;

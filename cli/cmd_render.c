@@ -62,12 +62,6 @@ static void print_help(FILE *f)
     fputs(help2, f);
 }
 
-static int ends_with(const char *s, const char *suffix)
-{
-    size_t n = strlen(s), m = strlen(suffix);
-    return n >= m && strcasecmp(s + n - m, suffix) == 0;
-}
-
 enum {
     O_SIZE = 256, O_CAMERA, O_LOOK_AT, O_YFOV, O_FRAME_METAL, O_TIME, O_METHOD, O_FRESNEL, O_DEBUG, O_LINEAR,
     O_LINEAR_MIN, O_SECANT, O_NO_END, O_EXPOSURE, O_FRAMES, O_OUTSIDE, O_HEADLIGHT, O_STATS
@@ -153,24 +147,10 @@ int bn_cmd_render(int argc, char **argv)
             return BN_EXIT_USAGE;
         }
     }
-    if (optind + 1 != argc) {
-        bn_cli_error(cmd, optind >= argc ? "no asset given (see burnish render --help)" : "one asset at a time");
+    int exr = 0;
+    const char *file = bn_cli_render_operands(cmd, argc, argv, optind, out, 1, &cam_opts, &exr);
+    if (!file)
         return BN_EXIT_USAGE;
-    }
-    const char *file = argv[optind];
-    if (!out) {
-        bn_cli_error(cmd, "-o OUT.png|OUT.exr is required");
-        return BN_EXIT_USAGE;
-    }
-    int exr = ends_with(out, ".exr");
-    if (!exr && !ends_with(out, ".png")) {
-        bn_cli_error(cmd, "%s: the output must end in .png or .exr", out);
-        return BN_EXIT_USAGE;
-    }
-    if (cam_opts.look_at && cam_opts.camera >= 0) {
-        bn_cli_error(cmd, "--camera and --look-at exclude each other");
-        return BN_EXIT_USAGE;
-    }
 
     int rc = BN_EXIT_INTERNAL;
     bn_error err = {0};
@@ -190,18 +170,9 @@ int bn_cmd_render(int argc, char **argv)
         goto done;
     }
     bn_cli_warn_ctx wc = {cmd, quiet, 0};
-    bn_rt_asset_desc ad;
-    memset(&ad, 0, sizeof ad);
-    ad.path = file;
-    ad.allow_outside_uris = outside;
-    ad.warn = bn_cli_print_warning;
-    ad.warn_user = &wc;
-    r = bn_rt_asset_load(ctx, &ad, &asset, &err);
-    if (r != BN_OK) {
-        bn_cli_error(cmd, "%s", err.msg);
-        rc = bn_cli_asset_exit_code(r);
+    if ((rc = bn_cli_load_asset(cmd, ctx, file, outside, &wc, &asset)) != BN_EXIT_OK)
         goto done;
-    }
+    rc = BN_EXIT_INTERNAL;
     bn_rt_camera cam;
     r = bn_cli_camera(asset, &cam_opts, fd.time, (double)w / (double)h, &cam, &err);
     if (r != BN_OK) {

@@ -222,15 +222,9 @@ int bn_cmd_view(int argc, char **argv)
             return BN_EXIT_USAGE;
         }
     }
-    if (optind + 1 != argc) {
-        bn_cli_error(cmd, optind >= argc ? "no asset given (see burnish view --help)" : "one asset at a time");
+    const char *file = bn_cli_render_operands(cmd, argc, argv, optind, NULL, 0, &cam_opts, NULL);
+    if (!file)
         return BN_EXIT_USAGE;
-    }
-    const char *file = argv[optind];
-    if (cam_opts.look_at && cam_opts.camera >= 0) {
-        bn_cli_error(cmd, "--camera and --look-at exclude each other");
-        return BN_EXIT_USAGE;
-    }
 
     int rc = BN_EXIT_INTERNAL;
     bn_error err = {0};
@@ -253,18 +247,9 @@ int bn_cmd_view(int argc, char **argv)
         goto done;
     }
     bn_cli_warn_ctx wc = {cmd, quiet, 0};
-    bn_rt_asset_desc ad;
-    memset(&ad, 0, sizeof ad);
-    ad.path = file;
-    ad.allow_outside_uris = outside;
-    ad.warn = bn_cli_print_warning;
-    ad.warn_user = &wc;
-    r = bn_rt_asset_load(ctx, &ad, &asset, &err);
-    if (r != BN_OK) {
-        bn_cli_error(cmd, "%s", err.msg);
-        rc = bn_cli_asset_exit_code(r);
+    if ((rc = bn_cli_load_asset(cmd, ctx, file, outside, &wc, &asset)) != BN_EXIT_OK)
         goto done;
-    }
+    rc = BN_EXIT_INTERNAL;
     bn_rt_asset_info info;
     bn_rt_asset_get_info(asset, &info);
     bn_rt_camera cam, home;
