@@ -16,6 +16,7 @@
  * BN_VPL_*). docs/runtime.md lists the defines and uniforms.
  */
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -192,51 +193,48 @@ typedef struct defines {
     char buf[RT_MAX_DEFINES][72];
     const char *ptr[RT_MAX_DEFINES];
     int n;
+    int nconst; /* the first nconst are the C twins' constants (left out of program labels) */
 } defines;
 
-static void def_add(defines *d, const char *s)
+static void def_addv(defines *d, const char *fmt, va_list ap)
 {
     if (d->n < RT_MAX_DEFINES) {
-        snprintf(d->buf[d->n], sizeof d->buf[d->n], "%s", s);
+        vsnprintf(d->buf[d->n], sizeof d->buf[d->n], fmt, ap);
         d->ptr[d->n] = d->buf[d->n];
         d->n++;
     }
 }
 
+static void def_addf(defines *d, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void def_addf(defines *d, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    def_addv(d, fmt, ap);
+    va_end(ap);
+}
+
+static void def_add(defines *d, const char *s) { def_addf(d, "%s", s); }
+
 /* The constants of the C twins, with their C values. */
 static void def_constants(defines *d)
 {
-    char s[72];
-    snprintf(s, sizeof s, "BN_RATIONAL_DIP_EXP=%d", BN_RATIONAL_DIP_EXP);
-    def_add(d, s);
-    snprintf(s, sizeof s, "BN_REFLECT_T0=%.9g", (double)BN_REFLECT_T0);
-    def_add(d, s);
-    snprintf(s, sizeof s, "BN_REFLECT_MAX_LIN=%d", BN_REFLECT_MAX_LIN);
-    def_add(d, s);
-    snprintf(s, sizeof s, "BN_REFLECT_MAX_SECANT=%d", BN_REFLECT_MAX_SECANT);
-    def_add(d, s);
-    snprintf(s, sizeof s, "BN_REFLECT_ORIGIN_EPS=%.9g", (double)BN_REFLECT_ORIGIN_EPS);
-    def_add(d, s);
-    snprintf(s, sizeof s, "BN_REFLECT_SECANT_EPS=%.9g", (double)BN_REFLECT_SECANT_EPS);
-    def_add(d, s);
-    snprintf(s, sizeof s, "BN_GLOSSY_DISC_K=%.9g", (double)BN_GLOSSY_DISC_K);
-    def_add(d, s);
-    snprintf(s, sizeof s, "BN_GLOSSY_MIN_NOV=%.9g", (double)BN_GLOSSY_MIN_NOV);
-    def_add(d, s);
-    snprintf(s, sizeof s, "BN_GLOSSY_SURFACE_EPS=%.9g", (double)BN_GLOSSY_SURFACE_EPS);
-    def_add(d, s);
-    snprintf(s, sizeof s, "BN_GLOSSY_LEVEL_C=%.9g", (double)BN_GLOSSY_LEVEL_C);
-    def_add(d, s);
-    snprintf(s, sizeof s, "BN_VPL_WARD_BINS=%d", BN_VPL_WARD_BINS);
-    def_add(d, s);
-    snprintf(s, sizeof s, "BN_VPL_WARD_SHIFT=%d", BN_VPL_WARD_SHIFT);
-    def_add(d, s);
-    snprintf(s, sizeof s, "BN_VPL_VIS_EPS=%.9g", (double)BN_VPL_VIS_EPS);
-    def_add(d, s);
-    snprintf(s, sizeof s, "BN_VPL_MIN_CLAMP=%.9g", (double)BN_VPL_MIN_CLAMP);
-    def_add(d, s);
+    def_addf(d, "BN_RATIONAL_DIP_EXP=%d", BN_RATIONAL_DIP_EXP);
+    def_addf(d, "BN_REFLECT_T0=%.9g", (double)BN_REFLECT_T0);
+    def_addf(d, "BN_REFLECT_MAX_LIN=%d", BN_REFLECT_MAX_LIN);
+    def_addf(d, "BN_REFLECT_MAX_SECANT=%d", BN_REFLECT_MAX_SECANT);
+    def_addf(d, "BN_REFLECT_ORIGIN_EPS=%.9g", (double)BN_REFLECT_ORIGIN_EPS);
+    def_addf(d, "BN_REFLECT_SECANT_EPS=%.9g", (double)BN_REFLECT_SECANT_EPS);
+    def_addf(d, "BN_GLOSSY_DISC_K=%.9g", (double)BN_GLOSSY_DISC_K);
+    def_addf(d, "BN_GLOSSY_MIN_NOV=%.9g", (double)BN_GLOSSY_MIN_NOV);
+    def_addf(d, "BN_GLOSSY_SURFACE_EPS=%.9g", (double)BN_GLOSSY_SURFACE_EPS);
+    def_addf(d, "BN_GLOSSY_LEVEL_C=%.9g", (double)BN_GLOSSY_LEVEL_C);
+    def_addf(d, "BN_VPL_WARD_BINS=%d", BN_VPL_WARD_BINS);
+    def_addf(d, "BN_VPL_WARD_SHIFT=%d", BN_VPL_WARD_SHIFT);
+    def_addf(d, "BN_VPL_VIS_EPS=%.9g", (double)BN_VPL_VIS_EPS);
+    def_addf(d, "BN_VPL_MIN_CLAMP=%.9g", (double)BN_VPL_MIN_CLAMP);
+    d->nconst = d->n;
 }
-enum { RT_CONSTANT_DEFINES = 14 };
 
 static bn_result get_program(bn_rt_frames *r, const char *vert, const char *frag, const defines *d, int *out,
                              bn_error *err)
@@ -270,7 +268,7 @@ static bn_result get_program(bn_rt_frames *r, const char *vert, const char *frag
     /* the name: the fragment shader and the permutation's own defines */
     char name[1024];
     size_t m = (size_t)snprintf(name, sizeof name, "%.*s", (int)strcspn(frag, "."), frag);
-    for (int i = RT_CONSTANT_DEFINES; i < d->n && m < sizeof name; i++)
+    for (int i = d->nconst; i < d->n && m < sizeof name; i++)
         m += (size_t)snprintf(name + m, sizeof name - m, " %s", d->ptr[i]);
     pd.label = name;
     GLuint prog = 0;
@@ -433,7 +431,7 @@ static bn_result draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_dr
     const rt_material *m = rt_asset_material(a, dr->material);
     int metal = dr->kind == BN_RT_DRAW_METAL;
     defines d;
-    d.n = 0;
+    d.n = d.nconst = 0;
     def_constants(&d);
     if (metal) {
         const rt_probe *p = &a->probes[dr->probe];
@@ -454,16 +452,13 @@ static bn_result draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_dr
             def_add(&d, "BN_METAL_DIELECTRIC");
     }
     if (pl->vpl != BN_RT_VPL_OFF) {
-        char s[72];
         def_add(&d, "BN_HAS_VPL");
         int mode = pl->vpl == BN_RT_VPL_FULL ? BN_VPL_FULL
                    : pl->vpl == BN_RT_VPL_WARD ? BN_VPL_WARD
                    : pl->vpl == BN_RT_VPL_ROULETTE ? BN_VPL_ROULETTE
                                                    : BN_VPL_UNSHADOWED;
-        snprintf(s, sizeof s, "BN_VPL_MODE=%d", mode);
-        def_add(&d, s);
-        snprintf(s, sizeof s, "BN_VPL_LOBES=%d", pl->diffuse_only ? BN_VPL_LOBES_DIFFUSE : BN_VPL_LOBES_ALL);
-        def_add(&d, s);
+        def_addf(&d, "BN_VPL_MODE=%d", mode);
+        def_addf(&d, "BN_VPL_LOBES=%d", pl->diffuse_only ? BN_VPL_LOBES_DIFFUSE : BN_VPL_LOBES_ALL);
         if (f->count_vpl)
             def_add(&d, "BN_VPL_STATS");
     }
@@ -1070,7 +1065,7 @@ static bn_result present(bn_rt_frames *r, const frame *f, bn_error *err)
 {
     const bn_gl *gl = r->gl;
     defines d;
-    d.n = 0;
+    d.n = d.nconst = 0;
     int pi;
     bn_result res = get_program(r, "fullscreen.vert", "present.frag", &d, &pi, err);
     if (res != BN_OK)
@@ -1342,7 +1337,7 @@ bn_result bn_rt_draw_text(bn_rt_frames *r, int x, int y, int scale, const char *
     const bn_gl *gl = r->gl;
     bn_result res = text_textures(r, err);
     defines d;
-    d.n = 0;
+    d.n = d.nconst = 0;
     int pi;
     if (res == BN_OK)
         res = get_program(r, "fullscreen.vert", "text.frag", &d, &pi, err);
