@@ -35,6 +35,23 @@ float ggx_d(float noh, float alpha)
     return noh > 0.0 ? a2 / (BRDF_PI * f * f) : 0.0;
 }
 
+// D from the cosine and sin2 = |n x h|^2: alpha^2 / (pi (alpha^2 (n.h)^2 +
+// sin2)^2), ggx_d without its cancellation near the peak (bn_brdf.h
+// bn_ggx_d_csf); 0 for n.h <= 0.
+float ggx_d_cs(float noh, float sin2, float alpha)
+{
+    float a2 = alpha * alpha;
+    float f = a2 * (noh * noh) + sin2;
+    return noh > 0.0 ? a2 / (BRDF_PI * f * f) : 0.0;
+}
+
+// |n x h|^2 (bn_ggx_sin2f).
+float ggx_sin2(vec3 n, vec3 h)
+{
+    vec3 c = cross(n, h);
+    return dot(c, c);
+}
+
 // Smith Lambda(mu) = (-1 + sqrt(1 + alpha^2 (1 - mu^2) / mu^2)) / 2
 // (Heitz 2014, eq. 72); mu^2 is kept >= 1e-8 so that grazing gives a large
 // finite Lambda.

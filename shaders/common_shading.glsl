@@ -45,9 +45,9 @@ float shading_spot_attenuation(float cos_angle, float cos_outer, float cos_inner
 // with the metal lobe's Fresnel f_metal = F(v.h):
 //   (1 - m) ((1 - F_d) base / pi + F_d D V) + m f_metal D V,  F_d = Schlick(0.04, v.h)
 vec3 shading_brdf(vec3 base_color, float metallic, vec3 f_metal, float alpha, float nov, float nol, float noh,
-                  float voh)
+                  float sin2_nh, float voh)
 {
-    float dv = ggx_d(noh, alpha) * ggx_v(nov, nol, alpha);
+    float dv = ggx_d_cs(noh, sin2_nh, alpha) * ggx_v(nov, nol, alpha);
     float fd = fresnel_schlick(SHADING_DIELECTRIC_F0, voh);
     float kd = (1.0 - fd) * (1.0 / SHADING_PI), m = metallic, im = 1.0 - metallic;
     return im * (kd * base_color + fd * dv) + m * (f_metal * dv);

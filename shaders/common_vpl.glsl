@@ -178,7 +178,7 @@ vec3 vpl_brdf(vpl_material m, vec3 n, vec3 v, vec3 l)
         return vec3(im * (kd * base.x), im * (kd * base.y), im * (kd * base.z));
     }
     vec3 fm = vec3(vpl__fresnel_metal(m, 0, voh), vpl__fresnel_metal(m, 1, voh), vpl__fresnel_metal(m, 2, voh));
-    return shading_brdf(base, vpl__sat01(m.metallic), fm, alpha, nov, nol, noh, voh);
+    return shading_brdf(base, vpl__sat01(m.metallic), fm, alpha, nov, nol, noh, ggx_sin2(n, h), voh);
 }
 
 // ---- one VPL ----

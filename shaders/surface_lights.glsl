@@ -55,7 +55,8 @@ vec3 surface_direct(surface s, vec3 v)
             continue;
         vec3 h = normalize(l + v);
         float noh = clamp(dot(s.n, h), 0.0, 1.0), voh = clamp(dot(v, h), 0.0, 1.0);
-        vec3 f = shading_brdf(s.base, s.metallic, surface_fresnel_metal(voh), alpha, nov, nol, noh, voh);
+        vec3 f = shading_brdf(s.base, s.metallic, surface_fresnel_metal(voh), alpha, nov, nol, noh, ggx_sin2(s.n, h),
+                              voh);
         sum += f * L.color.rgb * (att * nol);
     }
     return sum;

@@ -53,6 +53,8 @@ void main()
     r.x = ggx_alpha(a.x);
 #elif defined(BN_PARITY_GGX_D)
     r.x = ggx_d(a.x, a.y);
+#elif defined(BN_PARITY_GGX_D_CS)
+    r.x = ggx_d_cs(a.x, a.y, a.z);
 #elif defined(BN_PARITY_GGX_LAMBDA)
     r.x = ggx_lambda(a.x, a.y);
 #elif defined(BN_PARITY_GGX_G1)

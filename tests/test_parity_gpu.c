@@ -319,6 +319,33 @@ static void gen_mu_alpha(grid *g, int pass)
 }
 static void c_d(const float *in, float *out) { out[0] = bn_ggx_df(in[0], in[1]); }
 static void d_d(const float *in, double *out) { out[0] = bn_ggx_d(in[0], in[1]); }
+
+/* ggx_d_cs(noh, sin2, alpha): half-vector angles theta (cos, sin^2 rounded
+ * from double) in alpha rows: multiples of the row's alpha around the peak,
+ * uniform over [0, pi/2], and beyond (n.h <= 0 gives 0). */
+static void gen_d_cs(grid *g, int pass)
+{
+    (void)pass;
+    static const double peak[] = {0.0, 1e-3, 0.1, 0.3, 0.577, 1.0, 1.5, 2.0, 4.0, 10.0, 30.0};
+    enum { NPEAK = sizeof peak / sizeof peak[0], NUNI = 64, NBEYOND = 3 };
+    grid_init(g, NPEAK + NUNI + NBEYOND, NALPHA);
+    for (int y = 0; y < NALPHA; y++)
+        for (int x = 0; x < g->w; x++) {
+            double a = alpha_values[y], th;
+            if (x < NPEAK)
+                th = peak[x] * a;
+            else if (x < NPEAK + NUNI)
+                th = (x - NPEAK) * (0.5 * BN_PI / (NUNI - 1));
+            else
+                th = (0.6 + 0.2 * (x - NPEAK - NUNI)) * BN_PI;
+            float *in = at(g, x, y);
+            in[0] = (float)cos(th);
+            in[1] = (float)(sin(th) * sin(th));
+            in[2] = (float)a;
+        }
+}
+static void c_d_cs(const float *in, float *out) { out[0] = bn_ggx_d_csf(in[0], in[1], in[2]); }
+static void d_d_cs(const float *in, double *out) { out[0] = bn_ggx_d_cs(in[0], in[1], in[2]); }
 static void c_lambda(const float *in, float *out) { out[0] = bn_ggx_lambdaf(in[0], in[1]); }
 static void d_lambda(const float *in, double *out) { out[0] = bn_ggx_lambda(in[0], in[1]); }
 static void c_g1(const float *in, float *out) { out[0] = bn_ggx_g1f(in[0], in[1]); }
@@ -709,6 +736,9 @@ static const pcase cases[] = {
      gen_alpha, c_alpha, d_alpha, NULL, NULL},
     {"ggx_d", "bn_ggx_df", "BN_PARITY_GGX_D", 2, 1, 1, 0, REL, 1e-6, "D near n.h = 0: a2 / pi, tiny; ulp of 1 in f",
      gen_mu_alpha, c_d, d_d, NULL, cond_d},
+    {"ggx_d_cs", "bn_ggx_d_csf", "BN_PARITY_GGX_D_CS", 3, 1, 1, 0, REL, 1e-6,
+     "D near n.h = 0: a2 / pi, tiny; no cancellation (a sum of two terms >= 0)", gen_d_cs, c_d_cs, d_d_cs, NULL,
+     NULL},
     {"ggx_lambda", "bn_ggx_lambdaf", "BN_PARITY_GGX_LAMBDA", 2, 1, 1, 0, REL, 1e-6,
      "(-1 + sqrt(1 + x))/2 for small x: ulp of 1 under the sqrt", gen_mu_alpha, c_lambda, d_lambda, NULL, NULL},
     {"ggx_g1", "bn_ggx_g1f", "BN_PARITY_GGX_G1", 2, 1, 1, 0, REL, 1e-7, "1/(1 + Lambda): no cancellation",

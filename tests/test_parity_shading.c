@@ -14,9 +14,11 @@
  *     of w, divided by d^2;
  *   - spot attenuation: a = cos_angle scale + offset cancels (scale up to
  *     1 / 0.001): 4 ulp of the O(scale) terms, times 2a for the square;
- *   - brdf: GGX's f = n.h^2 (alpha^2 - 1) + 1 cancels near n.h = 1 for small
- *     alpha (the *cond* corner of ggx_d, shaders/README.md): a relative bound
- *     of 8 ulp / f on the specular lobe;
+ *   - brdf: none beyond 1e-7 absolute for results near 0: D comes from n.h and
+ *     sin2 = |n x h|^2 (ggx_d_cs), a sum of two terms >= 0, so the
+ *     cancellation of the scalar form's (n.h)^2 (alpha^2 - 1) + 1 near n.h = 1
+ *     (ggx_d's *cond* corner, shaders/README.md) is gone; the tuples include
+ *     half-vector angles of 0 to 10 alpha around the peak;
  *   - env: products of O(1) terms: 4 ulp of the result's terms;
  *   - the lods: log2 of the GPU (llvmpipe: 1e-7 relative) and a division:
  *     2e-6 absolute.
@@ -32,7 +34,7 @@
 #include "bn/bn_shading.h"
 #include "gpu_test.h"
 
-enum { NIN = 12, W = 64 };
+enum { NIN = 16, NTEX = NIN / 4, W = 64 };
 #define ULP1 1.1920929e-7 /* 2^-23 */
 #define REL 1e-4
 
@@ -125,7 +127,24 @@ static double floor_spot(const float *in, const float *c, int k)
     return 2.0 * a * 4.0 * ULP1 * scale * (fabs(in[0]) + fabs(in[1]) + 1.0) + 1e-7;
 }
 
-/* ---- shading_brdf(base, metallic, f_metal, alpha, nov, nol, noh, voh) ---- */
+/* ---- shading_brdf(base, metallic, f_metal, alpha, nov, nol, noh, sin2_nh, voh) ---- */
+/* (cos, sin^2) of a half-vector angle: k < nu from the cosine axis (sin^2
+ * from it in double), then angles of 0 to 10 alpha (the lobe's peak). */
+static void brdf_nh(const float *u, int nu, int k, float alpha, float *noh, float *sin2)
+{
+    static const double peak[] = {0.0, 0.1, 0.3, 0.577, 1.0, 2.0, 4.0, 10.0};
+    double c, s2;
+    if (k < nu) {
+        c = u[k];
+        s2 = 1.0 - c * c;
+    } else {
+        double th = peak[(k - nu) % 8] * alpha;
+        c = cos(th);
+        s2 = sin(th) * sin(th);
+    }
+    *noh = (float)c;
+    *sin2 = (float)s2;
+}
 static void gen_brdf(gridv *g)
 {
     static const float base[][3] = {{0.8f, 0.1f, 0.05f}, {1.0f, 1.0f, 1.0f}, {0.0f, 0.0f, 0.0f}};
@@ -137,35 +156,32 @@ static void gen_brdf(gridv *g)
     for (size_t b = 0; b < 3; b++)
         for (size_t m = 0; m < 3; m++)
             for (size_t a = 0; a < sizeof alpha / sizeof alpha[0]; a++)
-                for (int i = 0; i < nu; i++)
+                for (int i = 0; i < nu + 8; i++)
                     for (int j = 0; j < 4; j++) {
-                        float in[12] = {base[b][0], base[b][1], base[b][2], metal[m],
+                        int ii = i % nu;
+                        float noh, sin2;
+                        brdf_nh(u, nu, i, alpha[a], &noh, &sin2);
+                        float in[13] = {base[b][0], base[b][1], base[b][2], metal[m],
                                         fm[(b + m) % 3][0], fm[(b + m) % 3][1], fm[(b + m) % 3][2], alpha[a],
-                                        u[(i + 3 * j) % nu], u[(i * 7 + j) % nu], u[i], u[(nu - 1 - i + j) % nu]};
-                        push(g, in, 12);
+                                        u[(ii + 3 * j) % nu], u[(ii * 7 + j) % nu], noh, sin2,
+                                        u[(nu - 1 - ii + j) % nu]};
+                        push(g, in, 13);
                     }
 }
 static void c_brdf(const float *in, float *out)
 {
     bn_vec3f r = bn_shading_brdff(bn_v3f(in[0], in[1], in[2]), in[3], bn_v3f(in[4], in[5], in[6]), in[7], in[8],
-                                  in[9], in[10], in[11]);
+                                  in[9], in[10], in[11], in[12]);
     out[0] = r.x;
     out[1] = r.y;
     out[2] = r.z;
 }
-/* GGX's f = n.h^2 (a^2 - 1) + 1 below 0.01: D's float rounding is above 1e-5 relative */
-static int cond_brdf(const float *in)
-{
-    double a2 = (double)in[7] * in[7], noh = in[10];
-    return noh * noh * (a2 - 1.0) + 1.0 < 0.01;
-}
 static double floor_brdf(const float *in, const float *c, int k)
 {
+    (void)in;
+    (void)c;
     (void)k;
-    double a2 = (double)in[7] * in[7], noh = in[10];
-    double f = noh * noh * (a2 - 1.0) + 1.0;
-    f = fmax(f, a2);
-    return fabs(c[k]) * 8.0 * ULP1 / f + 1e-7;
+    return 1e-7;
 }
 
 /* ---- shading_env(metallic, f_metal, nov, radiance) ---- */
@@ -251,7 +267,7 @@ static const pcase cases[] = {
     {"shading_spot_attenuation", "BN_PARITY_SHADING_SPOT_ATTENUATION", 1, gen_spot, c_spot, floor_spot,
      "2a x 4 ulp x scale (cos scale + offset cancels)", NULL},
     {"shading_brdf", "BN_PARITY_SHADING_BRDF", 3, gen_brdf, c_brdf, floor_brdf,
-     "8 ulp / f of GGX's f = n.h^2 (a^2 - 1) + 1 (*cond* near n.h = 1)", cond_brdf},
+     "1e-7 absolute near 0 (D from n.h and |n x h|^2: no cancellation)", NULL},
     {"shading_env", "BN_PARITY_SHADING_ENV", 3, gen_env, c_env, floor_env, "8 ulp of the radiance", NULL},
     {"shading_probe_lod", "BN_PARITY_SHADING_PROBE_LOD", 1, gen_probe_lod, c_probe_lod, floor_lod,
      "2e-6 (log2 on the GPU)", NULL},
@@ -266,16 +282,16 @@ static int run(bn_rt_context *ctx, const pcase *pc, const char *label)
     gridv g = {0};
     pc->gen(&g);
     int h = (g.n + W - 1) / W;
-    float *in[3];
-    for (int t = 0; t < 3; t++)
+    float *in[NTEX];
+    for (int t = 0; t < NTEX; t++)
         in[t] = calloc((size_t)W * (size_t)h * 4, sizeof(float));
     for (int i = 0; i < g.n; i++)
         for (int k = 0; k < NIN; k++)
             in[k / 4][(size_t)i * 4 + (size_t)(k % 4)] = g.t[i].in[k];
-    GLuint tex[3], target = 0, rough = 0;
-    for (int t = 0; t < 3; t++) {
+    GLuint tex[NTEX], target = 0, rough = 0;
+    for (int t = 0; t < NTEX; t++) { /* units 0, 1, 2 and 4 (3 is u_roughness) */
         tex[t] = gpu_test_texture_rgba32f(gl, W, h, in[t]);
-        gl->BindTextureUnit((GLuint)t, tex[t]);
+        gl->BindTextureUnit((GLuint)(t < 3 ? t : t + 1), tex[t]);
     }
     if (pc->c == c_spec_lod) {
         gl->CreateTextures(GL_TEXTURE_1D, 1, &rough);
@@ -321,9 +337,9 @@ static int run(bn_rt_context *ctx, const pcase *pc, const char *label)
     gl->DeleteProgram(prog);
     gl->DeleteFramebuffers(1, &fbo);
     gl->DeleteTextures(1, &target);
-    gl->DeleteTextures(3, tex);
+    gl->DeleteTextures(NTEX, tex);
     gl->DeleteTextures(1, &rough);
-    for (int t = 0; t < 3; t++)
+    for (int t = 0; t < NTEX; t++)
         free(in[t]);
     free(out);
     free(g.t);
@@ -346,10 +362,10 @@ static void check_values(void)
     CHECK(mid > 0.0f && mid < 1.0f);
     /* brdf: metallic 0 with F_d at v.h = 1 is 0.96 base / pi + 0.04 D V */
     float a = 0.5f, dv = bn_ggx_df(1.0f, a) * bn_ggx_vf(1.0f, 1.0f, a);
-    bn_vec3f f = bn_shading_brdff(bn_v3f(0.5f, 0.5f, 0.5f), 0.0f, bn_v3f(1.0f, 1.0f, 1.0f), a, 1.0f, 1.0f, 1.0f, 1.0f);
+    bn_vec3f f = bn_shading_brdff(bn_v3f(0.5f, 0.5f, 0.5f), 0.0f, bn_v3f(1.0f, 1.0f, 1.0f), a, 1.0f, 1.0f, 1.0f, 0.0f, 1.0f);
     CHECK(fabsf(f.x - (0.96f * 0.5f / BN_PIf + 0.04f * dv)) < 1e-6f);
     /* metallic 1: f_metal D V, the base colour unused */
-    f = bn_shading_brdff(bn_v3f(0.5f, 0.5f, 0.5f), 1.0f, bn_v3f(0.9f, 0.8f, 0.7f), a, 1.0f, 1.0f, 1.0f, 1.0f);
+    f = bn_shading_brdff(bn_v3f(0.5f, 0.5f, 0.5f), 1.0f, bn_v3f(0.9f, 0.8f, 0.7f), a, 1.0f, 1.0f, 1.0f, 0.0f, 1.0f);
     CHECK(fabsf(f.y - 0.8f * dv) < 1e-6f);
     /* env: a metal's F times L */
     bn_vec3f e = bn_shading_envf(1.0f, bn_v3f(0.9f, 0.8f, 0.7f), 0.3f, bn_v3f(2.0f, 2.0f, 2.0f));

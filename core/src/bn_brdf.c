@@ -39,6 +39,26 @@ float bn_ggx_df(float noh, float alpha)
     return noh > 0.0f ? a2 / (BN_PIf * f * f) : 0.0f;
 }
 
+double bn_ggx_d_cs(double noh, double sin2, double alpha)
+{
+    double a2 = alpha * alpha;
+    double f = a2 * (noh * noh) + sin2;
+    return noh > 0.0 ? a2 / (BN_PI * f * f) : 0.0;
+}
+
+float bn_ggx_d_csf(float noh, float sin2, float alpha)
+{
+    float a2 = alpha * alpha;
+    float f = a2 * (noh * noh) + sin2;
+    return noh > 0.0f ? a2 / (BN_PIf * f * f) : 0.0f;
+}
+
+float bn_ggx_sin2f(bn_vec3f n, bn_vec3f h)
+{
+    bn_vec3f c = bn_cross3f(n, h);
+    return bn_dot3f(c, c);
+}
+
 /* ---- Smith (Heitz 2014, eqs. 72 and 99) ---- */
 
 /* Lambda(mu) = (-1 + sqrt(1 + alpha^2 tan^2 theta)) / 2, tan^2 = (1 - mu^2) / mu^2.

@@ -79,7 +79,7 @@ bn_vec3f bn_vpl_brdff(const bn_vpl_material *m, bn_vec3f n, bn_vec3f v, bn_vec3f
     }
     bn_vec3f fm = bn_v3f(fresnel_metalf(m, 0, voh), fresnel_metalf(m, 1, voh), fresnel_metalf(m, 2, voh));
     /* core glTF's mix, the one definition of bn_shading.h */
-    return bn_shading_brdff(base, sat01f(m->metallic), fm, alpha, nov, nol, noh, voh);
+    return bn_shading_brdff(base, sat01f(m->metallic), fm, alpha, nov, nol, noh, bn_ggx_sin2f(n, h), voh);
 }
 
 bn_vec3d bn_vpl_brdf(const bn_vpl_material *m, bn_vec3d n, bn_vec3d v, bn_vec3d l)

@@ -77,6 +77,19 @@ double bn_ggx_roughness(double alpha);
 /* D(n.h): the NDF; noh = n.h (values <= 0 give 0). */
 double bn_ggx_d(double noh, double alpha);
 float bn_ggx_df(float noh, float alpha);
+/* D from the cosine and the squared sine of the angle between n and h:
+ *   D = alpha^2 / (pi (alpha^2 (n.h)^2 + sin2)^2),  sin2 = |n x h|^2,
+ * the same function as bn_ggx_d where (n.h)^2 + sin2 = 1, written without
+ * the cancellation of (n.h)^2 (alpha^2 - 1) + 1: near the peak of a mirror-
+ * like lobe 1 - (n.h)^2 ~ alpha^2 (6e-6 at the minimum alpha) is below the
+ * float spacing of (n.h)^2 near 1 (6e-8, i.e. 1 % of it), while a sine from
+ * the cross product keeps its relative precision. Both terms are >= 0: a few
+ * ulp relative in float. Used where n and h are at hand (the lights, the
+ * VPLs); noh <= 0 gives 0. */
+double bn_ggx_d_cs(double noh, double sin2, double alpha);
+float bn_ggx_d_csf(float noh, float sin2, float alpha);
+/* |n x h|^2, the sin2 of bn_ggx_d_csf for unit n and h. */
+float bn_ggx_sin2f(bn_vec3f n, bn_vec3f h);
 
 /* Smith Lambda(mu) for GGX; mu = n.v in (0, 1] (mu <= 0 gives a huge value). */
 double bn_ggx_lambda(double mu, double alpha);

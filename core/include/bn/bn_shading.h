@@ -76,14 +76,15 @@ static inline float bn_shading_spot_attenuationf(float cos_angle, float cos_oute
  * the dielectric and the metal lobes by `metallic`, where the metal lobe's
  * Fresnel is f_metal = F(v.h) per channel: Schlick(baseColor) for core
  * materials, the fitted model F_B for BURNISH_metals ones.
- *   dv    = D(n.h, alpha) V(n.v, n.l, alpha)
+ *   dv    = D(n.h, alpha) V(n.v, n.l, alpha), D from n.h and sin2_nh = |n x h|^2
+ *           (bn_ggx_d_csf: no cancellation at a mirror-like peak)
  *   F_d   = Schlick(0.04, v.h)
  *   out_c = (1 - m) ((1 - F_d) base_c / pi + F_d dv) + m f_metal_c dv
  * alpha = bn_ggx_alphaf(roughness). */
 static inline bn_vec3f bn_shading_brdff(bn_vec3f base_color, float metallic, bn_vec3f f_metal, float alpha, float nov,
-                                        float nol, float noh, float voh)
+                                        float nol, float noh, float sin2_nh, float voh)
 {
-    float dv = bn_ggx_df(noh, alpha) * bn_ggx_vf(nov, nol, alpha);
+    float dv = bn_ggx_d_csf(noh, sin2_nh, alpha) * bn_ggx_vf(nov, nol, alpha);
     float fd = bn_fresnel_schlick_f(BN_SHADING_DIELECTRIC_F0, voh);
     float kd = (1.0f - fd) * (1.0f / BN_PIf), m = metallic, im = 1.0f - metallic;
     bn_vec3f o;
