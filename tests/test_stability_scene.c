@@ -9,8 +9,7 @@
  *                equal the unscaled ones within 1e-3 relative (RMSE over the
  *                texels or pixels); at 2^-10 and 2^10, where every float scales
  *                exactly, the probes and the runtime's frames are the same bits
- *                (with a point light, the runtime's highlight is float-limited
- *                at 1e-3 / 1e3: printed, see scale_level);
+ *                (with and without a point light);
  *   adversarial  the dynamic metal touching a wall; its probe placed on its own
  *                surface (shaded points at the probe centre); a probe in a
  *                closed box with no light; a probe that sees only the sky;
@@ -322,16 +321,19 @@ static double rel_rmse_masked(const float *a, const float *b, const unsigned cha
 
 /* Scale: 1e-3 and 1e3, and the powers of two 2^-10, 2^10 (every float then
  * scales exactly: the whole pipeline must give the same bits), for the level
- * with and without its point light. The bake keeps every VPL: clustering them
- * (the default, to 4096, here 128) is a discrete choice that the rounding of
- * 1e-3-scaled coordinates flips: measured 1.0e-2 and 1.5e-2 relative RMSE of
- * the probe at 1e-3 and 1e3 with clustering, 5e-6 without.
- * With the point light, the runtime's frames at 1e-3 and 1e3 are printed, not
- * checked: the light's highlight on the mirror-like sphere (roughness 0.05,
- * alpha 0.0025) is GGX D near its peak, where (inferred) the float form's
- * (n.h)^2 (alpha^2 - 1) + 1 cancels (1 - (n.h)^2 ~ alpha^2 = 6e-6 against a
- * float rounding of 1e-7). Measured: 3.6e-3 over the frame, against 2e-6 to
- * 4e-6 without the light and 2e-5 for the reference (double). */
+ * with and without its point light. The bake clusters its VPLs (here to 128
+ * for the bake and 128 written): a discrete choice that compared raw features
+ * once, so that the rounding of 1e-3-scaled coordinates flipped it (measured
+ * 1.0e-2 and 1.5e-2 relative RMSE of the probe at 1e-3 and 1e3, 5e-6 with
+ * every VPL kept); it compares quantized features now, with a slack at the
+ * flux cut (bake_vpl.c, "clustering"): measured 5.3e-7 to 4.0e-5.
+ * With the point light, the light's highlight on the mirror-like sphere
+ * (roughness 0.05, alpha 0.0025) is GGX D near its peak: with the scalar
+ * form's (n.h)^2 (alpha^2 - 1) + 1 (1 - (n.h)^2 ~ alpha^2 = 6e-6 against a
+ * float spacing of 6e-8 of (n.h)^2) the frames at 1e-3 and 1e3 differed by
+ * 3.6e-3; D from n.h and |n x h|^2 (bn_ggx_d_csf / ggx_d_cs, no
+ * cancellation) measured 1.1e-4 and 1.2e-4, against 2e-6 to 4e-6 without the
+ * light and 2e-5 for the reference (double). */
 static void scale_level(int light)
 {
     static const double scales[5] = {1.0, 1e-3, 1e3, 1.0 / 1024.0, 1024.0};
@@ -358,7 +360,7 @@ static void scale_level(int light)
         snprintf(level, sizeof level, "%s/stab_scale_%d_%d.gltf", tmp_dir, light, i);
         snprintf(baked, sizeof baked, "%s/stab_scale_%d_%d_baked/level.gltf", tmp_dir, light, i);
         CHECK(write_level(level, &o));
-        if (bake(level, baked, NULL, NULL, 1) != BN_OK) {
+        if (bake(level, baked, NULL, NULL, 0) != BN_OK) {
             CHECK(0);
             continue;
         }
@@ -398,11 +400,11 @@ static void scale_level(int light)
             for (int m = 0; m < 4; m++) {
                 const float *a = rt[i] + (size_t)m * W * W * 4, *b = rt[0] + (size_t)m * W * W * 4;
                 double em = rel_rmse_masked(a, b, mask), ea = rel_rmse(a, b, (size_t)W * W, 4, 3);
-                printf("%s, scale %g: runtime %-9s rel. RMSE: metal pixels %.2e, whole frame %.2e%s\n", tag, s,
-                       bn_rt_method_name(methods[m]), em, ea, light && !exact ? " (not checked: see above)" : "");
+                printf("%s, scale %g: runtime %-9s rel. RMSE: metal pixels %.2e, whole frame %.2e\n", tag, s,
+                       bn_rt_method_name(methods[m]), em, ea);
                 if (exact) {
                     CHECK_MSG(ea == 0.0, "scale %g: runtime %s frame %.3g", s, bn_rt_method_name(methods[m]), ea);
-                } else if (!light) {
+                } else {
                     CHECK_MSG(em <= 1e-3, "scale %g: runtime %s metal %.3g", s, bn_rt_method_name(methods[m]), em);
                     CHECK_MSG(ea <= 1e-3, "scale %g: runtime %s frame %.3g", s, bn_rt_method_name(methods[m]), ea);
                 }

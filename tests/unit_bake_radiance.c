@@ -546,7 +546,7 @@ static void check_clustering(void)
         printf("measure: clustered (%zu) vs all (%zu) VPLs as lights, FULL visibility at %zu points: relative RMSE of "
                "L_s %.4g, of the VPL part %.4g\n",
                o->count, a->count, n, sqrt(e / ref), sqrt(ei / refi));
-        CHECK(sqrt(ei / refi) < 0.12); /* measured 0.078 */
+        CHECK(sqrt(ei / refi) < 0.12); /* measured 0.071 (0.078 before the quantized keys) */
         bake_radiance_free(ra);
         bake_radiance_free(rc);
         bake_radiance_free(rd);

@@ -522,13 +522,6 @@ static int cmp_desc(const void *a, const void *b)
         return x->key > y->key ? -1 : 1;
     return (x->index > y->index) - (x->index < y->index);
 }
-static int cmp_asc(const void *a, const void *b)
-{
-    const sort_key *x = a, *y = b;
-    if (x->key != y->key)
-        return x->key < y->key ? -1 : 1;
-    return (x->index > y->index) - (x->index < y->index);
-}
 
 /* Reorder v by decreasing flux luminance (ties: the current order). */
 static int vpls_sort(bake_vpls *v)
@@ -573,14 +566,46 @@ static int vpls_sort(bake_vpls *v)
  * one cluster, and each cluster's flux is the sum of its members'
  * (accumulated in double): the total is conserved up to float rounding.
  * (unit_bake_radiance measured W_N 0.5 / 0.25 / 0 and count vs flux
- * medians on the Cornell room: 0.25 with flux medians was among the best.) */
+ * medians on the Cornell room: 0.25 with flux medians was among the best.)
+ *
+ * Robust to rounding: the same level at another scale (or moved, or with
+ * its floats rounded otherwise) gives features that differ by ~1e-7, and
+ * the split is a discrete choice, so a comparison of raw features would
+ * decide ties (VPLs on one wall share a coordinate; a cube room has three
+ * equal extents) by rounding noise, and one flipped split changes every
+ * cluster below it (measured: 1.0e-2 and 1.5e-2 relative RMSE of the
+ * probe at 1e-3 and 1e3 of the level's size). So every comparison is of
+ * features quantized to VPL_CLUSTER_BIN (1/1024 of the diagonal, of the
+ * normal's range of 2 W_N likewise), ordered lexicographically: the split
+ * axis first, then decreasing flux luminance (relative to the set's, 2048
+ * log bins per octave), then the other features, then the index; the widest
+ * axis wins only by more than 1 % and one bin (else the lowest of the
+ * near-widest). Flux second: a tie on the split axis (a wall across it)
+ * splits the wall's VPLs into a brighter and a dimmer half, which
+ * unit_bake_radiance measured best (L_s's VPL part vs every VPL: 0.071
+ * relative RMSE, against 0.078 for the raw features and 0.108 for the
+ * other features second). The flux cut has a slack of 1e-4 of a mean
+ * member's flux, for the same reason: equal fluxes reach k1 / k exactly. A feature
+ * then changes the result only when rounding moves it across a bin edge,
+ * about 2 x 1e-7 / 1e-3 of the time per VPL, and then by one member.
+ * test_stability_scene measures the bake at 1e-3 and 1e3 with clustering. */
 #define VPL_CLUSTER_WN 0.25
+#define VPL_CLUSTER_BIN (1.0 / 1024.0)
+#define VPL_CLUSTER_NKEY 7 /* six features + the flux luminance */
+
+/* one VPL's quantized features in the order of comparison (q[0] the split
+ * axis), and its index */
+typedef struct cluster_key {
+    int64_t q[VPL_CLUSTER_NKEY];
+    uint32_t index;
+} cluster_key;
 
 typedef struct cluster_job {
     const bake_vpls *in;
     double inv_d;
+    int64_t *quant;    /* n x VPL_CLUSTER_NKEY, by VPL index */
     uint32_t *idx;
-    sort_key *keys;  /* scratch */
+    cluster_key *keys; /* scratch */
     bake_vpls *out;
     size_t made;
 } cluster_job;
@@ -588,6 +613,36 @@ typedef struct cluster_job {
 static double feature(const cluster_job *cj, uint32_t i, int axis)
 {
     return axis < 3 ? cj->in->position[3 * i + axis] * cj->inv_d : VPL_CLUSTER_WN * cj->in->normal[3 * i + axis - 3];
+}
+
+/* floor(x / bin + 1/2), clamped far inside int64 (features are finite:
+ * positions over the diagonal and normals). The half-bin shift puts the
+ * common exact values, 0 (a floor at the origin, a normal's zero
+ * components) and +-W_N (axis-aligned normals), mid-bin, where rounding
+ * noise cannot move them across an edge. */
+static int64_t quantize(double x)
+{
+    double b = floor(x / VPL_CLUSTER_BIN + 0.5);
+    return b < -4e18 ? (int64_t)-4e18 : (b > 4e18 ? (int64_t)4e18 : (int64_t)b);
+}
+
+/* a relative flux luminance on a log scale of 2048 bins per octave
+ * (3.4e-4 relative), shifted half a bin so that exact powers of two (equal
+ * fluxes, 2^-k of the set's) sit mid-bin */
+static int64_t quantize_flux(double l)
+{
+    if (!(l > 0.0))
+        return INT64_MIN;
+    return (int64_t)floor(log2(l) * 2048.0 + 0.5);
+}
+
+static int cmp_cluster_key(const void *a, const void *b)
+{
+    const cluster_key *x = a, *y = b;
+    for (int k = 0; k < VPL_CLUSTER_NKEY; k++)
+        if (x->q[k] != y->q[k])
+            return x->q[k] < y->q[k] ? -1 : 1;
+    return (x->index > y->index) - (x->index < y->index);
 }
 
 static void cluster_emit(cluster_job *cj, const uint32_t *m, size_t n)
@@ -632,24 +687,33 @@ static void cluster_split(cluster_job *cj, uint32_t *m, size_t n, size_t k)
         cluster_emit(cj, m, n);
         return;
     }
-    double lo[6], hi[6];
+    int64_t lo[6], hi[6];
     for (int a = 0; a < 6; a++)
-        lo[a] = INFINITY, hi[a] = -INFINITY;
+        lo[a] = INT64_MAX, hi[a] = INT64_MIN;
     for (size_t q = 0; q < n; q++)
         for (int a = 0; a < 6; a++) {
-            double v = feature(cj, m[q], a);
+            int64_t v = cj->quant[(size_t)m[q] * VPL_CLUSTER_NKEY + (size_t)a];
             lo[a] = v < lo[a] ? v : lo[a];
             hi[a] = v > hi[a] ? v : hi[a];
         }
+    /* the widest axis, unless within 1 % and one bin of a lower one */
     int axis = 0;
-    for (int a = 1; a < 6; a++)
-        if (hi[a] - lo[a] > hi[axis] - lo[axis])
+    for (int a = 1; a < 6; a++) {
+        double ea = (double)(hi[a] - lo[a]), eb = (double)(hi[axis] - lo[axis]);
+        if (ea > eb * 1.01 + 1.0)
             axis = a;
-    for (size_t q = 0; q < n; q++) {
-        cj->keys[q].key = feature(cj, m[q], axis);
-        cj->keys[q].index = m[q];
     }
-    qsort(cj->keys, n, sizeof *cj->keys, cmp_asc);
+    for (size_t q = 0; q < n; q++) {
+        const int64_t *f = cj->quant + (size_t)m[q] * VPL_CLUSTER_NKEY;
+        cluster_key *ck = &cj->keys[q];
+        ck->q[0] = f[axis];
+        ck->q[1] = -f[6]; /* then decreasing flux */
+        for (int a = 0, o = 2; a < 6; a++)
+            if (a != axis)
+                ck->q[o++] = f[a];
+        ck->index = m[q];
+    }
+    qsort(cj->keys, n, sizeof *cj->keys, cmp_cluster_key);
     for (size_t q = 0; q < n; q++)
         m[q] = cj->keys[q].index;
     size_t k1 = k / 2, k2 = k - k1;
@@ -657,8 +721,12 @@ static void cluster_split(cluster_job *cj, uint32_t *m, size_t n, size_t k)
     double tot = 0, acc = 0;
     for (size_t q = 0; q < n; q++)
         tot += lumf(cj->in->flux + 3 * (size_t)m[q]);
+    /* with a slack of 1e-4 of the mean member's flux: equal fluxes (an
+     * emitter's VPLs) reach k1 / k exactly, and their float rounding (~1e-7
+     * relative, differently at another scale) must not decide that tie */
     size_t n1 = 0;
-    while (n1 < n && acc + lumf(cj->in->flux + 3 * (size_t)m[n1]) <= tot * (double)k1 / (double)k)
+    double target = tot * (double)k1 / (double)k + 1e-4 * tot / (double)n;
+    while (n1 < n && acc + lumf(cj->in->flux + 3 * (size_t)m[n1]) <= target)
         acc += lumf(cj->in->flux + 3 * (size_t)m[n1++]);
     n1 = n1 < k1 ? k1 : (n1 > n - k2 ? n - k2 : n1);
     cluster_split(cj, m, n1, k1);
@@ -673,18 +741,31 @@ static bn_result cluster(const bake_scene *s, const bake_vpls *in, size_t k, bak
     cj.in = in;
     cj.inv_d = s->diagonal > 0 && isfinite(s->diagonal) ? 1.0 / s->diagonal : 1.0;
     cj.idx = bn_calloc_array(n, sizeof(uint32_t));
-    cj.keys = bn_calloc_array(n, sizeof(sort_key));
-    if (!cj.idx || !cj.keys || !vpls_alloc(out, k)) {
+    cj.keys = bn_calloc_array(n, sizeof(cluster_key));
+    cj.quant = bn_calloc_array(n, VPL_CLUSTER_NKEY * sizeof(int64_t));
+    if (!cj.idx || !cj.keys || !cj.quant || !vpls_alloc(out, k)) {
         free(cj.idx);
         free(cj.keys);
+        free(cj.quant);
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory clustering %zu VPLs", n);
     }
     cj.out = out;
+    /* the flux relative to the set's (flux scales with the level's size^2) */
+    double ltot = 0.0;
     for (size_t i = 0; i < n; i++)
+        ltot += lumf(in->flux + 3 * i);
+    double inv_l = ltot > 0.0 && isfinite(ltot) ? 1.0 / ltot : 1.0;
+    for (size_t i = 0; i < n; i++) {
         cj.idx[i] = (uint32_t)i;
+        int64_t *f = cj.quant + i * VPL_CLUSTER_NKEY;
+        for (int a = 0; a < 6; a++)
+            f[a] = quantize(feature(&cj, (uint32_t)i, a));
+        f[6] = quantize_flux(lumf(in->flux + 3 * i) * inv_l);
+    }
     cluster_split(&cj, cj.idx, n, k);
     free(cj.idx);
     free(cj.keys);
+    free(cj.quant);
     out->count = cj.made;
     if (!vpls_sort(out))
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory sorting VPLs");
