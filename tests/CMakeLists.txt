@@ -83,10 +83,16 @@ add_test(NAME bake_golden_sample COMMAND burnish bake ${PROJECT_SOURCE_DIR}/samp
 set_tests_properties(bake_golden_sample PROPERTIES FIXTURES_SETUP golden_sample LABELS "gpu;golden" TIMEOUT 300)
 bn_add_test(test_golden LABELS "gpu;golden" LIBS bn_runtime_internal ${BN_RT_STB_LIBRARY})
 target_include_directories(test_golden SYSTEM PRIVATE ${BN_RT_STB_INCLUDE_DIR})
-target_compile_definitions(test_golden PRIVATE BN_GOLDEN_SAMPLE="${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf"
-  BN_GLOSSY_SAMPLE="${CMAKE_CURRENT_BINARY_DIR}/tmp/glossy_sample/rough.gltf")
-set_tests_properties(test_golden PROPERTIES FIXTURES_REQUIRED "golden_sample;glossy_sample"
+# The golden images render committed bakes (tests/golden/input, written by tests/golden/rebake.sh with the
+# fixtures' settings): the bake is not bit-identical across CPUs (rebake.sh says why), the runtime on llvmpipe is.
+target_compile_definitions(test_golden PRIVATE BN_GOLDEN_SAMPLE="${CMAKE_CURRENT_SOURCE_DIR}/golden/input/cornell/cornell.gltf"
+  BN_GLOSSY_SAMPLE="${CMAKE_CURRENT_SOURCE_DIR}/golden/input/rough/rough.gltf")
+set_tests_properties(test_golden PROPERTIES
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+# The committed inputs still load as valid assets of this spec (a spec change needs a rebake).
+add_test(NAME golden_inputs_validate COMMAND burnish validate ${CMAKE_CURRENT_SOURCE_DIR}/golden/input/cornell/cornell.gltf
+  ${CMAKE_CURRENT_SOURCE_DIR}/golden/input/rough/rough.gltf)
+set_tests_properties(golden_inputs_validate PROPERTIES LABELS "golden;validator")
 bn_add_test(test_twin_render LABELS "gpu;render" LIBS bn_runtime_internal)
 target_compile_definitions(test_twin_render PRIVATE BN_GOLDEN_SAMPLE="${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf")
 set_tests_properties(test_twin_render PROPERTIES FIXTURES_REQUIRED golden_sample
