@@ -2,7 +2,7 @@
  * runtime. The level (default: the Cornell sample) is baked with 4096 VPLs
  * written for the static scene (--static-gi); the runtime renders camera 0's
  * view with the static scene's VPL term (bn_rt_frame_desc.vpl_static) for the
- * first 256, 1024 and 4096 VPLs of the set (and the dynamic non-metals' VPL
+ * first 256, 1024, 2048 and 4096 VPLs of the set (and the dynamic non-metals' VPL
  * term, bn_rt_frame_desc.vpl, in the same mode), visibility in the probe's
  * distance impostor:
  *   full        every active VPL tested (the reference: all VPLs with visibility)
@@ -16,7 +16,14 @@
  * pixel: the visibility tests the runtime counted (bn_rt_draw_stats.vpl_tested,
  * a counting permutation rendered apart from the timed frames) over the frame's
  * pixels. Time: median over --frames rounds of every variant in turn (round
- * robin) of bn_rt_render_frame + glFinish, wall clock. */
+ * robin) of bn_rt_render_frame + glFinish, wall clock.
+ * Cut sums: llvmpipe ends every loop of a shader invocation once their
+ * iterations together reach 65535 (gallivm's LP_MAX_TGSI_LOOP_ITERATIONS),
+ * and 4096 VPLs with impostor searches exceed that: the runtime counts the
+ * fragments whose VPL loop ended early (bn_rt_draw_stats.vpl_cut). A row
+ * with cut fragments, or a count whose reference (full) has them, is marked
+ * (a dagger in the tables, `cut` in the CSV) and kept out of the plot and the
+ * headline: its numbers measure llvmpipe's guard, not the scheme. */
 #include <errno.h>
 #include <getopt.h>
 #include <limits.h>
@@ -40,7 +47,7 @@ static const char help[] =
     "usage: burnish bench vpl --level LEVEL [options]\n"
     "\n"
     "Thesis IV, run time against error: the level is baked with 4096 VPLs for the static\n"
-    "scene; the runtime renders camera 0 with the first 256, 1024, 4096 VPLs and visibility\n"
+    "scene; the runtime renders camera 0 with the first 256, 1024, 2048, 4096 VPLs and visibility\n"
     "tests in the probe's distance impostor: full (every VPL: the reference), unshadowed,\n"
     "Ward (tau 0.02 .. 0.2) and Russian roulette (tau 0.01 .. 0.1); tests per pixel,\n"
     "relative RMSE against full visibility at the same count, median frame time.\n"
@@ -59,8 +66,8 @@ static const char help[] =
     "exit codes: 0 done, 1 usage, 2 the level cannot be read, 3 invalid, 4 an output cannot be\n"
     "written, 5 internal error.\n";
 
-enum { NCOUNT = 3, NVAR_MAX = 12 };
-static const int counts[NCOUNT] = {256, 1024, 4096};
+enum { NCOUNT = 4, NVAR_MAX = 12 };
+static const int counts[NCOUNT] = {256, 1024, 2048, 4096};
 
 typedef struct vvar {
     char name[32];
@@ -70,6 +77,7 @@ typedef struct vvar {
 
 typedef struct vres {
     double rel, tests_px, ms;
+    double cut_px; /* fragments per pixel whose VPL loop llvmpipe's limit ended early */
 } vres;
 
 typedef struct vbench {
@@ -211,11 +219,15 @@ static bn_result run(vbench *b, bn_error *err)
             fd.count_vpl = 1;
             bn_rt_frame_stats st;
             r = bn_rt_render_frame(fr, a, &fd, &st, err);
-            long long tested = 0;
-            for (int k = 0; r == BN_OK && k < st.draws; k++)
+            long long tested = 0, cut = 0;
+            for (int k = 0; r == BN_OK && k < st.draws; k++) {
                 if (st.draw[k].vpl_tested > 0)
                     tested += st.draw[k].vpl_tested;
+                if (st.draw[k].vpl_cut > 0)
+                    cut += st.draw[k].vpl_cut;
+            }
             b->res[ci][v].tests_px = (double)tested / n;
+            b->res[ci][v].cut_px = (double)cut / n;
             fd.count_vpl = 0;
             if (r == BN_OK)
                 r = bn_rt_frames_prepare(fr, a, &fd, err);
@@ -248,6 +260,10 @@ done:
     return r;
 }
 
+/* a row's numbers at count ci measure the scheme only where neither it nor
+ * the reference (full, row 0) was cut */
+static int row_cut(const vbench *b, int ci, int v) { return b->res[ci][v].cut_px > 0 || b->res[ci][0].cut_px > 0; }
+
 static void report(const vbench *b, FILE *f, int md)
 {
     if (md) {
@@ -270,19 +286,36 @@ static void report(const vbench *b, FILE *f, int md)
             fprintf(f, " | %4d: tests/px  rel.RMSE      ms", counts[ci]);
         fprintf(f, "\n");
     }
+    const char *dag = md ? "†" : "+";
+    int any_cut = 0;
     for (int v = 0; v < b->nvar; v++) {
         fprintf(f, md ? "| %s |" : "%-18s", b->var[v].name);
         for (int ci = 0; ci < NCOUNT; ci++) {
             const vres *r = &b->res[ci][v];
+            const char *m = row_cut(b, ci, v) ? dag : "";
+            any_cut |= m[0] != 0;
             if (md)
-                fprintf(f, " %.1f | %.4f | %.2f |", r->tests_px, r->rel, r->ms);
+                fprintf(f, " %.1f%s | %.4f%s | %.2f |", r->tests_px, m, r->rel, m, r->ms);
             else
-                fprintf(f, " | %14.1f %9.4f %7.2f", r->tests_px, r->rel, r->ms);
+                fprintf(f, " | %13.1f%1s %8.4f%1s %7.2f", r->tests_px, m, r->rel, m, r->ms);
         }
         fprintf(f, "\n");
     }
-    /* the headline: Ward's classic 10 % and roulette at 0.02 against full */
     const char *sep = md ? "\n" : "";
+    if (any_cut) {
+        fprintf(f, "%s%s%s cut: llvmpipe ended the VPL loop of some fragments early (its limit of 65535 loop iterations "
+                   "per shader invocation, all loops together; a GPU has none), in this row or in the reference "
+                   "(full): these numbers measure that limit, not the scheme. Cut fragments per pixel:",
+                sep, md ? "- " : "", dag);
+        for (int ci = 0; ci < NCOUNT; ci++) {
+            double worst = 0;
+            for (int v = 0; v < b->nvar; v++)
+                worst = fmax(worst, b->res[ci][v].cut_px);
+            fprintf(f, "%s %d VPLs: full %.2f, worst row %.2f", ci ? ";" : "", counts[ci], b->res[ci][0].cut_px, worst);
+        }
+        fprintf(f, "\n");
+    }
+    /* the headline: Ward's classic 10 % and roulette at 0.02 against full, where nothing was cut */
     fprintf(f, "%s", sep);
     for (int ci = 0; ci < NCOUNT; ci++) {
         const vres *full = &b->res[ci][0];
@@ -291,10 +324,15 @@ static void report(const vbench *b, FILE *f, int md)
                   (b->var[v].mode == BN_RT_VPL_ROULETTE && b->var[v].tau == 0.02)))
                 continue;
             const vres *r = &b->res[ci][v];
+            if (row_cut(b, ci, v)) {
+                fprintf(f, "%s%d VPLs, %s: not measured (cut by llvmpipe's loop limit)\n", md ? "- " : "  ",
+                        counts[ci], b->var[v].name);
+                continue;
+            }
             fprintf(f, "%s%d VPLs, %s: %.1fx fewer tests than full (%.1f vs %.1f per pixel) at %.2f %% rel. RMSE, "
-                       "%.2fx the frame time%s\n",
+                       "%.2fx the frame time\n",
                     md ? "- " : "  ", counts[ci], b->var[v].name, r->tests_px > 0 ? full->tests_px / r->tests_px : INFINITY,
-                    r->tests_px, full->tests_px, 100 * r->rel, full->ms > 0 ? r->ms / full->ms : NAN, "");
+                    r->tests_px, full->tests_px, 100 * r->rel, full->ms > 0 ? r->ms / full->ms : NAN);
         }
     }
 }
@@ -308,11 +346,12 @@ static int write_out(const vbench *b, const char *path, int csv)
         return -1;
     }
     if (csv) {
-        fprintf(af.f, "vpls,visibility,tau,tests_per_pixel,rel_rmse_vs_full,median_ms\n");
+        fprintf(af.f, "vpls,visibility,tau,tests_per_pixel,rel_rmse_vs_full,median_ms,cut_per_pixel,cut\n");
         for (int ci = 0; ci < NCOUNT; ci++)
             for (int v = 0; v < b->nvar; v++)
-                fprintf(af.f, "%d,%s,%g,%.4f,%.6g,%.4f\n", counts[ci], bn_rt_vpl_name(b->var[v].mode), b->var[v].tau,
-                        b->res[ci][v].tests_px, b->res[ci][v].rel, b->res[ci][v].ms);
+                fprintf(af.f, "%d,%s,%g,%.4f,%.6g,%.4f,%.4f,%d\n", counts[ci], bn_rt_vpl_name(b->var[v].mode),
+                        b->var[v].tau, b->res[ci][v].tests_px, b->res[ci][v].rel, b->res[ci][v].ms,
+                        b->res[ci][v].cut_px, row_cut(b, ci, v));
     } else {
         report(b, af.f, 1);
     }
@@ -339,7 +378,7 @@ static int plot(const vbench *b, const char *png, bn_error *err)
         for (int m = 0; m < 2; m++) {
             fprintf(f, "# %d %s\n", counts[ci], m ? "roulette" : "Ward");
             for (int v = 0; v < b->nvar; v++)
-                if (b->var[v].mode == (m ? BN_RT_VPL_ROULETTE : BN_RT_VPL_WARD))
+                if (b->var[v].mode == (m ? BN_RT_VPL_ROULETTE : BN_RT_VPL_WARD) && !row_cut(b, ci, v))
                     fprintf(f, "%.4f %.6g %g\n", fmax(b->res[ci][v].tests_px, 1e-3), fmax(100 * b->res[ci][v].rel, 1e-4),
                             b->var[v].tau);
             fprintf(f, "\n\n");
@@ -355,12 +394,19 @@ static int plot(const vbench *b, const char *png, bn_error *err)
                "set logscale xy\nset grid\nset xlabel 'visibility tests per pixel'\n"
                "set ylabel 'relative RMSE vs full visibility (%%)'\nset key top right\n");
     fprintf(f, "plot ");
+    int first = 1;
     for (int ci = 0; ci < NCOUNT; ci++) {
+        int uncut = 0; /* a count whose reference was cut has no points (its block is empty) */
+        for (int v = 0; v < b->nvar; v++)
+            uncut += !row_cut(b, ci, v);
+        if (!uncut)
+            continue;
         fprintf(f, "%s'%s' index %d using 1:2 with linespoints lw 2 lc %d pt 7 title '%d VPLs, Ward', "
                    "'' index %d using 1:2:(sprintf('%%g',$3)) with labels offset 1.5,0.6 font ',7' notitle, "
                    "'' index %d using 1:2 with linespoints lw 2 lc %d pt 5 dt 2 title '%d VPLs, roulette', "
                    "'' index %d using 1:2:(sprintf('%%g',$3)) with labels offset 1.5,-0.6 font ',7' notitle",
-                ci ? ", " : "", dat, 2 * ci, ci + 1, counts[ci], 2 * ci, 2 * ci + 1, ci + 1, counts[ci], 2 * ci + 1);
+                first ? "" : ", ", dat, 2 * ci, ci + 1, counts[ci], 2 * ci, 2 * ci + 1, ci + 1, counts[ci], 2 * ci + 1);
+        first = 0;
     }
     fprintf(f, "\n");
     fclose(f);

@@ -171,13 +171,15 @@ int bn_cli_parse_shading(const char *cmd, int c, const char *arg, bn_rt_frame_de
 void bn_cli_print_draw_stats(const bn_rt_asset *a, const bn_rt_frame_stats *st)
 {
     static const char *const kinds[3] = {"core", "metal", "fallback"};
-    long long active = 0, tested = 0;
+    long long active = 0, tested = 0, cut = 0;
     int counted = 0;
     printf("%-4s %-24s %-18s %-8s %-12s %-8s %-22s %s\n", "draw", "node", "material", "kind", "path", "level",
            "vpl", "tests skipped");
     for (int k = 0; k < st->draws; k++) {
         const bn_rt_draw_stats *d = &st->draw[k];
         char node[64], mat[64], level[16], vpl[64], skip[48];
+        if (d->vpl_cut > 0)
+            cut += d->vpl_cut;
         const char *nn = bn_rt_asset_node_name(a, d->node), *mn = bn_rt_asset_material_name(a, d->material);
         snprintf(node, sizeof node, "%d %.20s", d->node, nn ? nn : "");
         snprintf(mat, sizeof mat, "%d %.14s", d->material, mn ? mn : "");
@@ -207,6 +209,12 @@ void bn_cli_print_draw_stats(const bn_rt_asset *a, const bn_rt_frame_stats *st)
         printf("VPL visibility tests of the draws with priority visibility: %lld of %lld active VPL "
                "contributions tested over %d draws: %.1f %% skipped\n",
                tested, active, counted, 100.0 * (1.0 - (double)tested / (double)active));
+    if (cut > 0)
+        printf("warning: in %lld fragments the VPL sum ended early: llvmpipe stops every loop of a shader invocation "
+               "once their iterations together reach 65535 (a guard of its own; a GPU has none), so those sums "
+               "are short and the image is darker there than the scheme makes it; fewer VPLs (--vpl-count) or "
+               "fewer tests (roulette) stay under it\n",
+               cut);
 }
 
 void bn_cli_ref_cam_ray(void *user, int w, int h, double px, double py, double o[3], double d[3])

@@ -117,6 +117,7 @@ struct vpl_result {
     int skipped;     // active VPLs not tested
     int visible;     // tests that found the VPL visible
     int fetches;     // texture reads of the tests
+    int cut;         // 1: a loop over the set ended before its end (llvmpipe's loop limit, see vpl_shade)
 };
 
 layout(std430, binding = BN_VPL_POSITION_BINDING) readonly buffer vpl_position_buffer { float vpl_position[]; };
@@ -245,7 +246,7 @@ bool vpl_visible(samplerCube dist, vpl_probe probe, vec3 x, vec3 y, inout int fe
 vpl_result vpl_shade(vpl_set set, samplerCube dist, vpl_probe probe, vpl_material m, vec3 x, vec3 n, vec3 v,
                      int mode, float tau, uint seed)
 {
-    vpl_result r = vpl_result(vec3(0.0), vec3(0.0), 0.0, 0, 0, 0, 0, 0);
+    vpl_result r = vpl_result(vec3(0.0), vec3(0.0), 0.0, 0, 0, 0, 0, 0, 0);
     int count = set.count;
     count = min(count, vpl_position.length() / 3);
     count = min(count, vpl_normal.length() / 3);
@@ -287,7 +288,13 @@ vpl_result vpl_shade(vpl_set set, samplerCube dist, vpl_probe probe, vpl_materia
         }
         if (pass == 1 && mode == VPL_ROULETTE)
             tauC = tau * C;
-        for (int j = 0; j < count; j++) {
+        // j outlives the loop: llvmpipe ends every loop of an invocation once
+        // their iterations together reach 65535 (gallivm's
+        // LP_MAX_TGSI_LOOP_ITERATIONS, a guard against endless loops; a GPU
+        // has none), which 4096 VPLs with impostor searches exceed; such a
+        // sum is silently short, so it is flagged (r.cut) for the stats
+        int j = 0;
+        for (; j < count; j++) {
             int q = j * 3;
             vec3 y = vec3(vpl_position[q], vpl_position[q + 1], vpl_position[q + 2]);
             vec3 ny = vec3(vpl_normal[q], vpl_normal[q + 1], vpl_normal[q + 2]);
@@ -359,6 +366,8 @@ vpl_result vpl_shade(vpl_set set, samplerCube dist, vpl_probe probe, vpl_materia
                 acc += c3 * wgt;
             }
         }
+        if (j < count)
+            r.cut = 1;
     }
     if (mode == VPL_UNSHADOWED)
         acc = unsh;

@@ -36,7 +36,10 @@ uniform vec3 u_vpl_f0, u_vpl_fa, u_vpl_fb;
 uniform int u_draw_index;
 
 #if defined(BN_VPL_STATS)
-// Per draw: active VPLs (low word, carry), tests (low word, carry).
+// Per draw SURFACE_VPL_STAT_WORDS words (rt_render.c RT_VPL_STAT_WORDS):
+// active VPLs (low word, carry), tests (low word, carry), fragments whose
+// sum llvmpipe's loop limit cut short (vpl_result.cut; low word, carry).
+const int SURFACE_VPL_STAT_WORDS = 6;
 layout(std430, binding = 11) buffer surface_vpl_stats_block { uint u_vpl_stats[]; };
 
 void surface__vpl_count(int slot, uint n)
@@ -63,8 +66,9 @@ vpl_result surface_vpl(surface s, vec3 v, samplerCube dist, vec3 o, float far)
     vpl_result r = vpl_shade(vpl_set(u_vpl_count, u_vpl_clamp), dist, probe, m, v_world, s.n, v, BN_VPL_MODE,
                              u_vpl_tau, seed);
 #if defined(BN_VPL_STATS)
-    surface__vpl_count(4 * u_draw_index, uint(r.contributing));
-    surface__vpl_count(4 * u_draw_index + 2, uint(r.tested));
+    surface__vpl_count(SURFACE_VPL_STAT_WORDS * u_draw_index, uint(r.contributing));
+    surface__vpl_count(SURFACE_VPL_STAT_WORDS * u_draw_index + 2, uint(r.tested));
+    surface__vpl_count(SURFACE_VPL_STAT_WORDS * u_draw_index + 4, uint(r.cut));
 #endif
     return r;
 }

@@ -71,6 +71,8 @@ enum {
 /* Storage buffer bindings: 0 the lights (surface_lights.glsl), the VPL set
  * at common_vpl.glsl's defaults, the VPL counters (surface_vpl.glsl). */
 enum { B_LIGHTS = 0, B_VPL_POSITION = 8, B_VPL_NORMAL = 9, B_VPL_FLUX = 10, B_VPL_STATS = 11 };
+/* words per draw in the VPL stats buffer: surface_vpl.glsl SURFACE_VPL_STAT_WORDS */
+enum { RT_VPL_STAT_WORDS = 6 };
 
 /* What a draw computes under the frame's settings (prepare). */
 typedef struct rt_plan {
@@ -126,7 +128,7 @@ struct bn_rt_frames {
     unsigned long cache_asset; /* its serial */
     int cache_key[8], cache_valid;
     GLuint karis_tex;          /* Karis' scale / bias table (RG32F), for dielectric lobes */
-    GLuint vpl_stats_buf;      /* 4 uints per draw (count_vpl) */
+    GLuint vpl_stats_buf;      /* RT_VPL_STAT_WORDS uints per draw (count_vpl) */
     int vpl_stats_cap;
 };
 
@@ -1046,7 +1048,7 @@ static void draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame 
     st->vpl = pl->vpl;
     st->vpl_diffuse_only = pl->diffuse_only;
     st->vpl_probe = vprobe;
-    st->vpl_active = st->vpl_tested = -1;
+    st->vpl_active = st->vpl_tested = st->vpl_cut = -1;
 }
 
 static bn_result light_count_uniforms(bn_rt_frames *r, int n)
@@ -1198,7 +1200,7 @@ bn_result bn_rt_render_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_
         if (r->vpl_stats_cap < want) {
             gl->DeleteBuffers(1, &r->vpl_stats_buf);
             gl->CreateBuffers(1, &r->vpl_stats_buf);
-            gl->NamedBufferStorage(r->vpl_stats_buf, (GLsizeiptr)((size_t)want * 4 * sizeof(GLuint)), NULL,
+            gl->NamedBufferStorage(r->vpl_stats_buf, (GLsizeiptr)((size_t)want * RT_VPL_STAT_WORDS * sizeof(GLuint)), NULL,
                                    GL_DYNAMIC_STORAGE_BIT);
             r->vpl_stats_cap = want;
         }
@@ -1253,15 +1255,18 @@ bn_result bn_rt_render_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_
             r->stats[k].samples = (long long)v;
         }
     if (res == BN_OK && f.count_vpl && nstat > 0) {
-        GLuint *c = malloc((size_t)nstat * 4 * sizeof *c);
+        GLuint *c = malloc((size_t)nstat * RT_VPL_STAT_WORDS * sizeof *c);
         if (!c)
             return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
         gl->MemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-        gl->GetNamedBufferSubData(r->vpl_stats_buf, 0, (GLsizeiptr)((size_t)nstat * 4 * sizeof *c), c);
+        gl->GetNamedBufferSubData(r->vpl_stats_buf, 0, (GLsizeiptr)((size_t)nstat * RT_VPL_STAT_WORDS * sizeof *c),
+                                  c);
         for (int k = 0; k < nstat; k++)
             if (r->stats[k].vpl != BN_RT_VPL_OFF) {
-                r->stats[k].vpl_active = (long long)c[4 * k] + ((long long)c[4 * k + 1] << 32);
-                r->stats[k].vpl_tested = (long long)c[4 * k + 2] + ((long long)c[4 * k + 3] << 32);
+                const GLuint *w = c + (size_t)RT_VPL_STAT_WORDS * (size_t)k;
+                r->stats[k].vpl_active = (long long)w[0] + ((long long)w[1] << 32);
+                r->stats[k].vpl_tested = (long long)w[2] + ((long long)w[3] << 32);
+                r->stats[k].vpl_cut = (long long)w[4] + ((long long)w[5] << 32);
             }
         free(c);
         res = rt_gl_check(gl, "VPL counters", err);

@@ -249,6 +249,8 @@ typedef struct bn_vpl_resultf {
     int skipped;         /* active VPLs not tested */
     int visible;         /* tests that found the VPL visible */
     int fetches;         /* texture reads of the tests */
+    int cut;             /* 1 where a loop ended early: never here; GLSL's vpl_shade sets it where
+                            llvmpipe's loop limit (65535 iterations per invocation) ends its loop */
 } bn_vpl_resultf;
 
 /* ---- hash (GLSL: uint vpl_hash(uint, uint), float vpl_uniform(uint, uint)) ---- */

@@ -500,6 +500,10 @@ typedef struct bn_rt_draw_stats {
     int vpl_probe;              /* the probe whose impostor gave visibility, -1: none */
     long long vpl_active, vpl_tested; /* count_vpl: active VPLs and tests summed over the draw's
                                          fragments; else -1 */
+    long long vpl_cut;                /* count_vpl: fragments whose VPL sum llvmpipe's loop limit
+                                         (65535 loop iterations per shader invocation, all loops
+                                         together) ended early: a short sum, not the scheme's
+                                         result; 0 on a GPU; else -1 */
 } bn_rt_draw_stats;
 
 typedef struct bn_rt_frame_stats {
