@@ -92,6 +92,7 @@ typedef struct config {
     int n;
     double median, min, max, ratio, ratio_min;
     long long active, tested; /* VPL rows: the counters of the metal draws */
+    long long cut;            /* VPL rows: fragments whose VPL loop llvmpipe's limit ended early */
 } config;
 
 enum {
@@ -257,13 +258,20 @@ static void vpl_cell(const config *c, char *out, size_t cap)
         snprintf(out, cap, "%s static %s", n, bn_rt_vpl_name(c->vpl_static));
 }
 
+/* a dagger: llvmpipe's loop limit (65535 iterations per shader invocation,
+ * all loops together; bn_rt_draw_stats.vpl_cut) ended some of the row's VPL
+ * sums early, so its time is that of a shorter loop */
 static void skip_cell(const config *c, char *out, size_t cap)
 {
     if (c->active > 0)
-        snprintf(out, cap, "%.1f %%", 100.0 * (1.0 - (double)c->tested / (double)c->active));
+        snprintf(out, cap, "%.1f %%%s", 100.0 * (1.0 - (double)c->tested / (double)c->active), c->cut > 0 ? " †" : "");
     else
         snprintf(out, cap, "-");
 }
+
+static const char cut_note[] =
+    "† llvmpipe ended the VPL loop of some of the metal's fragments early (its limit of 65535 loop iterations per "
+    "shader invocation, all loops together; a GPU has none): the row's time is that of a shorter loop.";
 
 int bn_bench_render(int argc, char **argv)
 {
@@ -479,6 +487,7 @@ int bn_bench_render(int argc, char **argv)
                 if (st.draw[k].kind == BN_RT_DRAW_METAL && st.draw[k].vpl_active > 0) {
                     cf[i].active += st.draw[k].vpl_active;
                     cf[i].tested += st.draw[k].vpl_tested;
+                    cf[i].cut += st.draw[k].vpl_cut > 0 ? st.draw[k].vpl_cut : 0;
                 }
         }
         fd.camera = &cam;
@@ -585,6 +594,11 @@ int bn_bench_render(int argc, char **argv)
                    cf[i].max, cf[i].ratio, cf[i].ratio_min, sk);
         }
         printf("(the last row: %s)\n", vmethods);
+        for (int i = vbase; i < nc; i++)
+            if (cf[i].cut > 0) {
+                printf("%s\n", cut_note);
+                break;
+            }
     }
     rc = BN_EXIT_OK;
     if (csv) {
@@ -655,6 +669,11 @@ int bn_bench_render(int argc, char **argv)
                     fprintf(f, "| %s | %s | %.1f | %.1f | %.1f | %.1f | %s |\n", cf[i].name, v, cf[i].median,
                             cf[i].min, cf[i].ratio, cf[i].ratio_min, sk);
                 }
+                for (int i = vbase; i < nc; i++)
+                    if (cf[i].cut > 0) {
+                        fprintf(f, "\n%s\n", cut_note);
+                        break;
+                    }
             }
             if (bn_atomic_commit(&af, &err) != BN_OK) {
                 bn_cli_error(cmd, "%s", err.msg);

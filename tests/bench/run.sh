@@ -78,6 +78,14 @@ for r in 20 40 70 100; do glossy+=(--level "$(awk "BEGIN { print $r / 100 }")=$s
     | tee "$out/glossy.txt"
 splice "$here/docs/BENCHMARKS.md" glossy "$out/glossy.md"
 
+echo "== bench render: the metal shading's frame time on llvmpipe (issue 5's and 6's table)"
+# The sample level baked as docs/runtime.md's runs: a GGX chain (--specular 1) for
+# the prefiltered row and 4096 VPLs (--static-gi) for the VPL block.
+"$bin" bake "$here/samples/cornell/cornell_sphere.gltf" -o "$out/render_level/cornell_full.gltf" --metal silver=Ag \
+    --probe-size 64 --specular 1 --static-gi --vpl-out 4096 -q
+"$bin" bench render "$out/render_level/cornell_full.gltf" --frames "${BENCH_RENDER_FRAMES:-30}" \
+    --csv "$out/render.csv" --markdown "$out/render.md" | tee "$out/render.txt"
+
 echo "== docs/BENCHMARKS.md: the machine, and the tables above gathered"
 {
     echo "Machine of the last \`make bench\`: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'),"
@@ -85,6 +93,6 @@ echo "== docs/BENCHMARKS.md: the machine, and the tables above gathered"
     echo "Commands: \`make bench\` (tests/bench/run.sh $(basename "$build")); each study's command is in its section."
 } >"$out/machine.md"
 splice "$here/docs/BENCHMARKS.md" machine "$out/machine.md"
-for part in fresnel bake prefilter; do
+for part in fresnel bake prefilter render; do
     if [ -f "$out/$part.md" ]; then splice "$here/docs/BENCHMARKS.md" "$part" "$out/$part.md"; fi
 done
