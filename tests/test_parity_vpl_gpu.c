@@ -45,6 +45,8 @@
  * draw, FLIP_TOTAL_MAX in all); a mismatch no perturbation explains fails.
  * Non-finite inputs (GLSL leaves NaN undefined) are evaluated and reported,
  * not failed.
+ * Cut sums (check_cut): the set repeated to 4096 VPLs, every one tested,
+ * exceeds llvmpipe's loop limit; vpl_shade's flag must match the count.
  */
 #include <errno.h>
 #include <float.h>
@@ -128,7 +130,7 @@ static const char *const FRAG =
     "        vpl_result r = vpl_shade(vpl_set(u_count, u_clamp), u_dist, probe, m, a.xyz, b.xyz, c.xyz, u_mode, u_tau,\n"
     "                                 uint(idx));\n"
     "        o_0 = vec4(r.radiance, r.total);\n"
-    "        o_1 = vec4(r.unshadowed, float(r.contributing));\n"
+    "        o_1 = vec4(r.unshadowed, r.cut != 0 ? -float(r.contributing) : float(r.contributing));\n"
     "        o_2 = vec4(float(r.tested), float(r.skipped), float(r.visible), float(r.fetches));\n"
     "    } else if (u_op == 1 || u_op == 2) {\n"
     "        int j = idx % u_count, q = 3 * j;\n"
@@ -560,6 +562,57 @@ static result check_draw(const draw *dw, const bn_reflect_sampler *dist, const f
     return res;
 }
 
+/* llvmpipe's loop limit (docs/runtime.md): every loop of an invocation ends
+ * once their iterations together reach 65535, and vpl_shade flags a sum that
+ * ended early (vpl_result.cut, written here as a negative contributing
+ * count). The set repeated CUT_REPEAT times (4096 VPLs) with every VPL
+ * tested exceeds the limit. Checked on the regular points: an unflagged pixel counted every active
+ * VPL (C's count, which needs no visibility), a flagged one fewer; on
+ * llvmpipe some pixel is flagged (the premise of the flag). */
+enum { CUT_REPEAT = 16 };
+static void check_cut(bn_rt_context *ctx, GLuint prog, GLuint fbo, GLuint dist_tex, const float *in0,
+                      const float *in1, const float *in2, gpu_out *g)
+{
+    const bn_gl *gl = bn_rt_gl(ctx);
+    enum { BIG = CUT_REPEAT * NVPL };
+    float *bp = malloc(sizeof(float) * 3 * BIG), *bn = malloc(sizeof(float) * 3 * BIG),
+          *bf = malloc(sizeof(float) * 3 * BIG);
+    for (int r = 0; r < CUT_REPEAT; r++) {
+        memcpy(bp + (size_t)r * 3 * NVPL, vpos, sizeof vpos);
+        memcpy(bn + (size_t)r * 3 * NVPL, vnrm, sizeof vnrm);
+        memcpy(bf + (size_t)r * 3 * NVPL, vflux, sizeof vflux);
+    }
+    GLuint big[3] = {upload_ssbo(gl, bp, 3 * BIG, 8), upload_ssbo(gl, bn, 3 * BIG, 9), upload_ssbo(gl, bf, 3 * BIG, 10)};
+    gl->BindTextureUnit(3, dist_tex);
+    static const draw dw = {0, BN_VPL_FULL, 1, 10, 30, 4, BIG, 0.0f, "cut: full, 4096 VPLs", BN_VPL_LOBES_ALL};
+    run_draw(ctx, prog, fbo, &dw, g);
+    long cut = 0, whole = 0, bad = 0;
+    bn_vpl_set set = {bp, bn, bf, BIG, CLAMP_DIST};
+    for (int p = 0; p < NPIX - NSPECIAL; p++) { /* the regular points (the special ones test guards) */
+        const float *a = in0 + 4 * p, *b = in1 + 4 * p, *c = in2 + 4 * p;
+        int mi = (int)b[3];
+        const bn_vpl_material *m = &MATS[mi < 0 ? 0 : (mi > NMAT - 1 ? NMAT - 1 : mi)];
+        bn_vpl_resultf u = bn_vpl_shadef(&set, NULL, NULL, m, bn_v3f(a[0], a[1], a[2]), bn_v3f(b[0], b[1], b[2]),
+                                         bn_v3f(c[0], c[1], c[2]), BN_VPL_UNSHADOWED, 0.0f, 0);
+        float gc = g->o1[4 * p + 3];
+        int ok = gc < 0 ? -gc < (float)u.contributing : gc == (float)u.contributing;
+        cut += gc < 0, whole += gc >= 0;
+        if (!ok && bad++ < 4)
+            printf("  pixel %d: GPU count %g (negative: cut), C %d\n", p, (double)gc, u.contributing);
+    }
+    const char *rn = bn_rt_renderer(ctx);
+    int llvmpipe = rn && strstr(rn, "llvmpipe") != NULL;
+    printf("%-34s pixels flagged cut %ld, whole %ld, count inconsistent with the flag %ld (%s)\n", dw.label, cut, whole,
+           bad, rn ? rn : "?");
+    CHECK_MSG(bad == 0, "%s: %ld pixels whose count disagrees with their cut flag", dw.label, bad);
+    if (llvmpipe)
+        CHECK_MSG(cut > 0, "%s: llvmpipe cut no sum (its loop limit changed?)", dw.label);
+    gl->DeleteBuffers(3, big);
+    free(bp);
+    free(bn);
+    free(bf);
+}
+
 int main(void)
 {
     setvbuf(stdout, NULL, _IOLBF, 0);
@@ -643,6 +696,8 @@ int main(void)
         CHECK_MSG(rt_gl_check(gl, dw->label, &ge) == BN_OK, "%s", ge.msg);
     }
     printf("test_parity_vpl_gpu: %ld flips in %ld comparisons\n", total_flips, total_cases);
+    if (prog)
+        check_cut(ctx, prog, fbo, dlin, in0, in1, in2, g);
     CHECK_MSG(total_flips <= FLIP_TOTAL_MAX, "%ld flips in all > %d", total_flips, FLIP_TOTAL_MAX);
     free(g);
     free(in0);
