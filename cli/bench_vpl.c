@@ -364,10 +364,9 @@ static int write_out(const vbench *b, const char *path, int csv)
 
 static int plot(const vbench *b, const char *png, bn_error *err)
 {
-    char dat[PATH_MAX + 32], gp[PATH_MAX + 32], tmp[PATH_MAX + 32];
+    char dat[PATH_MAX + 32], gp[PATH_MAX + 32];
     snprintf(dat, sizeof dat, "%s/vpl.dat", b->work);
     snprintf(gp, sizeof gp, "%s/vpl.gp", b->work);
-    snprintf(tmp, sizeof tmp, "%s.tmp.png", png);
     FILE *f = fopen(dat, "w");
     if (!f) {
         bn_error_set(err, BN_ERR_IO, "%s: %s", dat, strerror(errno));
@@ -384,12 +383,13 @@ static int plot(const vbench *b, const char *png, bn_error *err)
             fprintf(f, "\n\n");
         }
     fclose(f);
-    f = fopen(gp, "w");
+    char *body = NULL;
+    size_t blen = 0;
+    f = open_memstream(&body, &blen);
     if (!f) {
-        bn_error_set(err, BN_ERR_IO, "%s: %s", gp, strerror(errno));
+        bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
         return -1;
     }
-    fprintf(f, "set terminal pngcairo size 1000,620 font 'sans,10'\nset output '%s'\n", tmp);
     fprintf(f, "set title 'Thesis IV in the runtime: VPL visibility tests per pixel against error (vs every VPL tested)'\n"
                "set logscale xy\nset grid\nset xlabel 'visibility tests per pixel'\n"
                "set ylabel 'relative RMSE vs full visibility (%%)'\nset key top right\n");
@@ -410,13 +410,9 @@ static int plot(const vbench *b, const char *png, bn_error *err)
     }
     fprintf(f, "\n");
     fclose(f);
-    if (bn_cli_gnuplot(gp, err) != 0)
-        return -1;
-    if (rename(tmp, png) != 0) {
-        bn_error_set(err, BN_ERR_IO, "%s: %s", png, strerror(errno));
-        return -1;
-    }
-    return 0;
+    int rc = bn_cli_gnuplot_png(gp, png, 1000, 620, body, err);
+    free(body);
+    return rc;
 }
 
 int bn_bench_vpl(int argc, char **argv)
