@@ -269,9 +269,12 @@ static void skip_cell(const config *c, char *out, size_t cap)
         snprintf(out, cap, "-");
 }
 
-static const char cut_note[] =
-    "† llvmpipe ended the VPL loop of some of the metal's fragments early (its limit of 65535 loop iterations per "
-    "shader invocation, all loops together; a GPU has none): the row's time is that of a shorter loop.";
+static void cut_note(FILE *f)
+{
+    fprintf(f, "† the VPL loop of some of the metal's fragments ended early (%s): the row's time is that of a shorter "
+               "loop.\n", bn_cli_vpl_cut_why);
+}
+
 
 int bn_bench_render(int argc, char **argv)
 {
@@ -596,7 +599,7 @@ int bn_bench_render(int argc, char **argv)
         printf("(the last row: %s)\n", vmethods);
         for (int i = vbase; i < nc; i++)
             if (cf[i].cut > 0) {
-                printf("%s\n", cut_note);
+                cut_note(stdout);
                 break;
             }
     }
@@ -671,7 +674,8 @@ int bn_bench_render(int argc, char **argv)
                 }
                 for (int i = vbase; i < nc; i++)
                     if (cf[i].cut > 0) {
-                        fprintf(f, "\n%s\n", cut_note);
+                        fputc('\n', f);
+                        cut_note(f);
                         break;
                     }
             }

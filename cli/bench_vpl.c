@@ -303,10 +303,9 @@ static void report(const vbench *b, FILE *f, int md)
     }
     const char *sep = md ? "\n" : "";
     if (any_cut) {
-        fprintf(f, "%s%s%s cut: llvmpipe ended the VPL loop of some fragments early (its limit of 65535 loop iterations "
-                   "per shader invocation, all loops together; a GPU has none), in this row or in the reference "
+        fprintf(f, "%s%s%s cut: the VPL loop of some fragments ended early (%s), in this row or in the reference "
                    "(full): these numbers measure that limit, not the scheme. Cut fragments per pixel:",
-                sep, md ? "- " : "", dag);
+                sep, md ? "- " : "", dag, bn_cli_vpl_cut_why);
         for (int ci = 0; ci < NCOUNT; ci++) {
             double worst = 0;
             for (int v = 0; v < b->nvar; v++)

@@ -168,6 +168,9 @@ int bn_cli_parse_shading(const char *cmd, int c, const char *arg, bn_rt_frame_de
     }
 }
 
+const char bn_cli_vpl_cut_why[] = "llvmpipe stops every loop of a shader invocation once their iterations together "
+                                  "reach 65535 (a guard of its own; a GPU has none)";
+
 void bn_cli_print_draw_stats(const bn_rt_asset *a, const bn_rt_frame_stats *st)
 {
     static const char *const kinds[3] = {"core", "metal", "fallback"};
@@ -210,11 +213,10 @@ void bn_cli_print_draw_stats(const bn_rt_asset *a, const bn_rt_frame_stats *st)
                "contributions tested over %d draws: %.1f %% skipped\n",
                tested, active, counted, 100.0 * (1.0 - (double)tested / (double)active));
     if (cut > 0)
-        printf("warning: in %lld fragments the VPL sum ended early: llvmpipe stops every loop of a shader invocation "
-               "once their iterations together reach 65535 (a guard of its own; a GPU has none), so those sums "
-               "are short and the image is darker there than the scheme makes it; fewer VPLs (--vpl-count) or "
-               "fewer tests (roulette) stay under it\n",
-               cut);
+        printf("warning: in %lld fragments the VPL sum ended early: %s, so those sums are short and the image is "
+               "darker there than the scheme makes it; fewer VPLs (--vpl-count) or fewer tests (roulette) stay "
+               "under it\n",
+               cut, bn_cli_vpl_cut_why);
 }
 
 void bn_cli_ref_cam_ray(void *user, int w, int h, double px, double py, double o[3], double d[3])

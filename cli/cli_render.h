@@ -53,6 +53,9 @@ int bn_cli_parse_shading(const char *cmd, int c, const char *arg, bn_rt_frame_de
  * (and, with count_vpl, the share of visibility tests skipped), then the
  * totals; to stdout. */
 void bn_cli_print_draw_stats(const bn_rt_asset *a, const bn_rt_frame_stats *st);
+/* Why a VPL sum can be cut short on llvmpipe (bn_rt_draw_stats.vpl_cut): one
+ * sentence for render --stats, bench render and bench vpl. */
+extern const char bn_cli_vpl_cut_why[];
 
 /* Warning printer for bn_rt_asset_desc.warn: user is a bn_cli_warn_ctx. */
 typedef struct bn_cli_warn_ctx {

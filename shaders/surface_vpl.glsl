@@ -36,10 +36,10 @@ uniform vec3 u_vpl_f0, u_vpl_fa, u_vpl_fb;
 uniform int u_draw_index;
 
 #if defined(BN_VPL_STATS)
-// Per draw SURFACE_VPL_STAT_WORDS words (rt_render.c RT_VPL_STAT_WORDS):
-// active VPLs (low word, carry), tests (low word, carry), fragments whose
-// sum llvmpipe's loop limit cut short (vpl_result.cut; low word, carry).
-const int SURFACE_VPL_STAT_WORDS = 6;
+// Per draw BN_VPL_STAT_WORDS words (injected by rt_render.c): active VPLs
+// (low word, carry), tests (low word, carry), fragments whose sum
+// llvmpipe's loop limit cut short (vpl_result.cut; low word, carry).
+const int SURFACE_VPL_STAT_WORDS = BN_VPL_STAT_WORDS;
 layout(std430, binding = 11) buffer surface_vpl_stats_block { uint u_vpl_stats[]; };
 
 void surface__vpl_count(int slot, uint n)

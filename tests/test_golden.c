@@ -1,14 +1,14 @@
-/* test_golden.c: golden images of the sample level (samples/cornell, baked by
- * the ctest fixture bake_golden_sample into the build tree with small
- * settings) per reflection method, Fresnel mode and debug view, at 128 x 128
+/* test_golden.c: golden images of the sample level (samples/cornell, baked
+ * with the fixture bake_golden_sample's small settings and committed in
+ * tests/golden/input by tests/golden/rebake.sh) per reflection method, Fresnel mode and debug view, at 128 x 128
  * through OSMesa, compared with tests/golden/cornell_<name>.png; and of its
  * rough variant (the sphere at roughness 0.5 with a GGX chain and 128 VPLs,
- * fixture bake_glossy_sample) per glossy path (clusters at each level and
+ * fixture bake_glossy_sample's settings, committed alike) per glossy path (clusters at each level and
  * localization, prefiltered, mirror, VPL) and VPL mode, with the debug views
  * path and vpl, compared with tests/golden/glossy_<name>.png.
  *
  *   test_golden [BAKED.gltf [ROUGH.gltf]]
- *                                     compare (the ctest; default: the fixtures' bakes)
+ *                                     compare (the ctest; default: tests/golden/input)
  *   BURNISH_UPDATE_GOLDEN=1 test_golden [BAKED.gltf [ROUGH.gltf]]
  *                                     rewrite the PNGs in tests/golden/ from this build
  *
@@ -22,9 +22,10 @@
  *
  * The thresholds (EXACT, SEARCH below) come from measurements: llvmpipe
  * against itself is deterministic. The bake is deterministic too
- * (byte-identical at any --threads and build type), but a change of the
- * baker's output changes these images: rerun with BURNISH_UPDATE_GOLDEN=1
- * and review the new images (docs/runtime.md).
+ * (byte-identical at any --threads and build type) on one machine, not
+ * across machines, hence the committed inputs; a change of the baker's
+ * output on purpose: tests/golden/rebake.sh, and review the new images
+ * (docs/runtime.md).
  */
 #include <math.h>
 #include <stdio.h>

@@ -582,9 +582,8 @@ static int vpls_sort(bake_vpls *v)
  * axis wins only by more than 1 % and one bin (else the lowest of the
  * near-widest). Flux second: a tie on the split axis (a wall across it)
  * splits the wall's VPLs into a brighter and a dimmer half, which
- * unit_bake_radiance measured best (L_s's VPL part vs every VPL: 0.071
- * relative RMSE, against 0.078 for the raw features and 0.108 for the
- * other features second). The flux cut has a slack of 1e-4 of a mean
+ * suits the flux median (unit_bake_radiance, L_s's VPL part vs every VPL:
+ * 0.071 relative RMSE, against 0.078 for the raw features at b3122b6). The flux cut has a slack of 1e-4 of a mean
  * member's flux, for the same reason: equal fluxes reach k1 / k exactly. A feature
  * then changes the result only when rounding moves it across a bin edge,
  * about 2 x 1e-7 / 1e-3 of the time per VPL, and then by one member.

@@ -71,7 +71,7 @@ enum {
 /* Storage buffer bindings: 0 the lights (surface_lights.glsl), the VPL set
  * at common_vpl.glsl's defaults, the VPL counters (surface_vpl.glsl). */
 enum { B_LIGHTS = 0, B_VPL_POSITION = 8, B_VPL_NORMAL = 9, B_VPL_FLUX = 10, B_VPL_STATS = 11 };
-/* words per draw in the VPL stats buffer: surface_vpl.glsl SURFACE_VPL_STAT_WORDS */
+/* words per draw in the VPL stats buffer (injected: BN_VPL_STAT_WORDS) */
 enum { RT_VPL_STAT_WORDS = 6 };
 
 /* What a draw computes under the frame's settings (prepare). */
@@ -461,8 +461,10 @@ static bn_result draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_dr
                                                    : BN_VPL_UNSHADOWED;
         def_addf(&d, "BN_VPL_MODE=%d", mode);
         def_addf(&d, "BN_VPL_LOBES=%d", pl->diffuse_only ? BN_VPL_LOBES_DIFFUSE : BN_VPL_LOBES_ALL);
-        if (f->count_vpl)
+        if (f->count_vpl) {
             def_add(&d, "BN_VPL_STATS");
+            def_addf(&d, "BN_VPL_STAT_WORDS=%d", RT_VPL_STAT_WORDS);
+        }
     }
     def_add(&d, debug_define(f->debug));
     if (m->base_tex.tex)
