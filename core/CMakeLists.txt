@@ -14,6 +14,7 @@ add_library(bn_core STATIC
   src/bn_json.c
   src/bn_diag.c
   src/bn_ext.c
+  src/bn_probe_check.c
   src/bn_exr.c
   src/bn_brdf.c
   src/bn_reflect.c

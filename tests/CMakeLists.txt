@@ -17,6 +17,7 @@ function(bn_add_test name)
 endfunction()
 
 bn_add_test(unit_cubemap LABELS unit)
+bn_add_test(unit_probe_check LABELS unit)
 bn_add_test(unit_spectrum LABELS "unit;data")
 bn_add_test(unit_metals LABELS "unit;data")
 bn_add_test(unit_fresnel LABELS unit)

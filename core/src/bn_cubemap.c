@@ -101,3 +101,13 @@ double bn_cube_texel_solid_angle(int i, int j, int n)
     double v0 = -1.0 + inv * j, v1 = v0 + inv;
     return area_element(u1, v1) - area_element(u0, v1) - area_element(u1, v0) + area_element(u0, v0);
 }
+
+int bn_cube_mip_levels(int size)
+{
+    int levels = 1;
+    while (size > 1) {
+        size >>= 1;
+        levels++;
+    }
+    return levels;
+}

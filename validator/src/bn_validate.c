@@ -14,6 +14,7 @@
 #include "bn/bn_checked.h"
 #include "bn/bn_csv.h"
 #include "bn/bn_exr.h"
+#include "bn/bn_probe_check.h"
 #include "bn/bn_ext.h"
 #include "bn/bn_fresnel.h"
 #include "bn/bn_json.h"
@@ -675,6 +676,19 @@ static int read_resource(vctx *v, size_t r, bn_cube_chain *chain, bn_exr_read_in
     return 0;
 }
 
+typedef struct probe_fault_ctx {
+    vctx *v;
+    const bn_json *at;
+    int resource;
+} probe_fault_ctx;
+
+static void probe_fault(void *user, bn_diag_id id, const char *msg)
+{
+    const probe_fault_ctx *f = user;
+    issue(f->v, id, f->at, "resource %d: %s", f->resource, msg);
+}
+
+/* Rules 30, 32, 33 (bn_probe_check.h, shared with the runtime loader). */
 static void check_probe_images(vctx *v)
 {
     const bn_json *probes = bn_json_get(ext_of(v->doc), "probes");
@@ -688,32 +702,12 @@ static void check_probe_images(vctx *v)
             if (r < 0 || (size_t)r >= v->root.resource_count || !want_size || !want_levels)
                 continue;
             bn_cube_chain c;
-            bn_exr_read_info info;
-            if (read_resource(v, (size_t)r, &c, &info) != 0)
+            if (read_resource(v, (size_t)r, &c, NULL) != 0)
                 continue;
             const bn_json *at = which == 0 ? bn_json_get(pj, "radiance") : bn_json_get(bn_json_get(pj, "specular"), "resource");
-            if (c.levels != want_levels || c.level[0].size != want_size)
-                issue(v, BN_DIAG_PROBE_IMAGE_SIZE, at, "resource %d has %d levels from %d texels, the probe needs %d from %d", r,
-                      c.levels, c.level[0].size, want_levels, want_size);
-            if (which == 0 && !info.has_distance)
-                issue(v, BN_DIAG_RESOURCE_NOT_EXR, at, "resource %d: a radiance chain needs the \"distance\" channel", r);
-            int neg = 0, bad_d = 0;
-            for (int l = 0; l < c.levels && !(neg && bad_d); l++) {
-                const bn_cube_level *lv = &c.level[l];
-                size_t nt = (size_t)6 * lv->size * lv->size;
-                for (size_t t = 0; t < nt; t++) {
-                    if (!neg && (lv->rgb[3 * t] < 0 || lv->rgb[3 * t + 1] < 0 || lv->rgb[3 * t + 2] < 0)) {
-                        neg = 1;
-                        issue(v, BN_DIAG_PROBE_RADIANCE_NEGATIVE, at, "resource %d level %d texel %zu: negative radiance", r, l, t);
-                    }
-                    if (which == 0 && lv->distance && !bad_d && pr->far_distance > 0 &&
-                        !(lv->distance[t] > 0 && lv->distance[t] <= pr->far_distance * (1.0 + 1e-6))) {
-                        bad_d = 1;
-                        issue(v, BN_DIAG_PROBE_DISTANCE_INVALID, at, "resource %d level %d texel %zu: distance %g not in (0, far = %g]",
-                              r, l, t, lv->distance[t], pr->far_distance);
-                    }
-                }
-            }
+            bn_probe_chain_want want = {want_size, want_levels, which == 0, pr->far_distance};
+            probe_fault_ctx fc = {v, at, r};
+            bn_probe_chain_check(&c, &want, 0, probe_fault, &fc);
             bn_cube_chain_free(&c);
         }
     }

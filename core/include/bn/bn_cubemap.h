@@ -58,6 +58,10 @@ double bn_cube_texel_solid_angle(int i, int j, int n);
 bn_cube_face bn_cube_face_st_from_dirf(bn_vec3f dir, float *s, float *t);
 bn_vec3f bn_cube_dir_from_face_stf(bn_cube_face face, float s, float t);
 
+/* Levels of a full mip chain from faces of `size` texels down to 1 (sizes
+ * max(1, size >> i)): floor(log2(size)) + 1; 1 for size <= 1. */
+int bn_cube_mip_levels(int size);
+
 #ifdef __cplusplus
 }
 #endif

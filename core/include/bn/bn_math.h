@@ -66,6 +66,21 @@ BN__VEC3_OPS(bn_vec3d, double, d, sqrt)
 static inline bn_vec3d bn_v3f_to_d(bn_vec3f a) { return bn_v3d(a.x, a.y, a.z); }
 static inline bn_vec3f bn_v3d_to_f(bn_vec3d a) { return bn_v3f((float)a.x, (float)a.y, (float)a.z); }
 
+/* Luminance of linear Rec. 709 RGB (the Y row of the sRGB to XYZ matrix,
+ * IEC 61966-2-1; spec #virtual-point-lights): Y = 0.2126 R + 0.7152 G +
+ * 0.0722 B, evaluated in double. The float form bn_luminancef is the twin of
+ * GLSL's luminance() (shaders/common_shading.glsl). */
+#define BN_LUMA_R 0.2126
+#define BN_LUMA_G 0.7152
+#define BN_LUMA_B 0.0722
+static inline double bn_luminance_d(const double c[3]) { return BN_LUMA_R * c[0] + BN_LUMA_G * c[1] + BN_LUMA_B * c[2]; }
+static inline double bn_luminance_f(const float c[3]) { return BN_LUMA_R * c[0] + BN_LUMA_G * c[1] + BN_LUMA_B * c[2]; }
+static inline double bn_luminance3d(bn_vec3d c) { return BN_LUMA_R * c.x + BN_LUMA_G * c.y + BN_LUMA_B * c.z; }
+static inline float bn_luminancef(bn_vec3f c)
+{
+    return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z;
+}
+
 static inline float bn_clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
 static inline double bn_clampd(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
 static inline float bn_lerpf(float a, float b, float t) { return a + (b - a) * t; }
