@@ -2,7 +2,7 @@
 # print what it created as one JSON line prefixed "BURNISH_COUNTS ".
 #   blender -b --factory-startup --python blender_import.py -- FILE.gltf
 # Debian's numpy 1.24 removed np.bool, which Blender 3.4's importer still uses
-# (gltf2_blender_mesh.py); the alias below is the workaround ECOSYSTEM.md records.
+# (gltf2_blender_mesh.py); the alias below is the workaround docs/ecosystem.md §4.3 records.
 import json
 import sys
 

@@ -39,7 +39,7 @@ for f in "${files[@]}"; do
     fi
     case "$f" in *draco*)
         # Debian's Blender 3.4 ships without its Draco library (libextern_draco.so,
-        # ECOSYSTEM.md §7): it cannot import KHR_draco_mesh_compression at all
+        # docs/ecosystem.md §4.3): it cannot import KHR_draco_mesh_compression at all
         echo "skip: Blender $(basename "$f"): Debian's Blender has no Draco decoder"
         continue ;;
     esac

@@ -2,7 +2,7 @@
 // package.json) under Node, with DRACOLoader (npm draco3d) for compressed meshes; print
 // the node/mesh/material counts and whether our extension data reached userData, as JSON.
 // Node has no DOM: textures fail to decode (a warning) but the load completes
-// (ECOSYSTEM.md §7). Exit 1 if the load fails.
+// (docs/ecosystem.md §4.2). Exit 1 if the load fails.
 import fs from "node:fs";
 import path from "node:path";
 import { createRequire } from "node:module";

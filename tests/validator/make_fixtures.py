@@ -84,7 +84,7 @@ def base():
 
 
 def conductor(n, k, mu):
-    """Exact unpolarized conductor Fresnel (real-arithmetic form, METHODS.md 1.1)."""
+    """Exact unpolarized conductor Fresnel (real-arithmetic form, docs/methods.md §1.1)."""
     s2 = 1.0 - mu * mu
     t0 = n * n - k * k - s2
     A = math.sqrt(t0 * t0 + 4 * n * n * k * k)
