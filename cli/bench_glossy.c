@@ -260,7 +260,7 @@ static bn_result run_level(gbench *b, glev *L, int li, bn_rt_context *ctx, bn_rt
         rd.camera = &cam;
         rd.width = rd.height = b->size;
         rd.time = t;
-        rd.present = 1;
+        rd.output = BN_RT_OUTPUT_HDR;
         for (int v = 0; v < NVAR && r == BN_OK; v++) {
             set_var(&rd, &b->var[v]);
             bn_rt_frame_stats st;

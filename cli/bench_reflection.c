@@ -366,7 +366,7 @@ static bn_result runtime_view(const bench *b, bn_rt_context *ctx, bn_rt_frames *
     fd.width = b->size;
     fd.height = b->size;
     fd.time = t;
-    fd.present = 1;
+    fd.output = BN_RT_OUTPUT_HDR;
     bn_result r = BN_OK;
     for (int v = 0; v < b->nvar && r == BN_OK; v++) {
         set_variant(&fd, &b->var[v]);

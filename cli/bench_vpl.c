@@ -212,7 +212,7 @@ static bn_result run(vbench *b, bn_error *err)
         memset(&fd, 0, sizeof fd);
         fd.camera = &cam;
         fd.width = fd.height = b->size;
-        fd.present = 1;
+        fd.output = BN_RT_OUTPUT_HDR;
         /* images and counts */
         for (int v = 0; v < b->nvar && r == BN_OK; v++) {
             set_var(&fd, &b->var[v], counts[ci]);

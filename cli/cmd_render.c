@@ -130,7 +130,7 @@ int bn_cmd_render(int argc, char **argv)
                 return BN_EXIT_USAGE;
             fd.secant_steps = v == 0 ? BN_RT_SECANT_NONE : v;
             break;
-        case O_NO_END: fd.search_flags |= BN_RT_SEARCH_NO_END_BRACKET; break;
+        case O_NO_END: fd.search = BN_RT_SEARCH_2007; break;
         case O_EXPOSURE: if (!bn_cli_parse_double(cmd, "--exposure", optarg, 1e-9, 1e9, &fd.exposure)) return BN_EXIT_USAGE; break;
         case O_HEADLIGHT: if (!bn_cli_parse_double(cmd, "--headlight", optarg, 0.0, 1e9, &fd.headlight)) return BN_EXIT_USAGE; break;
         case O_FRAMES: if (!bn_cli_parse_int(cmd, "--frames", optarg, 1, 1024, &frames)) return BN_EXIT_USAGE; break;

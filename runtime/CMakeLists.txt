@@ -19,8 +19,14 @@ add_library(bn_runtime STATIC
   src/rt_shader.c
   src/rt_image.c
   src/rt_asset.c
+  src/rt_asset_scene.c
+  src/rt_asset_mesh.c
+  src/rt_asset_material.c
+  src/rt_asset_probe.c
   src/rt_camera.c
+  src/rt_render_program.c
   src/rt_render.c
+  src/rt_text.c
   src/rt_font.c
 )
 target_include_directories(bn_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -33,7 +39,8 @@ set(BN_SOURCE_SHADER_DIR "${PROJECT_SOURCE_DIR}/shaders")
 set_source_files_properties(src/rt_context.c PROPERTIES COMPILE_DEFINITIONS BN_SHADER_DIR="${BN_SOURCE_SHADER_DIR}")
 
 # The runtime's internal headers (rt_gl.h: the GL table; rt_shader.h: the
-# shader loader), for the runtime's own later parts and the GPU tests.
+# shader loader; rt_asset.h: the asset record and the probe upload), for the
+# runtime's own parts and the GPU tests.
 add_library(bn_runtime_internal INTERFACE)
 target_include_directories(bn_runtime_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bn_runtime_internal INTERFACE bn_runtime)

@@ -44,6 +44,7 @@
 #include "common_brdf.glsl"
 #include "common_cubemap.glsl"
 #include "common_fresnel.glsl"
+#include "common_shading.glsl"
 
 #ifndef BN_GLOSSY_DISC_K
 #define BN_GLOSSY_DISC_K 8.0
@@ -291,25 +292,8 @@ glossy_result glossy_clusters(sampler2DArray radiance, sampler2DArray distance, 
 
 // ---- (2) prefiltered ----
 
-// The fractional level of a specular chain for perceptual roughness r; the
-// chain's roughness values are texel i of `roughness` (bn_glossy_specular_lodf).
-float glossy_specular_lod(sampler1D roughness, int count, float r)
-{
-    if (count < 2)
-        return 0.0;
-    if (!(r > texelFetch(roughness, 0, 0).r))
-        return 0.0;
-    if (r >= texelFetch(roughness, count - 1, 0).r)
-        return float(count - 1);
-    int i = 0;
-    while (i < count - 2 && r >= texelFetch(roughness, i + 1, 0).r)
-        i++;
-    float lo = texelFetch(roughness, i, 0).r, hi = texelFetch(roughness, i + 1, 0).r;
-    float w = hi > lo ? (r - lo) / (hi - lo) : 0.0;
-    return float(i) + w;
-}
-
-// L_spec(dir, lod(r)) * dfg: the two levels around the lod, each bilinear,
+// L_spec(dir, lod(r)) * dfg: the level of r (shading_specular_lod, the GLSL
+// twin of bn_glossy_specular_lodf as well), the two levels around it, each bilinear,
 // mixed linearly; count clamped to the chain's levels; a zero or non-finite
 // dir gives 0 (bn_glossy_prefilteredf).
 vec3 glossy_prefiltered(samplerCube specular, sampler1D roughness, int count, vec3 dir, float r, vec3 dfg)
@@ -319,7 +303,7 @@ vec3 glossy_prefiltered(samplerCube specular, sampler1D roughness, int count, ve
     if (levels < 1 || !glossy__finite3(dir) || !(ld > 0.0 && ld <= GLOSSY_FLT_MAX))
         return vec3(0.0);
     count = count < levels ? count : levels;
-    float lod = glossy_specular_lod(roughness, count, r);
+    float lod = shading_specular_lod(roughness, count, r); // bn_glossy_specular_lodf
     int i0 = int(floor(lod));
     int i1 = i0 + 1 < count ? i0 + 1 : (count > 0 ? count - 1 : 0);
     float w = lod - float(i0);

@@ -1,7 +1,7 @@
 // common_shading.glsl: how the runtime shades a surface: the BRDF mix of
 // core glTF with the BURNISH_metals Fresnel, the probe term under the
-// split-sum assumption, KHR_lights_punctual attenuation, and the mip level a
-// roughness reads from a probe. The GLSL twins of core/include/bn/bn_shading.h
+// split-sum assumption, KHR_lights_punctual attenuation, the mip level a
+// roughness reads from a probe, and the luminance of a colour. The GLSL twins of core/include/bn/bn_shading.h
 // (bn_shading_Xf <-> shading_X: same parameters in the same order, same
 // constants, same branches); formulas and sources are in bn_shading.h.
 // Normative: spec/BURNISH_metals/README.md#shading-a-metal.
@@ -74,6 +74,12 @@ float shading_probe_lod(float alpha, int size, int levels)
 
 // The level of a GGX-prefiltered chain for perceptual roughness r; the
 // chain's roughness values are texel i of `roughness` (R32F, texelFetch).
+// The one GLSL copy of the rule: it mirrors bn_shading_specular_lodf
+// (core/include/bn/bn_shading.h); core's bn_glossy_specular_lodf
+// (bn_glossy.c) is the same rule, and common_glossy.glsl's glossy_prefiltered
+// reads its levels here. Parity: test_parity_shading (against
+// bn_shading_specular_lodf) and test_parity_glossy_gpu's helpers (against
+// bn_glossy_specular_lodf).
 float shading_specular_lod(sampler1D roughness, int count, float r)
 {
     if (count < 2)
@@ -89,5 +95,11 @@ float shading_specular_lod(sampler1D roughness, int count, float r)
     float w = hi > lo ? (r - lo) / (hi - lo) : 0.0;
     return float(i) + w;
 }
+
+// Luminance of linear sRGB (Rec. 709 Y): 0.2126 R + 0.7152 G + 0.0722 B, the
+// GLSL twin of core's bn_vpl_luminancef (bn_vpl.h; the same products summed
+// left to right). The one GLSL copy: common_vpl.glsl's priority schemes weigh
+// the VPLs by it.
+float shading_luminance(vec3 c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
 
 #endif

@@ -138,9 +138,6 @@ uint vpl_hash(uint seed, uint j) { return vpl_pcg(j + vpl_pcg(seed)); }
 // Uniform in [0, 1): the top 24 bits times 2^-24 (exact in float, as C).
 float vpl_uniform(uint seed, uint j) { return float(vpl_hash(seed, j) >> 8u) * (1.0 / 16777216.0); }
 
-// Luminance of linear sRGB (Rec. 709 Y).
-float vpl_luminance(vec3 c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
-
 // ---- BRDF ----
 
 float vpl__sat01(float x) { return clamp(x, 0.0, 1.0); }
@@ -300,7 +297,7 @@ vpl_result vpl_shade(vpl_set set, samplerCube dist, vpl_probe probe, vpl_materia
             vec3 ny = vec3(vpl_normal[q], vpl_normal[q + 1], vpl_normal[q + 2]);
             vec3 phi = vec3(vpl_flux[q], vpl_flux[q + 1], vpl_flux[q + 2]);
             vec3 c3 = vpl_contrib(m, set.clamp_dist, x, n, v, y, ny, phi);
-            float c = vpl_luminance(c3);
+            float c = shading_luminance(c3);
             if (!(c >= VPL_FLT_MIN))
                 continue;
             float wgt = 1.0;

@@ -3,7 +3,7 @@
 // exposure, clamped to [0, 1], sRGB-encoded (IEC 61966-2-1). Drawn with
 // fullscreen.vert into the default framebuffer (not an sRGB one).
 
-layout(binding = 0) uniform sampler2D u_hdr;
+layout(binding = BN_UNIT_HDR) uniform sampler2D u_hdr;
 uniform float u_exposure;
 
 layout(location = 0) out vec4 o_color;

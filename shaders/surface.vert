@@ -1,7 +1,7 @@
 #version 450 core
 // surface.vert: every mesh of the runtime (static and metal). World-space
 // position and normal for the fragment shaders; attributes as
-// runtime/src/rt_asset.c lays them out (a disabled attribute reads GL's
+// runtime/src/rt_asset_mesh.c lays them out (a disabled attribute reads GL's
 // default (0, 0, 0, 1)).
 
 layout(location = 0) in vec3 a_position;

@@ -18,7 +18,7 @@ struct surface_light {
     vec4 color;           // colour x intensity
     vec4 cone;            // cos(outer), cos(inner) (spot)
 };
-layout(std430, binding = 0) readonly buffer surface_lights_block { surface_light u_lights[]; };
+layout(std430, binding = BN_BINDING_LIGHTS) readonly buffer surface_lights_block { surface_light u_lights[]; };
 uniform int u_light_count;
 uniform vec3 u_camera;
 

@@ -4,7 +4,9 @@
 // the tangent frame of the mesh, or one derived per pixel), occlusion,
 // emission (factor x strength x texture), alpha mask. Included by
 // surface_static.frag and surface_metal.frag; feature gates BN_HAS_* and
-// BN_ALPHA_MASK are set per permutation by runtime/src/rt_render.c.
+// BN_ALPHA_MASK are set per permutation by runtime/src/rt_render_program.c.
+// Texture units: the BN_UNIT_* defines the runtime injects into every program
+// (runtime/src/rt_render.h rt_unit), as in every shader the runtime builds.
 
 #ifndef SURFACE_MATERIAL_GLSL
 #define SURFACE_MATERIAL_GLSL
@@ -25,11 +27,11 @@ uniform float u_occlusion_strength;
 uniform float u_alpha_cutoff;
 uniform int u_uv_base, u_uv_mr, u_uv_normal, u_uv_occlusion, u_uv_emissive; // TEXCOORD_n of each texture
 
-layout(binding = 0) uniform sampler2D u_base_tex;      // sRGB: GL decodes to linear
-layout(binding = 1) uniform sampler2D u_mr_tex;
-layout(binding = 2) uniform sampler2D u_normal_tex;
-layout(binding = 3) uniform sampler2D u_occlusion_tex;
-layout(binding = 4) uniform sampler2D u_emissive_tex;  // sRGB
+layout(binding = BN_UNIT_BASE_COLOR) uniform sampler2D u_base_tex;      // sRGB: GL decodes to linear
+layout(binding = BN_UNIT_METALLIC_ROUGHNESS) uniform sampler2D u_mr_tex;
+layout(binding = BN_UNIT_NORMAL) uniform sampler2D u_normal_tex;
+layout(binding = BN_UNIT_OCCLUSION) uniform sampler2D u_occlusion_tex;
+layout(binding = BN_UNIT_EMISSIVE) uniform sampler2D u_emissive_tex;  // sRGB
 
 struct surface {
     vec3 base;

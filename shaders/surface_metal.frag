@@ -16,7 +16,7 @@
 // plus, with BN_HAS_VPL, the VPL term (surface_vpl.glsl): the diffuse lobe of
 // the dielectric part (BN_VPL_LOBES 1), or every lobe on the VPL path.
 //
-// Permutation defines (runtime/src/rt_render.c compiles only what a draw
+// Permutation defines (runtime/src/rt_render_program.c compiles only what a draw
 // needs):
 //   FRESNEL_MODEL_{SCHLICK,F82TINT,LAZANYI,RATIONAL,LUT,CONDUCTOR}  the model evaluated
 //   REFLECT_METHOD_{NONE,CLASSICAL,BOX,LOCALIZED}                    the lookup (NONE: no probe term)
@@ -51,15 +51,15 @@
 
 // The fitted model's parameters per channel (unused ones are not set).
 uniform vec3 u_f0, u_fa, u_falpha, u_ftint, u_ft, u_ior, u_extinction;
-layout(binding = 5) uniform sampler1D u_lut; // FRESNEL_MODEL_LUT: one RGB texel per node
+layout(binding = BN_UNIT_LUT) uniform sampler1D u_lut; // FRESNEL_MODEL_LUT: one RGB texel per node
 uniform int u_lut_size;
 
 // The probe (spec #probe-images): radiance (trilinear, seamless) and
 // distance (nearest) cube maps with every level, the optional GGX chain.
-layout(binding = 6) uniform samplerCube u_radiance;
-layout(binding = 7) uniform samplerCube u_distance;
-layout(binding = 8) uniform samplerCube u_specular;
-layout(binding = 9) uniform sampler1D u_specular_roughness;
+layout(binding = BN_UNIT_RADIANCE) uniform samplerCube u_radiance;
+layout(binding = BN_UNIT_DISTANCE) uniform samplerCube u_distance;
+layout(binding = BN_UNIT_SPECULAR) uniform samplerCube u_specular;
+layout(binding = BN_UNIT_SPECULAR_ROUGHNESS) uniform sampler1D u_specular_roughness;
 uniform int u_specular_levels;
 uniform vec3 u_probe_position;
 uniform float u_probe_far;
@@ -67,13 +67,13 @@ uniform int u_probe_size, u_probe_levels;
 uniform vec3 u_box_min, u_box_max;
 // The clusters: the radiance chain's cubes seen as 2D arrays of their faces
 // (texture views), the level of the draw's face size, the localization.
-layout(binding = 10) uniform sampler2DArray u_radiance_layers;
-layout(binding = 11) uniform sampler2DArray u_distance_layers;
+layout(binding = BN_UNIT_RADIANCE_LAYERS) uniform sampler2DArray u_radiance_layers;
+layout(binding = BN_UNIT_DISTANCE_LAYERS) uniform sampler2DArray u_distance_layers;
 uniform int u_cluster_lod, u_cluster_mode;
 // The prefiltered path: the material's E_F table (RGB) and, for the
 // dielectric lobe, Karis' scale and bias (RG), u_dfg_size^2 entries each.
-layout(binding = 12) uniform sampler2D u_dfg;
-layout(binding = 13) uniform sampler2D u_karis;
+layout(binding = BN_UNIT_DFG) uniform sampler2D u_dfg;
+layout(binding = BN_UNIT_KARIS) uniform sampler2D u_karis;
 uniform int u_dfg_size;
 
 // The localized search: linear samples (u_linear_min for rays heading away

@@ -8,13 +8,13 @@
 // applies to indirect light only). The metal lobe's Fresnel is Schlick from
 // the base colour (core glTF). Permutation defines: BN_HAS_* and
 // BN_ALPHA_MASK (surface_material.glsl), DEBUG_VIEW_*, BN_HAS_VPL and
-// BN_VPL_* (runtime/src/rt_render.c).
+// BN_VPL_* (runtime/src/rt_render_program.c).
 
 #include "surface_material.glsl"
 #include "surface_lights.glsl"
 #if defined(BN_HAS_VPL)
 #include "surface_vpl.glsl"
-layout(binding = 7) uniform samplerCube u_distance; // the visibility probe's distance impostor
+layout(binding = BN_UNIT_DISTANCE) uniform samplerCube u_distance; // the visibility probe's distance impostor
 uniform vec3 u_probe_position;
 uniform float u_probe_far;
 #endif

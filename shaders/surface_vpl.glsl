@@ -3,7 +3,7 @@
 // vpl_shade, shadow rays traced in a probe's distance impostor only where
 // the permutation's priority scheme asks for them. Included by
 // surface_static.frag and surface_metal.frag when BN_HAS_VPL is defined
-// (runtime/src/rt_render.c: an asset with VPLs and a frame with the term on).
+// (runtime/src/rt_render_program.c: an asset with VPLs and a frame with the term on).
 //
 // Permutation defines:
 //   BN_VPL_MODE        vpl_shade's mode (VPL_UNSHADOWED, FULL, WARD, ROULETTE);
@@ -36,11 +36,11 @@ uniform vec3 u_vpl_f0, u_vpl_fa, u_vpl_fb;
 uniform int u_draw_index;
 
 #if defined(BN_VPL_STATS)
-// Per draw BN_VPL_STAT_WORDS words (injected by rt_render.c): active VPLs
+// Per draw BN_VPL_STAT_WORDS words (injected by rt_render_program.c): active VPLs
 // (low word, carry), tests (low word, carry), fragments whose sum
 // llvmpipe's loop limit cut short (vpl_result.cut; low word, carry).
 const int SURFACE_VPL_STAT_WORDS = BN_VPL_STAT_WORDS;
-layout(std430, binding = 11) buffer surface_vpl_stats_block { uint u_vpl_stats[]; };
+layout(std430, binding = BN_BINDING_VPL_STATS) buffer surface_vpl_stats_block { uint u_vpl_stats[]; };
 
 void surface__vpl_count(int slot, uint n)
 {

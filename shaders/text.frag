@@ -4,8 +4,8 @@
 // u_font: R8UI, texel (row, glyph) = the glyph's row bits, bit 7 leftmost;
 // u_text: R8UI, texel (i, 0) = character i of the line.
 
-layout(binding = 0) uniform usampler2D u_font;
-layout(binding = 1) uniform usampler2D u_text;
+layout(binding = BN_UNIT_FONT) uniform usampler2D u_font;
+layout(binding = BN_UNIT_TEXT) uniform usampler2D u_text;
 uniform ivec2 u_origin; // the line's bottom-left pixel (window coordinates)
 uniform int u_scale, u_length;
 

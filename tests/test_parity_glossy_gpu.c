@@ -3,9 +3,10 @@
  *
  * The environment of unit_glossy.c (glossy_scene.h: the room [-1, 1]^3 with
  * the inner block and the skylight seen from o = PROBE), as a complete
- * radiance chain of 32^2 faces, uploaded as the runtime uploads a probe
- * (runtime/src/rt_asset.c): an immutable cube texture per channel (radiance
- * RGBA32F, distance R32F) with every level, face f as-is to
+ * radiance chain of 32^2 faces, uploaded by the runtime's probe upload
+ * (rt_asset.h rt_probe_upload_cube, rt_probe_array_view): an immutable cube
+ * texture per channel (radiance RGBA32F, distance R32F) with every level,
+ * face f as-is to
  * GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, read by the clusters through texture
  * views of the cubes as 2D arrays (layer f = face f). The same chain stands
  * in for a specular chain (trilinear, seamless) with made-up roughness
@@ -20,7 +21,7 @@
  *   0 glossy_clusters at level u_lod with mode u_mode (x, n, v, roughness,
  *     the material of the pixel; six Fresnel models, one of each kind);
  *   1 glossy_texel_dir, glossy_texel_solid_angle, glossy_cluster_face,
- *     glossy_cluster_lod, glossy_specular_lod (integer arguments from the
+ *     glossy_cluster_lod, shading_specular_lod (integer arguments from the
  *     pixel index);
  *   2 glossy_solid_angle in the four modes (dw, d, r*, cos_o from the inputs);
  *   3 glossy_fresnel, glossy_dfg (the material's E_F table), glossy_dfg_schlick
@@ -76,6 +77,7 @@
 #include "bn/bn_glossy.h"
 #include "gpu_test.h"
 #include "glossy_scene.h"
+#include "rt_asset.h"
 
 #if !defined(BN_RATIONAL_DIP_EXP) || !defined(BN_GLOSSY_DISC_K) || !defined(BN_GLOSSY_LEVEL_C)
 #error "the shader's defines need bn_fresnel.h and bn_glossy.h"
@@ -137,7 +139,7 @@ static const char *const FRAG =
     "        o_0 = vec4(glossy_texel_dir(f, i, j, n), glossy_texel_solid_angle(i, j, n));\n"
     "        int size = 1 << (idx % 9), levels = 1 + (idx / 9) % 10, face = 1 << ((idx / 90) % 6);\n"
     "        o_1 = vec4(float(glossy_cluster_face(a.w)), float(glossy_cluster_lod(size, levels, face)),\n"
-    "                   glossy_specular_lod(u_rough, 1 + idx % 8, a.w), 0.0);\n"
+    "                   shading_specular_lod(u_rough, 1 + idx % 8, a.w), 0.0);\n"
     "    } else if (u_op == 2) {\n"
     "        int d0, d1, d2, d3;\n"
     "        o_0 = vec4(glossy_solid_angle(e.x, e.y, e.z, e.w, GLOSSY_AUTO, d0),\n"
@@ -335,48 +337,6 @@ static int defined_in(int op, const float *a, const float *b, const float *c, co
 
 /* ---- GL ---- */
 
-static GLuint upload_cube(const bn_gl *gl, const bn_cube_chain *c, GLenum fmt, int distance)
-{
-    GLuint tex = 0;
-    gl->CreateTextures(GL_TEXTURE_CUBE_MAP, 1, &tex);
-    gl->BindTexture(GL_TEXTURE_CUBE_MAP, tex);
-    gl->TexStorage2D(GL_TEXTURE_CUBE_MAP, c->levels, fmt, c->level[0].size, c->level[0].size);
-    gl->PixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    for (int l = 0; l < c->levels; l++) {
-        int s = c->level[l].size;
-        size_t face = (size_t)s * (size_t)s;
-        for (int f = 0; f < 6; f++) {
-            if (distance)
-                gl->TexSubImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + (GLenum)f, l, 0, 0, s, s, GL_RED, GL_FLOAT,
-                                  c->level[l].distance + (size_t)f * face);
-            else
-                gl->TexSubImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + (GLenum)f, l, 0, 0, s, s, GL_RGB, GL_FLOAT,
-                                  c->level[l].rgb + (size_t)f * face * 3);
-        }
-    }
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_BASE_LEVEL, 0);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, c->levels - 1);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
-    gl->BindTexture(GL_TEXTURE_CUBE_MAP, 0);
-    return tex;
-}
-
-/* The cube seen as a 2D array of its six faces, every level (what the
- * runtime binds for the clusters). */
-static GLuint array_view(const bn_gl *gl, GLuint cube, GLenum fmt, int levels)
-{
-    GLuint v = 0;
-    gl->GenTextures(1, &v);
-    gl->TextureView(v, GL_TEXTURE_2D_ARRAY, cube, fmt, 0, (GLuint)levels, 0, 6);
-    gl->TextureParameteri(v, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
-    gl->TextureParameteri(v, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    return v;
-}
-
 static GLuint texture_1d(const bn_gl *gl, GLenum fmt, GLenum ext, int n, const float *data)
 {
     GLuint tex = 0;
@@ -403,7 +363,7 @@ static GLuint texture_2d(const bn_gl *gl, GLenum fmt, GLenum ext, int n, const f
 static int make_shader_dir(char *dir, size_t cap)
 {
     static const char *const links[] = {"common_glossy.glsl", "common_brdf.glsl", "common_cubemap.glsl",
-                                  "common_fresnel.glsl", "fullscreen.vert"};
+                                  "common_fresnel.glsl", "common_shading.glsl", "fullscreen.vert"};
     return gpu_test_shader_dir(dir, cap, "glossy_shaders", links, (int)(sizeof links / sizeof links[0]), "test_glossy.frag", FRAG);
 }
 
@@ -683,8 +643,10 @@ int main(void)
         intex[i] = gpu_test_texture_rgba32f(gl, GRID_W, GRID_H, in[i]);
         gl->BindTextureUnit((GLuint)i, intex[i]);
     }
-    GLuint crad = upload_cube(gl, &rad, GL_RGBA32F, 0), cdist = upload_cube(gl, &rad, GL_R32F, 1);
-    GLuint vrad = array_view(gl, crad, GL_RGBA32F, LEVELS), vdist = array_view(gl, cdist, GL_R32F, LEVELS);
+    /* the runtime's probe upload (rt_asset.h) */
+    GLuint crad = rt_probe_upload_cube(gl, &rad, rad.levels, GL_RGBA32F, 0);
+    GLuint cdist = rt_probe_upload_cube(gl, &rad, rad.levels, GL_R32F, 1);
+    GLuint vrad = rt_probe_array_view(gl, crad, GL_RGBA32F, LEVELS), vdist = rt_probe_array_view(gl, cdist, GL_R32F, LEVELS);
     float lutf[3 * 33];
     for (int k = 0; k < 33; k++)
         for (int c = 0; c < 3; c++)

@@ -139,7 +139,7 @@ static const char *const FRAG =
     "        vec3 phi = vec3(vpl_flux[q], vpl_flux[q + 1], vpl_flux[q + 2]);\n"
     "        if (u_op == 1) {\n"
     "            vec3 cc = vpl_contrib(m, u_clamp, a.xyz, b.xyz, c.xyz, y, ny, phi);\n"
-    "            o_0 = vec4(cc, vpl_luminance(cc));\n"
+    "            o_0 = vec4(cc, shading_luminance(cc));\n"
     "        } else {\n"
     "            int f = 0;\n"
     "            bool vis = vpl_visible(u_dist, probe, a.xyz, y, f);\n"

@@ -192,7 +192,7 @@ static bn_result runtime_frames(const char *baked, const bn_rt_camera *cam, floa
         fd.camera = cam;
         fd.width = fd.height = W;
         fd.method = methods[m];
-        fd.present = 1;
+        fd.output = BN_RT_OUTPUT_HDR;
         r = bn_rt_render_frame(frames, a, &fd, NULL, &err);
         if (r == BN_OK)
             r = bn_rt_frame_read_rgba32f(frames, out + (size_t)m * W * W * 4, NULL, NULL, &err);

@@ -1,6 +1,7 @@
-/* rt_asset.h: the runtime's asset record (rt_asset.c loads it, rt_render.c
- * draws it, rt_camera.c reads its cameras), and the animation sampler, which
- * needs no GL and is tested on its own (tests/test_render_gpu.c).
+/* rt_asset.h: the runtime's asset record (rt_asset*.c load it, rt_render*.c
+ * draw it, rt_camera.c reads its cameras), the animation sampler, which
+ * needs no GL and is tested on its own (tests/test_render_gpu.c), and the
+ * probe upload the GPU parity tests share with the loader.
  *
  * Ownership: the asset owns every array below and every GL object named in
  * them (0 = none). GL objects exist only when the asset was loaded with a
@@ -9,6 +10,7 @@
 #ifndef RT_ASSET_H
 #define RT_ASSET_H
 
+#include "bn/bn_exr.h"
 #include "bn/bn_fresnel_fit.h"
 #include "bn/bn_gltf.h"
 #include "bn/bn_runtime.h"
@@ -207,6 +209,19 @@ void rt_material_fresnel_model(const rt_material *m, int fresnel_mode, bn_fresne
  * computed and uploaded on first use and kept with the asset (the asset is
  * logically const: the table is a cache). */
 bn_result rt_asset_material_dfg(const bn_rt_asset *a, int material, int fresnel_mode, GLuint *tex, bn_error *err);
+
+/* ---- probe textures (rt_asset_probe.c) ---- */
+
+/* An immutable cube texture of the chain's first `levels` levels: face f of
+ * each level as-is to GL_TEXTURE_CUBE_MAP_POSITIVE_X + f (bn_exr.h), the
+ * rgb channels in format fmt, or (distance) the distance channel as GL_RED;
+ * clamped to the edge; radiance trilinear, distance bilinear within a level
+ * (GL_LINEAR_MIPMAP_NEAREST). Needs GL_TEXTURE_CUBE_MAP_SEAMLESS for seamless
+ * filtering (the renderer enables it). */
+GLuint rt_probe_upload_cube(const bn_gl *gl, const bn_cube_chain *c, int levels, GLenum fmt, int distance);
+/* The cube seen as a 2D array of its six faces (a texture view, layer f =
+ * face f, every level, nearest): what the clusters read with texelFetch. */
+GLuint rt_probe_array_view(const bn_gl *gl, GLuint cube, GLenum fmt, int levels);
 
 #ifdef __cplusplus
 }

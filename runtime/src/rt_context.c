@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bn/bn_rt_image.h"
 #include "rt_gl.h"
 #include "rt_internal.h"
 

@@ -5,7 +5,8 @@
 #ifndef RT_INTERNAL_H
 #define RT_INTERNAL_H
 
-#include "bn/bn_runtime.h"
+#include "bn/bn_rt_context.h"
+#include "bn/bn_rt_input.h"
 
 /* A generic function pointer (the same type as rt_gl_proc in rt_gl.h). */
 typedef void (*rt_proc)(void);

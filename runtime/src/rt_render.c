@@ -1,22 +1,10 @@
 /* rt_render.c: frames of an asset: the HDR pass (the static scene with core
  * glTF PBR and the VPL term, the dynamic metals with the fitted Fresnel and
- * the probe term of their glossy path, in the permutation each draw needs),
- * the present pass (exposure, sRGB), debug views, per-draw statistics, and
- * on-screen text.
- *
- * Permutations: a program is the vertex shader surface.vert with
- * surface_static.frag or surface_metal.frag and the defines of its draw
- * (material features, Fresnel model, reflection method, glossy path, VPL
- * mode and lobes, debug view), built on first use and kept for the
- * renderer's life. A draw's plan (its glossy path by the spec's rule or the
- * frame's choice, its cluster level, its VPL mode) is made when the frame's
- * settings change (prepare). Counts and thresholds are uniforms (frame desc,
- * probe data); constants that the C twins define are injected as defines
- * with the C values (BN_RATIONAL_DIP_EXP, BN_REFLECT_*, BN_GLOSSY_*,
- * BN_VPL_*). docs/runtime.md lists the defines and uniforms.
+ * the probe term of their glossy path, in the permutation each draw needs:
+ * rt_render_program.c), the present pass (exposure, sRGB), debug views and
+ * per-draw statistics. On-screen text: rt_text.c.
  */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,68 +17,7 @@
 #include "bn/bn_vpl.h"
 #include "bn/bn_timer.h"
 #include "rt_asset.h"
-#include "rt_font.h"
-#include "rt_shader.h"
-
-#define STR2(x) #x
-#define STR(x) STR2(x)
-
-/* Static surfaces in the debug views: this grey x n.v (dim, so that the
- * metal's quantity stands out and the room stays readable). */
-#define RT_DEBUG_STATIC_GREY 0.15f
-/* The converged search of BN_RT_METHOD_REFERENCE: linear samples per probe
- * texel of level 0 and secant steps. */
-enum { RT_REFERENCE_PER_TEXEL = 4, RT_REFERENCE_SECANT = 8, RT_TEXT_MAX = 256 };
-
-enum {
-    U_MODEL, U_NORMAL_MATRIX, U_VIEW_PROJ, U_CAMERA, U_BASE_COLOR, U_METALLIC, U_ROUGHNESS, U_EMISSIVE,
-    U_NORMAL_SCALE, U_OCCLUSION_STRENGTH, U_ALPHA_CUTOFF, U_UV_BASE, U_UV_MR, U_UV_NORMAL, U_UV_OCCLUSION,
-    U_UV_EMISSIVE, U_LIGHT_COUNT, U_DEBUG_GREY, U_F0, U_FA, U_FALPHA, U_FTINT, U_FT, U_IOR, U_EXTINCTION,
-    U_LUT_SIZE, U_PROBE_POSITION, U_PROBE_FAR, U_PROBE_SIZE, U_PROBE_LEVELS, U_BOX_MIN, U_BOX_MAX, U_LINEAR_MIN,
-    U_LINEAR_MAX, U_SECANT_STEPS, U_SEARCH_OPTIONS, U_SPECULAR_LEVELS, U_DEBUG_MAX_READS, U_EXPOSURE, U_ORIGIN,
-    U_SCALE, U_LENGTH, U_CLUSTER_LOD, U_CLUSTER_MODE, U_DFG_SIZE, U_VPL_COUNT, U_VPL_CLAMP, U_VPL_TAU,
-    U_VPL_FRESNEL, U_VPL_F0, U_VPL_FA, U_VPL_FB, U_DRAW_INDEX, U_COUNT
-};
-static const char *const u_names[U_COUNT] = {
-    "u_model", "u_normal_matrix", "u_view_proj", "u_camera", "u_base_color", "u_metallic", "u_roughness",
-    "u_emissive", "u_normal_scale", "u_occlusion_strength", "u_alpha_cutoff", "u_uv_base", "u_uv_mr",
-    "u_uv_normal", "u_uv_occlusion", "u_uv_emissive", "u_light_count", "u_debug_grey", "u_f0", "u_fa",
-    "u_falpha", "u_ftint", "u_ft", "u_ior", "u_extinction", "u_lut_size", "u_probe_position", "u_probe_far",
-    "u_probe_size", "u_probe_levels", "u_box_min", "u_box_max", "u_linear_min", "u_linear_max",
-    "u_secant_steps", "u_search_options", "u_specular_levels", "u_debug_max_reads", "u_exposure", "u_origin",
-    "u_scale", "u_length", "u_cluster_lod", "u_cluster_mode", "u_dfg_size", "u_vpl_count", "u_vpl_clamp",
-    "u_vpl_tau", "u_vpl_fresnel", "u_vpl_f0", "u_vpl_fa", "u_vpl_fb", "u_draw_index",
-};
-
-/* Texture units (the shaders' layout(binding = N)). */
-enum {
-    T_BASE = 0, T_MR = 1, T_NORMAL = 2, T_OCCLUSION = 3, T_EMISSIVE = 4, T_LUT = 5, T_RADIANCE = 6,
-    T_DISTANCE = 7, T_SPECULAR = 8, T_SPECULAR_ROUGHNESS = 9, T_RADIANCE_LAYERS = 10, T_DISTANCE_LAYERS = 11,
-    T_DFG = 12, T_KARIS = 13
-};
-/* Storage buffer bindings: 0 the lights (surface_lights.glsl), the VPL set
- * at common_vpl.glsl's defaults, the VPL counters (surface_vpl.glsl). */
-enum { B_LIGHTS = 0, B_VPL_POSITION = 8, B_VPL_NORMAL = 9, B_VPL_FLUX = 10, B_VPL_STATS = 11 };
-/* words per draw in the VPL stats buffer (injected: BN_VPL_STAT_WORDS) */
-enum { RT_VPL_STAT_WORDS = 6 };
-
-/* What a draw computes under the frame's settings (prepare). */
-typedef struct rt_plan {
-    bn_rt_path path;     /* METAL: the probe term */
-    int define_path;     /* the GLOSSY_PATH_* compiled (bn_rt_path; NONE compiles MIRROR) */
-    int face, lod;       /* CLUSTERS: the level's face size and index */
-    bn_rt_vpl vpl;       /* OFF or the mode run */
-    int diffuse_only;    /* the VPLs light the diffuse lobe only */
-    int dielectric;      /* METAL: metallic can be < 1 */
-    GLuint dfg;          /* PREFILTERED: the material's E_F table */
-} rt_plan;
-
-typedef struct rt_program {
-    char *key;   /* vert|frag|define|define... */
-    char *name;  /* frag without ".frag" + the permutation defines */
-    GLuint prog;
-    GLint loc[U_COUNT];
-} rt_program;
+#include "rt_render.h"
 
 /* A light as surface_lights.glsl reads it (std430: four vec4). */
 typedef struct rt_gpu_light {
@@ -99,395 +26,6 @@ typedef struct rt_gpu_light {
     float color[4];
     float cone[4];
 } rt_gpu_light;
-
-struct bn_rt_frames {
-    bn_rt_context *ctx;
-    const bn_gl *gl;
-    bn_rt_log_fn log;
-    void *log_user;
-    rt_program *progs;
-    int prog_count, prog_cap;
-    int built;
-    GLuint fbo, color, depth;
-    int w, h;
-    GLuint vao_empty;
-    GLuint lights_buf;
-    size_t lights_cap;
-    GLuint font_tex, text_tex;
-    bn_rt_draw_stats *stats;
-    GLuint *queries;
-    int stats_cap;
-    double *world;
-    int world_cap;
-    int *blend;
-    int blend_cap;
-    /* the programs and plans of the last frame's draws, valid while the
-     * asset and the permutation settings stay the same */
-    int *draw_prog;
-    rt_plan *plan;
-    unsigned long cache_asset; /* its serial */
-    int cache_key[8], cache_valid;
-    GLuint karis_tex;          /* Karis' scale / bias table (RG32F), for dielectric lobes */
-    GLuint vpl_stats_buf;      /* RT_VPL_STAT_WORDS uints per draw (count_vpl) */
-    int vpl_stats_cap;
-};
-
-/* The frame desc with its defaults applied. */
-typedef struct frame {
-    const bn_rt_frame_desc *d;
-    int w, h;
-    bn_rt_method method;
-    bn_rt_fresnel fresnel;
-    bn_rt_debug debug;
-    int linear, linear_min, secant, options;
-    bn_rt_glossy glossy;
-    int cluster_face, cluster_mode;
-    bn_rt_vpl vpl, vpl_static;
-    float vpl_tau;
-    int vpl_count, count_vpl;
-    double exposure;
-    float view_proj[16];
-    float camera[3];
-    double view[16];
-} frame;
-
-/* ---- names ---- */
-
-static const char *const method_names[BN_RT_METHOD_COUNT] = {"localized", "none", "classical", "box", "localized",
-                                                             "reference"};
-static const char *const fresnel_names[BN_RT_FRESNEL_COUNT] = {"fitted", "fitted", "exact", "schlick"};
-static const char *const debug_names[BN_RT_DEBUG_COUNT] = {"none",       "fresnel",  "reflection", "iterations",
-                                                            "distance",   "path",     "vpl"};
-static const char *const glossy_names[BN_RT_GLOSSY_COUNT] = {"auto", "auto", "mirror", "prefiltered", "clusters",
-                                                             "vpl"};
-static const char *const vpl_names[BN_RT_VPL_COUNT] = {"ward", "off", "unshadowed", "full", "ward", "roulette"};
-static const char *const path_names[BN_RT_PATH_COUNT] = {"none", "mirror", "prefiltered", "clusters", "vpl"};
-
-const char *bn_rt_method_name(bn_rt_method m) { return (int)m >= 0 && m < BN_RT_METHOD_COUNT ? method_names[m] : "?"; }
-const char *bn_rt_fresnel_name(bn_rt_fresnel f) { return (int)f >= 0 && f < BN_RT_FRESNEL_COUNT ? fresnel_names[f] : "?"; }
-const char *bn_rt_debug_name(bn_rt_debug d) { return (int)d >= 0 && d < BN_RT_DEBUG_COUNT ? debug_names[d] : "?"; }
-const char *bn_rt_glossy_name(bn_rt_glossy g) { return (int)g >= 0 && g < BN_RT_GLOSSY_COUNT ? glossy_names[g] : "?"; }
-const char *bn_rt_vpl_name(bn_rt_vpl v) { return (int)v >= 0 && v < BN_RT_VPL_COUNT ? vpl_names[v] : "?"; }
-const char *bn_rt_path_name(bn_rt_path p) { return (int)p >= 0 && p < BN_RT_PATH_COUNT ? path_names[p] : "?"; }
-
-static int from_name(const char *const *names, int count, const char *s)
-{
-    for (int i = 1; s && i < count; i++)
-        if (strcmp(names[i], s) == 0)
-            return i;
-    return -1;
-}
-int bn_rt_method_from_name(const char *s) { return from_name(method_names, BN_RT_METHOD_COUNT, s); }
-int bn_rt_fresnel_from_name(const char *s) { return from_name(fresnel_names, BN_RT_FRESNEL_COUNT, s); }
-int bn_rt_debug_from_name(const char *s)
-{
-    if (s && strcmp(s, "none") == 0)
-        return BN_RT_DEBUG_NONE;
-    return from_name(debug_names, BN_RT_DEBUG_COUNT, s);
-}
-int bn_rt_glossy_from_name(const char *s) { return from_name(glossy_names, BN_RT_GLOSSY_COUNT, s); }
-int bn_rt_vpl_from_name(const char *s) { return from_name(vpl_names, BN_RT_VPL_COUNT, s); }
-
-/* ---- >>programs ---- */
-
-enum { RT_MAX_DEFINES = 48 };
-typedef struct defines {
-    char buf[RT_MAX_DEFINES][72];
-    const char *ptr[RT_MAX_DEFINES];
-    int n;
-    int nconst; /* the first nconst are the C twins' constants (left out of program labels) */
-} defines;
-
-static void def_addv(defines *d, const char *fmt, va_list ap)
-{
-    if (d->n < RT_MAX_DEFINES) {
-        vsnprintf(d->buf[d->n], sizeof d->buf[d->n], fmt, ap);
-        d->ptr[d->n] = d->buf[d->n];
-        d->n++;
-    }
-}
-
-static void def_addf(defines *d, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void def_addf(defines *d, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    def_addv(d, fmt, ap);
-    va_end(ap);
-}
-
-static void def_add(defines *d, const char *s) { def_addf(d, "%s", s); }
-
-/* The constants of the C twins, with their C values. */
-static void def_constants(defines *d)
-{
-    def_addf(d, "BN_RATIONAL_DIP_EXP=%d", BN_RATIONAL_DIP_EXP);
-    def_addf(d, "BN_REFLECT_T0=%.9g", (double)BN_REFLECT_T0);
-    def_addf(d, "BN_REFLECT_MAX_LIN=%d", BN_REFLECT_MAX_LIN);
-    def_addf(d, "BN_REFLECT_MAX_SECANT=%d", BN_REFLECT_MAX_SECANT);
-    def_addf(d, "BN_REFLECT_ORIGIN_EPS=%.9g", (double)BN_REFLECT_ORIGIN_EPS);
-    def_addf(d, "BN_REFLECT_SECANT_EPS=%.9g", (double)BN_REFLECT_SECANT_EPS);
-    def_addf(d, "BN_GLOSSY_DISC_K=%.9g", (double)BN_GLOSSY_DISC_K);
-    def_addf(d, "BN_GLOSSY_MIN_NOV=%.9g", (double)BN_GLOSSY_MIN_NOV);
-    def_addf(d, "BN_GLOSSY_SURFACE_EPS=%.9g", (double)BN_GLOSSY_SURFACE_EPS);
-    def_addf(d, "BN_GLOSSY_LEVEL_C=%.9g", (double)BN_GLOSSY_LEVEL_C);
-    def_addf(d, "BN_VPL_WARD_BINS=%d", BN_VPL_WARD_BINS);
-    def_addf(d, "BN_VPL_WARD_SHIFT=%d", BN_VPL_WARD_SHIFT);
-    def_addf(d, "BN_VPL_VIS_EPS=%.9g", (double)BN_VPL_VIS_EPS);
-    def_addf(d, "BN_VPL_MIN_CLAMP=%.9g", (double)BN_VPL_MIN_CLAMP);
-    d->nconst = d->n;
-}
-
-static bn_result get_program(bn_rt_frames *r, const char *vert, const char *frag, const defines *d, int *out,
-                             bn_error *err)
-{
-    char key[2048];
-    size_t n = (size_t)snprintf(key, sizeof key, "%s|%s", vert, frag);
-    for (int i = 0; i < d->n && n < sizeof key; i++)
-        n += (size_t)snprintf(key + n, sizeof key - n, "|%s", d->ptr[i]);
-    for (int i = 0; i < r->prog_count; i++)
-        if (strcmp(r->progs[i].key, key) == 0) {
-            *out = i;
-            return BN_OK;
-        }
-    if (r->prog_count == r->prog_cap) {
-        int cap = r->prog_cap ? 2 * r->prog_cap : 16;
-        rt_program *p = realloc(r->progs, (size_t)cap * sizeof *p);
-        if (!p)
-            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
-        r->progs = p;
-        r->prog_cap = cap;
-    }
-    char log[8192] = "";
-    rt_program_desc pd;
-    memset(&pd, 0, sizeof pd);
-    pd.vert = vert;
-    pd.frag = frag;
-    pd.defines = d->ptr;
-    pd.define_count = d->n;
-    pd.log = log;
-    pd.log_cap = sizeof log;
-    /* the name: the fragment shader and the permutation's own defines */
-    char name[1024];
-    size_t m = (size_t)snprintf(name, sizeof name, "%.*s", (int)strcspn(frag, "."), frag);
-    for (int i = d->nconst; i < d->n && m < sizeof name; i++)
-        m += (size_t)snprintf(name + m, sizeof name - m, " %s", d->ptr[i]);
-    pd.label = name;
-    GLuint prog = 0;
-    bn_result res = rt_program_create(r->ctx, &pd, &prog, err);
-    if (res != BN_OK)
-        return res;
-    if (log[0] && r->log) {
-        char line[BN_ERROR_MSG_MAX + 64];
-        snprintf(line, sizeof line, "%s: %.*s", name, (int)(sizeof line / 2), log);
-        r->log(r->log_user, 1, line);
-    }
-    rt_program *p = &r->progs[r->prog_count];
-    memset(p, 0, sizeof *p);
-    p->prog = prog;
-    p->key = malloc(strlen(key) + 1);
-    p->name = malloc(strlen(name) + 1);
-    if (!p->key || !p->name) {
-        free(p->key);
-        free(p->name);
-        r->gl->DeleteProgram(prog);
-        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
-    }
-    memcpy(p->key, key, strlen(key) + 1);
-    memcpy(p->name, name, strlen(name) + 1);
-    for (int u = 0; u < U_COUNT; u++)
-        p->loc[u] = r->gl->GetUniformLocation(prog, u_names[u]);
-    *out = r->prog_count++;
-    r->built++;
-    return BN_OK;
-}
-
-const char *bn_rt_frames_program_name(const bn_rt_frames *r, int program)
-{
-    return r && program >= 0 && program < r->prog_count ? r->progs[program].name : "?";
-}
-
-static const char *fresnel_define(bn_fresnel_kind k)
-{
-    switch (k) {
-    case BN_FRESNEL_SCHLICK: return "FRESNEL_MODEL_SCHLICK";
-    case BN_FRESNEL_F82_TINT: return "FRESNEL_MODEL_F82TINT";
-    case BN_FRESNEL_LAZANYI: return "FRESNEL_MODEL_LAZANYI";
-    case BN_FRESNEL_RATIONAL: return "FRESNEL_MODEL_RATIONAL";
-    case BN_FRESNEL_LUT: return "FRESNEL_MODEL_LUT";
-    default: return "FRESNEL_MODEL_CONDUCTOR";
-    }
-}
-
-static const char *debug_define(bn_rt_debug d)
-{
-    switch (d) {
-    case BN_RT_DEBUG_FRESNEL: return "DEBUG_VIEW_FRESNEL";
-    case BN_RT_DEBUG_REFLECTION: return "DEBUG_VIEW_REFLECTION";
-    case BN_RT_DEBUG_ITERATIONS: return "DEBUG_VIEW_ITERATIONS";
-    case BN_RT_DEBUG_HIT_DISTANCE: return "DEBUG_VIEW_HIT_DISTANCE";
-    case BN_RT_DEBUG_PATH: return "DEBUG_VIEW_PATH";
-    case BN_RT_DEBUG_VPL: return "DEBUG_VIEW_VPL";
-    default: return "DEBUG_VIEW_NONE";
-    }
-}
-
-/* The Fresnel model a metal draw evaluates under the frame's mode: the
- * material's (fitted), the exact conductor of its n, k (when it has valid
- * ones; else the fitted model), or Schlick from the model's F0. */
-static bn_fresnel_kind draw_fresnel(const rt_material *m, bn_rt_fresnel mode)
-{
-    if (mode == BN_RT_FRESNEL_SCHLICK)
-        return BN_FRESNEL_SCHLICK;
-    if (mode == BN_RT_FRESNEL_EXACT && m->nk_valid)
-        return BN_FRESNEL_CONDUCTOR;
-    return m->kind;
-}
-
-/* The probe method a metal draw uses: box projection needs the probe's
- * influence box (classical without one); the reference is the localized
- * search with other counts. */
-static bn_rt_method draw_method(const rt_probe *p, bn_rt_method m)
-{
-    if (m == BN_RT_METHOD_BOX && !p->has_box)
-        return BN_RT_METHOD_CLASSICAL;
-    if (m == BN_RT_METHOD_REFERENCE)
-        return BN_RT_METHOD_LOCALIZED;
-    return m;
-}
-
-/* The VPL modes that trace shadow rays need a probe's distance impostor. */
-static int vpl_tests(bn_rt_vpl v) { return v == BN_RT_VPL_FULL || v == BN_RT_VPL_WARD || v == BN_RT_VPL_ROULETTE; }
-
-static int any_probe(const bn_rt_asset *a)
-{
-    for (int i = 0; i < a->probe_count; i++)
-        if (a->probes[i].loaded)
-            return 1;
-    return 0;
-}
-
-/* The draw's plan under the frame's settings (spec #glossy-reflections):
- *   - a metal's path: the frame's glossy choice, or by the rule from the
- *     material's roughness factor (bn_glossy_choose_path; the prefiltered
- *     path needs the probe's GGX chain); method none: no probe term;
- *   - the clusters' level: the rule's face (or the frame's), the chain's
- *     level of that face (a probe smaller than it: its level 0);
- *   - the VPL term: every lobe for the static scene and for fallbacks, the
- *     diffuse lobe of a metal that can be dielectric somewhere (none for one
- *     that is metallic everywhere), every lobe on the VPL path; a mode that
- *     tests visibility runs unshadowed where the asset has no probe. */
-static void draw_plan(const bn_rt_asset *a, const rt_draw *dr, const frame *f, rt_plan *pl)
-{
-    memset(pl, 0, sizeof *pl);
-    pl->vpl = BN_RT_VPL_OFF;
-    const rt_material *m = rt_asset_material(a, dr->material);
-    /* dynamic objects (a probe may serve them) take the frame's vpl, the
-     * static scene vpl_static */
-    bn_rt_vpl mode = dr->kind == BN_RT_DRAW_METAL || a->nodes[dr->node].dynamic ? f->vpl : f->vpl_static;
-    int has_vpl = a->vpls.count > 0 && mode != BN_RT_VPL_OFF;
-    int may_dielectric = m->metallic < 1.0f || m->mr_tex.tex != 0;
-    int vpl_lobes_all = 1;
-    if (dr->kind == BN_RT_DRAW_METAL) {
-        const rt_probe *p = &a->probes[dr->probe];
-        bn_rt_glossy g = f->glossy;
-        if (g == BN_RT_GLOSSY_AUTO) {
-            bn_glossy_path gp = bn_glossy_choose_path(m->roughness, p->specular != 0);
-            g = gp == BN_GLOSSY_PATH_CLUSTERS      ? BN_RT_GLOSSY_CLUSTERS
-                : gp == BN_GLOSSY_PATH_PREFILTERED ? BN_RT_GLOSSY_PREFILTERED
-                                                   : BN_RT_GLOSSY_MIRROR;
-        }
-        if (g == BN_RT_GLOSSY_PREFILTERED && !p->specular)
-            g = BN_RT_GLOSSY_MIRROR;
-        pl->define_path = g == BN_RT_GLOSSY_VPL           ? BN_RT_PATH_VPL
-                          : g == BN_RT_GLOSSY_CLUSTERS    ? BN_RT_PATH_CLUSTERS
-                          : g == BN_RT_GLOSSY_PREFILTERED ? BN_RT_PATH_PREFILTERED
-                                                          : BN_RT_PATH_MIRROR;
-        pl->path = (bn_rt_path)pl->define_path;
-        if (pl->path != BN_RT_PATH_VPL && draw_method(p, f->method) == BN_RT_METHOD_NONE)
-            pl->path = BN_RT_PATH_NONE;
-        if (pl->path == BN_RT_PATH_VPL && !has_vpl)
-            pl->path = BN_RT_PATH_NONE;
-        if (pl->define_path == BN_RT_PATH_CLUSTERS) {
-            int face = f->cluster_face > 0 ? f->cluster_face : bn_glossy_cluster_facef(m->roughness);
-            pl->lod = bn_glossy_cluster_lod(p->size, p->levels, face);
-            pl->face = (p->size >> pl->lod) > 0 ? (p->size >> pl->lod) : 1;
-        }
-        pl->dielectric = may_dielectric;
-        vpl_lobes_all = pl->define_path == BN_RT_PATH_VPL;
-        if (has_vpl && (vpl_lobes_all || may_dielectric)) {
-            pl->vpl = mode;
-            pl->diffuse_only = !vpl_lobes_all;
-        }
-    } else if (has_vpl) {
-        pl->vpl = mode;
-    }
-    if (vpl_tests(pl->vpl) && dr->kind != BN_RT_DRAW_METAL && !any_probe(a))
-        pl->vpl = BN_RT_VPL_UNSHADOWED;
-}
-
-static bn_result draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_draw *dr, const rt_plan *pl,
-                              const frame *f, int *out, bn_error *err)
-{
-    const rt_prim *P = &a->prims[dr->prim];
-    const rt_material *m = rt_asset_material(a, dr->material);
-    int metal = dr->kind == BN_RT_DRAW_METAL;
-    defines d;
-    d.n = d.nconst = 0;
-    def_constants(&d);
-    if (metal) {
-        const rt_probe *p = &a->probes[dr->probe];
-        bn_rt_method meth = draw_method(p, f->method);
-        def_add(&d, fresnel_define(draw_fresnel(m, f->fresnel)));
-        def_add(&d, meth == BN_RT_METHOD_NONE        ? "REFLECT_METHOD_NONE"
-                    : meth == BN_RT_METHOD_CLASSICAL ? "REFLECT_METHOD_CLASSICAL"
-                    : meth == BN_RT_METHOD_BOX       ? "REFLECT_METHOD_BOX"
-                                                     : "REFLECT_METHOD_LOCALIZED");
-        def_add(&d, pl->define_path == BN_RT_PATH_VPL           ? "GLOSSY_PATH_VPL"
-                    : pl->define_path == BN_RT_PATH_CLUSTERS    ? "GLOSSY_PATH_CLUSTERS"
-                    : pl->define_path == BN_RT_PATH_PREFILTERED ? "GLOSSY_PATH_PREFILTERED"
-                                                                : "GLOSSY_PATH_MIRROR");
-        if (pl->define_path == BN_RT_PATH_MIRROR && p->specular &&
-            (meth == BN_RT_METHOD_CLASSICAL || meth == BN_RT_METHOD_BOX))
-            def_add(&d, "BN_HAS_SPECULAR_CHAIN");
-        if (pl->dielectric && (pl->define_path == BN_RT_PATH_PREFILTERED || pl->define_path == BN_RT_PATH_CLUSTERS))
-            def_add(&d, "BN_METAL_DIELECTRIC");
-    }
-    if (pl->vpl != BN_RT_VPL_OFF) {
-        def_add(&d, "BN_HAS_VPL");
-        int mode = pl->vpl == BN_RT_VPL_FULL ? BN_VPL_FULL
-                   : pl->vpl == BN_RT_VPL_WARD ? BN_VPL_WARD
-                   : pl->vpl == BN_RT_VPL_ROULETTE ? BN_VPL_ROULETTE
-                                                   : BN_VPL_UNSHADOWED;
-        def_addf(&d, "BN_VPL_MODE=%d", mode);
-        def_addf(&d, "BN_VPL_LOBES=%d", pl->diffuse_only ? BN_VPL_LOBES_DIFFUSE : BN_VPL_LOBES_ALL);
-        if (f->count_vpl) {
-            def_add(&d, "BN_VPL_STATS");
-            def_addf(&d, "BN_VPL_STAT_WORDS=%d", RT_VPL_STAT_WORDS);
-        }
-    }
-    def_add(&d, debug_define(f->debug));
-    if (m->base_tex.tex)
-        def_add(&d, "BN_HAS_BASE_COLOR_TEXTURE");
-    if (m->mr_tex.tex)
-        def_add(&d, "BN_HAS_METALLIC_ROUGHNESS_TEXTURE");
-    if (m->normal_tex.tex) {
-        def_add(&d, "BN_HAS_NORMAL_TEXTURE");
-        if (P->has_tangents)
-            def_add(&d, "BN_HAS_TANGENTS");
-    }
-    /* glTF applies occlusion to indirect light only: the probe term of a
-     * metal, the VPL term */
-    if ((metal || pl->vpl != BN_RT_VPL_OFF) && m->occlusion_tex.tex)
-        def_add(&d, "BN_HAS_OCCLUSION_TEXTURE");
-    if (m->emissive_tex.tex)
-        def_add(&d, "BN_HAS_EMISSIVE_TEXTURE");
-    if (P->has_color)
-        def_add(&d, "BN_HAS_VERTEX_COLOR");
-    if (m->alpha_mode == BN_ALPHA_MASK)
-        def_add(&d, "BN_ALPHA_MASK");
-    return get_program(r, "surface.vert", metal ? "surface_metal.frag" : "surface_static.frag", &d, out, err);
-}
 
 /* ---- >>renderer ---- */
 
@@ -616,12 +154,13 @@ static bn_result resolve_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_r
         !(d->cluster_face == 0 || d->cluster_face == 2 || d->cluster_face == 4 || d->cluster_face == 8 ||
           d->cluster_face == 16) ||
         d->cluster_mode < 0 || d->cluster_mode > BN_GLOSSY_UNLOCALIZED || d->vpl_count < 0 ||
+        (int)d->search < 0 || d->search >= BN_RT_SEARCH_COUNT || (int)d->output < 0 || d->output >= BN_RT_OUTPUT_COUNT ||
         !(d->vpl_threshold >= 0.0 && d->vpl_threshold <= 1e30))
         return bn_error_set(err, BN_ERR_INVALID_ARG,
                             "render: glossy %d, cluster face %d (0, 2, 4, 8, 16), cluster mode %d, vpl %d, "
-                            "vpl threshold %g, vpl count %d",
+                            "vpl threshold %g, vpl count %d, search %d, output %d",
                             (int)d->glossy, d->cluster_face, d->cluster_mode, (int)d->vpl, d->vpl_threshold,
-                            d->vpl_count);
+                            d->vpl_count, (int)d->search, (int)d->output);
     if (d->linear_steps < 0 || d->linear_steps > BN_REFLECT_MAX_LIN || d->linear_min < 0 ||
         d->linear_min > BN_REFLECT_MAX_LIN || d->secant_steps < BN_RT_SECANT_NONE ||
         d->secant_steps > BN_REFLECT_MAX_SECANT)
@@ -633,7 +172,7 @@ static bn_result resolve_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_r
     f->linear = d->linear_steps > 0 ? d->linear_steps : BN_RT_DEFAULT_LINEAR;
     f->linear_min = d->linear_min > 0 ? (d->linear_min < f->linear ? d->linear_min : f->linear) : f->linear;
     f->secant = d->secant_steps == 0 ? BN_RT_DEFAULT_SECANT : (d->secant_steps < 0 ? 0 : d->secant_steps);
-    f->options = (d->search_flags & BN_RT_SEARCH_NO_END_BRACKET) ? BN_REFLECT_OPT_2007 : 0;
+    f->options = d->search == BN_RT_SEARCH_2007 ? BN_REFLECT_OPT_2007 : 0;
     f->exposure = d->exposure > 0.0 ? d->exposure : 1.0;
     f->glossy = d->glossy == BN_RT_GLOSSY_DEFAULT ? BN_RT_GLOSSY_AUTO : d->glossy;
     f->cluster_face = d->cluster_face;
@@ -719,22 +258,6 @@ static bn_result upload_lights(bn_rt_frames *r, const bn_rt_asset *a, const fram
     return BN_OK;
 }
 
-static void set3(const bn_gl *gl, GLint loc, const float *v)
-{
-    if (loc >= 0)
-        gl->Uniform3f(loc, v[0], v[1], v[2]);
-}
-static void set1f(const bn_gl *gl, GLint loc, float v)
-{
-    if (loc >= 0)
-        gl->Uniform1f(loc, v);
-}
-static void set1i(const bn_gl *gl, GLint loc, int v)
-{
-    if (loc >= 0)
-        gl->Uniform1i(loc, v);
-}
-
 static void bind_tex(const bn_gl *gl, GLuint unit, const rt_texref *t)
 {
     if (!t->tex)
@@ -810,7 +333,7 @@ static void set_metal(const bn_gl *gl, const rt_program *p, const rt_material *m
      * classical distance, the radiance, the roughness re-read (the
      * prefiltered path: two chain levels instead of the re-read); the
      * clusters: radiance and distance of every texel of the level */
-    bn_rt_method meth = draw_method(pr, f->method);
+    bn_rt_method meth = rt_draw_method(pr, f->method);
     float reads = meth == BN_RT_METHOD_LOCALIZED ? (float)(lin + sec + 3) : 2.0f;
     if (pl->define_path == BN_RT_PATH_PREFILTERED)
         reads += 1.0f;
@@ -853,7 +376,7 @@ static void set_vpl(const bn_gl *gl, const rt_program *p, const bn_rt_asset *a, 
     float zero[3] = {0, 0, 0};
     const float *f0 = zero, *fa = zero, *fb = zero;
     if (dr->kind == BN_RT_DRAW_METAL && !pl->diffuse_only) {
-        bn_fresnel_kind k = draw_fresnel(m, f->fresnel);
+        bn_fresnel_kind k = rt_draw_fresnel(m, f->fresnel);
         if (k == BN_FRESNEL_LUT)
             k = m->nk_valid ? BN_FRESNEL_CONDUCTOR : BN_FRESNEL_SCHLICK;
         f0 = m->f0;
@@ -948,7 +471,7 @@ static bn_result ensure_arrays(bn_rt_frames *r, const bn_rt_asset *a, bn_error *
         free(r->queries);
         r->queries = q;
         r->gl->GenQueries(cap, r->queries);
-        int *b = realloc(r->blend, (size_t)cap * sizeof *b);
+        rt_blend_key *b = realloc(r->blend, (size_t)cap * sizeof *b);
         if (!b)
             return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
         r->blend = b;
@@ -957,25 +480,29 @@ static bn_result ensure_arrays(bn_rt_frames *r, const bn_rt_asset *a, bn_error *
     return BN_OK;
 }
 
-/* Blended draws far to near (their bounds' centres in view space). */
-static const double *g_sort_view;
-static const bn_rt_asset *g_sort_asset;
-static const double *g_sort_world;
-static double view_depth(int di)
+/* Blended draws far to near: the view z of their bounds' centres (negative
+ * in front), computed once per frame into the keys; equal depths keep the
+ * draw order (the index breaks ties), so the order does not depend on the
+ * C library's sort. */
+static double view_depth(const bn_rt_asset *a, const double *world, const double *v, int di)
 {
-    const rt_draw *d = &g_sort_asset->draws[di];
-    const rt_prim *P = &g_sort_asset->prims[d->prim];
-    const double *w = g_sort_world + (size_t)d->node * 16, *v = g_sort_view;
+    const rt_draw *d = &a->draws[di];
+    const rt_prim *P = &a->prims[d->prim];
+    const double *w = world + (size_t)d->node * 16;
     double c[3] = {0.5 * (P->bmin[0] + P->bmax[0]), 0.5 * (P->bmin[1] + P->bmax[1]), 0.5 * (P->bmin[2] + P->bmax[2])};
     double p[3];
     for (int k = 0; k < 3; k++)
         p[k] = w[k] * c[0] + w[4 + k] * c[1] + w[8 + k] * c[2] + w[12 + k];
-    return v[2] * p[0] + v[6] * p[1] + v[10] * p[2] + v[14]; /* view z (negative in front) */
+    return v[2] * p[0] + v[6] * p[1] + v[10] * p[2] + v[14];
 }
 static int cmp_far_first(const void *x, const void *y)
 {
-    double a = view_depth(*(const int *)x), b = view_depth(*(const int *)y);
-    return a < b ? -1 : (a > b ? 1 : 0);
+    const rt_blend_key *a = x, *b = y;
+    if (a->depth < b->depth)
+        return -1;
+    if (a->depth > b->depth)
+        return 1;
+    return (a->draw > b->draw) - (a->draw < b->draw);
 }
 
 static void draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame *f, int *cur_prog,
@@ -1014,8 +541,8 @@ static void draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame 
         set_vpl(gl, p, a, dr, pl, f);
         set1i(gl, p->loc[U_DRAW_INDEX], (int)(st - r->stats));
         if (dr->kind == BN_RT_DRAW_METAL) {
-            vprobe = vpl_tests(pl->vpl) ? dr->probe : -1;
-        } else if (vpl_tests(pl->vpl)) {
+            vprobe = rt_vpl_tests(pl->vpl) ? dr->probe : -1;
+        } else if (rt_vpl_tests(pl->vpl)) {
             /* the probe nearest to the draw now (dynamic draws move) */
             vprobe = visibility_probe(a, dr, r->world);
             const rt_probe *vp = &a->probes[vprobe];
@@ -1068,10 +595,10 @@ static bn_result light_count_uniforms(bn_rt_frames *r, int n)
 static bn_result present(bn_rt_frames *r, const frame *f, bn_error *err)
 {
     const bn_gl *gl = r->gl;
-    defines d;
-    d.n = d.nconst = 0;
+    rt_defines d;
+    rt_defines_init(&d);
     int pi;
-    bn_result res = get_program(r, "fullscreen.vert", "present.frag", &d, &pi, err);
+    bn_result res = rt_frames_get_program(r, "fullscreen.vert", "present.frag", &d, &pi, err);
     if (res != BN_OK)
         return res;
     const rt_program *p = &r->progs[pi];
@@ -1085,8 +612,8 @@ static bn_result present(bn_rt_frames *r, const frame *f, bn_error *err)
      * radiance (the frame, the reflection view) gets the exposure */
     int radiance = f->debug == BN_RT_DEBUG_NONE || f->debug == BN_RT_DEBUG_REFLECTION;
     set1f(gl, p->loc[U_EXPOSURE], radiance ? (float)f->exposure : 1.0f);
-    gl->BindTextureUnit(0, r->color);
-    gl->BindSampler(0, 0);
+    gl->BindTextureUnit(T_HDR, r->color);
+    gl->BindSampler(T_HDR, 0);
     gl->BindVertexArray(r->vao_empty);
     gl->DrawArrays(GL_TRIANGLES, 0, 3);
     gl->BindVertexArray(0);
@@ -1134,7 +661,7 @@ static bn_result prepare(bn_rt_frames *r, const bn_rt_asset *a, const frame *f, 
     r->plan = pl;
     for (int k = 0; k < a->draw_count; k++) {
         const rt_draw *dr = &a->draws[k];
-        draw_plan(a, dr, f, &r->plan[k]);
+        rt_draw_plan(a, dr, f, &r->plan[k]);
         bn_result res = BN_OK;
         if (r->plan[k].define_path == BN_RT_PATH_PREFILTERED && dr->kind == BN_RT_DRAW_METAL) {
             res = rt_asset_material_dfg(a, dr->material, (int)f->fresnel, &r->plan[k].dfg, err);
@@ -1142,7 +669,7 @@ static bn_result prepare(bn_rt_frames *r, const bn_rt_asset *a, const frame *f, 
                 res = karis_table(r, err);
         }
         if (res == BN_OK)
-            res = draw_program(r, a, dr, &r->plan[k], f, &r->draw_prog[k], err);
+            res = rt_draw_program(r, a, dr, &r->plan[k], f, &r->draw_prog[k], err);
         if (res != BN_OK)
             return res;
     }
@@ -1227,22 +754,20 @@ bn_result bn_rt_render_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_
     int cur = -1, nblend = 0, nstat = 0;
     for (int k = 0; k < a->draw_count; k++) {
         if (a->draws[k].blend) {
-            r->blend[nblend++] = k;
+            r->blend[nblend].draw = k;
+            r->blend[nblend++].depth = view_depth(a, r->world, f.view, k);
             continue;
         }
         draw_one(r, a, k, &f, &cur, &r->stats[nstat++]);
     }
     if (nblend > 0) {
-        g_sort_view = f.view;
-        g_sort_asset = a;
-        g_sort_world = r->world;
         qsort(r->blend, (size_t)nblend, sizeof *r->blend, cmp_far_first);
         gl->Enable(GL_BLEND);
         gl->BlendEquation(GL_FUNC_ADD);
         gl->BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
         gl->DepthMask(GL_FALSE);
         for (int k = 0; k < nblend; k++)
-            draw_one(r, a, r->blend[k], &f, &cur, &r->stats[nstat++]);
+            draw_one(r, a, r->blend[k].draw, &f, &cur, &r->stats[nstat++]);
         gl->DepthMask(GL_TRUE);
         gl->Disable(GL_BLEND);
     }
@@ -1273,7 +798,7 @@ bn_result bn_rt_render_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_
         free(c);
         res = rt_gl_check(gl, "VPL counters", err);
     }
-    if (res == BN_OK && !desc->present)
+    if (res == BN_OK && desc->output != BN_RT_OUTPUT_HDR)
         res = present(r, &f, err);
     if (res != BN_OK)
         return res;
@@ -1310,96 +835,4 @@ bn_result bn_rt_frame_read_rgba32f(bn_rt_frames *r, float *out, int *w, int *h, 
     bn_result res = bn_rt_read_pixels_rgba32f(r->ctx, 0, 0, r->w, r->h, out, err);
     gl->BindFramebuffer(GL_READ_FRAMEBUFFER, (GLuint)prev);
     return res;
-}
-
-/* ---- >>text ---- */
-
-static bn_result text_textures(bn_rt_frames *r, bn_error *err)
-{
-    const bn_gl *gl = r->gl;
-    if (!r->font_tex) {
-        /* texel (row, code): width 8 (rows), height 128 (codes; < 32 blank) */
-        unsigned char data[128 * 8];
-        memset(data, 0, sizeof data);
-        for (int c = 0; c < RT_FONT_COUNT; c++)
-            memcpy(data + (size_t)(RT_FONT_FIRST + c) * 8, rt_font_glyphs[c], 8);
-        gl->CreateTextures(GL_TEXTURE_2D, 1, &r->font_tex);
-        gl->TextureStorage2D(r->font_tex, 1, GL_R8UI, 8, 128);
-        gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-        gl->TextureSubImage2D(r->font_tex, 0, 0, 0, 8, 128, GL_RED_INTEGER, GL_UNSIGNED_BYTE, data);
-        gl->TextureParameteri(r->font_tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        gl->TextureParameteri(r->font_tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        gl->CreateTextures(GL_TEXTURE_2D, 1, &r->text_tex);
-        gl->TextureStorage2D(r->text_tex, 1, GL_R8UI, RT_TEXT_MAX, 1);
-        gl->TextureParameteri(r->text_tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        gl->TextureParameteri(r->text_tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    }
-    return rt_gl_check(gl, "text textures", err);
-}
-
-bn_result bn_rt_draw_text(bn_rt_frames *r, int x, int y, int scale, const char *text, bn_error *err)
-{
-    if (!r || !text)
-        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_rt_draw_text: no renderer or text");
-    const bn_gl *gl = r->gl;
-    bn_result res = text_textures(r, err);
-    defines d;
-    d.n = d.nconst = 0;
-    int pi;
-    if (res == BN_OK)
-        res = get_program(r, "fullscreen.vert", "text.frag", &d, &pi, err);
-    if (res != BN_OK)
-        return res;
-    int W = r->w, H = r->h;
-    if (W <= 0 || H <= 0)
-        bn_rt_size(r->ctx, &W, &H);
-    scale = scale < 1 ? 1 : (scale > 16 ? 16 : scale);
-    const rt_program *p = &r->progs[pi];
-    gl->BindFramebuffer(GL_FRAMEBUFFER, 0);
-    gl->Viewport(0, 0, W, H);
-    gl->Disable(GL_DEPTH_TEST);
-    gl->Disable(GL_CULL_FACE);
-    gl->Enable(GL_BLEND);
-    gl->BlendEquation(GL_FUNC_ADD);
-    gl->BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    gl->Enable(GL_SCISSOR_TEST);
-    gl->UseProgram(p->prog);
-    gl->BindTextureUnit(0, r->font_tex);
-    gl->BindSampler(0, 0);
-    gl->BindTextureUnit(1, r->text_tex);
-    gl->BindSampler(1, 0);
-    gl->BindVertexArray(r->vao_empty);
-    gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    int line = 0, g = 8 * scale, pad = scale;
-    const char *s = text;
-    while (*s) {
-        size_t n = strcspn(s, "\n");
-        unsigned char codes[RT_TEXT_MAX];
-        int len = (int)(n < RT_TEXT_MAX ? n : RT_TEXT_MAX);
-        for (int i = 0; i < len; i++) {
-            int c = (unsigned char)s[i];
-            if (c >= 'a' && c <= 'z')
-                c -= 'a' - 'A';
-            codes[i] = (unsigned char)(c >= 32 && c < 127 ? c : '?');
-        }
-        if (len > 0) {
-            int oy = H - y - (line + 1) * (g + 2 * pad) + pad;
-            gl->TextureSubImage2D(r->text_tex, 0, 0, 0, len, 1, GL_RED_INTEGER, GL_UNSIGNED_BYTE, codes);
-            if (p->loc[U_ORIGIN] >= 0)
-                gl->Uniform2i(p->loc[U_ORIGIN], x, oy);
-            set1i(gl, p->loc[U_SCALE], scale);
-            set1i(gl, p->loc[U_LENGTH], len);
-            gl->Scissor(x - pad, oy - pad, len * g + 2 * pad, g + 2 * pad);
-            gl->DrawArrays(GL_TRIANGLES, 0, 3);
-        }
-        line++;
-        s += n;
-        if (*s == '\n')
-            s++;
-    }
-    gl->BindVertexArray(0);
-    gl->UseProgram(0);
-    gl->Disable(GL_SCISSOR_TEST);
-    gl->Disable(GL_BLEND);
-    return rt_gl_check(gl, "text", err);
 }

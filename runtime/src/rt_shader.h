@@ -33,7 +33,7 @@
 
 #include <stddef.h>
 
-#include "bn/bn_runtime.h"
+#include "bn/bn_rt_context.h"
 #include "rt_gl.h"
 
 #ifdef __cplusplus

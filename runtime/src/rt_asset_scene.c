@@ -1,0 +1,537 @@
+/* rt_asset_scene.c: the asset's scene: the animation sampler (glTF 2.0
+ * Appendix C), node transforms and world matrices, the loader's stages for
+ * nodes (hierarchy, BURNISH_metals node blocks, animations, the default
+ * scene, dynamic flags and probe assignment), lights and cameras, the draw
+ * list with each draw's shading kind, and the node queries (world matrix,
+ * subtree bounds).
+ *
+ * Normative: spec/BURNISH_metals/README.md#dynamic-nodes-and-probe-assignment,
+ * #fallback-rules; glTF 2.0 (Appendix C for the animation splines).
+ */
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bn/bn_ext.h"
+#include "bn/bn_gltf.h"
+#include "bn/bn_json.h"
+#include "bn/bn_math.h"
+#include "rt_asset.h"
+#include "rt_asset_load.h"
+
+enum { RT_MAX_NODES = 1 << 20 };
+
+/* ---- >>animation ---- */
+
+void rt_quat_slerp(const double a[4], const double b[4], double u, double out[4])
+{
+    double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+    double s = 1.0;
+    if (d < 0.0) { /* q and -q are one rotation: take the shorter arc */
+        d = -d;
+        s = -1.0;
+    }
+    double wa, wb;
+    if (d > 0.9995) { /* nearly parallel: lerp (then normalize) avoids 0/0 */
+        wa = 1.0 - u;
+        wb = u;
+    } else {
+        double th = acos(d), sn = sin(th);
+        wa = sin((1.0 - u) * th) / sn;
+        wb = sin(u * th) / sn;
+    }
+    double l = 0.0;
+    for (int i = 0; i < 4; i++) {
+        out[i] = wa * a[i] + wb * s * b[i];
+        l += out[i] * out[i];
+    }
+    l = sqrt(l);
+    for (int i = 0; i < 4; i++)
+        out[i] = l > 0.0 ? out[i] / l : (i == 3 ? 1.0 : 0.0);
+}
+
+static void normalize4(double q[4])
+{
+    double l = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (int i = 0; i < 4; i++)
+        q[i] = l > 0.0 ? q[i] / l : (i == 3 ? 1.0 : 0.0);
+}
+
+void rt_anim_sample(const rt_anim_channel *c, double t, double out[4])
+{
+    int n = c->count, m = c->comps;
+    int cubic = c->interp == RT_INTERP_CUBICSPLINE;
+    int stride = cubic ? 3 * m : m, voff = cubic ? m : 0; /* the value within a key */
+    for (int i = 0; i < 4; i++)
+        out[i] = i == 3 ? 1.0 : 0.0;
+    if (n <= 0)
+        return;
+    if (!(t > c->times[0]) || n == 1) { /* before the first key (or NaN t) */
+        for (int i = 0; i < m; i++)
+            out[i] = c->values[voff + i];
+        if (c->path == RT_PATH_ROTATION)
+            normalize4(out);
+        return;
+    }
+    if (t >= c->times[n - 1]) {
+        for (int i = 0; i < m; i++)
+            out[i] = c->values[(size_t)(n - 1) * (size_t)stride + (size_t)voff + (size_t)i];
+        if (c->path == RT_PATH_ROTATION)
+            normalize4(out);
+        return;
+    }
+    /* the last key k with times[k] <= t (binary search; times increase) */
+    int lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+        int mid = lo + (hi - lo) / 2;
+        if (c->times[mid] <= t)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    int k = lo;
+    double t0 = c->times[k], t1 = c->times[k + 1], td = t1 - t0;
+    double u = td > 0.0 ? (t - t0) / td : 0.0;
+    const float *k0 = c->values + (size_t)k * (size_t)stride, *k1 = k0 + stride;
+    if (c->interp == RT_INTERP_STEP) {
+        for (int i = 0; i < m; i++)
+            out[i] = k0[i];
+    } else if (!cubic) {
+        if (c->path == RT_PATH_ROTATION) {
+            double a[4] = {k0[0], k0[1], k0[2], k0[3]}, b[4] = {k1[0], k1[1], k1[2], k1[3]};
+            rt_quat_slerp(a, b, u, out);
+            return;
+        }
+        for (int i = 0; i < m; i++)
+            out[i] = (1.0 - u) * k0[i] + u * k1[i];
+    } else {
+        double u2 = u * u, u3 = u2 * u;
+        double h00 = 2.0 * u3 - 3.0 * u2 + 1.0, h10 = u3 - 2.0 * u2 + u;
+        double h01 = -2.0 * u3 + 3.0 * u2, h11 = u3 - u2;
+        for (int i = 0; i < m; i++) {
+            double v0 = k0[m + i], b0 = k0[2 * m + i]; /* value, out-tangent of key k */
+            double a1 = k1[i], v1 = k1[m + i];        /* in-tangent, value of key k + 1 */
+            out[i] = h00 * v0 + h10 * td * b0 + h01 * v1 + h11 * td * a1;
+        }
+    }
+    if (c->path == RT_PATH_ROTATION)
+        normalize4(out);
+}
+
+/* ---- >>scene ---- */
+
+static void mat4_from_array(const double *a, bn_mat4d *m)
+{
+    for (int c = 0; c < 4; c++)
+        for (int r = 0; r < 4; r++)
+            m->m[c][r] = a[c * 4 + r];
+}
+
+/* Local matrix of node i at time t: its TRS with the animated parts
+ * replaced (a node with a matrix is never animated: glTF 2.0 3.7.3.2). */
+static bn_mat4d node_local(const bn_rt_asset *a, int i, double t)
+{
+    const rt_node *n = &a->nodes[i];
+    bn_mat4d m;
+    if (n->has_matrix) {
+        mat4_from_array(n->matrix, &m);
+        return m;
+    }
+    double tr[3] = {n->t[0], n->t[1], n->t[2]}, r[4] = {n->r[0], n->r[1], n->r[2], n->r[3]},
+           s[3] = {n->s[0], n->s[1], n->s[2]};
+    if (n->animated)
+        for (int k = 0; k < a->channel_count; k++) {
+            const rt_anim_channel *c = &a->channels[k];
+            if (c->node != i)
+                continue;
+            double v[4];
+            rt_anim_sample(c, t, v);
+            if (c->path == RT_PATH_TRANSLATION)
+                memcpy(tr, v, sizeof tr);
+            else if (c->path == RT_PATH_ROTATION)
+                memcpy(r, v, sizeof r);
+            else
+                memcpy(s, v, sizeof s);
+        }
+    normalize4(r);
+    return bn_mat4_trsd(tr, r, s);
+}
+
+void rt_asset_world(const bn_rt_asset *a, double t, double *world)
+{
+    /* order lists the scene's nodes parents first; nodes outside the scene
+     * are computed after, by walking up (rare: only for queries). */
+    char *done = calloc((size_t)a->node_count + 1, 1);
+    for (int k = 0; k < a->order_count; k++) {
+        int i = a->order[k];
+        bn_mat4d l = node_local(a, i, t), w;
+        int p = a->nodes[i].parent;
+        if (p >= 0 && done && done[p]) {
+            bn_mat4d pm;
+            mat4_from_array(world + (size_t)p * 16, &pm);
+            w = bn_mat4_muld(pm, l);
+        } else {
+            w = l;
+        }
+        for (int c = 0; c < 4; c++)
+            for (int r = 0; r < 4; r++)
+                world[(size_t)i * 16 + (size_t)(c * 4 + r)] = w.m[c][r];
+        if (done)
+            done[i] = 1;
+    }
+    for (int i = 0; i < a->node_count; i++) {
+        if (done && done[i])
+            continue;
+        /* chain up to a root (depth bounded by the node count: no cycles
+         * survive the load) */
+        bn_mat4d w = node_local(a, i, t);
+        int p = a->nodes[i].parent, guard = 0;
+        while (p >= 0 && guard++ < a->node_count) {
+            w = bn_mat4_muld(node_local(a, p, t), w);
+            p = a->nodes[p].parent;
+        }
+        for (int c = 0; c < 4; c++)
+            for (int r = 0; r < 4; r++)
+                world[(size_t)i * 16 + (size_t)(c * 4 + r)] = w.m[c][r];
+    }
+    free(done);
+}
+
+/* ---- >>nodes, animations ---- */
+
+bn_result rt_load_nodes(rt_loader *L, bn_error *err)
+{
+    bn_rt_asset *a = L->a;
+    const bn_gltf_view *v = L->v;
+    if (v->node_count > RT_MAX_NODES)
+        return bn_error_set(err, BN_ERR_INVALID, "%s: %zu nodes (at most %d)", L->file, v->node_count, RT_MAX_NODES);
+    int n = (int)v->node_count;
+    a->nodes = calloc((size_t)(n ? n : 1), sizeof *a->nodes);
+    a->order = calloc((size_t)(n ? n : 1), sizeof *a->order);
+    if (!a->nodes || !a->order)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
+    a->node_count = n;
+    for (int i = 0; i < n; i++) {
+        const bn_gltf_node *g = &v->nodes[i];
+        rt_node *d = &a->nodes[i];
+        d->name = rt_dup_str(g->name);
+        if (!d->name)
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
+        d->parent = -1;
+        d->mesh = g->mesh >= 0 && (size_t)g->mesh < v->mesh_count ? g->mesh : -1;
+        d->camera = g->camera >= 0 && (size_t)g->camera < v->camera_count ? g->camera : -1;
+        d->light = g->light >= 0 && (size_t)g->light < v->light_count ? g->light : -1;
+        d->has_matrix = g->has_matrix;
+        memcpy(d->matrix, g->matrix, sizeof d->matrix);
+        memcpy(d->t, g->translation, sizeof d->t);
+        memcpy(d->r, g->rotation, sizeof d->r);
+        memcpy(d->s, g->scale, sizeof d->s);
+        d->probe_own = -1;
+        d->probe = -1;
+        if (g->skin >= 0 && !L->unsupported_skin++)
+            rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "node %d (%s): skins are not supported: drawn unskinned", i, d->name);
+        bn_json *doc = NULL;
+        const bn_json *ext = rt_load_ext_member(g->extensions_json, "node extensions", &doc);
+        if (ext) {
+            a->info.has_extension = 1;
+            if (L->ext_ok) {
+                char prefix[64];
+                snprintf(prefix, sizeof prefix, "/nodes/%d/extensions", i);
+                bn_ext_parse_ctx pc = rt_load_parse_ctx(L, prefix);
+                bn_ext_node en;
+                if (bn_ext_parse_node(&pc, ext, L->root.probe_count, &en) > 0)
+                    rt_load_warn(L, BN_RT_WARN_EXTENSION_INVALID, "node %d (%s): BURNISH_metals: %s", i, d->name, L->diag);
+                d->dynamic = en.dynamic;
+                d->probe_own = en.probe;
+            }
+        }
+        bn_json_free(doc);
+    }
+    /* parents: the first parent wins; a second parent or a cycle is cut */
+    for (int i = 0; i < n; i++)
+        for (size_t k = 0; k < v->nodes[i].child_count; k++) {
+            int c = v->nodes[i].children[k];
+            if (c < 0 || c >= n || c == i || a->nodes[c].parent >= 0)
+                continue;
+            int p = i, guard = 0, cycle = 0;
+            while (p >= 0 && guard++ <= n) {
+                if (p == c) {
+                    cycle = 1;
+                    break;
+                }
+                p = a->nodes[p].parent;
+            }
+            if (!cycle)
+                a->nodes[c].parent = i;
+        }
+    /* animations: channels with their sampler data */
+    size_t nch = 0;
+    for (size_t k = 0; k < v->animation_count; k++)
+        nch += v->animations[k].channel_count;
+    a->channels = calloc(nch ? nch : 1, sizeof *a->channels);
+    if (!a->channels)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
+    a->animation_count = (int)v->animation_count;
+    for (size_t k = 0; k < v->animation_count; k++) {
+        const bn_gltf_animation *an = &v->animations[k];
+        for (size_t ci = 0; ci < an->channel_count; ci++) {
+            const bn_gltf_anim_channel *ch = &an->channels[ci];
+            if (ch->path == BN_ANIM_WEIGHTS) {
+                if (!L->unsupported_weights++)
+                    rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "animation %zu: morph target weights are not supported: ignored", k);
+                continue;
+            }
+            if (ch->node < 0 || ch->node >= n || ch->sampler < 0 || (size_t)ch->sampler >= an->sampler_count)
+                continue;
+            if (a->nodes[ch->node].has_matrix) {
+                rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "animation %zu targets node %d, which has a matrix: ignored", k, ch->node);
+                continue;
+            }
+            const bn_gltf_anim_sampler *sm = &an->samplers[ch->sampler];
+            rt_anim_channel *c = &a->channels[a->channel_count];
+            memset(c, 0, sizeof *c);
+            c->node = ch->node;
+            c->path = ch->path == BN_ANIM_TRANSLATION ? RT_PATH_TRANSLATION
+                      : ch->path == BN_ANIM_ROTATION  ? RT_PATH_ROTATION
+                                                      : RT_PATH_SCALE;
+            c->interp = sm->interpolation == BN_INTERP_STEP          ? RT_INTERP_STEP
+                        : sm->interpolation == BN_INTERP_CUBICSPLINE ? RT_INTERP_CUBICSPLINE
+                                                                     : RT_INTERP_LINEAR;
+            c->comps = c->path == RT_PATH_ROTATION ? 4 : 3;
+            size_t nt = 0, nv = 0;
+            bn_result r = rt_load_floats(L, sm->input, 1, &c->times, &nt, err);
+            if (r == BN_OK)
+                r = rt_load_floats(L, sm->output, c->comps, &c->values, &nv, err);
+            if (r != BN_OK) {
+                free(c->times);
+                free(c->values);
+                return r;
+            }
+            size_t want = c->interp == RT_INTERP_CUBICSPLINE ? 3 * nt : nt;
+            int sorted = 1;
+            for (size_t t = 1; t < nt; t++)
+                sorted &= c->times[t] > c->times[t - 1];
+            if (nt < 1 || nv != want || !sorted || nt > INT32_MAX) {
+                rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "animation %zu channel %zu: %zu keys, %zu values%s: ignored", k, ci, nt,
+                      nv, sorted ? "" : ", times not increasing");
+                free(c->times);
+                free(c->values);
+                continue;
+            }
+            c->count = (int)nt;
+            a->nodes[ch->node].animated = 1;
+            if (c->times[nt - 1] > a->info.duration)
+                a->info.duration = c->times[nt - 1];
+            a->channel_count++;
+        }
+    }
+    /* the default scene, parents before children (breadth first) */
+    int scene = v->default_scene >= 0 ? v->default_scene : 0;
+    int head = 0;
+    if ((size_t)scene < v->scene_count) {
+        const bn_gltf_scene *sc = &v->scenes[scene];
+        for (size_t k = 0; k < sc->node_count; k++) {
+            int r = sc->nodes[k];
+            if (r >= 0 && r < n && a->nodes[r].parent < 0 && !a->nodes[r].in_scene) {
+                a->nodes[r].in_scene = 1;
+                a->order[a->order_count++] = r;
+            }
+        }
+    } else { /* no scenes: every root */
+        for (int i = 0; i < n; i++)
+            if (a->nodes[i].parent < 0) {
+                a->nodes[i].in_scene = 1;
+                a->order[a->order_count++] = i;
+            }
+    }
+    while (head < a->order_count) {
+        int p = a->order[head++];
+        for (size_t k = 0; k < v->nodes[p].child_count; k++) {
+            int c = v->nodes[p].children[k];
+            if (c >= 0 && c < n && a->nodes[c].parent == p && !a->nodes[c].in_scene) {
+                a->nodes[c].in_scene = 1;
+                a->order[a->order_count++] = c;
+            }
+        }
+    }
+    /* dynamic (spec #dynamic-nodes-and-probe-assignment): flagged, animated,
+     * or under a dynamic node; the probe of the nearest node on the path to
+     * the root that has one. Every node, in or out of the scene. */
+    for (int i = 0; i < n; i++) {
+        int p = i, guard = 0, dyn = 0, probe = -1;
+        while (p >= 0 && guard++ <= n) {
+            dyn |= a->nodes[p].dynamic || a->nodes[p].animated;
+            if (probe < 0 && a->nodes[p].probe_own >= 0)
+                probe = a->nodes[p].probe_own;
+            p = a->nodes[p].parent;
+        }
+        a->nodes[i].dynamic = dyn;
+        a->nodes[i].probe = probe;
+    }
+    a->info.nodes = n;
+    a->info.meshes = (int)v->mesh_count;
+    a->info.animations = a->animation_count;
+    return BN_OK;
+}
+
+bn_result rt_load_lights_cameras(rt_loader *L, bn_error *err)
+{
+    bn_rt_asset *a = L->a;
+    const bn_gltf_view *v = L->v;
+    a->lights = calloc(v->light_count ? v->light_count : 1, sizeof *a->lights);
+    a->cameras = calloc(v->camera_count ? v->camera_count : 1, sizeof *a->cameras);
+    if (!a->lights || !a->cameras)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
+    a->light_count = (int)v->light_count;
+    for (int i = 0; i < a->light_count; i++) {
+        const bn_gltf_light *g = &v->lights[i];
+        rt_light *l = &a->lights[i];
+        l->type = g->type;
+        for (int k = 0; k < 3; k++)
+            l->color[k] = (float)g->color[k];
+        l->intensity = (float)g->intensity;
+        l->range = g->range > 0.0 ? (float)g->range : 0.0f;
+        l->inner = (float)g->inner_cone;
+        l->outer = (float)g->outer_cone;
+    }
+    a->camera_count = (int)v->camera_count;
+    for (int i = 0; i < a->camera_count; i++) {
+        const bn_gltf_camera *g = &v->cameras[i];
+        rt_camdef *c = &a->cameras[i];
+        c->perspective = g->perspective;
+        c->yfov = g->yfov > 0.0 && g->yfov < BN_PI ? g->yfov : BN_PI / 4.0;
+        c->aspect = g->aspect;
+        c->znear = g->znear > 0.0 ? g->znear : 0.05;
+        c->zfar = g->zfar > c->znear ? g->zfar : 0.0;
+        c->xmag = g->xmag;
+        c->ymag = g->ymag;
+    }
+    a->info.lights = a->light_count;
+    a->info.cameras = a->camera_count;
+    return BN_OK;
+}
+
+/* ---- >>draws ---- */
+
+bn_result rt_load_draws(rt_loader *L, bn_error *err)
+{
+    bn_rt_asset *a = L->a;
+    size_t total = 0;
+    for (int k = 0; k < a->order_count; k++) {
+        const rt_node *nd = &a->nodes[a->order[k]];
+        if (nd->mesh >= 0)
+            total += (size_t)a->meshes[nd->mesh].count;
+    }
+    a->draws = calloc(total ? total : 1, sizeof *a->draws);
+    if (!a->draws)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
+    /* opaque first, then the blended ones (sorted per frame by the renderer) */
+    for (int pass = 0; pass < 2; pass++)
+        for (int k = 0; k < a->order_count; k++) {
+            int ni = a->order[k];
+            rt_node *nd = &a->nodes[ni];
+            if (nd->mesh < 0)
+                continue;
+            const rt_mesh *me = &a->meshes[nd->mesh];
+            for (int pi = me->first; pi < me->first + me->count; pi++) {
+                const rt_prim *P = &a->prims[pi];
+                if (P->triangles <= 0)
+                    continue;
+                const rt_material *m = rt_asset_material(a, P->material);
+                int blend = m->alpha_mode == BN_ALPHA_BLEND;
+                if (blend != pass)
+                    continue;
+                rt_draw *d = &a->draws[a->draw_count++];
+                d->node = ni;
+                d->prim = pi;
+                d->material = P->material;
+                d->blend = blend;
+                d->probe = -1;
+                d->kind = BN_RT_DRAW_STATIC;
+                if (m->metal) {
+                    int pr = nd->probe;
+                    if (pr >= 0 && pr < a->probe_count && a->probes[pr].loaded) {
+                        d->kind = BN_RT_DRAW_METAL;
+                        d->probe = pr;
+                    } else {
+                        d->kind = BN_RT_DRAW_FALLBACK;
+                        if (pr < 0 && !nd->metal_probe_warned) {
+                            nd->metal_probe_warned = 1;
+                            rt_load_warn(L, BN_RT_WARN_NO_PROBE, "node %d (%s): material %d (%s) is a metal without a probe: core PBR",
+                                  ni, nd->name, P->material, m->name);
+                        }
+                    }
+                }
+                if (d->kind == BN_RT_DRAW_STATIC)
+                    a->info.draws_static++;
+                else if (d->kind == BN_RT_DRAW_METAL)
+                    a->info.draws_metal++;
+                else
+                    a->info.draws_fallback++;
+            }
+        }
+    return BN_OK;
+}
+
+bn_result bn_rt_asset_node_world(const bn_rt_asset *a, int node, double t, double m[16], bn_error *err)
+{
+    if (!a || !m || node < 0 || node >= a->node_count)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_rt_asset_node_world: node %d of %d", node, a ? a->node_count : 0);
+    double *w = malloc((size_t)a->node_count * 16 * sizeof *w);
+    if (!w)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    rt_asset_world(a, t, w);
+    memcpy(m, w + (size_t)node * 16, 16 * sizeof *m);
+    free(w);
+    return BN_OK;
+}
+
+static int is_ancestor(const bn_rt_asset *a, int anc, int n)
+{
+    int guard = 0;
+    while (n >= 0 && guard++ <= a->node_count) {
+        if (n == anc)
+            return 1;
+        n = a->nodes[n].parent;
+    }
+    return 0;
+}
+
+int bn_rt_asset_node_bounds(const bn_rt_asset *a, int node, double t, double mn[3], double mx[3])
+{
+    if (!a || node < 0 || node >= a->node_count)
+        return 0;
+    double *w = malloc((size_t)a->node_count * 16 * sizeof *w);
+    if (!w)
+        return 0;
+    rt_asset_world(a, t, w);
+    int any = 0;
+    for (int i = 0; i < a->node_count; i++) {
+        if (a->nodes[i].mesh < 0 || !is_ancestor(a, node, i))
+            continue;
+        const rt_mesh *me = &a->meshes[a->nodes[i].mesh];
+        bn_mat4d m;
+        mat4_from_array(w + (size_t)i * 16, &m);
+        for (int pi = me->first; pi < me->first + me->count; pi++) {
+            const rt_prim *P = &a->prims[pi];
+            if (P->vertex_count <= 0)
+                continue;
+            for (int c = 0; c < 8; c++) {
+                bn_vec3d p = bn_v3d(c & 1 ? P->bmax[0] : P->bmin[0], c & 2 ? P->bmax[1] : P->bmin[1],
+                                    c & 4 ? P->bmax[2] : P->bmin[2]);
+                p = bn_mat4_pointd(m, p);
+                double q[3] = {p.x, p.y, p.z};
+                for (int k = 0; k < 3; k++) {
+                    mn[k] = any ? fmin(mn[k], q[k]) : q[k];
+                    mx[k] = any ? fmax(mx[k], q[k]) : q[k];
+                }
+                any = 1;
+            }
+        }
+    }
+    free(w);
+    return any;
+}
