@@ -25,10 +25,11 @@
  *         (a table load after a store through a float pointer may not be
  *         reused; the RGB form shares it explicitly anyway).
  * Errors: the polynomials' minimax errors are in the generated comments;
- * tests/unit_fresnel.c measures the float functions over the domain the
- * Lazanyi form uses (every float x in [2^-24, 1]: 2.5 ulp; y64 in [-8064, 0],
- * every float with |y64| >= 2^-10 and every 256th below: 1.45e-7 relative)
- * and checks them against stated bounds (3 ulp, 2e-7).
+ * tests/unit_fresnel.c checks the float functions over the domain the
+ * Lazanyi form uses against bounds it derives from the roundings: log2 over
+ * every float x in [2^-24, 1], 3 ulp; exp2 over y64 in [-8064, 0] (every
+ * float with |y64| >= 2^-10, every 256th below), 2e-7 relative. The errors
+ * it measures: docs/BENCHMARKS.md#design-fastmath.
  *
  * Domains (the only ones the Fresnel code uses):
  *   bn__log2x64_f(x):   normal x > 0; any other input gives a finite value

@@ -5,11 +5,11 @@
  * of the metal relative to the outside medium.
  *
  * Exact (the truth):
- *   bn_fresnel_conductor_*     real-arithmetic form (METHODS.md 1.1; Lagarde's
- *                              "Memo on Fresnel equations"), with a cancellation-
- *                              free branch for k >> n
+ *   bn_fresnel_conductor_*     real-arithmetic form (docs/methods.md §1.1;
+ *                              Lagarde's "Memo on Fresnel equations"), with a
+ *                              cancellation-free branch for k >> n
  *   bn_fresnel_conductor_complex_d   complex form (pbrt-v4 FrComplex); the two
- *                              agree to 1e-12 (tests/unit_fresnel.c)
+ *                              agree within 1e-12 (tests/unit_fresnel.c checks it)
  * Approximations, each fitted from the spectral truth (bn_fresnel_fit.h):
  *   schlick   F0 + (1-F0)(1-mu)^5                               (Schlick 1994)
  *   lazanyi   F0 + (1-F0)(1-mu)^5 - a mu (1-mu)^alpha           (Lazanyi & Szirmay-Kalos 2005)
@@ -57,7 +57,8 @@ double bn_fresnel_f82tint_d(double f0, double tint, double mu);
  *   F = (A1 A2 - B^2) / ((A1 + B)(A2 + B)) - a mu (1 - mu)^BN_RATIONAL_DIP_EXP
  * F(0) = 1, F(1) = f0. The dip exponent 3 gives the smallest worst-case error
  * over the 16 measured metals (tests/bench/fresnel_dip_sweep builds every
- * choice 1..6 and prints each one's error; `make bench` runs it). */
+ * choice 1..6 and prints each one's error; `make bench` runs it). Chosen by
+ * measurement: docs/fresnel.md, the fresnel-dip block. */
 #ifndef BN_RATIONAL_DIP_EXP
 #define BN_RATIONAL_DIP_EXP 3
 #endif

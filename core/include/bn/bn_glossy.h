@@ -15,8 +15,8 @@
  *
  * Based on:
  *   Szirmay-Kalos & Lazanyi, "Indirect Diffuse and Glossy Illumination on the
- *     GPU", SCCG 2005 (the downsampled, localized environment map; shared
- *     METHODS.md section 3 for the repaired formulas);
+ *     GPU", SCCG 2005 (the downsampled, localized environment map;
+ *     docs/methods.md §3 for the repaired formulas);
  *   Karis, "Real Shading in Unreal Engine 4", SIGGRAPH 2013 course notes
  *     (split sum, F0 scale + bias);
  *   Heitz 2018, "Sampling the GGX Distribution of Visible Normals", JCGT 7(4)
@@ -33,9 +33,9 @@
  *
  *   L_r(x, v) = sum_T  L(T) F(v.h) D(n.h) V(n.v, n.w) (n.w) dw*(x, T),   h = normalize(v + w)
  *
- * over the texels with n.w > 0 (texels behind the surface are dropped, METHODS
- * 3.4), with D and V the GGX NDF and height-correlated Smith term of
- * bn_brdf.h (f_r = F D V), alpha = bn_ggx_alphaf(roughness), and F the
+ * over the texels with n.w > 0 (texels behind the surface are dropped,
+ * docs/methods.md §3.4), with D and V the GGX NDF and height-correlated
+ * Smith term of bn_brdf.h (f_r = F D V), alpha = bn_ggx_alphaf(roughness), and F the
  * material's fitted Fresnel model per channel (bn_fresnel.h float forms,
  * through bn_fresnel_model_eval_f), evaluated at v.h. n.v is clamped to
  * [BN_GLOSSY_MIN_NOV, 1] (a normal-mapped pixel seen from behind its shading
@@ -44,14 +44,14 @@
  * The localized solid angle dw* (bn_glossy_solid_anglef), with q = d / r* and
  * c = max(0, u.w), the cosine at p between the direction back to o and the
  * direction to x:
- *   - far field (the booklet's form; METHODS 3.2):  dw* = dw q^2, clamped to
- *     2 pi. It assumes the texel's surface is seen from x as from o, and it
- *     diverges as x reaches the wall (the clamp only keeps it finite).
+ *   - far field (the booklet's form; docs/methods.md §3.2): dw* = dw q^2,
+ *     clamped to 2 pi. It assumes the texel's surface is seen from x as
+ *     from o, and it diverges as x reaches the wall (the clamp only keeps it finite).
  *   - disc (area-to-point): the texel is a disc at p facing o, whose half
  *     angle phi seen from o gives exactly dw = 2 pi (1 - cos phi) (the
- *     booklet's near-field construction, METHODS 3.2): radius d tan phi, area
- *     pi d^2 tan^2 phi = dw d^2 (1 + 3 dw / (4 pi) + ...). Its solid angle
- *     from x is the on-axis disc formula with the disc's area projected
+ *     booklet's near-field construction, docs/methods.md §3.2): radius
+ *     d tan phi, area pi d^2 tan^2 phi = dw d^2 (1 + 3 dw / (4 pi) + ...).
+ *     Its solid angle from x is the on-axis disc formula with the disc's area projected
  *     toward x (times c):
  *         dw* = 2 pi (1 - 1 / sqrt(1 + y)),   y = T q^2 c,
  *         T = tan^2 phi = dw (4 pi - dw) / (2 pi - dw)^2
@@ -63,14 +63,13 @@
  *   - BN_GLOSSY_AUTO (the default): the disc where x is within
  *     BN_GLOSSY_DISC_K projected disc radii of p (y > 1 / K^2), and beyond
  *     that its far-field limit dw q^2 c (one square root and one division
- *     less per texel). See BN_GLOSSY_DISC_K for the measurement that sets K.
+ *     less per texel). See BN_GLOSSY_DISC_K for K.
  *   - BN_GLOSSY_UNLOCALIZED: dw* = dw, w = u for every texel (the classical,
  *     x = o estimate: the baseline that shows what localization buys).
- * Measured in the room of tests/unit_glossy.c (its tables): the disc facing
- * o beats the booklet's far field at every displacement, most where x is far
- * from o (the orientation c) and near the walls (the saturation); e.g. at
- * 50 % of the half size, roughness 0.7, 16^2 faces, a mean relative error of
- * 0.036 against 0.075, and 0.17 against 0.30 at 0.2 from a wall.
+ * The disc form has what the far field lacks: the texel's orientation
+ * toward o (c, which matters where x is far from o) and the saturation (near
+ * the walls). The forms compared in the room of tests/unit_glossy.c:
+ * docs/BENCHMARKS.md#design-glossy-localization.
  * Texels at infinity (the spec's "Distance": d >= far is the sky or an
  * escaping ray) are directions, not points: w = u, dw* = dw. So is a texel
  * without a usable distance (d <= 0 or NaN: not valid data per the spec, but
@@ -93,8 +92,9 @@
  *   - non-finite x, o, n, v, roughness or far, zero n or v, far <= 0, no
  *     level, no Fresnel model: flag BN_GLOSSY_BAD_INPUT, radiance 0.
  *
- * The level from the roughness (bn_glossy_cluster_facef): see its comment
- * for the rule and the measurement behind it. The level is also a plain
+ * The level from the roughness (bn_glossy_cluster_facef): the coarsest face
+ * M with M >= BN_GLOSSY_LEVEL_C / alpha (core/src/bn_glossy.c derives the
+ * rule from the width of the GGX lobe). The level is also a plain
  * parameter: pass any level of the chain (a benchmark forces 6 x 2^2 ... 6 x 16^2).
  *
  * ---- (2) Prefiltered (split sum) ------------------------------------------------
@@ -125,8 +125,8 @@
  * baseline reads a bn_ggx_dfg_table: F0 scale + bias (bn_glossy_dfg_schlickf).
  *
  * DOES NOT: diffuse (Lambert) receivers, visibility between x and a texel
- * (light leaks through occluders that o does not see, METHODS 3.4), several
- * probes, the impostor search itself (bn_reflect.h).
+ * (light leaks through occluders that o does not see, docs/methods.md
+ * §3.4), several probes, the impostor search itself (bn_reflect.h).
  */
 #ifndef BN_GLOSSY_H
 #define BN_GLOSSY_H
@@ -145,14 +145,12 @@ extern "C" {
 /* AUTO uses the disc within K projected disc radii (y > 1 / K^2) and its
  * far-field limit dw q^2 c beyond. At the switch the two differ by the factor
  * (pi T / dw)(1 - 3 y / 4 + ...) = (1 + 3 dw / (4 pi) + ...)(1 - 3 / (4 K^2)):
- * the seam. Measured (tests/unit_glossy.c, every texel): K = 8 keeps it
- * within -1.1 ... +0.3 % on the 16^2 and 8^2 levels (K = 16: -0.2 ... +1.1 %,
- * with more texels on the disc; K = 4: -4.4 ... -3.1 %); on 4^2 and 2^2
- * faces (up to +3.8 %, +12.7 %) the switch lies 1.6 d and 3.5 d from the
- * texel's point, beyond o, where x rarely is.
- * The accuracy table is the same to three digits for every K from 4 to 32,
- * and to the full disc's: the far branch is only cheaper (one square root and
- * one division per texel). */
+ * the seam. A larger K shrinks the seam's 3 / (4 K^2) and puts more texels on
+ * the disc; the far branch saves one square root and one division per
+ * texel. On the 8^2 and 16^2 levels (small dw) the seam is of the order of
+ * 3 / (4 K^2); on 4^2 and 2^2 faces the switch lies K sqrt(T) d = 1.6 d and
+ * 3.5 d from the texel's point, beyond o, where x rarely is. Chosen by
+ * measurement: docs/BENCHMARKS.md#design-glossy-disc-k. */
 #define BN_GLOSSY_DISC_K 8.0
 /* n.v is clamped to [MIN_NOV, 1] (Filament clamps NoV to 1e-4 likewise). */
 #define BN_GLOSSY_MIN_NOV 1e-4
@@ -161,24 +159,26 @@ extern "C" {
 /* The cluster levels in use: faces of 2 ... 16 texels. */
 #define BN_GLOSSY_MIN_FACE 2
 #define BN_GLOSSY_MAX_FACE 16
-/* The level rule's constant: M >= C / alpha (bn_glossy_cluster_facef). */
+/* The level rule's constant: M >= C / alpha (bn_glossy_cluster_facef);
+ * C = pi / 1.29 rounded, 1.29 alpha the half-width at half maximum of the
+ * reflected GGX lobe (derived in core/src/bn_glossy.c). */
 #define BN_GLOSSY_LEVEL_C 2.44
-/* The E_F table: N x N entries. Measured (tests/unit_glossy.c, gold as an
- * exact conductor, bilinear lookups against E_F computed at 41^2 off-grid
- * points): max abs error 0.025 at 16^2, 0.013 at 32^2, 0.0015 at 64^2 (the
- * worst points grazing, n.v ~ 0.03, and smooth, roughness ~ 0.09, where the
- * horizon cuts the lobe). Karis' F0 scale + bias misses the same E_F by
- * 0.018, so 32^2 (bn_ggx_dfg_table's usual size) would throw away most of
- * what E_F gains; 64^2 stays 10x below it. 48 KB per material; the table
- * takes 4M VNDF samples (about 0.1 s per material at load, Release). */
+/* The E_F table: N x N entries, read bilinearly. The bilinear error falls
+ * as N grows; it must stay well below the error of Karis' F0 scale + bias,
+ * which E_F is there to remove: at 32^2 (bn_ggx_dfg_table's usual size) the
+ * two are of the same order, at 64^2 the table's is far below. 48 KB per
+ * material (64^2 RGB floats); the table takes 64^2 x BN_GGX_DFG_SAMPLES =
+ * 4M VNDF samples, computed at load. Chosen by measurement:
+ * docs/BENCHMARKS.md#design-glossy-dfg-size. */
 #define BN_GLOSSY_DFG_SIZE 64
 
 /* The runtime's choice per material (spec/BURNISH_metals/README.md
  * #glossy-reflections, bn_glossy_choose_path): the prefiltered path from this
  * roughness on (the baker writes a GGX chain from there: baker/src/
- * bake_analyse.c); the clusters from BN_GLOSSY_CLUSTER_MIN_ROUGHNESS, where
- * the level rule's face M = BN_GLOSSY_LEVEL_C / alpha is within
- * BN_GLOSSY_MAX_FACE (sqrt(2.44 / 16) = 0.39). */
+ * bake_analyse.c); the clusters from the roughness where the level rule's
+ * face M = BN_GLOSSY_LEVEL_C / alpha is within BN_GLOSSY_MAX_FACE
+ * (alpha = r^2 >= 2.44 / 16: r >= 0.39; computed there, no constant). The
+ * paths compared: docs/BENCHMARKS.md#design-glossy-path. */
 #define BN_GLOSSY_PREFILTERED_MIN_ROUGHNESS 0.2
 
 /* How a dynamic metal's environment term is computed. */
@@ -240,13 +240,11 @@ bn_vec3f bn_glossy_fresnelf(const bn_fresnel_model *m, float mu);
  *   PREFILTERED  else where r >= BN_GLOSSY_PREFILTERED_MIN_ROUGHNESS and the probe
  *                has a specular chain (has_chain);
  *   MIRROR       else.
- * Measured (tests/unit_glossy.c's table, gold, mean relative error, x at
- * 0 ... 50 % of the half size from o): roughness 0.4, the rule's clusters
- * 0.65 ... 8.3 % against 7.2 ... 10.2 % for the localized prefiltered path;
- * 0.7: 0.2 ... 3.5 % against 21 ... 30 %; 0.2: clusters 22 ... 27 % against
- * 1.2 ... 1.6 %. Within 0.2 of a wall the prefiltered path is the better one
- * at every roughness (the clusters' texels are points seen edge-on there):
- * the rule serves what a probe is for, dynamic objects near o. The runtime's
+ * The rule serves what a probe is for, dynamic objects near o: there the
+ * clusters are the better path where the rule picks them and the
+ * prefiltered path below; next to a wall the clusters' texels are points
+ * seen edge-on and the prefiltered path is often the better one. Chosen by
+ * measurement: docs/BENCHMARKS.md#design-glossy-path. The runtime's
  * permutations compile only the chosen path. */
 bn_glossy_path bn_glossy_choose_path(float roughness, int has_chain);
 

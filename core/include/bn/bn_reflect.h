@@ -17,7 +17,7 @@
  *     and Refractions", GPU Gems 3, ch. 17, 2007 (linear + secant search);
  *   Lagarde & Zanuttini, "Local Image-based Lighting With Parallax-corrected
  *     Cubemap", SIGGRAPH 2012 (box projection).
- * (docs: shared METHODS.md sections 2 and 5.)
+ * (docs/methods.md §2 the distance impostor, §5 box projection.)
  *
  * ---- The sampler ------------------------------------------------------------
  *
@@ -110,13 +110,13 @@
  *        new sample overshoots, the bracket is finite and the steps go on in
  *        d. Guards as in 2 (h_p - h_l > 0; t_new < 1). With no secant step the
  *        result is the end itself: the classical lookup (FALLBACK | END).
- *        Measured (tests/unit_reflect.c, 64^2 faces, the empty room, bilinear
- *        distances, counts 10-30 and 1 secant step): x at 10 % of the room's
- *        half size from o has a mean lookup error of 0.002 texels with the
- *        end bracket and 1.12 with 2007 (28 % of all displaced x fall back
- *        there), for the same fetches; it is never worse in any setting
- *        measured. This, the classical estimate used as the search's last
- *        guess, is the "better guess" made the default.
+ *        Its one extra read, D_R, is the read 2007's fallback makes anyway,
+ *        and it turns 2007's fallbacks (the hit beyond the last sample, most
+ *        often for x near o) into hits; this, the classical estimate used as
+ *        the search's last guess, is the default. tests/unit_reflect.c
+ *        checks that it is never worse on average than 2007 in any setting
+ *        of its table. Chosen by measurement:
+ *        docs/BENCHMARKS.md#design-reflect-end-bracket.
  *     4. Result (flag FOUND, with END, GUARDED): hit = x + R d, lookup
  *        direction hit - o, radiance read there.
  *     Fallback to classical (flag FALLBACK, with AT_ORIGIN, NO_BRACKET, SKY
@@ -178,7 +178,7 @@ enum {
     BN_REFLECT_OUTSIDE = 256    /* box projection: x outside the box */
 };
 
-/* Options of bn_reflect_impostorf (0: the default, measured best). */
+/* Options of bn_reflect_impostorf (0: the default, the end bracket of step 3). */
 enum {
     BN_REFLECT_OPT_2007 = 1 /* no end bracket (step 3 off): the GPU Gems 3 search */
 };

@@ -25,7 +25,7 @@
  *     (the PCG hash of bn_vpl_hash);
  *   Szirmay-Kalos et al. 2005 and Umenhoffer et al. 2007 through bn_reflect.h
  *     (the impostor search).
- * (docs: shared METHODS.md section 4, 4.3 the priority scheme; section 2.)
+ * (docs/methods.md §4, §4.3 the priority scheme; §2 the impostor.)
  *
  * ---- One VPL ---------------------------------------------------------------
  *
@@ -91,8 +91,8 @@
  * of 2 of each other for SHIFT 23, 1.5 for 22, 1.25 for 21) and, if k* is
  * the catch-all, the order of everything in it. The stopping
  * rule, and so the bound U < tau T, is Ward's; the test count grows by at
- * most the members of bin k* the exact order would not test. Measured in
- * tests/unit_vpl.c: see BN_VPL_WARD_BINS below.
+ * most the members of bin k* the exact order would not test (the bins and
+ * the shift: see BN_VPL_WARD_BINS below).
  *
  * Roulette numbers: u_j = bn_vpl_uniformf(seed, j), a hash of the integers
  * (seed, j) that C and GLSL compute bit for bit; the test is u_j < p_j.
@@ -120,19 +120,15 @@
  * (behind another surface seen from o), or a segment running through a
  * region o does not see, is misjudged; the search then finds the surface in
  * front of the hidden region and may shadow falsely, or find nothing
- * and light it. tests/unit_vpl.c counts the wrong decisions against exact
- * ray-box visibility and says where they come from (the room of the Thesis
- * II tests with its inner block, 64^2 faces, bilinear distances, 10-30
- * linear steps and 4 secant steps, eps 0.05): 4.1 % of the pairs, 2.4 %
- * weighted by c_j. Of the wrong ones 94 % have x, y or a part of the
- * segment hidden from o; the rest are false shadows of VPLs by the room's
- * concave edges (the bracket's far sample lies behind the adjacent wall and
- * the crossing comes out short) and false lights of segments that clip an
- * edge of the block over less than 1 % of their length, between two samples
+ * and light it. Where o sees the whole segment two cases remain: false
+ * shadows of VPLs by a room's concave edges (the bracket's far sample lies
+ * behind the adjacent wall and the crossing comes out short) and false
+ * lights of segments that clip an edge of an occluder between two samples
  * of the search. So impostor visibility serves the points a probe is for,
- * dynamic objects near o (rel RMSE of the full-visibility sum 0.0046 there,
- * against 0.078 without visibility), not the static walls far from o (0.27
- * against 0.28: they keep their baked radiance).
+ * dynamic objects near o, not the static walls far from o (they keep their
+ * baked radiance). tests/unit_vpl.c (its table iii) counts the wrong decisions
+ * against exact ray-box visibility, by cause; the figures:
+ * docs/BENCHMARKS.md#design-vpl-visibility.
  *
  * Every function returns finite values for any input (non-finite or
  * out-of-range inputs give zeros; outputs are clamped to [0, FLT_MAX]).
@@ -157,19 +153,23 @@ extern "C" {
  * shader takes the C values as defines).
  *
  * BN_VPL_WARD_BINS, BN_VPL_WARD_SHIFT: 32 bins of half an octave reach 16
- * octaves under the largest c_j, deeper than Ward's rule ever stops
- * (N 2^-16 < tau for N = 2048, tau = 0.01). Measured (tests/unit_vpl.c, 512
- * and 2048 VPLs, tau 0.01 to 0.2): at most 1.01 x the tests of the exact
- * sort, the same error. 16 bins of half an octave are too shallow at tau
- * 0.01 (1.18 x with 512 VPLs, 1.29 x with 2048); 16 bins of one octave
- * (shift 23) reach as deep and test up to 1.02 x: the choice where a pixel's
- * registers are scarce; quarter octaves need 64 bins for the same.
+ * octaves under the largest c_j. A member of the catch-all is below 2^-15
+ * of the largest c_j (30 keys, 15 octaves, lie between the lower bounds of
+ * their keys), so the catch-all sums to less than N 2^-15 of the tested sum
+ * once the bins above it are tested: where N 2^-15 < tau (N up to 327 at
+ * tau = 0.01) Ward's rule stops above the catch-all; for larger sets the
+ * catch-all keeps the rule and its bound, in set order. Half octaves keep
+ * the members of bin k* within a factor 1.5 of each other (the order the
+ * exact sort would change). Fewer bins are too shallow at small tau, one
+ * octave per bin (shift 23, 16 bins) is the choice where a pixel's
+ * registers are scarce, quarter octaves need 64 bins for the same depth.
+ * Chosen by measurement: docs/BENCHMARKS.md#design-vpl-ward-bins.
  *
- * BN_VPL_VIS_EPS: the window that gives the fewest wrong decisions weighted
- * by c_j (measured with bilinear distances, 10-30/4: 2.8 % at 0.005, 2.5 % at
- * 0.02, 2.37 % at 0.05, 2.46 % at 0.1); below it the crossing's error at the
- * VPL's own wall (median 1e-4 L, 1 % of the pairs beyond 0.029 L) shadows
- * lit VPLs, above it occluders within eps L of either end are missed. */
+ * BN_VPL_VIS_EPS: the window of the test, relative to L. Below it the
+ * crossing's error at the VPL's own wall (search and filter error) shadows
+ * lit VPLs; above it occluders within eps L of either end are missed. 0.05
+ * gives the fewest wrong decisions weighted by c_j. Chosen by measurement:
+ * docs/BENCHMARKS.md#design-vpl-vis-eps. */
 #define BN_VPL_WARD_BINS 32   /* histogram bins per pixel, the last a catch-all */
 #define BN_VPL_WARD_SHIFT 22  /* key = float bits >> 22: two bins per octave */
 #define BN_VPL_VIS_EPS 0.05   /* relative window of the visibility test */
@@ -228,11 +228,10 @@ typedef struct bn_vpl_set {
 
 /* The probe whose distance impostor gives visibility (GLSL: struct
  * vpl_probe; the sampler is a separate parameter on both sides). Counts:
- * 10, 30, 4 with bilinear distances is what tests/unit_vpl.c measures best
- * for the fetches: 17.8 fetches per test, 2.4 % c-weighted wrong decisions;
- * GPU Gems 3's 10, 30, 1 costs 15.9 fetches and 3.2 % (its single secant
- * step lands short near concave edges); nearest distances are worse at every
- * count (2.7 to 3.7 %). */
+ * 10, 30, 4 with bilinear distances; GPU Gems 3's single secant step
+ * (10, 30, 1) lands short near concave edges, and nearest distances are
+ * worse at every count. Chosen by measurement (wrong decisions against
+ * fetches): docs/BENCHMARKS.md#design-vpl-probe-counts. */
 typedef struct bn_vpl_probe {
     bn_vec3f o;       /* reference point (probe position) */
     float far;        /* the probe's far value */
