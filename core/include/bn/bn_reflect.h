@@ -100,7 +100,7 @@
  *     3. End bracket (the default; BN_REFLECT_OPT_2007 turns it off): when
  *        the linear search ends on an undershoot, the hit lies beyond the
  *        last sample, d_{n-1} = a (n / (1 - T0) - 1): short of the walls for x
- *        near o (a = 0.1 with n = 10 reaches 1.0). 2007 then has no hit. Here
+ *        near o (a = 0.1 with n = 10 reaches 0.91). 2007 then has no hit. Here
  *        the bracket is closed at t = 1 with the classical distance
  *        D_R = dist(R) (one read): h(t) = (1 - t)(q - 1) is finite up to
  *        t = 1, where h(1) = a / D_R > 0, and secant steps in t,
