@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "bn/bn_brdf.h"
+#include "bn/bn_cubemap.h"
 #include "bn/bn_ext.h"
 #include "bn/bn_glossy.h"
 #include "bn/bn_gltf.h"
@@ -46,15 +47,7 @@ static bn_result push_texture(rt_loader *L, GLuint tex, bn_error *err)
     return BN_OK;
 }
 
-static int mip_levels(int w, int h)
-{
-    int m = w > h ? w : h, l = 1;
-    while (m > 1) {
-        m >>= 1;
-        l++;
-    }
-    return l;
-}
+static int mip_levels(int w, int h) { return bn_cube_mip_levels(w > h ? w : h); }
 
 /* The GL texture of glTF texture `ti` (its image) in sRGB or linear form;
  * 0 (with a warning) when it cannot be used. */

@@ -13,8 +13,10 @@
 #include <string.h>
 
 #include "bn/bn_checked.h"
+#include "bn/bn_cubemap.h"
 #include "bn/bn_ext.h"
 #include "bn/bn_exr.h"
+#include "bn/bn_probe_check.h"
 #include "bn/bn_gltf.h"
 #include "bn/bn_json.h"
 #include "bn/bn_uri.h"
@@ -80,41 +82,28 @@ static bn_result read_chain(rt_loader *L, int ri, const char *what, bn_cube_chai
     return r;
 }
 
-/* The probe-image rules a runtime relies on (spec #probe-images, rules 30
- * to 33): level count and sizes, the distance channel of a radiance chain,
- * radiance >= 0, 0 < distance <= far. (Finiteness: bn_exr_read_*.) */
+/* The probe-image rules a runtime relies on (spec #probe-images, rules 30,
+ * 32, 33 and the distance channel), the validator's own checker
+ * (bn_probe_check.h); the first fault is the reason a chain is not used.
+ * (Finiteness: bn_exr_read_*.) */
+typedef struct chain_why {
+    char *why;
+    size_t cap;
+} chain_why;
+
+static void chain_fault(void *user, bn_diag_id id, const char *msg)
+{
+    (void)id;
+    const chain_why *w = user;
+    snprintf(w->why, w->cap, "%s", msg);
+}
+
 static int check_chain(const bn_cube_chain *c, int size, int levels, int distance, double far_d, char *why,
                        size_t cap)
 {
-    if (c->levels != levels) {
-        snprintf(why, cap, "%d levels, the probe needs %d", c->levels, levels);
-        return 0;
-    }
-    for (int l = 0; l < c->levels; l++) {
-        int s = size >> l;
-        s = s > 0 ? s : 1;
-        const bn_cube_level *L = &c->level[l];
-        if (L->size != s) {
-            snprintf(why, cap, "level %d has faces of %d texels, the probe needs %d", l, L->size, s);
-            return 0;
-        }
-        size_t n = 6 * (size_t)s * (size_t)s;
-        if (distance && !L->distance) {
-            snprintf(why, cap, "a radiance chain needs the \"distance\" channel");
-            return 0;
-        }
-        for (size_t i = 0; i < 3 * n; i++)
-            if (!(L->rgb[i] >= 0.0f)) {
-                snprintf(why, cap, "level %d holds a negative radiance", l);
-                return 0;
-            }
-        for (size_t i = 0; distance && i < n; i++)
-            if (!(L->distance[i] > 0.0f && L->distance[i] <= (float)far_d)) {
-                snprintf(why, cap, "level %d holds distance %g outside (0, far = %g]", l, (double)L->distance[i], far_d);
-                return 0;
-            }
-    }
-    return 1;
+    bn_probe_chain_want want = {size, levels, distance, far_d};
+    chain_why w = {why, cap};
+    return bn_probe_chain_check(c, &want, 1, chain_fault, &w) == 0;
 }
 
 GLuint rt_probe_upload_cube(const bn_gl *gl, const bn_cube_chain *c, int levels, GLenum fmt, int distance)
@@ -187,11 +176,7 @@ static bn_result load_probe(rt_loader *L, int pi, rt_probe *P, bn_error *err)
         return BN_OK; /* CPU only: the images are not read */
     char label[RT_PATH_CAP], why[256], named[160];
     snprintf(named, sizeof named, "probe %d%s%s%s", pi, P->name[0] ? " (" : "", P->name, P->name[0] ? ")" : "");
-    int expect_levels = 1, s = ep->size;
-    while (s > 1) {
-        s >>= 1;
-        expect_levels++;
-    }
+    int expect_levels = bn_cube_mip_levels(ep->size);
     if (ep->size < 1 || (ep->size & (ep->size - 1)) || ep->size > BN_EXR_MAX_FACE || ep->levels != expect_levels ||
         !(ep->far_distance > 0.0) || ep->radiance < 0) {
         rt_load_warn(L, BN_RT_WARN_PROBE, "%s: size %d, levels %d, far %g, radiance %d are not a usable probe: its objects render core PBR",
@@ -229,12 +214,7 @@ static bn_result load_probe(rt_loader *L, int pi, rt_probe *P, bn_error *err)
     /* The optional GGX chain: a problem with it only drops it. */
     const bn_ext_specular *sp = &ep->specular;
     bn_cube_chain sc = {0};
-    int full = 1;
-    s = sp->size;
-    while (s > 1) {
-        s >>= 1;
-        full++;
-    }
+    int full = bn_cube_mip_levels(sp->size);
     if (sp->levels < 1 || sp->levels > full || sp->size < 1 || (sp->size & (sp->size - 1))) {
         rt_load_warn(L, BN_RT_WARN_PROBE, "%s: the specular chain (%d levels of %d texels) does not fit a GL mip chain: not used",
               named, sp->levels, sp->size);
