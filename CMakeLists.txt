@@ -47,7 +47,9 @@ set(BN_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 add_subdirectory(core)
 add_subdirectory(validator)
+add_subdirectory(scene)
 add_subdirectory(baker)
+add_subdirectory(reference)
 add_subdirectory(runtime)
 add_subdirectory(cli)
 

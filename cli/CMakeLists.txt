@@ -18,6 +18,6 @@ add_executable(burnish
   bench_vpl.c
   bench_glossy.c
 )
-target_link_libraries(burnish PRIVATE bn_core bn_validate bn_baker bn_runtime)
+target_link_libraries(burnish PRIVATE bn_core bn_validate bn_baker bn_reference bn_runtime)
 target_compile_definitions(burnish PRIVATE BN_SOURCE_DATA_DIR="${BN_SOURCE_DATA_DIR}")
 install(TARGETS burnish RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

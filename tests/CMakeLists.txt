@@ -105,7 +105,7 @@ bn_add_test(unit_glossy LABELS unit)
 bn_add_test(test_parity_glossy_gpu LABELS "gpu;parity" LIBS bn_runtime_internal)
 set_tests_properties(test_parity_glossy_gpu PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 # The reference renderer (burnish reference): white furnace, convergence, determinism, full mode.
-bn_add_test(test_reference LABELS "unit;baker;reference" LIBS bn_baker)
+bn_add_test(test_reference LABELS "unit;baker;reference" LIBS bn_baker bn_reference)
 # Runtime part 2 (Thesis III, IV): variants of the sample level (tests/cornell_variant.cmake) baked small: the
 # sphere rough (clusters, a GGX chain and VPLs baked), moved into the back wall, and with its probe on its surface.
 set(BN_GLOSSY_SAMPLE_DIR ${CMAKE_CURRENT_BINARY_DIR}/tmp/glossy_sample)
@@ -128,7 +128,7 @@ target_compile_definitions(test_glossy_render_gpu PRIVATE BN_GLOSSY_SAMPLE_DIR="
 set_tests_properties(test_glossy_render_gpu PROPERTIES FIXTURES_REQUIRED "golden_sample;glossy_sample"
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 # Scene-level numerical stability (issue 7 section 3): scaled levels, adversarial placements (GL: OSMesa).
-bn_add_test(test_stability_scene LABELS "gpu;stability;baker" LIBS bn_baker bn_runtime_internal)
+bn_add_test(test_stability_scene LABELS "gpu;stability;baker" LIBS bn_baker bn_reference bn_runtime_internal)
 target_include_directories(test_stability_scene PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
 set_tests_properties(test_stability_scene PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 add_test(NAME cli_reference COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_reference.sh $<TARGET_FILE:burnish>

@@ -1,5 +1,5 @@
 /* bake_fixture.h: synthetic static scenes for the baker's unit tests, built
- * straight into a bake_scene (no glTF): an axis-aligned room with inward
+ * straight into a scn_scene (no glTF): an axis-aligned room with inward
  * walls, optional emissive ceiling quad and an inner block. Header-only. */
 #ifndef BAKE_FIXTURE_H
 #define BAKE_FIXTURE_H
@@ -21,7 +21,7 @@ typedef struct bake_fixture_desc {
 } bake_fixture_desc;
 
 /* material 0 walls, 1 red, 2 green, 3 light, 4 block */
-static inline void bake_fixture__quad(bake_scene *s, size_t *t, const float a[3], const float b[3], const float c[3],
+static inline void bake_fixture__quad(scn_scene *s, size_t *t, const float a[3], const float b[3], const float c[3],
                                       const float d[3], int mat)
 {
     /* two triangles a b c, a c d; normals from the winding (a, b, c counter-clockwise seen from the front) */
@@ -50,7 +50,7 @@ static inline void bake_fixture__quad(bake_scene *s, size_t *t, const float a[3]
 }
 
 /* An inward-facing axis-aligned box [lo, hi] (faces point inside) or outward (sign -1). */
-static inline void bake_fixture__box(bake_scene *s, size_t *t, const float lo[3], const float hi[3], int inward,
+static inline void bake_fixture__box(scn_scene *s, size_t *t, const float lo[3], const float hi[3], int inward,
                                      const int mat[6], int skip_top)
 {
     float v[8][3];
@@ -72,8 +72,8 @@ static inline void bake_fixture__box(bake_scene *s, size_t *t, const float lo[3]
 }
 
 /* Fill s (zeroed first) with the room; returns 0 on out of memory. The
- * Embree scene is NOT built: call bake_trace_build(s, threads, err). */
-static inline int bake_fixture_room(bake_scene *s, const bake_fixture_desc *d)
+ * Embree scene is NOT built: call scn_trace_build(s, threads, err). */
+static inline int bake_fixture_room(scn_scene *s, const bake_fixture_desc *d)
 {
     memset(s, 0, sizeof *s);
     size_t cap = 12 + 2 + 12;
@@ -82,12 +82,12 @@ static inline int bake_fixture_room(bake_scene *s, const bake_fixture_desc *d)
     s->uv0 = calloc(cap * 6, sizeof(float));
     s->material = calloc(cap, sizeof(int32_t));
     s->node = calloc(cap, sizeof(int32_t));
-    s->materials = calloc(5, sizeof(bake_material));
+    s->materials = calloc(5, sizeof(scn_material));
     if (!s->position || !s->normal || !s->uv0 || !s->material || !s->node || !s->materials)
         return 0;
     s->material_count = 5;
     for (int m = 0; m < 5; m++) {
-        bake_material *mm = &s->materials[m];
+        scn_material *mm = &s->materials[m];
         mm->gltf_index = m;
         mm->base_tex = mm->mr_tex = mm->emissive_tex = -1;
         mm->base_color[3] = 1.0f;
@@ -129,9 +129,9 @@ static inline int bake_fixture_room(bake_scene *s, const bake_fixture_desc *d)
     return 1;
 }
 
-static inline void bake_fixture_free(bake_scene *s)
+static inline void bake_fixture_free(scn_scene *s)
 {
-    bake_trace_free(s);
+    scn_trace_free(s);
     free(s->position);
     free(s->normal);
     free(s->uv0);

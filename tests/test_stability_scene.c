@@ -522,20 +522,20 @@ static void test_vpl_on_surface(void)
     c.stats = &st;
     c.threads = 2;
     bn_error err = {0};
-    bake_radiance *rad = NULL;
+    scn_radiance *rad = NULL;
     bn_result r = bake_load(&c, &err);
     if (r == BN_OK) {
-        c.vpl_clamp = 0.01 * c.scene.diagonal;
+        c.vpl_clamp = 0.01 * c.level.scene.diagonal;
         r = bake_vpl(&c, &err);
     }
     if (r == BN_OK)
-        r = bake_radiance_prepare(&c, BN_VIS_RUSSIAN_ROULETTE, 0.02, &rad, &err);
+        r = scn_radiance_prepare(&c.level.scene, &c.vpls_all, c.vpl_clamp, BN_VIS_RUSSIAN_ROULETTE, 0.02, &rad, &err);
     CHECK_MSG(r == BN_OK, "%s", err.msg);
     long bad = 0, n = 0;
-    bake_rng rng;
-    bake_rng_seed(&rng, 1, 2);
+    scn_rng rng;
+    scn_rng_seed(&rng, 1, 2);
     for (size_t j = 0; r == BN_OK && j < c.vpls_all.count; j++) {
-        bake_surface y;
+        scn_surface y;
         memset(&y, 0, sizeof y);
         for (int k = 0; k < 3; k++) {
             y.p[k] = c.vpls_all.position[3 * j + k];
@@ -543,7 +543,7 @@ static void test_vpl_on_surface(void)
             y.albedo[k] = 0.5f;
         }
         float wo[3] = {y.ns[0], y.ns[1], y.ns[2]}, L[3];
-        bake_radiance_eval(rad, &y, wo, &rng, L, NULL);
+        scn_radiance_eval(rad, &y, wo, &rng, L, NULL);
         for (int k = 0; k < 3; k++)
             bad += !isfinite(L[k]) || L[k] < 0;
         n++;
@@ -551,7 +551,7 @@ static void test_vpl_on_surface(void)
     printf("VPL on the shaded surface: L_s at %ld VPL positions, %ld non-finite or negative values\n", n, bad);
     CHECK(n > 100);
     CHECK(bad == 0);
-    bake_radiance_free(rad);
+    scn_radiance_free(rad);
     bake_ctx_free(&c);
 }
 

@@ -1,6 +1,6 @@
 /* unit_bake_probe.c: the probe stage (bake_probe.c) and the GGX prefilter
  * (bake_prefilter.c) on the synthetic rooms of bake_fixture.h, shaded by this
- * test's own callbacks (never by bake_radiance_eval):
+ * test's own callbacks (never by scn_radiance_eval):
  *   - every texel's distance is the analytic distance to the wall along the
  *     texel-centre ray (relative 1e-5: Embree's float intersection);
  *   - a constant-colour room renders that constant (1e-6 relative);
@@ -30,11 +30,11 @@
 #include "bn/bn_cubemap.h"
 #include "bn_test.h"
 
-/* bake_probes refers to bake_radiance_eval (bake_radiance.c); this test runs
+/* bake_probes refers to scn_radiance_eval (scn_radiance.c); this test runs
  * bake_probes with rad = NULL only, which never calls it. A weak definition
  * lets the test link whether or not that stage is in the library. */
-__attribute__((weak)) void bake_radiance_eval(const bake_radiance *r, const bake_surface *y, const float wo[3],
-                                              bake_rng *rng, float out[3], bake_radiance_stats *st)
+__attribute__((weak)) void scn_radiance_eval(const scn_radiance *r, const scn_surface *y, const float wo[3],
+                                              scn_rng *rng, float out[3], scn_radiance_stats *st)
 {
     (void)r, (void)wo, (void)rng, (void)st;
     out[0] = y->emission[0], out[1] = y->emission[1], out[2] = y->emission[2];
@@ -42,7 +42,7 @@ __attribute__((weak)) void bake_radiance_eval(const bake_radiance *r, const bake
 
 /* ---- shade callbacks ---- */
 
-static void shade_albedo(void *user, const bake_surface *y, const float wo[3], bake_rng *rng, float out[3])
+static void shade_albedo(void *user, const scn_surface *y, const float wo[3], scn_rng *rng, float out[3])
 {
     (void)user, (void)wo, (void)rng;
     for (int c = 0; c < 3; c++)
@@ -50,7 +50,7 @@ static void shade_albedo(void *user, const bake_surface *y, const float wo[3], b
 }
 
 /* varies over the walls, so that the mip means are not trivial */
-static void shade_pattern(void *user, const bake_surface *y, const float wo[3], bake_rng *rng, float out[3])
+static void shade_pattern(void *user, const scn_surface *y, const float wo[3], scn_rng *rng, float out[3])
 {
     (void)user, (void)wo, (void)rng;
     float g = 1.0f + 0.5f * sinf(3.0f * y->p[0]) * cosf(2.0f * y->p[2]) + 0.25f * y->p[1];
@@ -59,16 +59,16 @@ static void shade_pattern(void *user, const bake_surface *y, const float wo[3], 
 }
 
 /* consumes random numbers: determinism must survive any thread count */
-static void shade_noisy(void *user, const bake_surface *y, const float wo[3], bake_rng *rng, float out[3])
+static void shade_noisy(void *user, const scn_surface *y, const float wo[3], scn_rng *rng, float out[3])
 {
     (void)user, (void)wo;
     for (int c = 0; c < 3; c++)
-        out[c] = y->albedo[c] * (0.5f + bake_rng_float(rng));
+        out[c] = y->albedo[c] * (0.5f + scn_rng_float(rng));
 }
 
 /* ---- helpers ---- */
 
-static int room(bake_scene *s, double size, int open_top, int cornell)
+static int room(scn_scene *s, double size, int open_top, int cornell)
 {
     bake_fixture_desc d;
     memset(&d, 0, sizeof d);
@@ -79,7 +79,7 @@ static int room(bake_scene *s, double size, int open_top, int cornell)
     if (!bake_fixture_room(s, &d))
         return 0;
     bn_error err = {0};
-    return bake_trace_build(s, 2, &err) == BN_OK;
+    return scn_trace_build(s, 2, &err) == BN_OK;
 }
 
 /* distance from o along unit d to the inside of the box [-h, h]^3; sets *axis
@@ -106,7 +106,7 @@ static size_t texel_index(int f, int i, int j, int n) { return ((size_t)f * n + 
 
 static void check_distance_and_constant(void)
 {
-    bake_scene s;
+    scn_scene s;
     CHECK(room(&s, 4.0, 0, 0));
     const double o[3] = {0.3, -0.2, 0.1};
     const int n = 32;
@@ -208,7 +208,7 @@ static void check_chain_rule(const bn_cube_chain *ch, double far, int *mixed)
 
 static void check_mips(void)
 {
-    bake_scene s;
+    scn_scene s;
     CHECK(room(&s, 4.0, 0, 1));
     const double o[3] = {-0.4, 0.25, 0.6};
     bn_cube_chain ch;
@@ -269,7 +269,7 @@ static void check_mips(void)
 }
 
 /* a small emissive marker on each wall, off-centre in both directions */
-static int add_markers(bake_scene *s, double h, double centre[6][3])
+static int add_markers(scn_scene *s, double h, double centre[6][3])
 {
     size_t t = s->tri_count, cap = t + 12;
     s->position = realloc(s->position, cap * 9 * sizeof(float));
@@ -277,12 +277,12 @@ static int add_markers(bake_scene *s, double h, double centre[6][3])
     s->uv0 = realloc(s->uv0, cap * 6 * sizeof(float));
     s->material = realloc(s->material, cap * sizeof(int32_t));
     s->node = realloc(s->node, cap * sizeof(int32_t));
-    s->materials = realloc(s->materials, 11 * sizeof(bake_material));
+    s->materials = realloc(s->materials, 11 * sizeof(scn_material));
     if (!s->position || !s->normal || !s->uv0 || !s->material || !s->node || !s->materials)
         return 0;
     memset(s->uv0 + t * 6, 0, 12 * 6 * sizeof(float));
     for (int f = 0; f < 6; f++) {
-        bake_material *m = &s->materials[5 + f];
+        scn_material *m = &s->materials[5 + f];
         memset(m, 0, sizeof *m);
         m->gltf_index = 5 + f;
         m->base_tex = m->mr_tex = m->emissive_tex = -1;
@@ -318,11 +318,11 @@ static void check_orientation(void)
     memset(&d, 0, sizeof d);
     d.size = 4.0;
     d.wall_albedo[0] = d.wall_albedo[1] = d.wall_albedo[2] = 0.5f;
-    bake_scene s;
+    scn_scene s;
     double centre[6][3];
     CHECK(bake_fixture_room(&s, &d) && add_markers(&s, 2.0, centre));
     bn_error err = {0};
-    CHECK(bake_trace_build(&s, 2, &err) == BN_OK);
+    CHECK(scn_trace_build(&s, 2, &err) == BN_OK);
     const double o[3] = {0.1, -0.15, 0.05};
     const int n = 64;
     bn_cube_chain ch;
@@ -384,7 +384,7 @@ static int chains_equal(const bn_cube_chain *a, const bn_cube_chain *b)
 
 static void check_determinism(void)
 {
-    bake_scene s;
+    scn_scene s;
     CHECK(room(&s, 3.0, 0, 1));
     const double o[3] = {0.2, 0.1, -0.3};
     bn_cube_chain a, b, c;
@@ -487,7 +487,7 @@ static void check_prefilter(void)
     bn_cube_chain_free(&env);
 
     /* roughness 0 reproduces the input (at level 0 and at a smaller level) */
-    bake_scene s;
+    scn_scene s;
     CHECK(room(&s, 4.0, 0, 1));
     const double o[3] = {0.3, -0.2, 0.1};
     CHECK(bake_probe_render(&s, o, 32, 4, 16.0, shade_pattern, NULL, 5, 2, &env, NULL, &err) == BN_OK);
@@ -613,7 +613,7 @@ static void check_bake_probes(void)
     c.desc = &desc;
     c.stats = &stats;
     c.threads = 2;
-    CHECK(room(&c.scene, 4.0, 0, 0));
+    CHECK(room(&c.level.scene, 4.0, 0, 0));
     bake_dynamic dyn[3];
     memset(dyn, 0, sizeof dyn);
     dyn[0].need_probe = 1, dyn[0].probe_size = 16, dyn[0].need_specular = 1;
@@ -651,7 +651,7 @@ static void check_bake_probes(void)
         free(c.probes[i].specular_roughness);
     }
     free(c.probes);
-    bake_fixture_free(&c.scene);
+    bake_fixture_free(&c.level.scene);
 }
 
 int main(void)

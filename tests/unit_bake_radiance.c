@@ -53,7 +53,7 @@ static void tctx_init(tctx *t, long paths, int depth, int vpl_out, unsigned long
 
 /* The loader's emitter table (bake_load.c does the same for a glTF level):
  * power pi Y(Le) A per emitting side, a normalized CDF. */
-static void build_emitters(bake_scene *s)
+static void build_emitters(scn_scene *s)
 {
     free(s->emissive_tri);
     free(s->emissive_cdf);
@@ -62,7 +62,7 @@ static void build_emitters(bake_scene *s)
     double acc = 0;
     size_t k = 0;
     for (size_t t = 0; t < s->tri_count; t++) {
-        const bake_material *m = &s->materials[s->material[t]];
+        const scn_material *m = &s->materials[s->material[t]];
         double y = lum(m->emission);
         if (!(y > 0))
             continue;
@@ -85,16 +85,16 @@ static void build_emitters(bake_scene *s)
 
 static int room_build(tctx *t, const bake_fixture_desc *fd)
 {
-    if (!bake_fixture_room(&t->c.scene, fd))
+    if (!bake_fixture_room(&t->c.level.scene, fd))
         return 0;
-    build_emitters(&t->c.scene);
-    t->c.vpl_clamp = 0.01 * t->c.scene.diagonal;
+    build_emitters(&t->c.level.scene);
+    t->c.vpl_clamp = 0.01 * t->c.level.scene.diagonal;
     bn_error err = {0};
-    return bake_trace_build(&t->c.scene, 1, &err) == BN_OK;
+    return scn_trace_build(&t->c.level.scene, 1, &err) == BN_OK;
 }
 
 /* A constant lat-long sky of radiance L0, with the loader's CDF and power. */
-static void add_sky(bake_scene *s, float L0)
+static void add_sky(scn_scene *s, float L0)
 {
     int w = 16, h = 8;
     s->sky.width = w;
@@ -118,65 +118,56 @@ static void add_sky(bake_scene *s, float L0)
     s->has_sky = 1;
 }
 
-static void vpls_release(bake_vpls *v)
-{
-    free(v->position);
-    free(v->normal);
-    free(v->flux);
-    free(v->depth);
-    memset(v, 0, sizeof *v);
-}
-
 static void tctx_free(tctx *t)
 {
-    vpls_release(&t->c.vpls_all);
-    vpls_release(&t->c.vpls_out);
-    free(t->c.scene.sky.rgb);
-    free(t->c.scene.sky_cdf);
-    t->c.scene.sky.rgb = NULL;
-    t->c.scene.sky_cdf = NULL;
-    bake_fixture_free(&t->c.scene);
+    scn_vpls_free(&t->c.vpls_all);
+    scn_vpls_free(&t->c.vpls_out);
+    free(t->c.level.scene.sky.rgb);
+    free(t->c.level.scene.sky_cdf);
+    t->c.level.scene.sky.rgb = NULL;
+    t->c.level.scene.sky_cdf = NULL;
+    bake_fixture_free(&t->c.level.scene);
 }
 
 /* Surfaces seen from o along m Fibonacci-sphere directions ("probe-like"). */
-static size_t probe_points(const bake_scene *s, const double o[3], size_t m, bake_surface *out)
+static size_t probe_points(const scn_scene *s, const double o[3], size_t m, scn_surface *out)
 {
     size_t n = 0;
     for (size_t i = 0; i < m; i++) {
         double z = 1.0 - (2.0 * i + 1.0) / (double)m, r = sqrt(1.0 - z * z), phi = 2.399963229728653 * (double)i;
         float d[3] = {(float)(r * cos(phi)), (float)z, (float)(r * sin(phi))};
         float of[3] = {(float)o[0], (float)o[1], (float)o[2]};
-        bake_hit h;
-        bake_trace_closest(s, of, d, 0.0f, INFINITY, &h);
+        scn_hit h;
+        scn_trace_closest(s, of, d, 0.0f, INFINITY, &h);
         if (!h.hit)
             continue;
-        bake_surface_at(s, &h, d, &out[n++]);
+        scn_surface_at(s, &h, d, &out[n++]);
     }
     return n;
 }
 
 /* Evaluate L_s at every point with the per-point stream (seed, i). */
-static void shade(const bake_radiance *r, const bake_surface *p, size_t n, uint64_t seed, float *out,
-                  bake_radiance_stats *st)
+static void shade(const scn_radiance *r, const scn_surface *p, size_t n, uint64_t seed, float *out,
+                  scn_radiance_stats *st)
 {
     for (size_t i = 0; i < n; i++) {
-        bake_rng rng;
-        bake_rng_seed(&rng, seed, i);
-        bake_radiance_eval(r, &p[i], p[i].ng, &rng, out + 3 * i, st);
+        scn_rng rng;
+        scn_rng_seed(&rng, seed, i);
+        scn_radiance_eval(r, &p[i], p[i].ng, &rng, out + 3 * i, st);
     }
     count_finite(out, 3 * n);
 }
 
-static bake_radiance *prepare(const bake_ctx *c, bn_bake_visibility vis, double tau)
+static scn_radiance *prepare(const bake_ctx *c, bn_bake_visibility vis, double tau)
 {
-    bake_radiance *r = NULL;
+    scn_radiance *r = NULL;
     bn_error err = {0};
-    bn_result res = bake_radiance_prepare(c, vis, tau, &r, &err);
+    bn_result res = scn_radiance_prepare(&c->level.scene, &c->vpls_all, c->vpl_clamp, vis, tau, &r, &err);
     CHECK_MSG(res == BN_OK && r, "prepare: %s", err.msg);
     return r;
 }
 
-static double depth_flux(const bake_vpls *v, int depth, int channel)
+static double depth_flux(const scn_vpls *v, int depth, int channel)
 {
     double s = 0;
     for (size_t i = 0; i < v->count; i++)
@@ -185,7 +176,7 @@ static double depth_flux(const bake_vpls *v, int depth, int channel)
     return s;
 }
 
-static void check_vpl_set(const bake_vpls *v, const char *what)
+static void check_vpl_set(const scn_vpls *v, const char *what)
 {
     int sorted = 1, unit = 1, ok = 1;
     for (size_t i = 0; i < v->count; i++) {
@@ -243,7 +234,7 @@ static void check_energy(void)
     /* the light quad reflects like the walls, so every surface has albedo rho
      * and the series is exact: E[flux of depth k] = Phi_e rho^k */
     for (int c = 0; c < 3; c++)
-        t.c.scene.materials[3].base_color[c] = rho;
+        t.c.level.scene.materials[3].base_color[c] = rho;
     bn_error err = {0};
     CHECK(bake_vpl(&t.c, &err) == BN_OK);
     double phi_e = BN_PI * le * 0.3 * 0.3; /* pi L A, one-sided */
@@ -278,10 +269,10 @@ static void check_sources(void)
         tctx_init(&t, N, 1, 0, 3, 2);
         bake_fixture_desc fd = grey_room(rho, 0, 0, 0);
         CHECK(room_build(&t, &fd));
-        t.c.scene.lights = calloc(1, sizeof(bake_light));
-        t.c.scene.light_count = 1;
-        bake_light *l = &t.c.scene.lights[0];
-        l->type = BAKE_LIGHT_POINT;
+        t.c.level.scene.lights = calloc(1, sizeof(scn_light));
+        t.c.level.scene.light_count = 1;
+        scn_light *l = &t.c.level.scene.lights[0];
+        l->type = SCN_LIGHT_POINT;
         l->position[0] = 0.1f, l->position[1] = 0.2f, l->position[2] = -0.1f;
         l->direction[2] = -1;
         l->intensity[0] = l->intensity[1] = l->intensity[2] = 2.0f;
@@ -306,7 +297,7 @@ static void check_sources(void)
          * (KHR's t^2 falloff), the weight f in [0, 1] per path: sigma <= sqrt((1 -
          * m) / (N m)), m = E[f] */
         l->range = 0;
-        l->type = BAKE_LIGHT_SPOT;
+        l->type = SCN_LIGHT_SPOT;
         l->direction[0] = 0, l->direction[1] = -1, l->direction[2] = 0;
         l->cos_outer = (float)cos(40 * BN_PI / 180), l->cos_inner = (float)cos(25 * BN_PI / 180);
         CHECK(bake_vpl(&t.c, &err) == BN_OK);
@@ -336,15 +327,15 @@ static void check_sources(void)
         bake_fixture_desc fd = grey_room(rho, 0, 0, 0);
         fd.open_top = 1;
         CHECK(room_build(&t, &fd));
-        t.c.scene.lights = calloc(1, sizeof(bake_light));
-        t.c.scene.light_count = 1;
-        bake_light *l = &t.c.scene.lights[0];
-        l->type = BAKE_LIGHT_DIRECTIONAL;
+        t.c.level.scene.lights = calloc(1, sizeof(scn_light));
+        t.c.level.scene.light_count = 1;
+        scn_light *l = &t.c.level.scene.lights[0];
+        l->type = SCN_LIGHT_DIRECTIONAL;
         l->direction[1] = -1;
         l->intensity[0] = l->intensity[1] = l->intensity[2] = 3.0f;
         CHECK(bake_vpl(&t.c, &err) == BN_OK);
         double got = depth_flux(&t.c.vpls_all, 1, 1), want = 3.0 * 1.0 * rho;
-        double R = 0.5 * t.c.scene.diagonal, p = 1.0 / (BN_PI * R * R), tol = 5 * sqrt((1 - p) / (N * p));
+        double R = 0.5 * t.c.level.scene.diagonal, p = 1.0 / (BN_PI * R * R), tol = 5 * sqrt((1 - p) / (N * p));
         printf("measure: directional light: depth-1 flux %.6g, E A rho %.6g, ratio %.5f (tolerance %.4f)\n", got,
                want, got / want, tol);
         CHECK_NEAR(got / want, 1.0, tol);
@@ -358,10 +349,10 @@ static void check_sources(void)
         bake_fixture_desc fd = grey_room(rho, 0, 0, 0);
         fd.open_top = 1;
         CHECK(room_build(&t, &fd));
-        add_sky(&t.c.scene, 1.5f);
+        add_sky(&t.c.level.scene, 1.5f);
         CHECK(bake_vpl(&t.c, &err) == BN_OK);
         double got = depth_flux(&t.c.vpls_all, 1, 1), want = BN_PI * 1.5 * 6.0 * rho;
-        double R = 0.5 * t.c.scene.diagonal, p = 1.5 / (BN_PI * R * R), tol = 5 * sqrt((1 - p) / (N * p));
+        double R = 0.5 * t.c.level.scene.diagonal, p = 1.5 / (BN_PI * R * R), tol = 5 * sqrt((1 - p) / (N * p));
         printf("measure: sky: depth-1 flux %.6g, pi L0 A rho %.6g, ratio %.5f (tolerance %.4f)\n", got, want,
                got / want, tol);
         CHECK_NEAR(got / want, 1.0, tol);
@@ -369,8 +360,8 @@ static void check_sources(void)
          * factor to the 1 x 1 opening 1 above (4 corner rectangles 0.5 x 0.5) */
         bake_ctx c0 = t.c;
         memset(&c0.vpls_all, 0, sizeof c0.vpls_all);
-        bake_radiance *r = prepare(&c0, BN_VIS_FULL, 0.1);
-        bake_surface y;
+        scn_radiance *r = prepare(&c0, BN_VIS_FULL, 0.1);
+        scn_surface y;
         memset(&y, 0, sizeof y);
         y.p[1] = -0.5f;
         y.ng[1] = y.ns[1] = 1.0f;
@@ -379,10 +370,10 @@ static void check_sources(void)
         double sum = 0;
         const int M = 2000;
         for (int i = 0; i < M; i++) {
-            bake_rng rng;
-            bake_rng_seed(&rng, 11, (uint64_t)i);
+            scn_rng rng;
+            scn_rng_seed(&rng, 11, (uint64_t)i);
             float out[3];
-            bake_radiance_eval(r, &y, y.ns, &rng, out, NULL);
+            scn_radiance_eval(r, &y, y.ns, &rng, out, NULL);
             count_finite(out, 3);
             sum += out[1];
         }
@@ -392,7 +383,7 @@ static void check_sources(void)
         printf("measure: sky direct at the floor centre: %.6g, closed form %.6g, ratio %.5f (tolerance %.4f)\n", Ls,
                Lw, Ls / Lw, tol2);
         CHECK_NEAR(Ls / Lw, 1.0, tol2);
-        bake_radiance_free(r);
+        scn_radiance_free(r);
         tctx_free(&t);
     }
 }
@@ -415,8 +406,8 @@ static void check_direct(void)
     bake_fixture_desc fd = grey_room(rho, le, 0.3, 0);
     CHECK(room_build(&t, &fd));
     bake_ctx c0 = t.c; /* no VPLs: direct light only */
-    bake_radiance *r = prepare(&c0, BN_VIS_FULL, 0.1);
-    bake_surface y;
+    scn_radiance *r = prepare(&c0, BN_VIS_FULL, 0.1);
+    scn_surface y;
     memset(&y, 0, sizeof y);
     y.p[1] = -0.5f;
     y.ng[1] = y.ns[1] = 1.0f;
@@ -425,10 +416,10 @@ static void check_direct(void)
     double sum = 0, sum2 = 0;
     const int M = 400;
     for (int i = 0; i < M; i++) {
-        bake_rng rng;
-        bake_rng_seed(&rng, 3, (uint64_t)i);
+        scn_rng rng;
+        scn_rng_seed(&rng, 3, (uint64_t)i);
         float out[3];
-        bake_radiance_eval(r, &y, y.ns, &rng, out, NULL);
+        scn_radiance_eval(r, &y, y.ns, &rng, out, NULL);
         count_finite(out, 3);
         sum += out[1];
         sum2 += (double)out[1] * out[1];
@@ -438,43 +429,43 @@ static void check_direct(void)
     printf("measure: emitter direct at the floor centre: %.6g, closed form %.6g, ratio %.5f (tolerance %.4f)\n", mean,
            want, mean / want, tol);
     CHECK_NEAR(mean / want, 1.0, tol);
-    bake_radiance_free(r);
+    scn_radiance_free(r);
 
     /* punctual lights: exact (one shadow ray each) */
-    t.c.scene.lights = calloc(1, sizeof(bake_light));
-    t.c.scene.light_count = 1;
-    bake_light *l = &t.c.scene.lights[0];
-    t.c.scene.materials[3].emission[0] = t.c.scene.materials[3].emission[1] = t.c.scene.materials[3].emission[2] = 0;
-    t.c.scene.emissive_count = 0;
+    t.c.level.scene.lights = calloc(1, sizeof(scn_light));
+    t.c.level.scene.light_count = 1;
+    scn_light *l = &t.c.level.scene.lights[0];
+    t.c.level.scene.materials[3].emission[0] = t.c.level.scene.materials[3].emission[1] = t.c.level.scene.materials[3].emission[2] = 0;
+    t.c.level.scene.emissive_count = 0;
     c0 = t.c;
     r = prepare(&c0, BN_VIS_FULL, 0.1);
     float out[3];
-    bake_rng rng;
-    bake_rng_seed(&rng, 1, 1);
-    l->type = BAKE_LIGHT_POINT;
+    scn_rng rng;
+    scn_rng_seed(&rng, 1, 1);
+    l->type = SCN_LIGHT_POINT;
     l->position[0] = 0.2f, l->position[1] = 0.3f, l->position[2] = 0.0f;
     l->intensity[0] = l->intensity[1] = l->intensity[2] = 5.0f;
     double d2 = 0.04 + 0.64, ct = 0.8 / sqrt(d2);
-    bake_radiance_eval(r, &y, y.ns, &rng, out, NULL);
+    scn_radiance_eval(r, &y, y.ns, &rng, out, NULL);
     CHECK_NEAR(out[1], rho / BN_PI * 5.0 * ct / d2, 1e-5 * out[1]);
     l->range = 1.0f;
-    bake_radiance_eval(r, &y, y.ns, &rng, out, NULL);
+    scn_radiance_eval(r, &y, y.ns, &rng, out, NULL);
     CHECK_NEAR(out[1], rho / BN_PI * 5.0 * ct / d2 * (1 - d2 * d2), 1e-5 * out[1]);
     l->range = 0;
-    l->type = BAKE_LIGHT_SPOT;
+    l->type = SCN_LIGHT_SPOT;
     l->direction[0] = 0, l->direction[1] = -1, l->direction[2] = 0;
     l->cos_outer = 0.5f, l->cos_inner = 0.9f; /* ct = 0.970: inside the inner cone */
-    bake_radiance_eval(r, &y, y.ns, &rng, out, NULL);
+    scn_radiance_eval(r, &y, y.ns, &rng, out, NULL);
     CHECK_NEAR(out[1], rho / BN_PI * 5.0 * ct / d2, 1e-5 * out[1]);
     l->cos_inner = 0.99f; /* in the falloff band: KHR's t^2 */
     double s = (ct - 0.5) / (0.99 - 0.5);
     s = s * s;
-    bake_radiance_eval(r, &y, y.ns, &rng, out, NULL);
+    scn_radiance_eval(r, &y, y.ns, &rng, out, NULL);
     CHECK_NEAR(out[1], rho / BN_PI * 5.0 * ct / d2 * s, 1e-5 * out[1]);
-    l->type = BAKE_LIGHT_DIRECTIONAL; /* inside the closed room: the ceiling blocks it */
-    bake_radiance_eval(r, &y, y.ns, &rng, out, NULL);
+    l->type = SCN_LIGHT_DIRECTIONAL; /* inside the closed room: the ceiling blocks it */
+    scn_radiance_eval(r, &y, y.ns, &rng, out, NULL);
     CHECK(out[1] == 0.0f);
-    bake_radiance_free(r);
+    scn_radiance_free(r);
     tctx_free(&t);
 }
 
@@ -488,7 +479,7 @@ static void check_clustering(void)
     CHECK(room_build(&t, &fd));
     bn_error err = {0};
     CHECK(bake_vpl(&t.c, &err) == BN_OK);
-    const bake_vpls *a = &t.c.vpls_all, *o = &t.c.vpls_out;
+    const scn_vpls *a = &t.c.vpls_all, *o = &t.c.vpls_out;
     CHECK(a->count > 1000);
     CHECK(o->count == 256);
     CHECK(t.st.vpls_baked == a->count && t.st.vpls_written == o->count);
@@ -514,9 +505,9 @@ static void check_clustering(void)
      * visibility, the same streams: the direct part cancels) */
     {
         enum { M = 64 };
-        bake_surface pts[M];
+        scn_surface pts[M];
         double po[3] = {0.1, 0.05, 0.2};
-        size_t n = probe_points(&t.c.scene, po, M, pts);
+        size_t n = probe_points(&t.c.level.scene, po, M, pts);
         /* every VPL counts as a light here (depth 1): the written set mixes the
          * emitter's VPLs (depth 0) with the ceiling's next to them */
         bake_ctx ca = t.c, cc = t.c, c0 = t.c;
@@ -529,8 +520,8 @@ static void check_clustering(void)
         cc.vpls_all = t.c.vpls_out;
         cc.vpls_all.depth = dc;
         memset(&c0.vpls_all, 0, sizeof c0.vpls_all);
-        bake_radiance *ra = prepare(&ca, BN_VIS_FULL, 0.1), *rc = prepare(&cc, BN_VIS_FULL, 0.1);
-        bake_radiance *rd = prepare(&c0, BN_VIS_FULL, 0.1);
+        scn_radiance *ra = prepare(&ca, BN_VIS_FULL, 0.1), *rc = prepare(&cc, BN_VIS_FULL, 0.1);
+        scn_radiance *rd = prepare(&c0, BN_VIS_FULL, 0.1);
         float La[3 * M], Lc[3 * M], Ld[3 * M];
         shade(ra, pts, n, 1, La, NULL);
         shade(rc, pts, n, 1, Lc, NULL);
@@ -547,9 +538,9 @@ static void check_clustering(void)
                "L_s %.4g, of the VPL part %.4g\n",
                o->count, a->count, n, sqrt(e / ref), sqrt(ei / refi));
         CHECK(sqrt(ei / refi) < 0.12); /* measured 0.071 (0.078 before the quantized keys) */
-        bake_radiance_free(ra);
-        bake_radiance_free(rc);
-        bake_radiance_free(rd);
+        scn_radiance_free(ra);
+        scn_radiance_free(rc);
+        scn_radiance_free(rd);
         free(da);
         free(dc);
     }
@@ -581,7 +572,7 @@ static void check_clustering(void)
 
 /* ---- (c) determinism ---- */
 
-static int same_set(const bake_vpls *a, const bake_vpls *b)
+static int same_set(const scn_vpls *a, const scn_vpls *b)
 {
     if (a->count != b->count)
         return 0;
@@ -593,8 +584,8 @@ static int same_set(const bake_vpls *a, const bake_vpls *b)
 }
 
 typedef struct par_shade {
-    const bake_radiance *r;
-    const bake_surface *p;
+    const scn_radiance *r;
+    const scn_surface *p;
     float *out;
 } par_shade;
 
@@ -602,9 +593,9 @@ static void par_shade_task(void *user, size_t task, int thread)
 {
     (void)thread;
     par_shade *ps = user;
-    bake_rng rng;
-    bake_rng_seed(&rng, 99, task);
-    bake_radiance_eval(ps->r, &ps->p[task], ps->p[task].ng, &rng, ps->out + 3 * task, NULL);
+    scn_rng rng;
+    scn_rng_seed(&rng, 99, task);
+    scn_radiance_eval(ps->r, &ps->p[task], ps->p[task].ng, &rng, ps->out + 3 * task, NULL);
 }
 
 static void check_determinism(void)
@@ -623,35 +614,35 @@ static void check_determinism(void)
     CHECK(!same_set(&t1.c.vpls_all, &t3.c.vpls_all)); /* another seed: other paths */
     CHECK(t1.st.stage[BN_STAGE_VPL].rays == t2.st.stage[BN_STAGE_VPL].rays);
     /* the same seed again */
-    bake_vpls keep = t2.c.vpls_all;
+    scn_vpls keep = t2.c.vpls_all;
     memset(&t2.c.vpls_all, 0, sizeof keep);
-    bake_vpls keep_out = t2.c.vpls_out;
+    scn_vpls keep_out = t2.c.vpls_out;
     memset(&t2.c.vpls_out, 0, sizeof keep_out);
     t2.st.stage[BN_STAGE_VPL].rays = 0;
     CHECK(bake_vpl(&t2.c, &err) == BN_OK);
     CHECK(same_set(&keep, &t2.c.vpls_all) && same_set(&keep_out, &t2.c.vpls_out));
-    vpls_release(&keep);
-    vpls_release(&keep_out);
+    scn_vpls_free(&keep);
+    scn_vpls_free(&keep_out);
 
     double o[3] = {0.1, 0.05, 0.2};
-    bake_surface pts[M];
-    size_t n = probe_points(&t1.c.scene, o, M, pts);
+    scn_surface pts[M];
+    size_t n = probe_points(&t1.c.level.scene, o, M, pts);
     CHECK(n == M);
     for (int mode = 0; mode < 3; mode++) {
         bn_bake_visibility vis = mode == 0 ? BN_VIS_WARD : mode == 1 ? BN_VIS_RUSSIAN_ROULETTE : BN_VIS_FULL;
-        bake_radiance *r1 = prepare(&t1.c, vis, 0.1), *r2 = prepare(&t2.c, vis, 0.1);
+        scn_radiance *r1 = prepare(&t1.c, vis, 0.1), *r2 = prepare(&t2.c, vis, 0.1);
         float a[3 * M], b[3 * M], c1[3 * M], c2[3 * M];
         shade(r1, pts, n, 5, a, NULL);
         shade(r2, pts, n, 5, b, NULL);
         CHECK_MSG(!memcmp(a, b, sizeof a), "mode %d: radiance differs between the 1- and 2-thread VPL sets", mode);
         /* evaluation in a parallel loop: per-task streams, any thread count */
         par_shade p1 = {r1, pts, c1}, p2 = {r1, pts, c2};
-        CHECK(bake_parallel_for(1, n, par_shade_task, &p1) == BN_OK);
-        CHECK(bake_parallel_for(2, n, par_shade_task, &p2) == BN_OK);
+        CHECK(scn_parallel_for(1, n, par_shade_task, &p1) == BN_OK);
+        CHECK(scn_parallel_for(2, n, par_shade_task, &p2) == BN_OK);
         CHECK_MSG(!memcmp(c1, c2, sizeof c1), "mode %d: parallel evaluation differs", mode);
         count_finite(c1, 3 * n);
-        bake_radiance_free(r1);
-        bake_radiance_free(r2);
+        scn_radiance_free(r1);
+        scn_radiance_free(r2);
     }
     printf("measure: determinism: %zu VPLs (%zu clustered), identical at 1 and 2 threads and for the same seed\n",
            t1.c.vpls_all.count, t1.c.vpls_out.count);
@@ -664,9 +655,9 @@ static void check_determinism(void)
 
 /* The unshadowed VPL luminance at y, straight from the spec's formula
  * (an independent implementation: double precision, no SoA). */
-static double unshadowed(const bake_ctx *c, const bake_surface *y)
+static double unshadowed(const bake_ctx *c, const scn_surface *y)
 {
-    const bake_vpls *v = &c->vpls_all;
+    const scn_vpls *v = &c->vpls_all;
     double C = 0, c2 = c->vpl_clamp * c->vpl_clamp;
     for (size_t j = 0; j < v->count; j++) {
         if (v->depth[j] < 1)
@@ -693,9 +684,9 @@ static int cmp_desc_double(const void *a, const void *b)
 
 /* Shadow rays of the exact Ward procedure at y (a full sort): the length of
  * the shortest prefix of the decreasing c_j with C - T < tau T. */
-static double exact_ward_rays(const bake_ctx *c, const bake_surface *y, double tau, double *buf)
+static double exact_ward_rays(const bake_ctx *c, const scn_surface *y, double tau, double *buf)
 {
-    const bake_vpls *v = &c->vpls_all;
+    const scn_vpls *v = &c->vpls_all;
     size_t m = 0;
     double C = 0, c2 = c->vpl_clamp * c->vpl_clamp;
     for (size_t j = 0; j < v->count; j++) {
@@ -740,18 +731,18 @@ static void check_visibility(void)
         nv += t.c.vpls_all.depth[i] >= 1;
     /* a probe beside the block: it sees the block's sides and shadowed floor */
     double o[3] = {0.25, 0.1, 0.2};
-    bake_surface pts[M];
-    size_t n = probe_points(&t.c.scene, o, M, pts);
+    scn_surface pts[M];
+    size_t n = probe_points(&t.c.level.scene, o, M, pts);
     CHECK(n == M);
 
     bake_ctx c0 = t.c;
     memset(&c0.vpls_all, 0, sizeof c0.vpls_all);
-    bake_radiance *rd = prepare(&c0, BN_VIS_FULL, tau);
-    bake_radiance *rf = prepare(&t.c, BN_VIS_FULL, tau);
-    bake_radiance *rw = prepare(&t.c, BN_VIS_WARD, tau);
-    bake_radiance *rr = prepare(&t.c, BN_VIS_RUSSIAN_ROULETTE, tau);
+    scn_radiance *rd = prepare(&c0, BN_VIS_FULL, tau);
+    scn_radiance *rf = prepare(&t.c, BN_VIS_FULL, tau);
+    scn_radiance *rw = prepare(&t.c, BN_VIS_WARD, tau);
+    scn_radiance *rr = prepare(&t.c, BN_VIS_RUSSIAN_ROULETTE, tau);
     static float Ld[3 * M], Lf[3 * M], Lw[3 * M], Lr[3 * M];
-    bake_radiance_stats sf = {0}, sw = {0}, sr = {0}, sd = {0};
+    scn_radiance_stats sf = {0}, sw = {0}, sr = {0}, sd = {0};
     shade(rd, pts, n, 1, Ld, &sd);
     shade(rf, pts, n, 1, Lf, &sf);
     shade(rw, pts, n, 1, Lw, &sw);
@@ -839,8 +830,8 @@ static void check_visibility(void)
     /* a sweep over tau: rays against the relative RMSE (one RR stream) */
     const double taus[5] = {0.02, 0.05, 0.1, 0.2, 0.5};
     for (int q = 0; q < 5; q++) {
-        bake_radiance *w = prepare(&t.c, BN_VIS_WARD, taus[q]), *u = prepare(&t.c, BN_VIS_RUSSIAN_ROULETTE, taus[q]);
-        bake_radiance_stats s1 = {0}, s2 = {0};
+        scn_radiance *w = prepare(&t.c, BN_VIS_WARD, taus[q]), *u = prepare(&t.c, BN_VIS_RUSSIAN_ROULETTE, taus[q]);
+        scn_radiance_stats s1 = {0}, s2 = {0};
         shade(w, pts, n, 1, Lw, &s1);
         shade(u, pts, n, 1, Lr, &s2);
         double e1 = 0, e2 = 0;
@@ -857,13 +848,13 @@ static void check_visibility(void)
                "(%.3f%%), rel. RMSE %.3g\n",
                taus[q], s1.shadow_traced / n, 100 * s1.shadow_traced / sf.shadow_traced, sqrt(e1 / sref),
                s2.shadow_traced / n, 100 * s2.shadow_traced / sf.shadow_traced, sqrt(e2 / sref));
-        bake_radiance_free(w);
-        bake_radiance_free(u);
+        scn_radiance_free(w);
+        scn_radiance_free(u);
     }
-    bake_radiance_free(rd);
-    bake_radiance_free(rf);
-    bake_radiance_free(rw);
-    bake_radiance_free(rr);
+    scn_radiance_free(rd);
+    scn_radiance_free(rf);
+    scn_radiance_free(rw);
+    scn_radiance_free(rr);
     tctx_free(&t);
 }
 
@@ -876,7 +867,7 @@ static void check_scale(void)
     static float L[2][3][3 * M];
     size_t counts[3] = {0, 0, 0};
     double flux[3] = {0, 0, 0};
-    bake_surface pts[3][M];
+    scn_surface pts[3][M];
     size_t n[3] = {0, 0, 0};
     for (int si = 0; si < 3; si++) {
         double s = scales[si];
@@ -889,11 +880,11 @@ static void check_scale(void)
         counts[si] = t.c.vpls_all.count;
         flux[si] = depth_flux(&t.c.vpls_all, -1, -1) / (s * s);
         double o[3] = {0.1 * s, 0.05 * s, 0.2 * s};
-        n[si] = probe_points(&t.c.scene, o, M, pts[si]);
+        n[si] = probe_points(&t.c.level.scene, o, M, pts[si]);
         for (int m = 0; m < 2; m++) {
-            bake_radiance *r = prepare(&t.c, m == 0 ? BN_VIS_WARD : BN_VIS_FULL, 0.1);
+            scn_radiance *r = prepare(&t.c, m == 0 ? BN_VIS_WARD : BN_VIS_FULL, 0.1);
             shade(r, pts[si], n[si], 8, L[m][si], NULL);
-            bake_radiance_free(r);
+            scn_radiance_free(r);
         }
         tctx_free(&t);
     }
@@ -931,20 +922,20 @@ static void check_self_shadow(void)
         bake_fixture_desc fd = grey_room(rho, 0, 0, 0);
         fd.size = s;
         CHECK(room_build(&t, &fd));
-        t.c.scene.lights = calloc(1, sizeof(bake_light));
-        t.c.scene.light_count = 1;
-        bake_light *l = &t.c.scene.lights[0];
-        l->type = BAKE_LIGHT_POINT;
+        t.c.level.scene.lights = calloc(1, sizeof(scn_light));
+        t.c.level.scene.light_count = 1;
+        scn_light *l = &t.c.level.scene.lights[0];
+        l->type = SCN_LIGHT_POINT;
         l->position[0] = (float)(0.1 * s), l->position[1] = (float)(0.3 * s), l->position[2] = (float)(-0.2 * s);
         l->intensity[0] = l->intensity[1] = l->intensity[2] = (float)(s * s); /* the same irradiance at every scale */
         bn_error err = {0};
         CHECK(bake_vpl(&t.c, &err) == BN_OK);
-        bake_surface pts[M];
+        scn_surface pts[M];
         double o[3] = {-0.3 * s, -0.2 * s, 0.35 * s}; /* off-centre: grazing views of walls and corners */
-        size_t n = probe_points(&t.c.scene, o, M, pts);
+        size_t n = probe_points(&t.c.level.scene, o, M, pts);
         bake_ctx c0 = t.c;
         memset(&c0.vpls_all, 0, sizeof c0.vpls_all);
-        bake_radiance *rd = prepare(&c0, BN_VIS_FULL, 0.1), *rf = prepare(&t.c, BN_VIS_FULL, 0.1);
+        scn_radiance *rd = prepare(&c0, BN_VIS_FULL, 0.1), *rf = prepare(&t.c, BN_VIS_FULL, 0.1);
         float Ld[3 * M], Lf[3 * M];
         shade(rd, pts, n, 1, Ld, NULL);
         shade(rf, pts, n, 1, Lf, NULL);
@@ -956,8 +947,8 @@ static void check_self_shadow(void)
         printf("measure: self-shadowing at scale %g: worst |FULL - unshadowed| / unshadowed %.3g over %zu points\n", s,
                worst, n);
         CHECK_MSG(worst <= 1e-4, "scale %g: a VPL is falsely occluded (%g)", s, worst);
-        bake_radiance_free(rd);
-        bake_radiance_free(rf);
+        scn_radiance_free(rd);
+        scn_radiance_free(rf);
         tctx_free(&t);
     }
 }
@@ -974,12 +965,12 @@ static void check_adversarial(void)
         tctx_init(&t, 2000, 3, 0, 1, 2);
         bake_fixture_desc fd = cornell_room(1.0, 0);
         CHECK(room_build(&t, &fd));
-        bake_surface y;
+        scn_surface y;
         float dn[3] = {0, -1, 0};
-        bake_hit h;
-        bake_trace_closest(&t.c.scene, (float[3]){0.1f, 0.0f, 0.1f}, dn, 0, INFINITY, &h);
+        scn_hit h;
+        scn_trace_closest(&t.c.level.scene, (float[3]){0.1f, 0.0f, 0.1f}, dn, 0, INFINITY, &h);
         CHECK(h.hit);
-        bake_surface_at(&t.c.scene, &h, dn, &y);
+        scn_surface_at(&t.c.level.scene, &h, dn, &y);
         enum { NV = 9 };
         static float P[3 * NV], N[3 * NV], F[3 * NV];
         static int32_t Dp[NV];
@@ -1010,45 +1001,45 @@ static void check_adversarial(void)
         memset(&c0.vpls_all, 0, sizeof c0.vpls_all);
         for (int mode = 0; mode < 3; mode++) {
             bn_bake_visibility vis = mode == 0 ? BN_VIS_WARD : mode == 1 ? BN_VIS_RUSSIAN_ROULETTE : BN_VIS_FULL;
-            bake_radiance *r1 = prepare(&c1, vis, 0.1), *r0 = prepare(&c0, vis, 0.1);
+            scn_radiance *r1 = prepare(&c1, vis, 0.1), *r0 = prepare(&c0, vis, 0.1);
             float a[3], b[3];
-            bake_radiance_stats st = {0};
+            scn_radiance_stats st = {0};
             shade(r1, &y, 1, 3, a, &st);
             shade(r0, &y, 1, 3, b, NULL);
             CHECK_MSG(!memcmp(a, b, sizeof a), "a VPL at the shaded point must contribute 0");
             CHECK(st.shadow_traced == 0 && st.shadow_skipped == 0);
-            bake_radiance_free(r1);
-            bake_radiance_free(r0);
+            scn_radiance_free(r1);
+            scn_radiance_free(r0);
             /* all the broken ones together, huge flux among them */
             c1.vpls_all.count = NV;
             F[3 * 8] = F[3 * 8 + 1] = F[3 * 8 + 2] = 3e38f;
             F[3 * 3 + 1] = nan;
-            bake_radiance *rb = prepare(&c1, vis, 0.1);
+            scn_radiance *rb = prepare(&c1, vis, 0.1);
             shade(rb, &y, 1, 3, a, NULL);
-            bake_radiance_free(rb);
+            scn_radiance_free(rb);
             c1.vpls_all.count = 1;
             F[3 * 8] = F[3 * 8 + 1] = F[3 * 8 + 2] = 1;
             F[3 * 3 + 1] = 1;
         }
         /* broken surfaces */
-        bake_radiance *r = prepare(&t.c, BN_VIS_WARD, 0.1);
-        bake_surface bad = y;
+        scn_radiance *r = prepare(&t.c, BN_VIS_WARD, 0.1);
+        scn_surface bad = y;
         float out[3];
         bad.p[0] = NAN;
-        bake_radiance_eval(r, &bad, bad.ng, NULL, out, NULL);
+        scn_radiance_eval(r, &bad, bad.ng, NULL, out, NULL);
         count_finite(out, 3);
         bad = y;
         bad.ns[0] = bad.ns[1] = bad.ns[2] = NAN;
         bad.ng[0] = bad.ng[1] = bad.ng[2] = 0;
         bad.emission[0] = INFINITY, bad.emission[1] = NAN, bad.emission[2] = -1;
-        bake_radiance_eval(r, &bad, bad.ng, NULL, out, NULL);
+        scn_radiance_eval(r, &bad, bad.ng, NULL, out, NULL);
         count_finite(out, 3);
         CHECK(out[0] == FLT_MAX && out[1] == 0 && out[2] == 0);
         bad = y;
         bad.albedo[0] = 1e30f, bad.albedo[1] = NAN, bad.albedo[2] = -5;
-        bake_radiance_eval(r, &bad, bad.ng, NULL, out, NULL);
+        scn_radiance_eval(r, &bad, bad.ng, NULL, out, NULL);
         count_finite(out, 3);
-        bake_radiance_free(r);
+        scn_radiance_free(r);
         tctx_free(&t);
     }
     /* a shaded point on the emitter (given an albedo, so E is evaluated there too) */
@@ -1058,15 +1049,15 @@ static void check_adversarial(void)
         bake_fixture_desc fd = cornell_room(1.0, 0);
         CHECK(room_build(&t, &fd));
         for (int c = 0; c < 3; c++)
-            t.c.scene.materials[3].base_color[c] = 0.5f;
+            t.c.level.scene.materials[3].base_color[c] = 0.5f;
         CHECK(bake_vpl(&t.c, &err) == BN_OK);
         float up[3] = {0, 1, 0};
-        bake_hit h;
-        bake_trace_closest(&t.c.scene, (float[3]){0.01f, 0.0f, 0.02f}, up, 0, INFINITY, &h);
-        CHECK(h.hit && t.c.scene.material[h.tri] == 3);
-        bake_surface y;
-        bake_surface_at(&t.c.scene, &h, up, &y);
-        bake_radiance *r = prepare(&t.c, BN_VIS_WARD, 0.1);
+        scn_hit h;
+        scn_trace_closest(&t.c.level.scene, (float[3]){0.01f, 0.0f, 0.02f}, up, 0, INFINITY, &h);
+        CHECK(h.hit && t.c.level.scene.material[h.tri] == 3);
+        scn_surface y;
+        scn_surface_at(&t.c.level.scene, &h, up, &y);
+        scn_radiance *r = prepare(&t.c, BN_VIS_WARD, 0.1);
         float out[3];
         shade(r, &y, 1, 1, out, NULL);
         CHECK(out[0] >= 17.0f && out[1] >= 12.0f && out[2] >= 4.0f);
@@ -1077,10 +1068,10 @@ static void check_adversarial(void)
         int32_t Dp[1] = {1};
         c1.vpls_all.count = 1, c1.vpls_all.position = P, c1.vpls_all.normal = N, c1.vpls_all.flux = F;
         c1.vpls_all.depth = Dp;
-        bake_radiance *r1 = prepare(&c1, BN_VIS_FULL, 0.1);
+        scn_radiance *r1 = prepare(&c1, BN_VIS_FULL, 0.1);
         shade(r1, &y, 1, 1, out, NULL);
-        bake_radiance_free(r1);
-        bake_radiance_free(r);
+        scn_radiance_free(r1);
+        scn_radiance_free(r);
         tctx_free(&t);
     }
     /* zero-area emissive triangles, chosen half of the time by the CDF */
@@ -1088,8 +1079,8 @@ static void check_adversarial(void)
         tctx t;
         tctx_init(&t, 2000, 3, 64, 1, 2);
         bake_fixture_desc fd = cornell_room(1.0, 1);
-        CHECK(bake_fixture_room(&t.c.scene, &fd));
-        bake_scene *s = &t.c.scene;
+        CHECK(bake_fixture_room(&t.c.level.scene, &fd));
+        scn_scene *s = &t.c.level.scene;
         size_t n0 = s->tri_count, n1 = n0 + 2;
         s->position = realloc(s->position, n1 * 9 * sizeof(float));
         s->normal = realloc(s->normal, n1 * 9 * sizeof(float));
@@ -1116,19 +1107,19 @@ static void check_adversarial(void)
         s->emissive_tri[ne + 1] = (uint32_t)n0 + 1, s->emissive_cdf[ne + 1] = 1.0;
         s->emissive_count = ne + 2;
         t.c.vpl_clamp = 0.01 * s->diagonal;
-        CHECK(bake_trace_build(s, 1, &err) == BN_OK);
+        CHECK(scn_trace_build(s, 1, &err) == BN_OK);
         CHECK(bake_vpl(&t.c, &err) == BN_OK);
         check_vpl_set(&t.c.vpls_all, "zero-area emitters");
         check_vpl_set(&t.c.vpls_out, "zero-area emitters, clustered");
         CHECK(t.c.vpls_all.count > 0);
-        bake_surface pts[32];
+        scn_surface pts[32];
         double o[3] = {0.2, 0.1, 0.2};
         size_t n = probe_points(s, o, 32, pts);
         for (int mode = 0; mode < 3; mode++) {
-            bake_radiance *r = prepare(&t.c, (bn_bake_visibility)mode, 0.1);
+            scn_radiance *r = prepare(&t.c, (bn_bake_visibility)mode, 0.1);
             float out[3 * 32];
             shade(r, pts, n, 2, out, NULL);
-            bake_radiance_free(r);
+            scn_radiance_free(r);
         }
         tctx_free(&t);
     }
@@ -1136,30 +1127,30 @@ static void check_adversarial(void)
     {
         tctx t;
         tctx_init(&t, 500, 3, 16, 1, 2);
-        CHECK(bake_trace_build(&t.c.scene, 1, &err) == BN_OK);
+        CHECK(scn_trace_build(&t.c.level.scene, 1, &err) == BN_OK);
         CHECK(bake_vpl(&t.c, &err) == BN_OK);
         CHECK(t.c.vpls_all.count == 0 && t.c.vpls_out.count == 0 && t.st.vpls_baked == 0);
-        t.c.scene.lights = calloc(1, sizeof(bake_light));
-        t.c.scene.light_count = 1;
-        t.c.scene.lights[0].type = BAKE_LIGHT_POINT;
-        t.c.scene.lights[0].position[1] = 1.0f;
-        t.c.scene.lights[0].intensity[0] = t.c.scene.lights[0].intensity[1] = t.c.scene.lights[0].intensity[2] = 1;
+        t.c.level.scene.lights = calloc(1, sizeof(scn_light));
+        t.c.level.scene.light_count = 1;
+        t.c.level.scene.lights[0].type = SCN_LIGHT_POINT;
+        t.c.level.scene.lights[0].position[1] = 1.0f;
+        t.c.level.scene.lights[0].intensity[0] = t.c.level.scene.lights[0].intensity[1] = t.c.level.scene.lights[0].intensity[2] = 1;
         CHECK(bake_vpl(&t.c, &err) == BN_OK);
         CHECK(t.c.vpls_all.count == 0);
-        bake_surface y;
+        scn_surface y;
         memset(&y, 0, sizeof y);
         y.ng[1] = y.ns[1] = 1;
         y.albedo[0] = y.albedo[1] = y.albedo[2] = 0.5f;
         for (int mode = 0; mode < 3; mode++) {
-            bake_radiance *r = prepare(&t.c, (bn_bake_visibility)mode, 0.1);
+            scn_radiance *r = prepare(&t.c, (bn_bake_visibility)mode, 0.1);
             float out[3];
             shade(r, &y, 1, 1, out, NULL);
             CHECK_NEAR(out[0], 0.5 / BN_PI, 1e-6); /* I / d^2 = 1, no occluder */
-            t.c.scene.lights[0].position[1] = 0.0f; /* the light at the shaded point */
+            t.c.level.scene.lights[0].position[1] = 0.0f; /* the light at the shaded point */
             shade(r, &y, 1, 1, out, NULL);
             CHECK(out[0] == 0);
-            t.c.scene.lights[0].position[1] = 1.0f;
-            bake_radiance_free(r);
+            t.c.level.scene.lights[0].position[1] = 1.0f;
+            scn_radiance_free(r);
         }
         tctx_free(&t);
     }
@@ -1171,28 +1162,28 @@ static void check_adversarial(void)
         CHECK(room_build(&t, &fd));
         CHECK(bake_vpl(&t.c, &err) == BN_OK);
         CHECK(t.c.vpls_all.count == 0 && t.c.vpls_out.count == 0);
-        bake_surface pts[16];
+        scn_surface pts[16];
         double o[3] = {0.2, 0.1, 0.2};
-        size_t n = probe_points(&t.c.scene, o, 16, pts);
-        bake_radiance *r = prepare(&t.c, BN_VIS_WARD, 0.1);
+        size_t n = probe_points(&t.c.level.scene, o, 16, pts);
+        scn_radiance *r = prepare(&t.c, BN_VIS_WARD, 0.1);
         float out[3 * 16];
         shade(r, pts, n, 1, out, NULL);
         int zero = 1;
         for (size_t i = 0; i < 3 * n; i++)
             zero &= out[i] == 0;
         CHECK(zero);
-        bake_radiance_free(r);
+        scn_radiance_free(r);
         tctx_free(&t);
     }
     /* bad options */
     {
         tctx t;
         tctx_init(&t, 10, 1, 0, 1, 1);
-        bake_radiance *r = NULL;
-        CHECK(bake_radiance_prepare(&t.c, BN_VIS_WARD, NAN, &r, &err) == BN_ERR_INVALID_ARG && !r);
-        CHECK(bake_radiance_prepare(&t.c, BN_VIS_WARD, -1, &r, &err) == BN_ERR_INVALID_ARG && !r);
-        CHECK(bake_radiance_prepare(&t.c, (bn_bake_visibility)7, 0.1, &r, &err) == BN_ERR_INVALID_ARG && !r);
-        bake_radiance_free(NULL);
+        scn_radiance *r = NULL;
+        CHECK(scn_radiance_prepare(&t.c.level.scene, &t.c.vpls_all, t.c.vpl_clamp, BN_VIS_WARD, NAN, &r, &err) == BN_ERR_INVALID_ARG && !r);
+        CHECK(scn_radiance_prepare(&t.c.level.scene, &t.c.vpls_all, t.c.vpl_clamp, BN_VIS_WARD, -1, &r, &err) == BN_ERR_INVALID_ARG && !r);
+        CHECK(scn_radiance_prepare(&t.c.level.scene, &t.c.vpls_all, t.c.vpl_clamp, (bn_bake_visibility)7, 0.1, &r, &err) == BN_ERR_INVALID_ARG && !r);
+        scn_radiance_free(NULL);
     }
     printf("measure: adversarial: non-finite outputs %zu\n", nonfinite - nf0);
 }

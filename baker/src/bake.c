@@ -3,7 +3,6 @@
 #define _XOPEN_SOURCE 700 /* realpath() is X/Open */
 #include <limits.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,70 +40,7 @@ void bn_bake_desc_defaults(bn_bake_desc *d)
     d->seed = 1;
 }
 
-void bake_log(const bake_ctx *c, int verbose, const char *fmt, ...)
-{
-    if (!c || !c->desc->log)
-        return;
-    char buf[1024];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    c->desc->log(c->desc->user, verbose, buf);
-}
-
-void bake_progress(const bake_ctx *c, bn_bake_stage stage, double done, double total)
-{
-    if (c && c->desc->progress)
-        c->desc->progress(c->desc->user, stage, done, total);
-}
-
-static void vpls_free(bake_vpls *v)
-{
-    free(v->position);
-    free(v->normal);
-    free(v->flux);
-    free(v->depth);
-    memset(v, 0, sizeof *v);
-}
-
-void bake_ctx_free(bake_ctx *c)
-{
-    bake_scene *s = &c->scene;
-    bake_trace_free(s);
-    free(s->position);
-    free(s->normal);
-    free(s->uv0);
-    free(s->uv1);
-    free(s->material);
-    free(s->node);
-    free(s->materials);
-    free(s->textures);
-    free(s->lights);
-    free(s->emissive_tri);
-    free(s->emissive_cdf);
-    bn_image_rgbf_free(&s->sky);
-    free(s->sky_cdf);
-    free(c->dynamic);
-    free(c->node_is_dynamic);
-    free(c->metals);
-    vpls_free(&c->vpls_all);
-    vpls_free(&c->vpls_out);
-    for (size_t i = 0; i < c->probe_count; i++) {
-        bn_cube_chain_free(&c->probes[i].radiance);
-        bn_cube_chain_free(&c->probes[i].specular);
-        free(c->probes[i].specular_roughness);
-    }
-    free(c->probes);
-    for (size_t i = 0; i < c->skipped_count; i++)
-        free(c->skipped[i]);
-    free(c->skipped);
-    for (size_t i = 0; i < c->output_count; i++)
-        free(c->outputs[i]);
-    free(c->outputs);
-    bn_gltf_free(c->doc);
-    memset(c, 0, sizeof *c);
-}
+void bn_bake_cancel(void) { scn_cancel(); }
 
 static int same_file(const char *a, const char *b)
 {
@@ -174,9 +110,9 @@ bn_result bn_bake(const bn_bake_desc *d, bn_bake_stats *stats, bn_error *err)
     memset(&c, 0, sizeof c);
     c.desc = d;
     c.stats = stats;
-    c.threads = bake_thread_count(d->threads);
+    c.threads = scn_thread_count(d->threads);
     double t0 = bn_time_now();
-    bake_radiance *rad = NULL;
+    scn_radiance *rad = NULL;
     for (int s = 0; s < BN_STAGE_COUNT && r == BN_OK; s++) {
         double ts = bn_time_now();
         bake_progress(&c, (bn_bake_stage)s, 0, 1);
@@ -184,7 +120,9 @@ bn_result bn_bake(const bn_bake_desc *d, bn_bake_stats *stats, bn_error *err)
         case BN_STAGE_LOAD: r = bake_load(&c, err); break;
         case BN_STAGE_ANALYSE: r = bake_analyse(&c, err); break;
         case BN_STAGE_VPL: r = bake_vpl(&c, err); break;
-        case BN_STAGE_RADIANCE: r = bake_radiance_prepare(&c, d->visibility, d->vpl_threshold, &rad, err); break;
+        case BN_STAGE_RADIANCE:
+            r = scn_radiance_prepare(&c.level.scene, &c.vpls_all, c.vpl_clamp, d->visibility, d->vpl_threshold, &rad, err);
+            break;
         case BN_STAGE_PROBE: r = bake_probes(&c, rad, err); break;
         case BN_STAGE_WRITE:
             r = make_output_dir(d->output, err);
@@ -194,7 +132,7 @@ bn_result bn_bake(const bn_bake_desc *d, bn_bake_stats *stats, bn_error *err)
                 r = bake_write(&c, err);
             break;
         }
-        if (r == BN_OK && bake_cancelled())
+        if (r == BN_OK && scn_cancelled())
             r = bn_error_set(err, BN_ERR_INTERRUPTED, "interrupted");
         if (r != BN_OK)
             stats->failed_stage = s;
@@ -211,7 +149,7 @@ bn_result bn_bake(const bn_bake_desc *d, bn_bake_stats *stats, bn_error *err)
     if (r == BN_OK && d->report)
         r = bake_report_write(&c, err);
     (void)t0;
-    bake_radiance_free(rad);
+    scn_radiance_free(rad);
     bake_ctx_free(&c);
     return r;
 }

@@ -28,7 +28,6 @@
 #include "bn/bn_checked.h"
 #include "bn/bn_fresnel.h"
 #include "bn/bn_fresnel_fit.h"
-#include "bn/bn_json.h"
 #include "bn/bn_math.h"
 #include "bn/bn_metals.h"
 #include "bn/bn_spectrum.h"
@@ -56,7 +55,7 @@ __attribute__((format(printf, 2, 3))) static void note(bake_ctx *c, const char *
 /* --metal 'MATERIAL=Au': MATERIAL is a material name or index. */
 static const char *assigned_metal(const bake_ctx *c, int mi)
 {
-    const char *name = c->view->materials[mi].name;
+    const char *name = c->level.view->materials[mi].name;
     for (size_t i = 0; i < c->desc->metal_count; i++) {
         const char *a = c->desc->metal[i], *eq = strrchr(a, '=');
         if (!eq)
@@ -70,28 +69,25 @@ static const char *assigned_metal(const bake_ctx *c, int mi)
     return NULL;
 }
 
-static int input_nk(const bn_gltf_material *g, double n[3], double k[3])
+/* The ior/extinction of the input's BURNISH_metals block of material mi,
+ * when it is valid. A "lut" model's values live in an accessor the baker
+ * does not read: such a block's n, k are not taken (the base colour is). */
+static int input_nk(const bake_ctx *c, size_t mi, double n[3], double k[3])
 {
-    if (!g->extensions_json)
+    const bn_ext_doc *x = c->level.ext;
+    if (!x || mi >= x->material_count)
         return 0;
-    bn_json *j = NULL;
-    bn_error err;
-    if (bn_json_parse(g->extensions_json, strlen(g->extensions_json), "material", &j, &err) != BN_OK)
+    const bn_ext_material *m = &x->materials[mi];
+    if (!m->present || !m->nk_valid || x->material_errors[mi] || m->fresnel.kind == BN_FRESNEL_LUT)
         return 0;
-    bn_ext_parse_ctx pc = {NULL, NULL, "", {0, 0, 0, 0}};
-    bn_ext_material m;
-    int errors = bn_ext_parse_material(&pc, bn_json_get(j, BN_EXT_NAME), &m);
-    bn_json_free(j);
-    if (!m.present || !m.nk_valid || errors)
-        return 0;
-    memcpy(n, m.ior, sizeof m.ior);
-    memcpy(k, m.extinction, sizeof m.extinction);
+    memcpy(n, m->ior, sizeof m->ior);
+    memcpy(k, m->extinction, sizeof m->extinction);
     return 1;
 }
 
 static bn_result analyse_metals(bake_ctx *c, bn_error *err)
 {
-    const bn_gltf_view *v = c->view;
+    const bn_gltf_view *v = c->level.view;
     bn_spectral_rgb rgb;
     bn_metal metals[BN_METAL_COUNT];
     int have_data = 0;
@@ -130,7 +126,7 @@ static bn_result analyse_metals(bake_ctx *c, bn_error *err)
             snprintf(m->metal, sizeof m->metal, "%s", sym);
             m->source = 0;
         } else {
-            if (input_nk(g, n, k)) {
+            if (input_nk(c, mi, n, k)) {
                 m->source = 1;
             } else {
                 double bc[3] = {g->base_color[0], g->base_color[1], g->base_color[2]};
@@ -199,7 +195,7 @@ static int probe_at(const bake_ctx *c, const bake_dynamic *d, double p[3])
         size_t kl = (size_t)(eq - a);
         char idx[16];
         snprintf(idx, sizeof idx, "%d", d->node);
-        const char *name = c->view->nodes[d->node].name;
+        const char *name = c->level.view->nodes[d->node].name;
         if (!((strlen(name) == kl && strncmp(a, name, kl) == 0) || (strlen(idx) == kl && strncmp(a, idx, kl) == 0)))
             continue;
         double x, y, z;
@@ -256,6 +252,6 @@ bn_result bake_analyse(bake_ctx *c, bn_error *err)
     c->need_vpl_output = c->desc->static_gi || rough_receivers;
     if (!c->need_vpl_output)
         note(c, "no rough dynamic metal and no --static-gi: the VPL set is used for the bake only, not written");
-    c->vpl_clamp = c->desc->vpl_clamp > 0 ? c->desc->vpl_clamp : 0.01 * (c->scene.diagonal > 0 ? c->scene.diagonal : 1.0);
+    c->vpl_clamp = c->desc->vpl_clamp > 0 ? c->desc->vpl_clamp : 0.01 * (c->level.scene.diagonal > 0 ? c->level.scene.diagonal : 1.0);
     return BN_OK;
 }

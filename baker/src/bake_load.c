@@ -1,12 +1,8 @@
-/* bake_load.c: stage 1. Load the level (bn_gltf: tinygltf + Draco), classify
- * nodes static or dynamic, flatten the static scene to world space, gather
- * materials, textures and lights, and build the Embree BVH.
- *
- * Dynamic: a node whose BURNISH_metals object says {"dynamic": true}, a node
- * an animation targets, a node named by --dynamic (glob), and all their
- * descendants. Transforms are the nodes' own (time 0 of the rest pose).
- */
-#include <fnmatch.h>
+/* bake_load.c: stage 1. The level through the scene layer (scn_level_load:
+ * the static/dynamic split, the flattened static scene, materials, lights,
+ * emitters, sky), then what the analysis needs of each dynamic object (its
+ * root node, world bounds, metal materials and their roughness range), and
+ * the Embree BVH. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,556 +10,45 @@
 
 #include "bake.h"
 #include "bn/bn_checked.h"
-#include "bn/bn_json.h"
 #include "bn/bn_math.h"
 
-static void gltf_warn(void *user, const char *msg)
+static void load_log(void *user, int verbose, const char *line)
 {
-    bake_log((const bake_ctx *)user, 0, "warning: %s", msg);
-}
-
-bn_mat4d bake_node_local(const bn_gltf_node *n)
-{
-    bn_mat4d m;
-    if (n->has_matrix) {
-        for (int c = 0; c < 4; c++)
-            for (int r = 0; r < 4; r++)
-                m.m[c][r] = n->matrix[c * 4 + r];
-        return m;
-    }
-    return bn_mat4_trsd(n->translation, n->rotation, n->scale);
-}
-
-/* The node's BURNISH_metals "dynamic" flag from its raw extensions JSON. */
-static int node_marked_dynamic(const bn_gltf_node *n)
-{
-    if (!n->extensions_json)
-        return 0;
-    bn_json *j = NULL;
-    bn_error err;
-    if (bn_json_parse(n->extensions_json, strlen(n->extensions_json), "node", &j, &err) != BN_OK)
-        return 0;
-    const bn_json *d = bn_json_get(bn_json_get(j, BN_EXT_NAME), "dynamic");
-    int dyn = bn_json_is(d, BN_JSON_BOOL) && d->boolean;
-    bn_json_free(j);
-    return dyn;
-}
-
-typedef struct walk {
-    bake_ctx *c;
-    bn_mat4d *world;
-    int *parent;
-    char *in_scene;
-} walk;
-
-static void walk_nodes(walk *w, int node, bn_mat4d parent_world, int depth)
-{
-    const bn_gltf_view *v = w->c->view;
-    if (node < 0 || (size_t)node >= v->node_count || depth > 1000 || w->in_scene[node])
-        return;
-    w->in_scene[node] = 1;
-    w->world[node] = bn_mat4_muld(parent_world, bake_node_local(&v->nodes[node]));
-    for (size_t k = 0; k < v->nodes[node].child_count; k++) {
-        int ch = v->nodes[node].children[k];
-        if (ch >= 0 && (size_t)ch < v->node_count && w->parent[ch] < 0)
-            w->parent[ch] = node;
-        walk_nodes(w, ch, w->world[node], depth + 1);
-    }
-}
-
-static int glob_match(const bn_bake_desc *d, const char *name)
-{
-    for (size_t i = 0; i < d->dynamic_count; i++)
-        if (name && name[0] && fnmatch(d->dynamic[i], name, 0) == 0)
-            return 1;
-    return 0;
-}
-
-/* ---- materials and textures ---- */
-
-static int add_texture(bake_ctx *c, const bn_gltf_texture_ref *ref, int srgb)
-{
-    const bn_gltf_view *v = c->view;
-    if (ref->texture < 0 || (size_t)ref->texture >= v->texture_count)
-        return -1;
-    const bn_gltf_texture *t = &v->textures[ref->texture];
-    if (t->source < 0 || (size_t)t->source >= v->image_count)
-        return -1;
-    const bn_gltf_image *img = &v->images[t->source];
-    if (!img->rgba8 || img->width <= 0 || img->height <= 0) {
-        bake_log(c, 0, "warning: image %d (%s) has no decoded pixels: the texture is ignored (factor only)", t->source,
-                 img->uri[0] ? img->uri : img->name);
-        return -1;
-    }
-    bake_scene *s = &c->scene;
-    for (size_t i = 0; i < s->texture_count; i++)
-        if (s->textures[i].rgba8 == img->rgba8 && s->textures[i].srgb == srgb)
-            return (int)i;
-    bake_texture *nt = bn_realloc_array(s->textures, s->texture_count + 1, sizeof *nt);
-    if (!nt)
-        return -1;
-    s->textures = nt;
-    bake_texture *bt = &s->textures[s->texture_count];
-    memset(bt, 0, sizeof *bt);
-    bt->width = img->width;
-    bt->height = img->height;
-    bt->rgba8 = img->rgba8;
-    bt->srgb = srgb;
-    bt->wrap_s = bt->wrap_t = 10497;
-    if (t->sampler >= 0 && (size_t)t->sampler < v->sampler_count) {
-        bt->wrap_s = v->samplers[t->sampler].wrap_s ? v->samplers[t->sampler].wrap_s : 10497;
-        bt->wrap_t = v->samplers[t->sampler].wrap_t ? v->samplers[t->sampler].wrap_t : 10497;
-    }
-    /* mean, for emissive power estimates */
-    double acc[4] = {0, 0, 0, 0};
-    size_t n = (size_t)img->width * img->height;
-    for (size_t p = 0; p < n; p += 1 + n / 65536) {
-        float px[4];
-        bake_texture_sample(bt, ((float)(p % img->width) + 0.5f) / img->width,
-                            ((float)(p / img->width) + 0.5f) / img->height, px);
-        for (int k = 0; k < 4; k++)
-            acc[k] += px[k];
-    }
-    size_t cnt = (n + n / 65536) / (1 + n / 65536);
-    for (int k = 0; k < 4; k++)
-        bt->mean[k] = (float)(acc[k] / (double)(cnt ? cnt : 1));
-    return (int)s->texture_count++;
-}
-
-static void material_from_gltf(bake_ctx *c, int index, bake_material *m)
-{
-    memset(m, 0, sizeof *m);
-    m->gltf_index = index;
-    m->base_tex = m->mr_tex = m->emissive_tex = -1;
-    if (index < 0) {
-        /* no material: the glTF default (white, metallic 1, roughness 1), or --default-material */
-        const bn_bake_desc *d = c->desc;
-        for (int k = 0; k < 3; k++)
-            m->base_color[k] = d->default_material ? (float)d->default_base_color[k] : 1.0f;
-        m->base_color[3] = 1.0f;
-        m->metallic = d->default_material ? (float)d->default_metallic : 1.0f;
-        m->roughness = d->default_material ? (float)d->default_roughness : 1.0f;
-        return;
-    }
-    const bn_gltf_material *g = &c->view->materials[index];
-    for (int k = 0; k < 4; k++)
-        m->base_color[k] = (float)g->base_color[k];
-    m->metallic = (float)g->metallic;
-    m->roughness = (float)g->roughness;
-    m->base_tex = add_texture(c, &g->base_color_texture, 1);
-    m->base_uv = g->base_color_texture.texcoord;
-    m->mr_tex = add_texture(c, &g->metallic_roughness_texture, 0);
-    m->mr_uv = g->metallic_roughness_texture.texcoord;
-    for (int k = 0; k < 3; k++)
-        m->emission[k] = (float)(g->emissive[k] * g->emissive_strength);
-    if (m->emission[0] > 0 || m->emission[1] > 0 || m->emission[2] > 0)
-        m->emissive_tex = add_texture(c, &g->emissive_texture, 1);
-    m->emissive_uv = g->emissive_texture.texcoord;
-    m->double_sided = g->double_sided;
-}
-
-/* ---- triangles ---- */
-
-typedef struct tri_buf {
-    size_t count, cap;
-    float *pos, *nrm, *uv0, *uv1;
-    int32_t *mat, *node;
-} tri_buf;
-
-static int tri_reserve(tri_buf *b, size_t more)
-{
-    size_t need;
-    if (!bn_size_add(b->count, more, &need))
-        return 0;
-    if (need <= b->cap)
-        return 1;
-    size_t nc = b->cap ? b->cap : 1024;
-    while (nc < need)
-        if (!bn_size_mul(nc, 2, &nc))
-            return 0;
-    float *p = bn_realloc_array(b->pos, nc, 9 * sizeof(float));
-    if (p)
-        b->pos = p;
-    float *n = bn_realloc_array(b->nrm, nc, 9 * sizeof(float));
-    if (n)
-        b->nrm = n;
-    float *u0 = bn_realloc_array(b->uv0, nc, 6 * sizeof(float));
-    if (u0)
-        b->uv0 = u0;
-    float *u1 = bn_realloc_array(b->uv1, nc, 6 * sizeof(float));
-    if (u1)
-        b->uv1 = u1;
-    int32_t *m = bn_realloc_array(b->mat, nc, sizeof(int32_t));
-    if (m)
-        b->mat = m;
-    int32_t *nd = bn_realloc_array(b->node, nc, sizeof(int32_t));
-    if (nd)
-        b->node = nd;
-    if (!p || !n || !u0 || !u1 || !m || !nd)
-        return 0;
-    b->cap = nc;
-    return 1;
-}
-
-/* Read an accessor of `comps` floats per element; NULL (+ error) on failure. */
-float *bake_read_floats(const bake_ctx *c, int acc, int comps, size_t *count, bn_error *err)
-{
-    const bn_gltf_accessor *a = &c->view->accessors[acc];
-    if (a->components != comps) {
-        bn_error_set(err, BN_ERR_INVALID, "%s: accessor %d has %d components, expected %d", c->desc->input, acc,
-                     a->components, comps);
-        return NULL;
-    }
-    size_t n;
-    if (!bn_size_mul(a->count, (size_t)comps, &n)) {
-        bn_error_set(err, BN_ERR_OVERFLOW, "%s: accessor %d is too large", c->desc->input, acc);
-        return NULL;
-    }
-    float *out = bn_calloc_array(n ? n : 1, sizeof(float));
-    if (!out) {
-        bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory reading accessor %d", acc);
-        return NULL;
-    }
-    if (bn_gltf_accessor_read_float(c->doc, acc, out, n, err) != BN_OK) {
-        free(out);
-        return NULL;
-    }
-    *count = a->count;
-    return out;
-}
-
-static bn_result add_primitive(bake_ctx *c, tri_buf *b, const bn_gltf_primitive *pr, int node, bn_mat4d world,
-                               int material, bn_error *err)
-{
-    if (pr->position < 0)
-        return BN_OK;
-    if (pr->mode != BN_GLTF_MODE_TRIANGLES && pr->mode != BN_GLTF_MODE_TRIANGLE_STRIP &&
-        pr->mode != BN_GLTF_MODE_TRIANGLE_FAN) {
-        bake_log(c, 1, "node %d: a primitive of mode %d (points/lines) does not take part in the bake", node, pr->mode);
-        return BN_OK;
-    }
-    size_t nv = 0, nn = 0, nt0 = 0, nt1 = 0;
-    float *pos = bake_read_floats(c, pr->position, 3, &nv, err);
-    if (!pos)
-        return err ? err->code : BN_ERR_INVALID;
-    float *nrm = pr->normal >= 0 ? bake_read_floats(c, pr->normal, 3, &nn, err) : NULL;
-    float *t0 = pr->texcoord0 >= 0 ? bake_read_floats(c, pr->texcoord0, 2, &nt0, err) : NULL;
-    float *t1 = pr->texcoord1 >= 0 ? bake_read_floats(c, pr->texcoord1, 2, &nt1, err) : NULL;
-    uint32_t *idx = NULL;
-    size_t ni = nv;
-    bn_result r = BN_OK;
-    if ((pr->normal >= 0 && !nrm) || (pr->texcoord0 >= 0 && !t0) || (pr->texcoord1 >= 0 && !t1)) {
-        r = err ? err->code : BN_ERR_INVALID;
-        goto done;
-    }
-    if (pr->indices >= 0) {
-        ni = c->view->accessors[pr->indices].count;
-        idx = bn_calloc_array(ni ? ni : 1, sizeof(uint32_t));
-        if (!idx) {
-            r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
-            goto done;
-        }
-        if ((r = bn_gltf_accessor_read_index(c->doc, pr->indices, idx, ni, err)) != BN_OK)
-            goto done;
-    }
-    size_t ntri = pr->mode == BN_GLTF_MODE_TRIANGLES ? ni / 3 : (ni >= 3 ? ni - 2 : 0);
-    if (!tri_reserve(b, ntri)) {
-        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory for %zu triangles", b->count + ntri);
-        goto done;
-    }
-    bn_mat4d nm; /* normals: inverse transpose of the upper 3x3 */
-    if (!bn_mat4_inverse_d(world, &nm))
-        nm = bn_mat4_identityd();
-    for (size_t t = 0; t < ntri; t++) {
-        size_t k[3];
-        if (pr->mode == BN_GLTF_MODE_TRIANGLES) {
-            k[0] = 3 * t, k[1] = 3 * t + 1, k[2] = 3 * t + 2;
-        } else if (pr->mode == BN_GLTF_MODE_TRIANGLE_STRIP) {
-            k[0] = t, k[1] = (t & 1) ? t + 2 : t + 1, k[2] = (t & 1) ? t + 1 : t + 2;
-        } else {
-            k[0] = 0, k[1] = t + 1, k[2] = t + 2;
-        }
-        uint32_t vi[3];
-        int bad = 0;
-        for (int j = 0; j < 3; j++) {
-            vi[j] = idx ? idx[k[j]] : (uint32_t)k[j];
-            bad |= vi[j] >= nv;
-        }
-        if (bad) {
-            r = bn_error_set(err, BN_ERR_INVALID, "%s: node %d: an index points past the %zu vertices", c->desc->input, node, nv);
-            goto done;
-        }
-        size_t o = b->count;
-        float *P = b->pos + 9 * o, *N = b->nrm + 9 * o, *U0 = b->uv0 + 6 * o, *U1 = b->uv1 + 6 * o;
-        for (int j = 0; j < 3; j++) {
-            const float *p = pos + 3 * (size_t)vi[j];
-            bn_vec3d w = bn_mat4_pointd(world, bn_v3d(p[0], p[1], p[2]));
-            P[3 * j] = (float)w.x, P[3 * j + 1] = (float)w.y, P[3 * j + 2] = (float)w.z;
-            if (nrm && vi[j] < nn) {
-                const float *q = nrm + 3 * (size_t)vi[j];
-                /* (M^-1)^T n: transpose applied by swapping the index order */
-                bn_vec3d v3 = bn_v3d(nm.m[0][0] * q[0] + nm.m[0][1] * q[1] + nm.m[0][2] * q[2],
-                                     nm.m[1][0] * q[0] + nm.m[1][1] * q[1] + nm.m[1][2] * q[2],
-                                     nm.m[2][0] * q[0] + nm.m[2][1] * q[1] + nm.m[2][2] * q[2]);
-                v3 = bn_norm3d(v3);
-                N[3 * j] = (float)v3.x, N[3 * j + 1] = (float)v3.y, N[3 * j + 2] = (float)v3.z;
-            } else {
-                N[3 * j] = N[3 * j + 1] = N[3 * j + 2] = 0.0f; /* filled below */
-            }
-            for (int q = 0; q < 2; q++) {
-                U0[2 * j + q] = t0 && vi[j] < nt0 ? t0[2 * (size_t)vi[j] + q] : 0.0f;
-                U1[2 * j + q] = t1 && vi[j] < nt1 ? t1[2 * (size_t)vi[j] + q] : 0.0f;
-            }
-        }
-        if (!nrm) {
-            bn_vec3f e1 = bn_v3f(P[3] - P[0], P[4] - P[1], P[5] - P[2]), e2 = bn_v3f(P[6] - P[0], P[7] - P[1], P[8] - P[2]);
-            bn_vec3f g = bn_norm3f(bn_cross3f(e1, e2));
-            for (int j = 0; j < 3; j++)
-                N[3 * j] = g.x, N[3 * j + 1] = g.y, N[3 * j + 2] = g.z;
-        }
-        int finite = 1;
-        for (int q = 0; q < 9; q++)
-            finite &= isfinite(P[q]) && isfinite(N[q]);
-        if (!finite) {
-            r = bn_error_set(err, BN_ERR_INVALID, "%s: node %d: a vertex position or normal is not finite", c->desc->input, node);
-            goto done;
-        }
-        b->mat[o] = material;
-        b->node[o] = node;
-        b->count++;
-    }
-done:
-    free(pos);
-    free(nrm);
-    free(t0);
-    free(t1);
-    free(idx);
-    return r;
-}
-
-/* ---- lights ---- */
-
-static void add_light(bake_ctx *c, int node, const bn_mat4d *world)
-{
-    const bn_gltf_view *v = c->view;
-    int li = v->nodes[node].light;
-    if (li < 0 || (size_t)li >= v->light_count)
-        return;
-    const bn_gltf_light *g = &v->lights[li];
-    bake_scene *s = &c->scene;
-    bake_light *nl = bn_realloc_array(s->lights, s->light_count + 1, sizeof *nl);
-    if (!nl)
-        return;
-    s->lights = nl;
-    bake_light *l = &s->lights[s->light_count++];
-    memset(l, 0, sizeof *l);
-    l->type = g->type == BN_LIGHT_DIRECTIONAL ? BAKE_LIGHT_DIRECTIONAL : (g->type == BN_LIGHT_SPOT ? BAKE_LIGHT_SPOT : BAKE_LIGHT_POINT);
-    bn_vec3d p = bn_mat4_pointd(*world, bn_v3d(0, 0, 0));
-    bn_vec3d d = bn_norm3d(bn_mat4_dird(*world, bn_v3d(0, 0, -1)));
-    l->position[0] = (float)p.x, l->position[1] = (float)p.y, l->position[2] = (float)p.z;
-    l->direction[0] = (float)d.x, l->direction[1] = (float)d.y, l->direction[2] = (float)d.z;
-    for (int k = 0; k < 3; k++)
-        l->intensity[k] = (float)(g->color[k] * g->intensity);
-    l->range = (float)g->range;
-    l->cos_inner = (float)cos(g->inner_cone);
-    l->cos_outer = (float)cos(g->outer_cone > 0 ? g->outer_cone : BN_PI / 4);
-}
-
-static double luminance(const float c[3]) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
-
-static bn_result build_emitters(bake_scene *s, bn_error *err)
-{
-    size_t n = 0;
-    for (size_t t = 0; t < s->tri_count; t++) {
-        const bake_material *m = &s->materials[s->material[t]];
-        if (m->emission[0] > 0 || m->emission[1] > 0 || m->emission[2] > 0)
-            n++;
-    }
-    if (!n)
-        return BN_OK;
-    s->emissive_tri = bn_calloc_array(n, sizeof(uint32_t));
-    s->emissive_cdf = bn_calloc_array(n, sizeof(double));
-    if (!s->emissive_tri || !s->emissive_cdf)
-        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
-    double acc = 0;
-    size_t k = 0;
-    for (size_t t = 0; t < s->tri_count; t++) {
-        const bake_material *m = &s->materials[s->material[t]];
-        if (!(m->emission[0] > 0 || m->emission[1] > 0 || m->emission[2] > 0))
-            continue;
-        const float *p = s->position + 9 * t;
-        bn_vec3d e1 = bn_v3d(p[3] - p[0], p[4] - p[1], p[5] - p[2]), e2 = bn_v3d(p[6] - p[0], p[7] - p[1], p[8] - p[2]);
-        double area = 0.5 * bn_len3d(bn_cross3d(e1, e2));
-        float le[3];
-        for (int q = 0; q < 3; q++)
-            le[q] = m->emission[q] * (m->emissive_tex >= 0 ? s->textures[m->emissive_tex].mean[q] : 1.0f);
-        /* emitted flux of a Lambertian emitter: pi L A per emitting side */
-        double power = BN_PI * luminance(le) * area * (m->double_sided ? 2.0 : 1.0);
-        if (!(power > 0) || !isfinite(power))
-            continue; /* zero-area or black: never sampled */
-        acc += power;
-        s->emissive_tri[k] = (uint32_t)t;
-        s->emissive_cdf[k++] = acc;
-    }
-    s->emissive_count = k;
-    s->emissive_power = acc;
-    for (size_t i = 0; i < k; i++)
-        s->emissive_cdf[i] /= acc > 0 ? acc : 1;
-    return BN_OK;
-}
-
-static bn_result load_sky(bake_ctx *c, bn_error *err)
-{
-    bake_scene *s = &c->scene;
-    s->sky_scale = (float)(c->desc->sky_scale > 0 ? c->desc->sky_scale : 1.0);
-    if (!c->desc->sky)
-        return BN_OK;
-    bn_result r = bn_exr_read_rgb(c->desc->sky, &s->sky, err);
-    if (r != BN_OK)
-        return r;
-    s->has_sky = 1;
-    size_t n = (size_t)s->sky.width * s->sky.height;
-    s->sky_cdf = bn_calloc_array(n ? n : 1, sizeof(double));
-    if (!s->sky_cdf)
-        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory for the sky");
-    double acc = 0;
-    for (int y = 0; y < s->sky.height; y++) {
-        /* a pixel row's solid angle is proportional to cos(latitude) */
-        double lat = BN_PI * (0.5 - (y + 0.5) / s->sky.height);
-        double w = cos(lat);
-        for (int x = 0; x < s->sky.width; x++) {
-            const float *p = s->sky.rgb + 3 * ((size_t)y * s->sky.width + x);
-            double l = luminance(p);
-            acc += (l > 0 && isfinite(l) ? l : 0) * w;
-            s->sky_cdf[(size_t)y * s->sky.width + x] = acc;
-        }
-    }
-    s->sky_power = acc * s->sky_scale * (4.0 * BN_PI * BN_PI / 2.0) / (double)n; /* integral of luminance over the sphere */
-    for (size_t i = 0; i < n; i++)
-        s->sky_cdf[i] /= acc > 0 ? acc : 1;
-    return BN_OK;
+    const bake_ctx *c = user;
+    if (c->desc->log)
+        c->desc->log(c->desc->user, verbose, line);
 }
 
 bn_result bake_load(bake_ctx *c, bn_error *err)
 {
-    bn_gltf_load_options lo;
-    memset(&lo, 0, sizeof lo);
-    lo.allow_outside_uris = c->desc->allow_outside_uris;
-    lo.warn = gltf_warn;
-    lo.warn_user = c;
-    bn_result r = bn_gltf_load(c->desc->input, &lo, &c->doc, err);
+    const bn_bake_desc *bd = c->desc;
+    scn_load_desc ld;
+    memset(&ld, 0, sizeof ld);
+    ld.input = bd->input;
+    ld.allow_outside_uris = bd->allow_outside_uris;
+    ld.dynamic = bd->dynamic;
+    ld.dynamic_count = bd->dynamic_count;
+    ld.default_material = bd->default_material;
+    memcpy(ld.default_base_color, bd->default_base_color, sizeof ld.default_base_color);
+    ld.default_metallic = bd->default_metallic;
+    ld.default_roughness = bd->default_roughness;
+    ld.sky = bd->sky;
+    ld.sky_scale = bd->sky_scale;
+    ld.log = load_log;
+    ld.user = c;
+    scn_level *lv = &c->level;
+    bn_result r = scn_level_load(&ld, lv, err);
     if (r != BN_OK)
         return r;
-    c->view = bn_gltf_get_view(c->doc);
-    const bn_gltf_view *v = c->view;
-    bake_texture_init();
+    const bn_gltf_view *v = lv->view;
     size_t nn = v->node_count;
-    bn_mat4d *world = bn_calloc_array(nn ? nn : 1, sizeof *world);
-    int *parent = bn_calloc_array(nn ? nn : 1, sizeof(int));
-    char *in_scene = bn_calloc_array(nn ? nn : 1, 1);
-    c->node_is_dynamic = bn_calloc_array(nn ? nn : 1, 1);
-    if (!world || !parent || !in_scene || !c->node_is_dynamic) {
-        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
-        goto done;
-    }
-    for (size_t i = 0; i < nn; i++)
-        parent[i] = -1;
-    walk w = {c, world, parent, in_scene};
-    int scene = v->default_scene >= 0 ? v->default_scene : (v->scene_count ? 0 : -1);
-    if (scene >= 0)
-        for (size_t k = 0; k < v->scenes[scene].node_count; k++)
-            walk_nodes(&w, v->scenes[scene].nodes[k], bn_mat4_identityd(), 0);
-    /* dynamic marks: extension flag, animation targets, --dynamic names */
-    for (size_t i = 0; i < nn; i++)
-        if (node_marked_dynamic(&v->nodes[i]) || glob_match(c->desc, v->nodes[i].name))
-            c->node_is_dynamic[i] = 1;
-    for (size_t a = 0; a < v->animation_count; a++)
-        for (size_t k = 0; k < v->animations[a].channel_count; k++) {
-            int tn = v->animations[a].channels[k].node;
-            if (tn >= 0 && (size_t)tn < nn)
-                c->node_is_dynamic[tn] = 1;
-        }
-    /* propagate to descendants (parents precede children in no particular
-     * order, so iterate to a fixed point; the hierarchy is a forest) */
-    for (int changed = 1, guard = 0; changed && guard < 1000; guard++) {
-        changed = 0;
-        for (size_t i = 0; i < nn; i++)
-            if (!c->node_is_dynamic[i] && parent[i] >= 0 && c->node_is_dynamic[parent[i]]) {
-                c->node_is_dynamic[i] = 1;
-                changed = 1;
-            }
-    }
-    /* materials: one bake material per glTF material, plus the default (last) */
-    bake_scene *s = &c->scene;
-    s->materials = bn_calloc_array(v->material_count + 1, sizeof *s->materials);
-    if (!s->materials) {
-        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
-        goto done;
-    }
-    s->material_count = v->material_count + 1;
-    for (size_t m = 0; m < v->material_count; m++)
-        material_from_gltf(c, (int)m, &s->materials[m]);
-    material_from_gltf(c, -1, &s->materials[v->material_count]);
-    /* flatten the static scene; collect dynamic roots and their bounds */
-    tri_buf b;
-    memset(&b, 0, sizeof b);
-    for (size_t i = 0; i < nn && r == BN_OK; i++) {
-        if (!in_scene[i])
-            continue;
-        const bn_gltf_node *n = &v->nodes[i];
-        if (!c->node_is_dynamic[i])
-            add_light(c, (int)i, &world[i]);
-        if (n->mesh < 0 || (size_t)n->mesh >= v->mesh_count)
-            continue;
-        const bn_gltf_mesh *mesh = &v->meshes[n->mesh];
-        if (c->node_is_dynamic[i]) {
-            if (c->node_is_dynamic[i] && n->light >= 0)
-                add_light(c, (int)i, &world[i]);
-            continue;
-        }
-        for (size_t p = 0; p < mesh->primitive_count && r == BN_OK; p++) {
-            int mat = mesh->primitives[p].material;
-            int bm = (mat >= 0 && (size_t)mat < v->material_count) ? mat : (int)v->material_count;
-            r = add_primitive(c, &b, &mesh->primitives[p], (int)i, world[i], bm, err);
-        }
-    }
-    if (r != BN_OK) {
-        free(b.pos), free(b.nrm), free(b.uv0), free(b.uv1), free(b.mat), free(b.node);
-        goto done;
-    }
-    s->tri_count = b.count;
-    s->position = b.pos;
-    s->normal = b.nrm;
-    s->uv0 = b.uv0;
-    s->uv1 = b.uv1;
-    s->material = b.mat;
-    s->node = b.node;
-    for (int k = 0; k < 3; k++) {
-        s->bounds_min[k] = INFINITY;
-        s->bounds_max[k] = -INFINITY;
-    }
-    for (size_t q = 0; q < s->tri_count * 3; q++)
-        for (int k = 0; k < 3; k++) {
-            double x = s->position[3 * q + k];
-            s->bounds_min[k] = fmin(s->bounds_min[k], x);
-            s->bounds_max[k] = fmax(s->bounds_max[k], x);
-        }
-    if (!s->tri_count)
-        for (int k = 0; k < 3; k++)
-            s->bounds_min[k] = s->bounds_max[k] = 0.0;
-    s->diagonal = bn_len3d(bn_v3d(s->bounds_max[0] - s->bounds_min[0], s->bounds_max[1] - s->bounds_min[1],
-                                  s->bounds_max[2] - s->bounds_min[2]));
-    if ((r = build_emitters(s, err)) != BN_OK || (r = load_sky(c, err)) != BN_OK)
-        goto done;
     /* dynamic roots: dynamic nodes in the scene whose parent is static */
     for (size_t i = 0; i < nn; i++) {
-        if (!in_scene[i] || !c->node_is_dynamic[i] || (parent[i] >= 0 && c->node_is_dynamic[parent[i]]))
+        if (!lv->in_scene[i] || !lv->node_is_dynamic[i] || (lv->parent[i] >= 0 && lv->node_is_dynamic[lv->parent[i]]))
             continue;
         bake_dynamic *nd = bn_realloc_array(c->dynamic, c->dynamic_count + 1, sizeof *nd);
-        if (!nd) {
-            r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
-            goto done;
-        }
+        if (!nd)
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
         c->dynamic = nd;
         bake_dynamic *d = &c->dynamic[c->dynamic_count++];
         memset(d, 0, sizeof *d);
@@ -583,7 +68,7 @@ bn_result bake_load(bake_ctx *c, bn_error *err)
         for (size_t i = 0; i < nn; i++) {
             int root = (int)i;
             while (root >= 0 && root != d->node)
-                root = parent[root];
+                root = lv->parent[root];
             if (root != d->node || v->nodes[i].mesh < 0 || (size_t)v->nodes[i].mesh >= v->mesh_count)
                 continue;
             const bn_gltf_mesh *mesh = &v->meshes[v->nodes[i].mesh];
@@ -592,13 +77,13 @@ bn_result bake_load(bake_ctx *c, bn_error *err)
                 if (pr->position < 0)
                     continue;
                 size_t cnt;
-                float *pos = bake_read_floats(c, pr->position, 3, &cnt, err);
+                float *pos = scn_read_floats(lv, pr->position, 3, &cnt, err);
                 if (!pos) {
                     r = err ? err->code : BN_ERR_INVALID;
                     break;
                 }
                 for (size_t q = 0; q < cnt; q++) {
-                    bn_vec3d wp = bn_mat4_pointd(world[i], bn_v3d(pos[3 * q], pos[3 * q + 1], pos[3 * q + 2]));
+                    bn_vec3d wp = bn_mat4_pointd(lv->world[i], bn_v3d(pos[3 * q], pos[3 * q + 1], pos[3 * q + 2]));
                     double xyz[3] = {wp.x, wp.y, wp.z};
                     for (int k = 0; k < 3; k++) {
                         d->bounds_min[k] = fmin(d->bounds_min[k], xyz[k]);
@@ -607,7 +92,7 @@ bn_result bake_load(bake_ctx *c, bn_error *err)
                 }
                 free(pos);
                 int mat = pr->material;
-                const bake_material *bm = &s->materials[(mat >= 0 && (size_t)mat < v->material_count) ? mat : (int)v->material_count];
+                const scn_material *bm = &lv->scene.materials[(mat >= 0 && (size_t)mat < v->material_count) ? mat : (int)v->material_count];
                 if (bm->metallic >= 1.0f) {
                     d->metal_materials++;
                     d->min_roughness = fminf(d->min_roughness, bm->roughness);
@@ -617,17 +102,13 @@ bn_result bake_load(bake_ctx *c, bn_error *err)
         }
     }
     if (r != BN_OK)
-        goto done;
-    c->stats->static_triangles = s->tri_count;
+        return r;
+    c->stats->static_triangles = lv->scene.tri_count;
     c->stats->dynamic_objects = c->dynamic_count;
-    r = bake_trace_build(s, c->threads, err);
+    r = scn_trace_build(&lv->scene, c->threads, err);
     if (r == BN_OK)
         bake_log(c, 1, "load: %zu static triangles, %zu materials, %zu textures, %zu punctual lights, %zu emissive triangles%s, %zu dynamic objects",
-                 s->tri_count, v->material_count, s->texture_count, s->light_count, s->emissive_count,
-                 s->has_sky ? ", a sky" : "", c->dynamic_count);
-done:
-    free(world);
-    free(parent);
-    free(in_scene);
+                 lv->scene.tri_count, v->material_count, lv->scene.texture_count, lv->scene.light_count,
+                 lv->scene.emissive_count, lv->scene.has_sky ? ", a sky" : "", c->dynamic_count);
     return r;
 }

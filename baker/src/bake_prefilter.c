@@ -632,7 +632,7 @@ bn_result bake_prefilter_ggx(const bn_cube_chain *radiance, int size, const doub
         pf_job jb = {&fis, smp, (int)count, (float)(1.0 / wsum), &br, (float)(alpha * alpha),
                      (float)(1.0 / (BN_PI * lobe_integral(alpha))), (float)cos(fmin(6.0 * alpha + 2.0 * texel, BN_PI)),
                      cells, fis.n0, dst};
-        if (bake_parallel_for(threads, (size_t)6 * dst->size, prefilter_row, &jb) != BN_OK)
+        if (scn_parallel_for(threads, (size_t)6 * dst->size, prefilter_row, &jb) != BN_OK)
             r = bn_error_set(err, BN_ERR_INTERRUPTED, "interrupted");
         free(smp);
     }

@@ -10,7 +10,7 @@
  *   - distance: one ray through the texel's centre (spec: "the ray from o
  *     through T's centre direction"), the Euclidean distance to the first hit.
  *   A ray that hits nothing before far_distance sees the sky
- *   (bake_sky_radiance; 0 without one) and its distance is far_distance.
+ *   (scn_sky_radiance; 0 without one) and its distance is far_distance.
  *   Tasks are (face, row); each task seeds its generator with (seed, face,
  *   row) only, so the cube is identical at any thread count.
  *
@@ -21,7 +21,7 @@
  *
  * bake_probes: every dynamic object with need_probe, in order:
  *   - level 0 at probe_position, face probe_size, desc->probe_spp rays per
- *     texel, shaded by bake_radiance_eval (the static radiance leaving the
+ *     texel, shaded by scn_radiance_eval (the static radiance leaving the
  *     hit point toward o);
  *   - far = the smallest power of two >= 2 x max(scene diagonal, distance
  *     from o to the farthest corner of the static bounds), at least 1: larger
@@ -43,7 +43,7 @@
  *     stored levels, and makes our chain comparable level by level with
  *     cmgen's (tests/bench/bench_prefilter.c);
  *   - stats: stage[BN_STAGE_PROBE].rays = the probe's own rays + every ray
- *     bake_radiance_eval reported for their hits; its shadow-ray counts are
+ *     scn_radiance_eval reported for their hits; its shadow-ray counts are
  *     added to shadow_rays_traced / _skipped.
  */
 #include <math.h>
@@ -58,7 +58,7 @@
 /* ---- level 0 ---- */
 
 typedef struct probe_job {
-    const bake_scene *s;
+    const scn_scene *s;
     float o[3];
     int size, spp, rows;
     float far_f, tmin;
@@ -75,16 +75,16 @@ static uint64_t probe_stream(int face, int row)
     return ((uint64_t)BN_STAGE_PROBE << 48) | ((uint64_t)face << 32) | (uint64_t)(uint32_t)row;
 }
 
-static void trace_one(const probe_job *jb, const float dir[3], bake_rng *rng, float rgb[3], float *dist)
+static void trace_one(const probe_job *jb, const float dir[3], scn_rng *rng, float rgb[3], float *dist)
 {
-    bake_hit hit;
-    bake_trace_closest(jb->s, jb->o, dir, jb->tmin, jb->far_f, &hit);
+    scn_hit hit;
+    scn_trace_closest(jb->s, jb->o, dir, jb->tmin, jb->far_f, &hit);
     if (hit.hit && hit.t < jb->far_f) {
         if (dist)
             *dist = hit.t;
         if (rgb) {
-            bake_surface y;
-            bake_surface_at(jb->s, &hit, dir, &y);
+            scn_surface y;
+            scn_surface_at(jb->s, &hit, dir, &y);
             float wo[3] = {-dir[0], -dir[1], -dir[2]};
             jb->shade(jb->user, &y, wo, rng, rgb);
         }
@@ -93,7 +93,7 @@ static void trace_one(const probe_job *jb, const float dir[3], bake_rng *rng, fl
     if (dist)
         *dist = jb->far_f;
     if (rgb)
-        bake_sky_radiance(jb->s, dir, rgb);
+        scn_sky_radiance(jb->s, dir, rgb);
 }
 
 static void render_row(void *user, size_t task, int thread)
@@ -101,8 +101,8 @@ static void render_row(void *user, size_t task, int thread)
     (void)thread;
     const probe_job *jb = user;
     int n = jb->size, face = (int)(task / (size_t)n), j = (int)(task % (size_t)n);
-    bake_rng rng;
-    bake_rng_seed(&rng, jb->seed, probe_stream(face, j));
+    scn_rng rng;
+    scn_rng_seed(&rng, jb->seed, probe_stream(face, j));
     for (int i = 0; i < n; i++) {
         size_t idx = ((size_t)face * n + j) * n + i;
         /* distance: the texel-centre ray */
@@ -114,8 +114,8 @@ static void render_row(void *user, size_t task, int thread)
         for (int row = 0, k = 0; row < jb->rows; row++) {
             int cells = jb->spp / jb->rows + (row < jb->spp % jb->rows);
             for (int cell = 0; cell < cells; cell++, k++) {
-                double s = (i + (cell + bake_rng_double(&rng)) / cells) / n;
-                double t = (j + (row + bake_rng_double(&rng)) / jb->rows) / n;
+                double s = (i + (cell + scn_rng_double(&rng)) / cells) / n;
+                double t = (j + (row + scn_rng_double(&rng)) / jb->rows) / n;
                 double sc = 2.0 * s - 1.0, tc = 2.0 * t - 1.0, q = 1.0 + sc * sc + tc * tc;
                 double w = 1.0 / ((double)cells * q * sqrt(q));
                 bn_vec3d d = bn_norm3d(bn_cube_dir_from_face_st((bn_cube_face)face, s, t));
@@ -131,7 +131,7 @@ static void render_row(void *user, size_t task, int thread)
     }
 }
 
-bn_result bake_probe_render(const bake_scene *s, const double o[3], int size, int spp, double far_distance,
+bn_result bake_probe_render(const scn_scene *s, const double o[3], int size, int spp, double far_distance,
                             bake_shade_fn shade, void *user, uint64_t seed, int threads, bn_cube_chain *out,
                             double *rays, bn_error *err)
 {
@@ -156,7 +156,7 @@ bn_result bake_probe_render(const bake_scene *s, const double o[3], int size, in
     int rows = (int)floor(sqrt((double)spp) + 0.5);
     probe_job jb = {s, {(float)o[0], (float)o[1], (float)o[2]}, size, spp, rows < 1 ? 1 : rows,
                     (float)far_distance, (float)far_distance * 1e-7f, shade, user, seed, &out->level[0]};
-    if (bake_parallel_for(threads, (size_t)6 * size, render_row, &jb) != BN_OK) {
+    if (scn_parallel_for(threads, (size_t)6 * size, render_row, &jb) != BN_OK) {
         bn_cube_chain_free(out);
         return bn_error_set(err, BN_ERR_INTERRUPTED, "interrupted");
     }
@@ -234,26 +234,26 @@ void bake_probe_downsample(bn_cube_chain *c, double far_distance)
 /* ---- the stage ---- */
 
 typedef struct rad_shade {
-    const bake_radiance *rad;
+    const scn_radiance *rad;
     atomic_uint_fast64_t traced, skipped, rays;
 } rad_shade;
 
-static void shade_radiance(void *user, const bake_surface *y, const float wo[3], bake_rng *rng, float out[3])
+static void shade_radiance(void *user, const scn_surface *y, const float wo[3], scn_rng *rng, float out[3])
 {
     rad_shade *rs = user;
     if (!rs->rad) { /* no radiance stage: emission only */
         out[0] = y->emission[0], out[1] = y->emission[1], out[2] = y->emission[2];
         return;
     }
-    bake_radiance_stats st = {0, 0, 0};
-    bake_radiance_eval(rs->rad, y, wo, rng, out, &st);
+    scn_radiance_stats st = {0, 0, 0};
+    scn_radiance_eval(rs->rad, y, wo, rng, out, &st);
     /* integer counts: the sums are the same in any order */
     atomic_fetch_add_explicit(&rs->traced, (uint_fast64_t)llround(st.shadow_traced), memory_order_relaxed);
     atomic_fetch_add_explicit(&rs->skipped, (uint_fast64_t)llround(st.shadow_skipped), memory_order_relaxed);
     atomic_fetch_add_explicit(&rs->rays, (uint_fast64_t)llround(st.rays), memory_order_relaxed);
 }
 
-static double probe_far(const bake_scene *s, const double o[3])
+static double probe_far(const scn_scene *s, const double o[3])
 {
     double m = isfinite(s->diagonal) ? s->diagonal : 0.0;
     for (int k = 0; k < 8; k++) {
@@ -280,7 +280,7 @@ static uint64_t probe_seed(uint64_t seed, size_t index)
 
 enum { PROBE_SPECULAR_LEVELS = 5 };
 
-bn_result bake_probes(bake_ctx *c, const bake_radiance *rad, bn_error *err)
+bn_result bake_probes(bake_ctx *c, const scn_radiance *rad, bn_error *err)
 {
     size_t need = 0;
     for (size_t k = 0; k < c->dynamic_count; k++)
@@ -291,7 +291,7 @@ bn_result bake_probes(bake_ctx *c, const bake_radiance *rad, bn_error *err)
     if (!c->probes)
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory for %zu probes", need);
     c->probe_count = 0;
-    const bake_scene *s = &c->scene;
+    const scn_scene *s = &c->level.scene;
     int valid_bounds = s->tri_count > 0;
     for (int a = 0; a < 3; a++)
         valid_bounds &= isfinite(s->bounds_min[a]) && isfinite(s->bounds_max[a]) && s->bounds_min[a] <= s->bounds_max[a];

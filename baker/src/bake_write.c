@@ -88,7 +88,7 @@ static char *json_text(bn_json *v, bn_error *err)
 
 bn_result bake_write(bake_ctx *c, bn_error *err)
 {
-    const bn_gltf_view *v = c->view;
+    const bn_gltf_view *v = c->level.view;
     char dir[4096], stem[1024];
     split_output(c->desc->output, dir, sizeof dir, stem, sizeof stem);
     bn_result r = BN_OK;
@@ -220,7 +220,7 @@ bn_result bake_write(bake_ctx *c, bn_error *err)
     e.draco = c->desc->draco;
     e.draco_fallback = c->desc->draco_fallback;
     e.generator = NULL;
-    r = bn_gltf_save(c->doc, &e, c->desc->output, err);
+    r = bn_gltf_save(c->level.doc, &e, c->desc->output, err);
     if (r == BN_OK && !remember(c, c->desc->output))
         r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
     if (r == BN_OK) {

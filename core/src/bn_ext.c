@@ -647,3 +647,83 @@ bn_json *bn_ext_build_node(const bn_ext_node *n)
     }
     return o;
 }
+
+/* ---- a whole document ---- */
+
+/* One raw "extensions" text as JSON (NULL when absent; counted in *bad when
+ * it does not parse). */
+static bn_json *parse_raw(const char *text, const char *what, int *bad)
+{
+    bn_json *j = NULL;
+    bn_error e;
+    memset(&e, 0, sizeof e);
+    if (text && bn_json_parse(text, strlen(text), what, &j, &e) != BN_OK) {
+        *bad += 1;
+        return NULL;
+    }
+    return j;
+}
+
+bn_result bn_ext_read(const bn_gltf_view *view, const bn_ext_parse_ctx *diag, bn_ext_doc **out, bn_error *err)
+{
+    *out = NULL;
+    bn_ext_doc *d = calloc(1, sizeof *d);
+    if (!d)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    size_t nm = view ? view->material_count : 0, nn = view ? view->node_count : 0;
+    d->materials = bn_calloc_array(nm ? nm : 1, sizeof *d->materials);
+    d->material_errors = bn_calloc_array(nm ? nm : 1, sizeof *d->material_errors);
+    d->nodes = bn_calloc_array(nn ? nn : 1, sizeof *d->nodes);
+    if (!d->materials || !d->material_errors || !d->nodes) {
+        bn_ext_doc_free(d);
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    d->material_count = nm;
+    d->node_count = nn;
+    bn_ext_parse_ctx pc;
+    memset(&pc, 0, sizeof pc);
+    if (diag) {
+        pc.emit = diag->emit;
+        pc.user = diag->user;
+    }
+    if (view) {
+        pc.counts.accessors = view->accessor_count;
+        pc.counts.buffer_views = view->buffer_view_count;
+        pc.counts.nodes = view->node_count;
+        pc.counts.materials = view->material_count;
+    }
+    char prefix[64];
+    pc.prefix = "/extensions";
+    bn_json *j = parse_raw(view ? view->extensions_json : NULL, "extensions", &d->errors);
+    d->root_errors = bn_ext_parse_root(&pc, bn_json_get(j, BN_EXT_NAME), &d->root);
+    d->errors += d->root_errors;
+    bn_json_free(j);
+    for (size_t i = 0; i < nm; i++) {
+        snprintf(prefix, sizeof prefix, "/materials/%zu/extensions", i);
+        pc.prefix = prefix;
+        j = parse_raw(view->materials[i].extensions_json, "material", &d->errors);
+        d->material_errors[i] = bn_ext_parse_material(&pc, bn_json_get(j, BN_EXT_NAME), &d->materials[i]);
+        d->errors += d->material_errors[i];
+        bn_json_free(j);
+    }
+    for (size_t i = 0; i < nn; i++) {
+        snprintf(prefix, sizeof prefix, "/nodes/%zu/extensions", i);
+        pc.prefix = prefix;
+        j = parse_raw(view->nodes[i].extensions_json, "node", &d->errors);
+        d->errors += bn_ext_parse_node(&pc, bn_json_get(j, BN_EXT_NAME), d->root.probe_count, &d->nodes[i]);
+        bn_json_free(j);
+    }
+    *out = d;
+    return BN_OK;
+}
+
+void bn_ext_doc_free(bn_ext_doc *d)
+{
+    if (!d)
+        return;
+    bn_ext_root_free(&d->root);
+    free(d->materials);
+    free(d->material_errors);
+    free(d->nodes);
+    free(d);
+}

@@ -18,19 +18,15 @@
 
 #include <stddef.h>
 
+#include "bn/bn_bake_visibility.h"
 #include "bn/bn_error.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-typedef enum bn_bake_visibility {
-    BN_VIS_WARD = 1,      /* Ward 1991 adaptive shadow testing: trace the largest unshadowed
-                             contributions until the untested rest is below tau x the tested
-                             total; scale the rest by the tested visibility ratio (biased, bounded) */
-    BN_VIS_RUSSIAN_ROULETTE = 0, /* (default) trace VPL j with probability min(1, c_j / (tau C)), weight 1/p (unbiased) */
-    BN_VIS_FULL = 2       /* a shadow ray for every VPL (the reference) */
-} bn_bake_visibility;
+/* bn_bake_visibility (BN_VIS_RUSSIAN_ROULETTE = 0, the default; BN_VIS_WARD;
+ * BN_VIS_FULL): bn/bn_bake_visibility.h. */
 
 typedef enum bn_bake_stage {
     BN_STAGE_LOAD = 0, BN_STAGE_ANALYSE, BN_STAGE_VPL, BN_STAGE_RADIANCE, BN_STAGE_PROBE, BN_STAGE_WRITE,

@@ -19,6 +19,7 @@
 
 #include "bn/bn_diag.h"
 #include "bn/bn_fresnel_fit.h"
+#include "bn/bn_gltf.h"
 #include "bn/bn_json.h"
 
 #ifdef __cplusplus
@@ -112,6 +113,29 @@ int bn_ext_parse_material(const bn_ext_parse_ctx *ctx, const bn_json *v, bn_ext_
 int bn_ext_parse_node(const bn_ext_parse_ctx *ctx, const bn_json *v, size_t probe_count, bn_ext_node *out);
 
 void bn_ext_root_free(bn_ext_root *r);
+
+/* A document's BURNISH_metals, parsed once: the root value and every
+ * material's and node's, from the view's raw "extensions" texts, with the
+ * view's array sizes as the index ranges. An absent value reads as the parse
+ * functions' defaults (present 0). */
+typedef struct bn_ext_doc {
+    bn_ext_root root;
+    int root_errors;             /* error diagnostics of the root value */
+    size_t material_count;       /* = view->material_count */
+    bn_ext_material *materials;
+    int *material_errors;
+    size_t node_count;           /* = view->node_count */
+    bn_ext_node *nodes;
+    int errors;                  /* all error diagnostics, unparsable "extensions" texts included */
+} bn_ext_doc;
+
+/* Parse the view's extension values into a new bn_ext_doc (*out; free with
+ * bn_ext_doc_free). diag (may be NULL) receives the diagnostics with JSON
+ * pointers into the whole document ("/materials/2/extensions/..."); its
+ * prefix and counts are ignored. BN_ERR_OUT_OF_MEMORY is the only failure:
+ * invalid values are diagnostics, not errors. */
+bn_result bn_ext_read(const bn_gltf_view *view, const bn_ext_parse_ctx *diag, bn_ext_doc **out, bn_error *err);
+void bn_ext_doc_free(bn_ext_doc *d);
 
 /* Build the JSON value of "BURNISH_metals" (NULL on out of memory). Absent
  * optional members are omitted; a non-finite number makes bn_json_write fail. */

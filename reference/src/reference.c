@@ -1,14 +1,14 @@
 /* reference.c: the reference renderer's scene (bn_reference.h): the level
- * through the baker's own stages (bake_load, bake_vpl, the radiance
- * evaluator) with the file's bake settings, the dynamic meshes, the metals'
+ * through the scene layer the baker runs on (scn_level_load, scn_vpl_trace,
+ * the radiance set and evaluator) with the file's bake settings, the dynamic meshes, the metals'
  * Fresnel truth, the light-sampling tables; per frame, the Embree scene of
  * the static and the placed dynamic triangles; the frame loop.
  *
  * The bake settings: a level written by `burnish bake` carries them in the
  * root BURNISH_metals object ("bake": {"settings": {...}}): seed, vplPaths,
  * vplDepth, vplOut, vplBake, vplClamp, vplThreshold, visibility, skyScale,
- * defaultMaterial. Read before bake_load (the default material and the sky
- * scale act there), they make bake_vpl rebuild the very VPL set the bake
+ * defaultMaterial. Read before the level is loaded (the default material and
+ * the sky scale act there), they make scn_vpl_trace rebuild the very VPL set the bake
  * evaluated (the stage is deterministic for its seed and input; the baked
  * file keeps the input's static scene and marks the same nodes dynamic), so
  * L_s here is the bake's L_s. */
@@ -48,32 +48,28 @@ void bn_ref_frame_desc_defaults(bn_ref_frame_desc *d)
     d->max_depth = 0; /* 0: 8 metal vertices (16 path vertices in full mode) */
 }
 
-void bn_ref_cancel(void) { bn_bake_cancel(); }
+void bn_ref_cancel(void) { scn_cancel(); }
 
-static void ref_log(const bn_ref_scene_desc *d, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void ref_log(const bn_ref_scene_desc *d, const char *fmt, ...)
-{
-    if (!d->log)
-        return;
-    char buf[1024];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    d->log(d->user, buf);
-}
-
-/* The baker's log lines (warnings) go to the reference's log. */
-static void bake_log_cb(void *user, int verbose, const char *line)
+/* The scene layer's lines: its warnings go to the reference's log. */
+static void scene_log(void *user, int verbose, const char *line)
 {
     const bn_ref_scene_desc *d = user;
     if (!verbose && d->log)
         d->log(d->user, line);
 }
 
+static void ref_log(const bn_ref_scene_desc *d, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void ref_log(const bn_ref_scene_desc *d, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    scn_vlog(scene_log, (void *)d, 0, fmt, ap);
+    va_end(ap);
+}
+
 /* ---- the bake settings of a baked level ---- */
 
-static bn_result read_settings(const char *path, bn_bake_desc *bd, int *found, char *sky_name, size_t sky_cap,
+static bn_result read_settings(const char *path, ref_settings *bd, int *found, char *sky_name, size_t sky_cap,
                                bn_error *err)
 {
     sky_name[0] = '\0';
@@ -111,8 +107,6 @@ static bn_result read_settings(const char *path, bn_bake_desc *bd, int *found, c
             bd->vpl_paths = (long)v;
         if ((v = bn_json_number_or(bn_json_get(set, "vplDepth"), -1)) >= 0)
             bd->vpl_depth = (int)v;
-        if ((v = bn_json_number_or(bn_json_get(set, "vplOut"), -1)) >= 0)
-            bd->vpl_out = (int)v;
         if ((v = bn_json_number_or(bn_json_get(set, "vplBake"), -1)) >= 0)
             bd->vpl_bake = (int)v;
         if ((v = bn_json_number_or(bn_json_get(set, "vplClamp"), -1)) >= 0)
@@ -142,72 +136,29 @@ static bn_result read_settings(const char *path, bn_bake_desc *bd, int *found, c
     return BN_OK;
 }
 
-/* ---- rest pose ---- */
-
-static void walk(bn_ref_scene *s, int node, bn_mat4d parent, int depth)
-{
-    const bn_gltf_view *v = s->ctx.view;
-    if (node < 0 || (size_t)node >= v->node_count || depth > 1000 || s->in_scene[node])
-        return;
-    s->in_scene[node] = 1;
-    bn_mat4d w = bn_mat4_muld(parent, bake_node_local(&v->nodes[node]));
-    for (int c = 0; c < 4; c++)
-        for (int r = 0; r < 4; r++)
-            s->world_rest[(size_t)node * 16 + (size_t)c * 4 + r] = w.m[c][r];
-    for (size_t k = 0; k < v->nodes[node].child_count; k++)
-        walk(s, v->nodes[node].children[k], w, depth + 1);
-}
-
 /* ---- dynamic meshes ---- */
 
 static int dyn_reserve(ref_dynamic *d, size_t *cap, size_t more)
 {
-    size_t need;
-    if (!bn_size_add(d->tri_count, more, &need))
-        return 0;
-    if (need <= *cap)
-        return 1;
-    size_t nc = *cap ? *cap : 256;
-    while (nc < need)
-        if (!bn_size_mul(nc, 2, &nc))
-            return 0;
-    float *p = bn_realloc_array(d->position, nc, 9 * sizeof(float));
-    if (p)
-        d->position = p;
-    float *n = bn_realloc_array(d->normal, nc, 9 * sizeof(float));
-    if (n)
-        d->normal = n;
-    float *u = bn_realloc_array(d->uv, nc, 6 * sizeof(float));
-    if (u)
-        d->uv = u;
-    int32_t *m = bn_realloc_array(d->material, nc, sizeof(int32_t));
-    if (m)
-        d->material = m;
-    int32_t *nd = bn_realloc_array(d->node, nc, sizeof(int32_t));
-    if (nd)
-        d->node = nd;
-    uint8_t *fl = bn_realloc_array(d->flat, nc, 1);
-    if (fl)
-        d->flat = fl;
-    if (!p || !n || !u || !m || !nd || !fl)
-        return 0;
-    *cap = nc;
-    return 1;
+    void **const arrays[] = {(void **)&d->position, (void **)&d->normal, (void **)&d->uv, (void **)&d->material,
+                             (void **)&d->node, (void **)&d->flat};
+    const size_t size[] = {9 * sizeof(float), 9 * sizeof(float), 6 * sizeof(float), sizeof(int32_t), sizeof(int32_t), 1};
+    return scn_grow_arrays(d->tri_count, more, cap, 256, arrays, size, 6);
 }
 
 static bn_result add_dynamic_primitive(bn_ref_scene *s, size_t *cap, const bn_gltf_primitive *pr, int node,
                                        bn_error *err)
 {
-    const bn_gltf_view *v = s->ctx.view;
+    const bn_gltf_view *v = s->level.view;
     if (pr->position < 0 || (pr->mode != BN_GLTF_MODE_TRIANGLES && pr->mode != BN_GLTF_MODE_TRIANGLE_STRIP &&
                              pr->mode != BN_GLTF_MODE_TRIANGLE_FAN))
         return BN_OK;
     size_t nv = 0, nn = 0, nt = 0;
-    float *pos = bake_read_floats(&s->ctx, pr->position, 3, &nv, err);
+    float *pos = scn_read_floats(&s->level, pr->position, 3, &nv, err);
     if (!pos)
         return err ? err->code : BN_ERR_INVALID;
-    float *nrm = pr->normal >= 0 ? bake_read_floats(&s->ctx, pr->normal, 3, &nn, err) : NULL;
-    float *tc = pr->texcoord0 >= 0 ? bake_read_floats(&s->ctx, pr->texcoord0, 2, &nt, err) : NULL;
+    float *nrm = pr->normal >= 0 ? scn_read_floats(&s->level, pr->normal, 3, &nn, err) : NULL;
+    float *tc = pr->texcoord0 >= 0 ? scn_read_floats(&s->level, pr->texcoord0, 2, &nt, err) : NULL;
     uint32_t *idx = NULL;
     size_t ni = nv;
     bn_result r = BN_OK;
@@ -222,7 +173,7 @@ static bn_result add_dynamic_primitive(bn_ref_scene *s, size_t *cap, const bn_gl
             r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
             goto done;
         }
-        if ((r = bn_gltf_accessor_read_index(s->ctx.doc, pr->indices, idx, ni, err)) != BN_OK)
+        if ((r = bn_gltf_accessor_read_index(s->level.doc, pr->indices, idx, ni, err)) != BN_OK)
             goto done;
     }
     size_t ntri = pr->mode == BN_GLTF_MODE_TRIANGLES ? ni / 3 : (ni >= 3 ? ni - 2 : 0);
@@ -233,18 +184,13 @@ static bn_result add_dynamic_primitive(bn_ref_scene *s, size_t *cap, const bn_gl
     int mat = pr->material >= 0 && (size_t)pr->material < v->material_count ? pr->material : (int)v->material_count;
     for (size_t t = 0; t < ntri; t++) {
         size_t k[3];
-        if (pr->mode == BN_GLTF_MODE_TRIANGLES)
-            k[0] = 3 * t, k[1] = 3 * t + 1, k[2] = 3 * t + 2;
-        else if (pr->mode == BN_GLTF_MODE_TRIANGLE_STRIP)
-            k[0] = t, k[1] = (t & 1) ? t + 2 : t + 1, k[2] = (t & 1) ? t + 1 : t + 2;
-        else
-            k[0] = 0, k[1] = t + 1, k[2] = t + 2;
+        scn_tri_corners(pr->mode, t, k);
         uint32_t vi[3];
         for (int j = 0; j < 3; j++) {
             vi[j] = idx ? idx[k[j]] : (uint32_t)k[j];
             if (vi[j] >= nv) {
                 r = bn_error_set(err, BN_ERR_INVALID, "%s: node %d: an index points past the %zu vertices",
-                                 s->bdesc.input, node, nv);
+                                 s->level.input, node, nv);
                 goto done;
             }
         }
@@ -262,7 +208,7 @@ static bn_result add_dynamic_primitive(bn_ref_scene *s, size_t *cap, const bn_gl
         }
         if (!finite) {
             r = bn_error_set(err, BN_ERR_INVALID, "%s: node %d: a vertex position or normal is not finite",
-                             s->bdesc.input, node);
+                             s->level.input, node);
             goto done;
         }
         s->dyn.flat[o] = nrm == NULL;
@@ -282,8 +228,8 @@ done:
 
 static bn_result build_materials(bn_ref_scene *s, const bn_ref_scene_desc *d, bn_error *err)
 {
-    const bn_gltf_view *v = s->ctx.view;
-    s->mat_count = s->ctx.scene.material_count;
+    const bn_gltf_view *v = s->level.view;
+    s->mat_count = s->level.scene.material_count;
     s->mat = bn_calloc_array(s->mat_count ? s->mat_count : 1, sizeof *s->mat);
     if (!s->mat)
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
@@ -292,7 +238,7 @@ static bn_result build_materials(bn_ref_scene *s, const bn_ref_scene_desc *d, bn
     int have_data = 0, tried = 0;
     bn_result r = BN_OK;
     for (size_t mi = 0; mi < s->mat_count && r == BN_OK; mi++) {
-        const bake_material *bm = &s->ctx.scene.materials[mi];
+        const scn_material *bm = &s->level.scene.materials[mi];
         ref_material *m = &s->mat[mi];
         if (!(bm->metallic >= 1.0f))
             continue;
@@ -304,18 +250,8 @@ static bn_result build_materials(bn_ref_scene *s, const bn_ref_scene_desc *d, bn
         }
         bn_ext_material ext;
         memset(&ext, 0, sizeof ext);
-        const char *ej = mi < v->material_count ? v->materials[mi].extensions_json : NULL;
-        if (ej) {
-            bn_json *j = NULL;
-            bn_error e2;
-            if (bn_json_parse(ej, strlen(ej), "material", &j, &e2) == BN_OK) {
-                bn_ext_parse_ctx pc = {NULL, NULL, "", {0, 0, 0, 0}};
-                const bn_json *blk = bn_json_get(j, BN_EXT_NAME);
-                if (blk)
-                    bn_ext_parse_material(&pc, blk, &ext);
-                bn_json_free(j);
-            }
-        }
+        if (mi < v->material_count && mi < s->level.ext->material_count)
+            ext = s->level.ext->materials[mi];
         bn_fresnel_truth truth;
         memset(&truth, 0, sizeof truth);
         int have_truth = 0;
@@ -377,7 +313,7 @@ static double lum3(const float c[3]) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.
 
 static bn_result build_emitters(bn_ref_scene *s, bn_error *err)
 {
-    const bake_scene *sc = &s->ctx.scene;
+    const scn_scene *sc = &s->level.scene;
     s->emit_pdf = bn_calloc_array(sc->tri_count ? sc->tri_count : 1, sizeof(double));
     if (!s->emit_pdf)
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
@@ -402,7 +338,7 @@ static void sky_cell_dir(double phi, double y, double w[3])
 
 static bn_result build_sky(bn_ref_scene *s, bn_error *err)
 {
-    const bake_scene *sc = &s->ctx.scene;
+    const scn_scene *sc = &s->level.scene;
     if (!sc->has_sky)
         return BN_OK;
     s->sky_w = REF_SKY_W;
@@ -422,7 +358,7 @@ static bn_result build_sky(bn_ref_scene *s, bn_error *err)
                 double w[3];
                 sky_cell_dir(2.0 * BN_PI * (i + fi) / s->sky_w, -1.0 + 2.0 * (j + fj) / s->sky_h, w);
                 float wf[3] = {(float)w[0], (float)w[1], (float)w[2]}, L[3];
-                bake_sky_radiance(sc, wf, L);
+                scn_sky_radiance(sc, wf, L);
                 double l = lum3(L);
                 m = fmax(m, l > 0 && isfinite(l) ? l : 0.0);
             }
@@ -464,14 +400,8 @@ void ref_sky_sample(const bn_ref_scene *s, double u0, double u1, double u2, doub
         sky_cell_dir(phi, y, w);
     } else {
         double u = (u0 - REF_SKY_UNIFORM) / (1.0 - REF_SKY_UNIFORM);
-        size_t n = (size_t)s->sky_w * s->sky_h, lo = 0, hi = n - 1;
-        while (lo < hi) {
-            size_t mid = lo + (hi - lo) / 2;
-            if (s->sky_cdf[mid] > u)
-                hi = mid;
-            else
-                lo = mid + 1;
-        }
+        double p;
+        size_t lo = scn_cdf_pick(s->sky_cdf, (size_t)s->sky_w * s->sky_h, u, &p, NULL);
         int i = (int)(lo % (size_t)s->sky_w), j = (int)(lo / (size_t)s->sky_w);
         sky_cell_dir(2.0 * BN_PI * (i + u2) / s->sky_w, -1.0 + 2.0 * (j + u1) / s->sky_h, w);
     }
@@ -484,8 +414,9 @@ void bn_ref_scene_close(bn_ref_scene *s)
 {
     if (!s)
         return;
-    bake_radiance_free(s->rad);
-    bake_ctx_free(&s->ctx);
+    scn_radiance_free(s->rad);
+    scn_vpls_free(&s->vpls);
+    scn_level_free(&s->level);
     free(s->dyn.position);
     free(s->dyn.normal);
     free(s->dyn.uv);
@@ -497,7 +428,6 @@ void bn_ref_scene_close(bn_ref_scene *s)
             free(s->mat[i].F[c]);
     free(s->mat);
     free(s->world_rest);
-    free(s->in_scene);
     free(s->emit_pdf);
     free(s->sky_cdf);
     free(s->sky_p);
@@ -516,54 +446,65 @@ bn_result bn_ref_scene_open(const bn_ref_scene_desc *d, bn_ref_scene **out, bn_e
     bn_ref_scene *s = calloc(1, sizeof *s);
     if (!s)
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
-    bn_bake_desc *bd = &s->bdesc;
-    bn_bake_desc_defaults(bd);
-    bd->input = d->input;
-    bd->data_dir = d->data_dir;
-    bd->allow_outside_uris = d->allow_outside_uris;
-    bd->threads = d->threads;
-    bd->log = bake_log_cb;
-    bd->user = (void *)d;
+    ref_settings *bd = &s->set;
+    bd->seed = SCN_DEFAULT_SEED;
+    bd->vpl_paths = SCN_DEFAULT_VPL_PATHS;
+    bd->vpl_depth = SCN_DEFAULT_VPL_DEPTH;
+    bd->vpl_bake = SCN_DEFAULT_VPL_BAKE;
+    bd->vpl_threshold = SCN_DEFAULT_VPL_THRESHOLD;
+    bd->visibility = BN_VIS_RUSSIAN_ROULETTE;
+    bd->sky_scale = SCN_DEFAULT_SKY_SCALE;
+    for (int k = 0; k < 3; k++)
+        bd->default_base_color[k] = SCN_DEFAULT_BASE_COLOR;
+    bd->default_metallic = SCN_DEFAULT_METALLIC;
+    bd->default_roughness = SCN_DEFAULT_ROUGHNESS;
     char bake_sky[256];
     bn_result r = read_settings(d->input, bd, &s->bake_settings, bake_sky, sizeof bake_sky, err);
     if (r != BN_OK) {
         free(s);
         return r;
     }
+    scn_load_desc ld;
+    memset(&ld, 0, sizeof ld);
+    ld.input = d->input;
+    ld.allow_outside_uris = d->allow_outside_uris;
+    ld.default_material = bd->default_material;
+    memcpy(ld.default_base_color, bd->default_base_color, sizeof ld.default_base_color);
+    ld.default_metallic = bd->default_metallic;
+    ld.default_roughness = bd->default_roughness;
     if (d->sky) {
         snprintf(s->sky_path, sizeof s->sky_path, "%s", d->sky);
-        bd->sky = s->sky_path;
+        ld.sky = s->sky_path;
     }
     if (d->sky_scale > 0)
         bd->sky_scale = d->sky_scale;
-    s->threads = bake_thread_count(d->threads);
-    s->ctx.desc = bd;
-    s->ctx.stats = &s->bstats;
-    s->ctx.threads = s->threads;
-    if ((r = bake_load(&s->ctx, err)) != BN_OK)
+    ld.sky_scale = bd->sky_scale;
+    ld.log = scene_log;
+    ld.user = (void *)d;
+    s->threads = scn_thread_count(d->threads);
+    if ((r = scn_level_load(&ld, &s->level, err)) != BN_OK || (r = scn_trace_build(&s->level.scene, s->threads, err)) != BN_OK)
         goto fail;
-    bake_scene *sc = &s->ctx.scene;
-    s->ctx.vpl_clamp = bd->vpl_clamp > 0 ? bd->vpl_clamp : 0.01 * (sc->diagonal > 0 ? sc->diagonal : 1.0);
-    if ((r = bake_vpl(&s->ctx, err)) != BN_OK)
+    const scn_scene *sc = &s->level.scene;
+    bd->vpl_clamp = bd->vpl_clamp > 0 ? bd->vpl_clamp : 0.01 * (sc->diagonal > 0 ? sc->diagonal : 1.0);
+    if ((r = scn_vpl_trace(sc, bd->vpl_paths, bd->vpl_depth, bd->seed, s->threads, &s->vpls, NULL, err)) != BN_OK ||
+        (r = scn_vpl_radiance_set(sc, bd->vpl_bake, &s->vpls, err)) != BN_OK ||
+        (r = scn_radiance_prepare(sc, &s->vpls, bd->vpl_clamp, bd->visibility, bd->vpl_threshold, &s->rad, err)) != BN_OK)
         goto fail;
-    if ((r = bake_radiance_prepare(&s->ctx, bd->visibility, bd->vpl_threshold, &s->rad, err)) != BN_OK)
-        goto fail;
-    /* rest pose and the dynamic meshes */
-    const bn_gltf_view *v = s->ctx.view;
+    /* rest pose (the level's world matrices) and the dynamic meshes */
+    const bn_gltf_view *v = s->level.view;
     size_t nn = v->node_count;
     s->world_rest = bn_calloc_array(nn ? nn * 16 : 1, sizeof(double));
-    s->in_scene = bn_calloc_array(nn ? nn : 1, 1);
-    if (!s->world_rest || !s->in_scene) {
+    if (!s->world_rest) {
         r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
         goto fail;
     }
-    int scene = v->default_scene >= 0 ? v->default_scene : (v->scene_count ? 0 : -1);
-    if (scene >= 0)
-        for (size_t k = 0; k < v->scenes[scene].node_count; k++)
-            walk(s, v->scenes[scene].nodes[k], bn_mat4_identityd(), 0);
+    for (size_t i = 0; i < nn; i++)
+        for (int c = 0; s->level.in_scene[i] && c < 4; c++)
+            for (int q = 0; q < 4; q++)
+                s->world_rest[i * 16 + (size_t)c * 4 + q] = s->level.world[i].m[c][q];
     size_t cap = 0;
     for (size_t i = 0; i < nn && r == BN_OK; i++) {
-        if (!s->in_scene[i] || !s->ctx.node_is_dynamic[i])
+        if (!s->level.in_scene[i] || !s->level.node_is_dynamic[i])
             continue;
         const bn_gltf_node *n = &v->nodes[i];
         if (n->mesh < 0 || (size_t)n->mesh >= v->mesh_count)
@@ -589,8 +530,6 @@ bn_result bn_ref_scene_open(const bn_ref_scene_desc *d, bn_ref_scene **out, bn_e
         s->metal_materials += used && s->mat[mi].kind == REF_METAL;
         s->spectral_metals += used && s->mat[mi].spectral;
     }
-    bd->log = NULL; /* the caller's desc is not kept */
-    bd->user = NULL;
     *out = s;
     return BN_OK;
 fail:
@@ -603,18 +542,18 @@ void bn_ref_scene_get_info(const bn_ref_scene *s, bn_ref_scene_info *info)
     memset(info, 0, sizeof *info);
     if (!s)
         return;
-    info->static_triangles = s->ctx.scene.tri_count;
+    info->static_triangles = s->level.scene.tri_count;
     info->dynamic_triangles = s->dyn.tri_count;
     int meshes = 0;
-    for (size_t i = 0; i < s->ctx.view->node_count; i++)
-        meshes += s->in_scene[i] && s->ctx.node_is_dynamic[i] && s->ctx.view->nodes[i].mesh >= 0;
+    for (size_t i = 0; i < s->level.view->node_count; i++)
+        meshes += s->level.in_scene[i] && s->level.node_is_dynamic[i] && s->level.view->nodes[i].mesh >= 0;
     info->dynamic_meshes = meshes;
     info->metal_materials = s->metal_materials;
     info->spectral_metals = s->spectral_metals;
-    info->vpls = s->ctx.vpls_all.count;
-    info->has_sky = s->ctx.scene.has_sky;
+    info->vpls = s->vpls.count;
+    info->has_sky = s->level.scene.has_sky;
     info->bake_settings = s->bake_settings;
-    info->seed = s->bdesc.seed;
+    info->seed = s->set.seed;
 }
 
 int bn_ref_scene_first_metal_node(const bn_ref_scene *s)
@@ -642,8 +581,8 @@ static void frame_free(ref_frame *f)
 static bn_result frame_build(const bn_ref_scene *s, const bn_ref_frame_desc *d, ref_frame *f, bn_error *err)
 {
     memset(f, 0, sizeof *f);
-    const bake_scene *sc = &s->ctx.scene;
-    size_t nt = s->dyn.tri_count, nn = s->ctx.view->node_count;
+    const scn_scene *sc = &s->level.scene;
+    size_t nt = s->dyn.tri_count, nn = s->level.view->node_count;
     f->position = bn_calloc_array(nt ? nt * 9 : 1, sizeof(float));
     f->normal = bn_calloc_array(nt ? nt * 9 : 1, sizeof(float));
     double *world = bn_calloc_array(nn ? nn * 16 : 1, sizeof(double));
@@ -700,7 +639,7 @@ static bn_result frame_build(const bn_ref_scene *s, const bn_ref_frame_desc *d, 
         }
     for (int k = 0; k < 3; k++)
         maxc = fmax(maxc, fmax(fabs(sc->bounds_min[k]), fabs(sc->bounds_max[k])));
-    /* the baker's offset: 32 float ulps of the coordinates' size (bake_radiance.c) */
+    /* the baker's offset: 32 float ulps of the coordinates' size (scn_radiance.c) */
     f->eps_scene = 32.0 * FLT_EPSILON * (extent + maxc);
     RTCDevice dev = (RTCDevice)sc->rtc_device;
     RTCScene scene = rtcNewScene(dev);
@@ -801,7 +740,7 @@ bn_result bn_ref_render(bn_ref_scene *s, const bn_ref_frame_desc *d, bn_ref_imag
     j.object = out->object;
     j.metal = out->metal;
     atomic_init(&j.rows_done, 0);
-    r = bake_parallel_for(nth, (size_t)d->height, ref_trace_row, &j);
+    r = scn_parallel_for(nth, (size_t)d->height, ref_trace_row, &j);
     if (r != BN_OK) {
         bn_error_set(err, r, "interrupted");
         goto done;

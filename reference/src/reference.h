@@ -1,17 +1,17 @@
 /* reference.h: the reference renderer's internal data (bn_reference.h is the
- * API). reference.c opens a scene (the baker's stages load + vpl and its
- * radiance evaluator, the dynamic meshes, the metals, the light tables) and
- * builds a frame's Embree scene; reference_trace.c is the path tracer. */
+ * API). reference.c opens a scene (the scene layer's level, VPL light paths
+ * and radiance evaluator, as the baker runs them; the dynamic meshes, the
+ * metals, the light tables) and builds a frame's Embree scene;
+ * reference_trace.c is the path tracer. */
 #ifndef REFERENCE_H
 #define REFERENCE_H
 
 #include <stddef.h>
 #include <stdint.h>
 
-#include "bake.h"
-#include "bn/bn_bake.h"
 #include "bn/bn_fresnel_fit.h"
 #include "bn/bn_reference.h"
+#include "scn/scn.h"
 
 /* How a dynamic material scatters. */
 typedef enum ref_kind { REF_DIFFUSE = 0, REF_METAL = 1 } ref_kind;
@@ -33,7 +33,7 @@ typedef struct ref_dynamic {
     float *position;         /* tri_count x 9, local */
     float *normal;           /* tri_count x 9, local (0: none, flat normals) */
     float *uv;               /* tri_count x 6 (TEXCOORD_0) */
-    int32_t *material;       /* tri_count: bake material index (scene.materials) */
+    int32_t *material;       /* tri_count: scene material index (scene.materials) */
     int32_t *node;           /* tri_count: the glTF node */
     int has_normals;         /* per triangle flag array below */
     uint8_t *flat;           /* tri_count: 1 when the primitive had no normals */
@@ -46,19 +46,31 @@ typedef struct ref_frame {
     double eps_scene;        /* ray offset scale of the frame's geometry */
 } ref_frame;
 
+/* The bake's settings that rebuild its static radiance (the file's "bake"
+ * settings, else the defaults). */
+typedef struct ref_settings {
+    unsigned long seed;
+    long vpl_paths;
+    int vpl_depth, vpl_bake;
+    double vpl_clamp, vpl_threshold;
+    bn_bake_visibility visibility;
+    double sky_scale;
+    int default_material;
+    double default_base_color[3], default_metallic, default_roughness;
+} ref_settings;
+
 struct bn_ref_scene {
-    bn_bake_desc bdesc;
-    bn_bake_stats bstats;
-    bake_ctx ctx;
-    bake_radiance *rad;
+    ref_settings set;
+    scn_level level;
+    scn_vpls vpls;           /* the bounce set L_s evaluates */
+    scn_radiance *rad;
     int threads;
     int bake_settings;
     ref_dynamic dyn;
-    ref_material *mat;       /* per bake material (scene.materials) */
+    ref_material *mat;       /* per scene material (scene.materials) */
     size_t mat_count;
     int metal_materials, spectral_metals;
     double *world_rest;      /* node_count x 16, the rest pose (column-major) */
-    char *in_scene;          /* node_count */
     /* emitters: p_t of every static triangle (0: not an emitter) and its area */
     double *emit_pdf;
     /* sky sampling: an equal-area table (phi x y) of luminance, mixed with uniform */
@@ -81,7 +93,7 @@ typedef struct ref_job {
     _Atomic int rows_done;
 } ref_job;
 
-/* Trace one row (bake_parallel_for task). */
+/* Trace one row (scn_parallel_for task). */
 void ref_trace_row(void *user, size_t row, int thread);
 
 /* Sky: the table's pdf of direction w (unit), and a sample. */

@@ -1,17 +1,20 @@
-/* bake_util.c: random numbers, randomized Halton points, a deterministic
- * parallel-for over pthreads, and the cancellation flag. */
+/* scn_util.c: random numbers, randomized Halton points, SplitMix64, CDF
+ * lookup, a deterministic parallel-for over pthreads and its cancellation
+ * flag, log lines, growing parallel arrays. */
 #include <pthread.h>
 #include <signal.h>
 #include <stdatomic.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <unistd.h>
 
-#include "bake.h"
+#include "bn/bn_checked.h"
+#include "scn/scn.h"
 
 /* ---- PCG32 (O'Neill 2014, "PCG: A Family of Simple Fast Space-Efficient
  * Statistically Good Algorithms for Random Number Generation") ---- */
 
-uint32_t bake_rng_u32(bake_rng *r)
+uint32_t scn_rng_u32(scn_rng *r)
 {
     uint64_t old = r->state;
     r->state = old * 6364136223846793005ULL + r->inc;
@@ -20,20 +23,20 @@ uint32_t bake_rng_u32(bake_rng *r)
     return (xorshifted >> rot) | (xorshifted << ((-rot) & 31));
 }
 
-void bake_rng_seed(bake_rng *r, uint64_t seed, uint64_t stream)
+void scn_rng_seed(scn_rng *r, uint64_t seed, uint64_t stream)
 {
     r->state = 0;
     r->inc = (stream << 1u) | 1u;
-    bake_rng_u32(r);
+    scn_rng_u32(r);
     r->state += seed;
-    bake_rng_u32(r);
+    scn_rng_u32(r);
 }
 
-float bake_rng_float(bake_rng *r) { return (float)(bake_rng_u32(r) >> 8) * (1.0f / 16777216.0f); }
+float scn_rng_float(scn_rng *r) { return (float)(scn_rng_u32(r) >> 8) * (1.0f / 16777216.0f); }
 
-double bake_rng_double(bake_rng *r)
+double scn_rng_double(scn_rng *r)
 {
-    uint64_t a = bake_rng_u32(r) >> 5, b = bake_rng_u32(r) >> 6;
+    uint64_t a = scn_rng_u32(r) >> 5, b = scn_rng_u32(r) >> 6;
     return ((double)a * 67108864.0 + (double)b) * (1.0 / 9007199254740992.0);
 }
 
@@ -63,7 +66,7 @@ static int permute_digit(int d, int b, uint32_t key)
     return (a * d + c) % b;
 }
 
-double bake_halton(uint64_t i, int dim, uint32_t scramble)
+double scn_halton(uint64_t i, int dim, uint32_t scramble)
 {
     int b = primes[dim & 15];
     double inv = 1.0 / b, f = inv, r = 0.0;
@@ -84,8 +87,8 @@ double bake_halton(uint64_t i, int dim, uint32_t scramble)
 /* ---- cancellation ---- */
 
 static volatile sig_atomic_t cancelled;
-void bn_bake_cancel(void) { cancelled = 1; }
-int bake_cancelled(void) { return cancelled != 0; }
+void scn_cancel(void) { cancelled = 1; }
+int scn_cancelled(void) { return cancelled != 0; }
 
 /* ---- parallel for ---- */
 
@@ -105,7 +108,7 @@ static void *pf_worker(void *p)
 {
     pf_arg *a = p;
     for (;;) {
-        if (bake_cancelled())
+        if (scn_cancelled())
             break;
         size_t t = atomic_fetch_add(&a->job->next, 1);
         if (t >= a->job->tasks)
@@ -115,7 +118,7 @@ static void *pf_worker(void *p)
     return NULL;
 }
 
-int bake_thread_count(int requested)
+int scn_thread_count(int requested)
 {
     if (requested > 0)
         return requested > 256 ? 256 : requested;
@@ -123,7 +126,7 @@ int bake_thread_count(int requested)
     return n > 0 ? (n > 256 ? 256 : (int)n) : 1;
 }
 
-bn_result bake_parallel_for(int threads, size_t tasks, void (*fn)(void *user, size_t task, int thread), void *user)
+bn_result scn_parallel_for(int threads, size_t tasks, void (*fn)(void *user, size_t task, int thread), void *user)
 {
     pf_job job = {fn, user, tasks, 0};
     atomic_init(&job.next, 0);
@@ -146,5 +149,80 @@ bn_result bake_parallel_for(int threads, size_t tasks, void (*fn)(void *user, si
     pf_worker(&args[0]);
     for (int i = 1; i <= started; i++)
         pthread_join(tid[i], NULL);
-    return bake_cancelled() ? BN_ERR_INTERRUPTED : BN_OK;
+    return scn_cancelled() ? BN_ERR_INTERRUPTED : BN_OK;
+}
+
+/* ---- SplitMix64, CDF lookup ---- */
+
+uint64_t scn_splitmix64(uint64_t x)
+{
+    x += 0x9E3779B97F4A7C15ULL;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+    return x ^ (x >> 31);
+}
+
+size_t scn_cdf_pick(const double *cdf, size_t n, double u, double *p, double *u_rest)
+{
+    size_t lo = 0, hi = n - 1;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (cdf[mid] > u)
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    double a = lo ? cdf[lo - 1] : 0.0, b = cdf[lo];
+    *p = b - a;
+    if (u_rest) {
+        double r = *p > 0 ? (u - a) / *p : 0.0;
+        *u_rest = r < 0 ? 0 : (r >= 1 ? 0.99999999999999989 : r);
+    }
+    return lo;
+}
+
+/* ---- logging ---- */
+
+void scn_vlog(scn_log_fn fn, void *user, int verbose, const char *fmt, va_list ap)
+{
+    if (!fn)
+        return;
+    char buf[1024];
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    fn(user, verbose, buf);
+}
+
+void scn_log(scn_log_fn fn, void *user, int verbose, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    scn_vlog(fn, user, verbose, fmt, ap);
+    va_end(ap);
+}
+
+/* ---- growing parallel arrays ---- */
+
+int scn_grow_arrays(size_t count, size_t more, size_t *cap, size_t first_cap, void **const arrays[],
+                    const size_t size[], int n)
+{
+    size_t need;
+    if (!bn_size_add(count, more, &need))
+        return 0;
+    if (need <= *cap)
+        return 1;
+    size_t nc = *cap ? *cap : first_cap;
+    while (nc < need)
+        if (!bn_size_mul(nc, 2, &nc))
+            return 0;
+    int ok = 1;
+    for (int i = 0; i < n; i++) {
+        void *p = bn_realloc_array(*arrays[i], nc, size[i]);
+        if (p)
+            *arrays[i] = p;
+        else
+            ok = 0;
+    }
+    if (ok)
+        *cap = nc;
+    return ok;
 }

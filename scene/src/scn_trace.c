@@ -1,11 +1,11 @@
-/* bake_trace.c: the static scene in Embree 3 (one triangle geometry, robust
+/* scn_trace.c: the static scene in Embree 3 (one triangle geometry, robust
  * build quality), closest-hit and occlusion queries. */
 #include <embree3/rtcore.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "bake.h"
+#include "scn/scn.h"
 
 static void embree_error(void *user, enum RTCError code, const char *str)
 {
@@ -15,7 +15,7 @@ static void embree_error(void *user, enum RTCError code, const char *str)
         bn_error_set(err, BN_ERR_INTERNAL, "Embree: %s", str ? str : "error");
 }
 
-bn_result bake_trace_build(bake_scene *s, int threads, bn_error *err)
+bn_result scn_trace_build(scn_scene *s, int threads, bn_error *err)
 {
     char cfg[64];
     snprintf(cfg, sizeof cfg, "threads=%d", threads > 0 ? threads : 1);
@@ -60,7 +60,7 @@ bn_result bake_trace_build(bake_scene *s, int threads, bn_error *err)
     return BN_OK;
 }
 
-void bake_trace_free(bake_scene *s)
+void scn_trace_free(scn_scene *s)
 {
     if (s->rtc_scene)
         rtcReleaseScene((RTCScene)s->rtc_scene);
@@ -69,11 +69,11 @@ void bake_trace_free(bake_scene *s)
     s->rtc_scene = s->rtc_device = NULL;
 }
 
-void bake_trace_closest(const bake_scene *s, const float org[3], const float dir[3], float tmin, float tmax,
-                        bake_hit *hit)
+void scn_rtc_closest(void *rtc_scene, const float org[3], const float dir[3], float tmin, float tmax, scn_hit *hit,
+                     unsigned *geom)
 {
     hit->hit = 0;
-    if (!s->rtc_scene)
+    if (!rtc_scene)
         return;
     struct RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
@@ -92,7 +92,7 @@ void bake_trace_closest(const bake_scene *s, const float org[3], const float dir
     rh.ray.flags = 0;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1((RTCScene)s->rtc_scene, &ctx, &rh);
+    rtcIntersect1((RTCScene)rtc_scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
         return;
     hit->hit = 1;
@@ -100,11 +100,13 @@ void bake_trace_closest(const bake_scene *s, const float org[3], const float dir
     hit->tri = rh.hit.primID;
     hit->u = rh.hit.u;
     hit->v = rh.hit.v;
+    if (geom)
+        *geom = rh.hit.geomID;
 }
 
-int bake_trace_occluded(const bake_scene *s, const float org[3], const float dir[3], float tmin, float tmax)
+int scn_rtc_occluded(void *rtc_scene, const float org[3], const float dir[3], float tmin, float tmax)
 {
-    if (!s->rtc_scene)
+    if (!rtc_scene)
         return 0;
     struct RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
@@ -121,6 +123,17 @@ int bake_trace_occluded(const bake_scene *s, const float org[3], const float dir
     r.mask = 0xFFFFFFFFu;
     r.id = 0;
     r.flags = 0;
-    rtcOccluded1((RTCScene)s->rtc_scene, &ctx, &r);
+    rtcOccluded1((RTCScene)rtc_scene, &ctx, &r);
     return r.tfar < 0.0f; /* Embree sets tfar to -inf on a hit */
+}
+
+void scn_trace_closest(const scn_scene *s, const float org[3], const float dir[3], float tmin, float tmax,
+                       scn_hit *hit)
+{
+    scn_rtc_closest(s->rtc_scene, org, dir, tmin, tmax, hit, NULL);
+}
+
+int scn_trace_occluded(const scn_scene *s, const float org[3], const float dir[3], float tmin, float tmax)
+{
+    return scn_rtc_occluded(s->rtc_scene, org, dir, tmin, tmax);
 }

@@ -1,4 +1,4 @@
-/* bake_radiance.c: stage 4, the static radiance leaving a diffuse surface
+/* scn_radiance.c: the static radiance leaving a diffuse surface
  * point y toward wo:
  *
  *     L_s(y -> wo) = Le(y) + rho(y) / pi * E(y),
@@ -32,9 +32,9 @@
  * (itself lifted off its surface by eps there): the hit-distance term. Every
  * term is proportional to the scene's scale, so a level at 1e-3 m and one at
  * 1e3 m shade alike (unit_bake_radiance checks 1e-3 relative).
- * bake_surface carries no hit distance; the bake_vpl walk adds 32 ulps of it.
+ * scn_surface carries no hit distance; the scn_vpl walk adds 32 ulps of it.
  *
- * Non-finite values never leave bake_radiance_eval: VPLs are filtered at
+ * Non-finite values never leave scn_radiance_eval: VPLs are filtered at
  * prepare, inputs are checked and clamped, the output is clamped to
  * [0, FLT_MAX]. */
 #include <float.h>
@@ -43,15 +43,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bake.h"
+#include "scn/scn.h"
 #include "bn/bn_checked.h"
 #include "bn/bn_math.h"
 
 enum { RAD_EMISSIVE_SAMPLES = 16, RAD_SKY_SAMPLES = 16, RAD_BLOCK = 256, RAD_KEYS = 1024 };
 #define RAD_MAX_COORD 1e30f /* |coordinates| beyond this are refused: differences stay finite */
 
-struct bake_radiance {
-    const bake_scene *s;
+struct scn_radiance {
+    const scn_scene *s;
     bn_bake_visibility vis;
     double tau;
     float clamp2;
@@ -86,14 +86,14 @@ static int unit3(const float v[3], double out[3])
     return 1;
 }
 
-static double eps_at(const bake_radiance *r, const float p[3])
+static double eps_at(const scn_radiance *r, const float p[3])
 {
     double m = fmax(fabs(p[0]), fmax(fabs(p[1]), fabs(p[2])));
     return r->eps_scene + 32.0 * FLT_EPSILON * m;
 }
 
 /* Unblocked from o (already lifted) to t (already lifted)? Counts the ray. */
-static int visible(const bake_radiance *r, const double o[3], double eps_o, const double t[3], double *rays)
+static int visible(const scn_radiance *r, const double o[3], double eps_o, const double t[3], double *rays)
 {
     double d[3] = {t[0] - o[0], t[1] - o[1], t[2] - o[2]};
     double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
@@ -103,7 +103,7 @@ static int visible(const bake_radiance *r, const double o[3], double eps_o, cons
     float of[3] = {(float)o[0], (float)o[1], (float)o[2]};
     float df[3] = {(float)(d[0] / len), (float)(d[1] / len), (float)(d[2] / len)};
     *rays += 1;
-    return !bake_trace_occluded(r->s, of, df, 0.0f, (float)tmax);
+    return !scn_trace_occluded(r->s, of, df, 0.0f, (float)tmax);
 }
 
 /* KHR_lights_punctual's spot falloff (its reference code): t = saturate((cos -
@@ -118,20 +118,19 @@ static double spot_falloff(double cos_outer, double cos_inner, double ct)
 
 /* ---- prepare / free ---- */
 
-bn_result bake_radiance_prepare(const bake_ctx *c, bn_bake_visibility vis, double tau, bake_radiance **out,
-                                bn_error *err)
+bn_result scn_radiance_prepare(const scn_scene *s, const scn_vpls *v, double clamp_distance, bn_bake_visibility vis,
+                               double tau, scn_radiance **out, bn_error *err)
 {
     if (!out)
-        return bn_error_set(err, BN_ERR_INVALID_ARG, "bake_radiance_prepare: no output");
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "scn_radiance_prepare: no output");
     *out = NULL;
-    if (!c)
-        return bn_error_set(err, BN_ERR_INVALID_ARG, "bake_radiance_prepare: no context");
+    if (!s || !v)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "scn_radiance_prepare: no scene or VPL set");
     if (vis != BN_VIS_WARD && vis != BN_VIS_RUSSIAN_ROULETTE && vis != BN_VIS_FULL)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "unknown visibility mode %d", (int)vis);
     if (!(tau >= 0) || !isfinite(tau))
         return bn_error_set(err, BN_ERR_INVALID_ARG, "the VPL threshold must be finite and >= 0");
-    const bake_scene *s = &c->scene;
-    bake_radiance *r = calloc(1, sizeof *r);
+    scn_radiance *r = calloc(1, sizeof *r);
     if (!r)
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
     r->s = s;
@@ -139,12 +138,11 @@ bn_result bake_radiance_prepare(const bake_ctx *c, bn_bake_visibility vis, doubl
     r->tau = tau;
     double diag = s->diagonal > 0 && isfinite(s->diagonal) ? s->diagonal : 0.0;
     r->eps_scene = 32.0 * FLT_EPSILON * diag;
-    double clamp = c->vpl_clamp > 0 && isfinite(c->vpl_clamp) ? c->vpl_clamp : 0.01 * (diag > 0 ? diag : 1.0);
+    double clamp = clamp_distance > 0 && isfinite(clamp_distance) ? clamp_distance : 0.01 * (diag > 0 ? diag : 1.0);
     float c2 = (float)(clamp * clamp);
     r->clamp2 = c2 > FLT_MIN && isfinite(c2) ? c2 : FLT_MIN;
 
     /* the VPLs of depth >= 1 with finite data and positive flux, in the set's order */
-    const bake_vpls *v = &c->vpls_all;
     size_t n = 0, count = v->position && v->normal && v->flux && v->depth ? v->count : 0;
     for (size_t i = 0; i < count; i++)
         n += v->depth[i] >= 1;
@@ -181,7 +179,7 @@ bn_result bake_radiance_prepare(const bake_ctx *c, bn_bake_visibility vis, doubl
     return BN_OK;
 }
 
-void bake_radiance_free(bake_radiance *r)
+void scn_radiance_free(scn_radiance *r)
 {
     if (!r)
         return;
@@ -191,12 +189,12 @@ void bake_radiance_free(bake_radiance *r)
 
 /* ---- direct light ---- */
 
-static void direct_punctual(const bake_radiance *r, const double x[3], const double ns[3], const double o[3],
+static void direct_punctual(const scn_radiance *r, const double x[3], const double ns[3], const double o[3],
                             double eps, double E[3], double *rays)
 {
-    const bake_scene *s = r->s;
+    const scn_scene *s = r->s;
     for (size_t i = 0; i < s->light_count; i++) {
-        const bake_light *l = &s->lights[i];
+        const scn_light *l = &s->lights[i];
         double I[3];
         for (int c = 0; c < 3; c++)
             I[c] = l->intensity[c] > 0 && isfinite(l->intensity[c]) ? l->intensity[c] : 0.0;
@@ -206,14 +204,14 @@ static void direct_punctual(const bake_radiance *r, const double x[3], const dou
         if (!unit3(l->direction, ld))
             ld[0] = 0, ld[1] = 0, ld[2] = -1;
         double w[3], g;
-        if (l->type == BAKE_LIGHT_DIRECTIONAL) {
+        if (l->type == SCN_LIGHT_DIRECTIONAL) {
             w[0] = -ld[0], w[1] = -ld[1], w[2] = -ld[2];
             double cx = ns[0] * w[0] + ns[1] * w[1] + ns[2] * w[2];
             if (!(cx > 0))
                 continue;
             float of[3] = {(float)o[0], (float)o[1], (float)o[2]}, df[3] = {(float)w[0], (float)w[1], (float)w[2]};
             *rays += 1;
-            if (bake_trace_occluded(s, of, df, 0.0f, INFINITY))
+            if (scn_trace_occluded(s, of, df, 0.0f, INFINITY))
                 continue;
             g = cx;
         } else {
@@ -235,7 +233,7 @@ static void direct_punctual(const bake_radiance *r, const double x[3], const dou
                 double q = dist / l->range, win = 1.0 - q * q * q * q;
                 att *= win < 0 ? 0 : (win > 1 ? 1 : win);
             }
-            if (l->type == BAKE_LIGHT_SPOT) {
+            if (l->type == SCN_LIGHT_SPOT) {
                 double co = bn_clampd(l->cos_outer, -1.0, 1.0), ci = bn_clampd(l->cos_inner, co, 1.0);
                 double ct = -(w[0] * ld[0] + w[1] * ld[1] + w[2] * ld[2]);
                 att *= spot_falloff(co, ci, ct);
@@ -252,33 +250,19 @@ static void direct_punctual(const bake_radiance *r, const double x[3], const dou
     }
 }
 
-static size_t cdf_pick(const double *cdf, size_t n, double u, double *p)
-{
-    size_t lo = 0, hi = n - 1;
-    while (lo < hi) {
-        size_t mid = lo + (hi - lo) / 2;
-        if (cdf[mid] > u)
-            hi = mid;
-        else
-            lo = mid + 1;
-    }
-    *p = cdf[lo] - (lo ? cdf[lo - 1] : 0.0);
-    return lo;
-}
-
 /* E from the emissive triangles: sum over samples of
  * Le cos_x cos_l / d^2 x A_t / p_t, over RAD_EMISSIVE_SAMPLES. */
-static void direct_emissive(const bake_radiance *r, const double x[3], const double ns[3], const double o[3],
-                            double eps, bake_rng *rng, double E[3], double *rays)
+static void direct_emissive(const scn_radiance *r, const double x[3], const double ns[3], const double o[3],
+                            double eps, scn_rng *rng, double E[3], double *rays)
 {
-    const bake_scene *s = r->s;
+    const scn_scene *s = r->s;
     if (!s->emissive_count || !s->emissive_tri || !s->emissive_cdf)
         return;
     double acc[3] = {0, 0, 0};
     for (int i = 0; i < RAD_EMISSIVE_SAMPLES; i++) {
-        double u0 = bake_rng_double(rng), u1 = bake_rng_double(rng), u2 = bake_rng_double(rng);
+        double u0 = scn_rng_double(rng), u1 = scn_rng_double(rng), u2 = scn_rng_double(rng);
         double p_t;
-        size_t k = cdf_pick(s->emissive_cdf, s->emissive_count, u0, &p_t);
+        size_t k = scn_cdf_pick(s->emissive_cdf, s->emissive_count, u0, &p_t, NULL);
         uint32_t t = s->emissive_tri[k];
         if (!(p_t > 0) || t >= s->tri_count)
             continue;
@@ -306,10 +290,10 @@ static void direct_emissive(const bake_radiance *r, const double x[3], const dou
         }
         if (!(cx > 0) || !(cl > 0))
             continue;
-        bake_hit h = {1, (float)dist, t, (float)bu, (float)bv};
+        scn_hit h = {1, (float)dist, t, (float)bu, (float)bv};
         float wf[3] = {(float)w[0], (float)w[1], (float)w[2]};
-        bake_surface sf;
-        bake_surface_at(s, &h, wf, &sf);
+        scn_surface sf;
+        scn_surface_at(s, &h, wf, &sf);
         double le[3];
         for (int c = 0; c < 3; c++)
             le[c] = sf.emission[c] > 0 && isfinite(sf.emission[c]) ? sf.emission[c] : 0.0;
@@ -328,10 +312,10 @@ static void direct_emissive(const bake_radiance *r, const double x[3], const dou
 }
 
 /* E from the sky: pi / S x sum of L(w) V(w) over cosine-distributed w. */
-static void direct_sky(const bake_radiance *r, const double ns[3], const double ng[3], const double o[3],
-                       bake_rng *rng, double E[3], double *rays)
+static void direct_sky(const scn_radiance *r, const double ns[3], const double ng[3], const double o[3],
+                       scn_rng *rng, double E[3], double *rays)
 {
-    const bake_scene *s = r->s;
+    const scn_scene *s = r->s;
     if (!s->has_sky || !s->sky.rgb)
         return;
     bn_vec3d n = bn_v3d(ns[0], ns[1], ns[2]), t, b;
@@ -339,16 +323,16 @@ static void direct_sky(const bake_radiance *r, const double ns[3], const double 
     double acc[3] = {0, 0, 0};
     float of[3] = {(float)o[0], (float)o[1], (float)o[2]};
     for (int i = 0; i < RAD_SKY_SAMPLES; i++) {
-        double u1 = bake_rng_double(rng), u2 = bake_rng_double(rng);
+        double u1 = scn_rng_double(rng), u2 = scn_rng_double(rng);
         double ct = sqrt(1.0 - u1), st = sqrt(u1), phi = 2.0 * BN_PI * u2;
         bn_vec3d w = bn_add3d(bn_add3d(bn_scale3d(t, st * cos(phi)), bn_scale3d(b, st * sin(phi))), bn_scale3d(n, ct));
         if (!(w.x * ng[0] + w.y * ng[1] + w.z * ng[2] > 0))
             continue;
         float wf[3] = {(float)w.x, (float)w.y, (float)w.z}, L[3];
         *rays += 1;
-        if (bake_trace_occluded(s, of, wf, 0.0f, INFINITY))
+        if (scn_trace_occluded(s, of, wf, 0.0f, INFINITY))
             continue;
-        bake_sky_radiance(s, wf, L);
+        scn_sky_radiance(s, wf, L);
         for (int c = 0; c < 3; c++)
             acc[c] += L[c] > 0 && isfinite(L[c]) ? L[c] : 0.0;
     }
@@ -364,7 +348,7 @@ static void direct_sky(const bake_radiance *r, const double ns[3], const double 
  * step overflows or divides 0 by 0 (x = y_j gives 0). A plain loop over SoA
  * arrays, a whole block at a time (the arrays are padded to RAD_BLOCK with
  * zero-flux entries), so that even GCC's -O2 cost model vectorizes it. */
-static void vpl_terms(const bake_radiance *r, size_t j0, const float x[3], const float n[3], float *restrict g,
+static void vpl_terms(const scn_radiance *r, size_t j0, const float x[3], const float n[3], float *restrict g,
                       float *restrict cj)
 {
     const float *restrict px = r->px + j0, *restrict py = r->py + j0, *restrict pz = r->pz + j0;
@@ -396,8 +380,8 @@ static unsigned c_key(float c)
     return (unsigned)(u >> 21) & (RAD_KEYS - 1);
 }
 
-static void vpl_indirect(const bake_radiance *r, const double xd[3], const double nd[3], const double o[3],
-                         double eps, bake_rng *rng, double E[3], bake_radiance_stats *st, double *rays)
+static void vpl_indirect(const scn_radiance *r, const double xd[3], const double nd[3], const double o[3],
+                         double eps, scn_rng *rng, double E[3], scn_radiance_stats *st, double *rays)
 {
     if (r->n == 0)
         return;
@@ -405,9 +389,9 @@ static void vpl_indirect(const bake_radiance *r, const double xd[3], const doubl
      * of the caller's stream that every visibility mode makes: the probe rays
      * and light samples of a bake are then the same in every mode, and a
      * comparison of modes (burnish bench bake) measures visibility alone. */
-    uint64_t rseed = ((uint64_t)bake_rng_u32(rng) << 32) | bake_rng_u32(rng);
-    bake_rng roulette;
-    bake_rng_seed(&roulette, rseed, 0x524f554c45545445ULL);
+    uint64_t rseed = ((uint64_t)scn_rng_u32(rng) << 32) | scn_rng_u32(rng);
+    scn_rng roulette;
+    scn_rng_seed(&roulette, rseed, 0x524f554c45545445ULL);
     float x[3] = {(float)xd[0], (float)xd[1], (float)xd[2]}, n[3] = {(float)nd[0], (float)nd[1], (float)nd[2]};
     float g[RAD_BLOCK], cj[RAD_BLOCK];
     double C = 0;
@@ -479,7 +463,7 @@ static void vpl_indirect(const bake_radiance *r, const double xd[3], const doubl
             } else if (r->vis == BN_VIS_RUSSIAN_ROULETTE) {
                 double p = tauC > 0 ? c / tauC : 1.0;
                 if (p < 1.0) {
-                    if (!(bake_rng_double(&roulette) < p)) {
+                    if (!(scn_rng_double(&roulette) < p)) {
                         skipped++;
                         continue;
                     }
@@ -514,8 +498,8 @@ static void vpl_indirect(const bake_radiance *r, const double xd[3], const doubl
 
 /* ---- the evaluation ---- */
 
-void bake_radiance_eval(const bake_radiance *r, const bake_surface *y, const float wo[3], bake_rng *rng, float out[3],
-                        bake_radiance_stats *st)
+void scn_radiance_eval(const scn_radiance *r, const scn_surface *y, const float wo[3], scn_rng *rng, float out[3],
+                        scn_radiance_stats *st)
 {
     (void)wo; /* Lambertian: the same radiance in every direction */
     double L[3] = {0, 0, 0}, rays = 0;
@@ -531,9 +515,9 @@ void bake_radiance_eval(const bake_radiance *r, const bake_surface *y, const flo
         if (!hg && hn)
             memcpy(ng, ns, sizeof ng), hg = 1;
         if (hn && hg && finite_coord3(y->p) && (rho[0] > 0 || rho[1] > 0 || rho[2] > 0)) {
-            bake_rng local;
+            scn_rng local;
             if (!rng) {
-                bake_rng_seed(&local, 0x5241444c4f43414cULL, 0);
+                scn_rng_seed(&local, 0x5241444c4f43414cULL, 0);
                 rng = &local;
             }
             double x[3] = {y->p[0], y->p[1], y->p[2]};

@@ -16,7 +16,7 @@
  * What is traced (the "default" mode):
  *   - the static scene is the baker's (bake_load: the same flattening, the
  *     same dynamic/static split); its radiance L_s is evaluated by the very
- *     code the baker fills the probes with (bake_radiance_eval, with the VPL
+ *     code the baker fills the probes with (scn_radiance_eval, with the VPL
  *     set the baker's stages rebuild from the file's "bake" settings and
  *     seed), so the static radiance a metal reflects is the bake's own;
  *   - dynamic meshes are placed by node_world (the frame's animation) and

@@ -1,9 +1,9 @@
-/* bake_surface.c: resolving a ray hit into shading data; texture and sky
+/* scn_surface.c: resolving a ray hit into shading data; texture and sky
  * lookups. */
 #include <math.h>
 #include <string.h>
 
-#include "bake.h"
+#include "scn/scn.h"
 #include "bn/bn_math.h"
 
 static float wrap_coord(float x, int size, int mode, int *i0, int *i1, float *t)
@@ -44,7 +44,7 @@ static void srgb_init(void)
     srgb_ready = 1;
 }
 
-static void texel(const bake_texture *t, int x, int y, float out[4])
+static void texel(const scn_texture *t, int x, int y, float out[4])
 {
     const uint8_t *p = t->rgba8 + 4 * ((size_t)y * t->width + x);
     for (int c = 0; c < 3; c++)
@@ -52,7 +52,7 @@ static void texel(const bake_texture *t, int x, int y, float out[4])
     out[3] = p[3] * (1.0f / 255.0f);
 }
 
-void bake_texture_sample(const bake_texture *tex, float u, float v, float out[4])
+void scn_texture_sample(const scn_texture *tex, float u, float v, float out[4])
 {
     if (!tex || !tex->rgba8 || tex->width <= 0 || tex->height <= 0 || !isfinite(u) || !isfinite(v)) {
         out[0] = out[1] = out[2] = out[3] = 1.0f;
@@ -77,13 +77,13 @@ void bake_texture_sample(const bake_texture *tex, float u, float v, float out[4]
 }
 
 /* Make the lookup table before threads start (called by the loader). */
-void bake_texture_init(void)
+void scn_texture_init(void)
 {
     if (!srgb_ready)
         srgb_init();
 }
 
-void bake_surface_at(const bake_scene *s, const bake_hit *h, const float dir[3], bake_surface *o)
+void scn_surface_at(const scn_scene *s, const scn_hit *h, const float dir[3], scn_surface *o)
 {
     memset(o, 0, sizeof *o);
     size_t t = h->tri;
@@ -107,7 +107,7 @@ void bake_surface_at(const bake_scene *s, const bake_hit *h, const float dir[3],
     o->ns[0] = ns.x, o->ns[1] = ns.y, o->ns[2] = ns.z;
     int mi = s->material[t];
     o->material = mi;
-    const bake_material *m = &s->materials[mi];
+    const scn_material *m = &s->materials[mi];
     const float *uvs = s->uv0 + 6 * t;
     o->uv[0] = w * uvs[0] + h->u * uvs[2] + h->v * uvs[4];
     o->uv[1] = w * uvs[1] + h->u * uvs[3] + h->v * uvs[5];
@@ -116,12 +116,12 @@ void bake_surface_at(const bake_scene *s, const bake_hit *h, const float dir[3],
     float tex[4] = {1, 1, 1, 1};
     const float *uvb = m->base_uv == 1 ? uv1 : o->uv;
     if (m->base_tex >= 0)
-        bake_texture_sample(&s->textures[m->base_tex], uvb[0], uvb[1], tex);
+        scn_texture_sample(&s->textures[m->base_tex], uvb[0], uvb[1], tex);
     float metallic = m->metallic;
     if (m->mr_tex >= 0) {
         float mr[4];
         const float *uvm = m->mr_uv == 1 ? uv1 : o->uv;
-        bake_texture_sample(&s->textures[m->mr_tex], uvm[0], uvm[1], mr);
+        scn_texture_sample(&s->textures[m->mr_tex], uvm[0], uvm[1], mr);
         metallic *= mr[2];
     }
     for (int c = 0; c < 3; c++)
@@ -132,7 +132,7 @@ void bake_surface_at(const bake_scene *s, const bake_hit *h, const float dir[3],
         float et[4] = {1, 1, 1, 1};
         if (m->emissive_tex >= 0) {
             const float *uve = m->emissive_uv == 1 ? uv1 : o->uv;
-            bake_texture_sample(&s->textures[m->emissive_tex], uve[0], uve[1], et);
+            scn_texture_sample(&s->textures[m->emissive_tex], uve[0], uve[1], et);
         }
         for (int c = 0; c < 3; c++)
             o->emission[c] = m->emission[c] * et[c];
@@ -142,7 +142,7 @@ void bake_surface_at(const bake_scene *s, const bake_hit *h, const float dir[3],
 /* The sky follows OpenEXR's latitude-longitude convention (ImfEnvmap
  * LatLongMap, +Y up): latitude = asin(y), longitude = atan2(x, z); pixel
  * x = (longitude / (-2 pi) + 0.5) (w - 1), y = (latitude / -pi + 0.5) (h - 1). */
-void bake_sky_radiance(const bake_scene *s, const float dir[3], float out[3])
+void scn_sky_radiance(const scn_scene *s, const float dir[3], float out[3])
 {
     out[0] = out[1] = out[2] = 0.0f;
     if (!s->has_sky || !s->sky.rgb)

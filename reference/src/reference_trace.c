@@ -1,9 +1,9 @@
 /* reference_trace.c: the reference renderer's path tracer (bn_reference.h).
  *
  * A path from the camera, vertex by vertex:
- *   - nothing hit: the sky (bake_sky_radiance), MIS-weighted against the sky
+ *   - nothing hit: the sky (scn_sky_radiance), MIS-weighted against the sky
  *     sampler when the ray was a BSDF sample;
- *   - the static scene, default mode: L_s(y) from bake_radiance_eval (the
+ *   - the static scene, default mode: L_s(y) from scn_radiance_eval (the
  *     baker's code) with y's emission taken out, plus the emission
  *     MIS-weighted against the emitter sampler; the path ends;
  *   - a dynamic metal: next-event estimation (every punctual light with a
@@ -14,20 +14,18 @@
  *     next-event estimation as above with f = rho / pi, a cosine sample
  *     continues with the weight rho, Russian roulette after 3 diffuse
  *     vertices (q = min(1, max(beta)), weight / q);
- *   - a dynamic non-metal, default mode: bake_radiance_eval at the point.
+ *   - a dynamic non-metal, default mode: scn_radiance_eval at the point.
  * MIS: the power heuristic (Veach 1997, beta = 2) between the BSDF sample and
  * each light sampler (emitters, sky), whose directions are disjoint sets.
  *
  * Ray offsets: the baker's, 32 float ulps of the coordinates' size along the
- * geometric normal on the side the ray leaves (bake_radiance.c), and shadow
+ * geometric normal on the side the ray leaves (scn_radiance.c), and shadow
  * rays stop that short of their target.
  */
 #include <float.h>
 #include <math.h>
 #include <stdatomic.h>
 #include <string.h>
-
-#include <embree3/rtcore.h>
 
 #include "bn/bn_brdf.h"
 #include "bn/bn_math.h"
@@ -50,41 +48,31 @@ typedef struct surf {
     uint32_t tri;
     double albedo[3], emission[3];
     double alpha;             /* metals */
-    bake_surface bs;          /* the baker's view of the point */
+    scn_surface bs;          /* the baker's view of the point */
 } surf;
 
 typedef struct tctx {
     const ref_job *j;
     const bn_ref_scene *s;
-    bake_rng *rng;
+    scn_rng *rng;
     double rays, evals;
 } tctx;
 
 static void trace(tctx *c, const double o[3], const double d[3], double tmin, double tmax, hitrec *h)
 {
-    struct RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    struct RTCRayHit rh;
-    rh.ray.org_x = (float)o[0], rh.ray.org_y = (float)o[1], rh.ray.org_z = (float)o[2];
-    rh.ray.dir_x = (float)d[0], rh.ray.dir_y = (float)d[1], rh.ray.dir_z = (float)d[2];
-    rh.ray.tnear = (float)tmin;
-    rh.ray.tfar = tmax < FLT_MAX ? (float)tmax : INFINITY;
-    rh.ray.time = 0.0f;
-    rh.ray.mask = 0xFFFFFFFFu;
-    rh.ray.id = 0;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1((RTCScene)c->j->fr.rtc_scene, &ctx, &rh);
+    float of[3] = {(float)o[0], (float)o[1], (float)o[2]}, df[3] = {(float)d[0], (float)d[1], (float)d[2]};
+    scn_hit sh;
+    unsigned geom = 0;
+    scn_rtc_closest(c->j->fr.rtc_scene, of, df, (float)tmin, tmax < FLT_MAX ? (float)tmax : INFINITY, &sh, &geom);
     c->rays += 1;
-    h->hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    h->hit = sh.hit;
     if (!h->hit)
         return;
-    h->dynamic = rh.hit.geomID == 1;
-    h->tri = rh.hit.primID;
-    h->t = rh.ray.tfar;
-    h->u = rh.hit.u;
-    h->v = rh.hit.v;
+    h->dynamic = geom == 1;
+    h->tri = sh.tri;
+    h->t = sh.t;
+    h->u = sh.u;
+    h->v = sh.v;
 }
 
 /* 1 if nothing blocks (tmin, tmax). */
@@ -92,20 +80,10 @@ static int unoccluded(tctx *c, const double o[3], const double d[3], double tmax
 {
     if (!(tmax > 0))
         return 1;
-    struct RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    struct RTCRay r;
-    r.org_x = (float)o[0], r.org_y = (float)o[1], r.org_z = (float)o[2];
-    r.dir_x = (float)d[0], r.dir_y = (float)d[1], r.dir_z = (float)d[2];
-    r.tnear = 0.0f;
-    r.tfar = tmax < FLT_MAX ? (float)tmax : INFINITY;
-    r.time = 0.0f;
-    r.mask = 0xFFFFFFFFu;
-    r.id = 0;
-    r.flags = 0;
-    rtcOccluded1((RTCScene)c->j->fr.rtc_scene, &ctx, &r);
+    float of[3] = {(float)o[0], (float)o[1], (float)o[2]}, df[3] = {(float)d[0], (float)d[1], (float)d[2]};
+    int blocked = scn_rtc_occluded(c->j->fr.rtc_scene, of, df, 0.0f, tmax < FLT_MAX ? (float)tmax : INFINITY);
     c->rays += 1;
-    return !(r.tfar < 0.0f);
+    return !blocked;
 }
 
 static double eps_at(const tctx *c, const double p[3])
@@ -131,14 +109,14 @@ static int unit(double v[3])
 static void resolve(tctx *c, const hitrec *h, const double d[3], surf *o)
 {
     const bn_ref_scene *s = c->s;
-    const bake_scene *sc = &s->ctx.scene;
+    const scn_scene *sc = &s->level.scene;
     memset(o, 0, sizeof *o);
     o->dynamic = h->dynamic;
     o->tri = h->tri;
     float df[3] = {(float)d[0], (float)d[1], (float)d[2]};
     if (!h->dynamic) {
-        bake_hit bh = {1, h->t, h->tri, h->u, h->v};
-        bake_surface_at(sc, &bh, df, &o->bs);
+        scn_hit bh = {1, h->t, h->tri, h->u, h->v};
+        scn_surface_at(sc, &bh, df, &o->bs);
         for (int k = 0; k < 3; k++) {
             o->p[k] = o->bs.p[k];
             o->ng[k] = o->bs.ng[k];
@@ -176,13 +154,13 @@ static void resolve(tctx *c, const hitrec *h, const double d[3], surf *o)
     memcpy(o->ns, ns, sizeof ns);
     o->material = s->dyn.material[h->tri];
     o->node = s->dyn.node[h->tri];
-    const bake_material *m = &sc->materials[o->material];
+    const scn_material *m = &sc->materials[o->material];
     float uv[2] = {(float)(w * U[0] + h->u * U[2] + h->v * U[4]), (float)(w * U[1] + h->u * U[3] + h->v * U[5])};
     float tex[4] = {1, 1, 1, 1}, mr[4] = {1, 1, 1, 1};
     if (m->base_tex >= 0 && m->base_uv == 0)
-        bake_texture_sample(&sc->textures[m->base_tex], uv[0], uv[1], tex);
+        scn_texture_sample(&sc->textures[m->base_tex], uv[0], uv[1], tex);
     if (m->mr_tex >= 0 && m->mr_uv == 0)
-        bake_texture_sample(&sc->textures[m->mr_tex], uv[0], uv[1], mr);
+        scn_texture_sample(&sc->textures[m->mr_tex], uv[0], uv[1], mr);
     double metallic = m->metallic * mr[2];
     for (int k = 0; k < 3; k++)
         o->albedo[k] = m->base_color[k] * tex[k] * (1.0 - metallic);
@@ -190,7 +168,7 @@ static void resolve(tctx *c, const hitrec *h, const double d[3], surf *o)
         for (int k = 0; k < 3; k++)
             o->emission[k] = m->emission[k] > 0 && isfinite(m->emission[k]) ? m->emission[k] : 0.0;
     o->alpha = bn_ggx_alpha(m->roughness * mr[1]);
-    /* the baker's view, for bake_radiance_eval at dynamic non-metals */
+    /* the baker's view, for scn_radiance_eval at dynamic non-metals */
     for (int k = 0; k < 3; k++) {
         o->bs.p[k] = (float)o->p[k];
         o->bs.ng[k] = (float)ng[k];
@@ -300,10 +278,10 @@ typedef void (*bsdf_fn)(const void *user, const double wi[3], double fcos[3], do
 static void nee(tctx *c, const surf *x, const double o[3], double eps, bsdf_fn bsdf, const void *bu, double L[3])
 {
     const bn_ref_scene *s = c->s;
-    const bake_scene *sc = &s->ctx.scene;
-    /* punctual lights (KHR_lights_punctual, as bake_radiance.c) */
+    const scn_scene *sc = &s->level.scene;
+    /* punctual lights (KHR_lights_punctual, as scn_radiance.c) */
     for (size_t i = 0; i < sc->light_count; i++) {
-        const bake_light *l = &sc->lights[i];
+        const scn_light *l = &sc->lights[i];
         double I[3];
         for (int k = 0; k < 3; k++)
             I[k] = l->intensity[k] > 0 && isfinite(l->intensity[k]) ? l->intensity[k] : 0.0;
@@ -313,7 +291,7 @@ static void nee(tctx *c, const surf *x, const double o[3], double eps, bsdf_fn b
         if (!unit(ld))
             ld[0] = 0, ld[1] = 0, ld[2] = -1;
         double w[3], g, tmax;
-        if (l->type == BAKE_LIGHT_DIRECTIONAL) {
+        if (l->type == SCN_LIGHT_DIRECTIONAL) {
             w[0] = -ld[0], w[1] = -ld[1], w[2] = -ld[2];
             g = 1.0;
             tmax = INFINITY;
@@ -330,7 +308,7 @@ static void nee(tctx *c, const surf *x, const double o[3], double eps, bsdf_fn b
                 double q = dist / l->range, win = 1.0 - q * q * q * q;
                 g *= win < 0 ? 0 : (win > 1 ? 1 : win);
             }
-            if (l->type == BAKE_LIGHT_SPOT) {
+            if (l->type == SCN_LIGHT_SPOT) {
                 double co = bn_clampd(l->cos_outer, -1.0, 1.0), ci = bn_clampd(l->cos_inner, co, 1.0);
                 g *= spot_falloff(co, ci, -dot3(w, ld));
             }
@@ -349,7 +327,7 @@ static void nee(tctx *c, const surf *x, const double o[3], double eps, bsdf_fn b
     }
     /* one emissive triangle sample by power */
     if (sc->emissive_count > 0) {
-        double u0 = bake_rng_double(c->rng), u1 = bake_rng_double(c->rng), u2 = bake_rng_double(c->rng);
+        double u0 = scn_rng_double(c->rng), u1 = scn_rng_double(c->rng), u2 = scn_rng_double(c->rng);
         size_t lo = 0, hi = sc->emissive_count - 1;
         while (lo < hi) {
             size_t mid = lo + (hi - lo) / 2;
@@ -378,10 +356,10 @@ static void nee(tctx *c, const surf *x, const double o[3], double eps, bsdf_fn b
                     if (cl < 0 && sc->materials[sc->material[t]].double_sided)
                         cl = -cl, n[0] = -n[0], n[1] = -n[1], n[2] = -n[2];
                     if (cl > 0 && dot3(w, x->ng) > 0) {
-                        bake_hit bh = {1, (float)dist, t, (float)ba, (float)bb};
+                        scn_hit bh = {1, (float)dist, t, (float)ba, (float)bb};
                         float wf[3] = {(float)w[0], (float)w[1], (float)w[2]};
-                        bake_surface ys;
-                        bake_surface_at(sc, &bh, wf, &ys);
+                        scn_surface ys;
+                        scn_surface_at(sc, &bh, wf, &ys);
                         double le[3];
                         for (int k = 0; k < 3; k++)
                             le[k] = ys.emission[k] > 0 && isfinite(ys.emission[k]) ? ys.emission[k] : 0.0;
@@ -404,7 +382,7 @@ static void nee(tctx *c, const surf *x, const double o[3], double eps, bsdf_fn b
     }
     /* one sky sample */
     if (sc->has_sky) {
-        double u0 = bake_rng_double(c->rng), u1 = bake_rng_double(c->rng), u2 = bake_rng_double(c->rng);
+        double u0 = scn_rng_double(c->rng), u1 = scn_rng_double(c->rng), u2 = scn_rng_double(c->rng);
         double w[3], pl;
         ref_sky_sample(s, u0, u1, u2, w, &pl);
         if (dot3(w, x->ng) > 0 && pl > 0) {
@@ -412,7 +390,7 @@ static void nee(tctx *c, const surf *x, const double o[3], double eps, bsdf_fn b
             bsdf(bu, w, fc, &pb);
             if (lum(fc) > 0) {
                 float wf[3] = {(float)w[0], (float)w[1], (float)w[2]}, Ls[3];
-                bake_sky_radiance(sc, wf, Ls);
+                scn_sky_radiance(sc, wf, Ls);
                 double le[3] = {Ls[0], Ls[1], Ls[2]};
                 if (lum(le) > 0 && unoccluded(c, o, w, INFINITY)) {
                     double wl = mis(pl, pb);
@@ -462,7 +440,7 @@ static void diffuse_bsdf(const void *user, const double wi[3], double fcos[3], d
 /* The light pdf (emitter sampler) of a BSDF ray of length dist that hit static triangle tri with cosine cl. */
 static double emitter_pdf(const bn_ref_scene *s, uint32_t tri, double dist, double cl)
 {
-    const bake_scene *sc = &s->ctx.scene;
+    const scn_scene *sc = &s->level.scene;
     if (tri >= sc->tri_count || !(s->emit_pdf[tri] > 0) || !(cl > 0))
         return 0.0;
     const float *v = sc->position + 9 * (size_t)tri;
@@ -474,13 +452,13 @@ static double emitter_pdf(const bn_ref_scene *s, uint32_t tri, double dist, doub
     return s->emit_pdf[tri] / area * dist * dist / cl;
 }
 
-/* Static radiance by the baker's code: bake_radiance_eval without emission. */
+/* Static radiance by the baker's code: scn_radiance_eval without emission. */
 static void static_reflected(tctx *c, const surf *y, const double wo[3], double out[3])
 {
-    bake_surface b = y->bs;
+    scn_surface b = y->bs;
     b.emission[0] = b.emission[1] = b.emission[2] = 0.0f;
     float wf[3] = {(float)wo[0], (float)wo[1], (float)wo[2]}, L[3];
-    bake_radiance_eval(c->s->rad, &b, wf, c->rng, L, NULL);
+    scn_radiance_eval(c->s->rad, &b, wf, c->rng, L, NULL);
     c->evals += 1;
     for (int k = 0; k < 3; k++)
         out[k] = L[k];
@@ -506,10 +484,10 @@ static void path(tctx *c, const double org[3], const double dir[3], double tmin0
         trace(c, o, w, tmin, INFINITY, &h);
         tmin = 0;
         if (!h.hit) {
-            const bake_scene *sc = &s->ctx.scene;
+            const scn_scene *sc = &s->level.scene;
             if (sc->has_sky) {
                 float wf[3] = {(float)w[0], (float)w[1], (float)w[2]}, Ls[3];
-                bake_sky_radiance(sc, wf, Ls);
+                scn_sky_radiance(sc, wf, Ls);
                 double wm = prev_pdf > 0 ? mis(prev_pdf, ref_sky_pdf(s, w)) : 1.0;
                 for (int k = 0; k < 3; k++)
                     L[k] += beta[k] * (Ls[k] > 0 && isfinite(Ls[k]) ? Ls[k] : 0.0) * wm;
@@ -555,7 +533,7 @@ static void path(tctx *c, const double org[3], const double dir[3], double tmin0
                 L[k] += beta[k] * Ld[k];
             if (!(mc.v[2] > 0))
                 return;
-            double u1 = bake_rng_double(c->rng), u2 = bake_rng_double(c->rng);
+            double u1 = scn_rng_double(c->rng), u2 = scn_rng_double(c->rng);
             bn_vec3d hl = bn_ggx_sample_vndf(bn_v3d(mc.v[0], mc.v[1], mc.v[2]), mc.alpha, u1, u2);
             double hh[3] = {hl.x, hl.y, hl.z};
             double voh = dot3(mc.v, hh);
@@ -587,7 +565,7 @@ static void path(tctx *c, const double org[3], const double dir[3], double tmin0
             nee(c, &y, ob, eps, diffuse_bsdf, &dc, Ld);
             for (int k = 0; k < 3; k++)
                 L[k] += beta[k] * Ld[k];
-            double u1 = bake_rng_double(c->rng), u2 = bake_rng_double(c->rng);
+            double u1 = scn_rng_double(c->rng), u2 = scn_rng_double(c->rng);
             double ct = sqrt(1.0 - u1), st = sqrt(u1), phi = 2.0 * BN_PI * u2;
             frame3 f;
             make_frame(dc.n, &f);
@@ -600,7 +578,7 @@ static void path(tctx *c, const double org[3], const double dir[3], double tmin0
             prev_pdf = ct / BN_PI;
             if (diffuse_vertices >= REF_RR_START) {
                 double q = fmin(1.0, fmax(beta[0], fmax(beta[1], beta[2])));
-                if (!(bake_rng_double(c->rng) < q))
+                if (!(scn_rng_double(c->rng) < q))
                     return;
                 for (int k = 0; k < 3; k++)
                     beta[k] /= q;
@@ -610,16 +588,6 @@ static void path(tctx *c, const double org[3], const double dir[3], double tmin0
         if (!finite3(beta) || !(lum(beta) > 0))
             return;
     }
-}
-
-/* SplitMix64 (Steele, Lea, Flood 2014): decorrelates the pixels' seeds (PCG
- * streams that differ only in their increment are correlated). */
-static uint64_t splitmix64(uint64_t x)
-{
-    x += 0x9E3779B97F4A7C15ULL;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-    return x ^ (x >> 31);
 }
 
 void ref_trace_row(void *user, size_t row, int thread)
@@ -632,10 +600,10 @@ void ref_trace_row(void *user, size_t row, int thread)
     double bad = 0;
     for (int px = 0; px < w; px++) {
         size_t idx = (size_t)py * w + px;
-        bake_rng rng;
+        scn_rng rng;
         /* state and stream from (seed, pixel), hashed; the key keeps them apart from the baker's */
-        uint64_t key = splitmix64(splitmix64(d->seed ^ 0x5245464552454E43ULL) ^ (uint64_t)idx);
-        bake_rng_seed(&rng, key, splitmix64(key));
+        uint64_t key = scn_splitmix64(scn_splitmix64(d->seed ^ 0x5245464552454E43ULL) ^ (uint64_t)idx);
+        scn_rng_seed(&rng, key, scn_splitmix64(key));
         c.rng = &rng;
         double o[3], dir[3];
         /* the primary hit of the centre ray: object, metal mask */
@@ -666,8 +634,8 @@ void ref_trace_row(void *user, size_t row, int thread)
         for (int k = 0; k < d->spp; k++) {
             double jx = 0, jy = 0;
             if (d->jitter) {
-                jx = bake_rng_double(&rng) - 0.5;
-                jy = bake_rng_double(&rng) - 0.5;
+                jx = scn_rng_double(&rng) - 0.5;
+                jy = scn_rng_double(&rng) - 0.5;
             }
             d->ray(d->ray_user, d->width, d->height, px + jx, py + jy, o, dir);
             double t0 = 0;

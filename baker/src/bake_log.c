@@ -1,0 +1,45 @@
+/* bake_log.c: what every stage shares of the pipeline's context: the log
+ * and progress callbacks of the desc, and the context's cleanup. */
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bake.h"
+
+void bake_log(const bake_ctx *c, int verbose, const char *fmt, ...)
+{
+    if (!c || !c->desc->log)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    scn_vlog(c->desc->log, c->desc->user, verbose, fmt, ap);
+    va_end(ap);
+}
+
+void bake_progress(const bake_ctx *c, bn_bake_stage stage, double done, double total)
+{
+    if (c && c->desc->progress)
+        c->desc->progress(c->desc->user, stage, done, total);
+}
+
+void bake_ctx_free(bake_ctx *c)
+{
+    scn_level_free(&c->level);
+    free(c->dynamic);
+    free(c->metals);
+    scn_vpls_free(&c->vpls_all);
+    scn_vpls_free(&c->vpls_out);
+    for (size_t i = 0; i < c->probe_count; i++) {
+        bn_cube_chain_free(&c->probes[i].radiance);
+        bn_cube_chain_free(&c->probes[i].specular);
+        free(c->probes[i].specular_roughness);
+    }
+    free(c->probes);
+    for (size_t i = 0; i < c->skipped_count; i++)
+        free(c->skipped[i]);
+    free(c->skipped);
+    for (size_t i = 0; i < c->output_count; i++)
+        free(c->outputs[i]);
+    free(c->outputs);
+    memset(c, 0, sizeof *c);
+}

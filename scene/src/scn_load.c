@@ -1,0 +1,552 @@
+/* scn_load.c: load a level (bn_gltf: tinygltf + Draco), classify nodes
+ * static or dynamic, flatten the static scene to world space, gather
+ * materials, textures, lights, the emitter table and the sky.
+ *
+ * Dynamic: a node whose BURNISH_metals object says {"dynamic": true}, a node
+ * an animation targets, a node a `dynamic` glob names, and all their
+ * descendants. Transforms are the nodes' own (time 0 of the rest pose).
+ */
+#include <fnmatch.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "scn/scn.h"
+#include "bn/bn_checked.h"
+#include "bn/bn_math.h"
+
+/* What the loader's helpers share. */
+typedef struct loader {
+    const scn_load_desc *d;
+    scn_level *lv;
+} loader;
+
+static void gltf_warn(void *user, const char *msg)
+{
+    const scn_load_desc *d = user;
+    scn_log(d->log, d->user, 0, "warning: %s", msg);
+}
+
+bn_mat4d scn_node_local(const bn_gltf_node *n)
+{
+    bn_mat4d m;
+    if (n->has_matrix) {
+        for (int c = 0; c < 4; c++)
+            for (int r = 0; r < 4; r++)
+                m.m[c][r] = n->matrix[c * 4 + r];
+        return m;
+    }
+    return bn_mat4_trsd(n->translation, n->rotation, n->scale);
+}
+
+static void walk_nodes(scn_level *lv, int node, bn_mat4d parent_world, int depth)
+{
+    const bn_gltf_view *v = lv->view;
+    if (node < 0 || (size_t)node >= v->node_count || depth > 1000 || lv->in_scene[node])
+        return;
+    lv->in_scene[node] = 1;
+    lv->world[node] = bn_mat4_muld(parent_world, scn_node_local(&v->nodes[node]));
+    for (size_t k = 0; k < v->nodes[node].child_count; k++) {
+        int ch = v->nodes[node].children[k];
+        if (ch >= 0 && (size_t)ch < v->node_count && lv->parent[ch] < 0)
+            lv->parent[ch] = node;
+        walk_nodes(lv, ch, lv->world[node], depth + 1);
+    }
+}
+
+static int glob_match(const scn_load_desc *d, const char *name)
+{
+    for (size_t i = 0; i < d->dynamic_count; i++)
+        if (name && name[0] && fnmatch(d->dynamic[i], name, 0) == 0)
+            return 1;
+    return 0;
+}
+
+/* ---- materials and textures ---- */
+
+static int add_texture(const loader *c, const bn_gltf_texture_ref *ref, int srgb)
+{
+    const bn_gltf_view *v = c->lv->view;
+    if (ref->texture < 0 || (size_t)ref->texture >= v->texture_count)
+        return -1;
+    const bn_gltf_texture *t = &v->textures[ref->texture];
+    if (t->source < 0 || (size_t)t->source >= v->image_count)
+        return -1;
+    const bn_gltf_image *img = &v->images[t->source];
+    if (!img->rgba8 || img->width <= 0 || img->height <= 0) {
+        scn_log(c->d->log, c->d->user, 0, "warning: image %d (%s) has no decoded pixels: the texture is ignored (factor only)", t->source,
+                 img->uri[0] ? img->uri : img->name);
+        return -1;
+    }
+    scn_scene *s = &c->lv->scene;
+    for (size_t i = 0; i < s->texture_count; i++)
+        if (s->textures[i].rgba8 == img->rgba8 && s->textures[i].srgb == srgb)
+            return (int)i;
+    scn_texture *nt = bn_realloc_array(s->textures, s->texture_count + 1, sizeof *nt);
+    if (!nt)
+        return -1;
+    s->textures = nt;
+    scn_texture *bt = &s->textures[s->texture_count];
+    memset(bt, 0, sizeof *bt);
+    bt->width = img->width;
+    bt->height = img->height;
+    bt->rgba8 = img->rgba8;
+    bt->srgb = srgb;
+    bt->wrap_s = bt->wrap_t = 10497;
+    if (t->sampler >= 0 && (size_t)t->sampler < v->sampler_count) {
+        bt->wrap_s = v->samplers[t->sampler].wrap_s ? v->samplers[t->sampler].wrap_s : 10497;
+        bt->wrap_t = v->samplers[t->sampler].wrap_t ? v->samplers[t->sampler].wrap_t : 10497;
+    }
+    /* mean, for emissive power estimates */
+    double acc[4] = {0, 0, 0, 0};
+    size_t n = (size_t)img->width * img->height;
+    for (size_t p = 0; p < n; p += 1 + n / 65536) {
+        float px[4];
+        scn_texture_sample(bt, ((float)(p % img->width) + 0.5f) / img->width,
+                            ((float)(p / img->width) + 0.5f) / img->height, px);
+        for (int k = 0; k < 4; k++)
+            acc[k] += px[k];
+    }
+    size_t cnt = (n + n / 65536) / (1 + n / 65536);
+    for (int k = 0; k < 4; k++)
+        bt->mean[k] = (float)(acc[k] / (double)(cnt ? cnt : 1));
+    return (int)s->texture_count++;
+}
+
+static void material_from_gltf(const loader *c, int index, scn_material *m)
+{
+    memset(m, 0, sizeof *m);
+    m->gltf_index = index;
+    m->base_tex = m->mr_tex = m->emissive_tex = -1;
+    if (index < 0) {
+        /* no material: the glTF default (white, metallic 1, roughness 1), or --default-material */
+        const scn_load_desc *d = c->d;
+        for (int k = 0; k < 3; k++)
+            m->base_color[k] = d->default_material ? (float)d->default_base_color[k] : 1.0f;
+        m->base_color[3] = 1.0f;
+        m->metallic = d->default_material ? (float)d->default_metallic : 1.0f;
+        m->roughness = d->default_material ? (float)d->default_roughness : 1.0f;
+        return;
+    }
+    const bn_gltf_material *g = &c->lv->view->materials[index];
+    for (int k = 0; k < 4; k++)
+        m->base_color[k] = (float)g->base_color[k];
+    m->metallic = (float)g->metallic;
+    m->roughness = (float)g->roughness;
+    m->base_tex = add_texture(c, &g->base_color_texture, 1);
+    m->base_uv = g->base_color_texture.texcoord;
+    m->mr_tex = add_texture(c, &g->metallic_roughness_texture, 0);
+    m->mr_uv = g->metallic_roughness_texture.texcoord;
+    for (int k = 0; k < 3; k++)
+        m->emission[k] = (float)(g->emissive[k] * g->emissive_strength);
+    if (m->emission[0] > 0 || m->emission[1] > 0 || m->emission[2] > 0)
+        m->emissive_tex = add_texture(c, &g->emissive_texture, 1);
+    m->emissive_uv = g->emissive_texture.texcoord;
+    m->double_sided = g->double_sided;
+}
+
+/* ---- triangles ---- */
+
+typedef struct tri_buf {
+    size_t count, cap;
+    float *pos, *nrm, *uv0, *uv1;
+    int32_t *mat, *node;
+} tri_buf;
+
+static int tri_reserve(tri_buf *b, size_t more)
+{
+    void **const arrays[] = {(void **)&b->pos, (void **)&b->nrm, (void **)&b->uv0, (void **)&b->uv1,
+                             (void **)&b->mat, (void **)&b->node};
+    const size_t size[] = {9 * sizeof(float), 9 * sizeof(float), 6 * sizeof(float), 6 * sizeof(float),
+                           sizeof(int32_t), sizeof(int32_t)};
+    return scn_grow_arrays(b->count, more, &b->cap, 1024, arrays, size, 6);
+}
+
+void scn_tri_corners(int mode, size_t t, size_t k[3])
+{
+    if (mode == BN_GLTF_MODE_TRIANGLES) {
+        k[0] = 3 * t, k[1] = 3 * t + 1, k[2] = 3 * t + 2;
+    } else if (mode == BN_GLTF_MODE_TRIANGLE_STRIP) {
+        k[0] = t, k[1] = (t & 1) ? t + 2 : t + 1, k[2] = (t & 1) ? t + 1 : t + 2;
+    } else {
+        k[0] = 0, k[1] = t + 1, k[2] = t + 2;
+    }
+}
+
+/* Read an accessor of `comps` floats per element; NULL (+ error) on failure. */
+float *scn_read_floats(const scn_level *lv, int acc, int comps, size_t *count, bn_error *err)
+{
+    const bn_gltf_accessor *a = &lv->view->accessors[acc];
+    if (a->components != comps) {
+        bn_error_set(err, BN_ERR_INVALID, "%s: accessor %d has %d components, expected %d", lv->input, acc,
+                     a->components, comps);
+        return NULL;
+    }
+    size_t n;
+    if (!bn_size_mul(a->count, (size_t)comps, &n)) {
+        bn_error_set(err, BN_ERR_OVERFLOW, "%s: accessor %d is too large", lv->input, acc);
+        return NULL;
+    }
+    float *out = bn_calloc_array(n ? n : 1, sizeof(float));
+    if (!out) {
+        bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory reading accessor %d", acc);
+        return NULL;
+    }
+    if (bn_gltf_accessor_read_float(lv->doc, acc, out, n, err) != BN_OK) {
+        free(out);
+        return NULL;
+    }
+    *count = a->count;
+    return out;
+}
+
+static bn_result add_primitive(const loader *c, tri_buf *b, const bn_gltf_primitive *pr, int node, bn_mat4d world,
+                               int material, bn_error *err)
+{
+    if (pr->position < 0)
+        return BN_OK;
+    if (pr->mode != BN_GLTF_MODE_TRIANGLES && pr->mode != BN_GLTF_MODE_TRIANGLE_STRIP &&
+        pr->mode != BN_GLTF_MODE_TRIANGLE_FAN) {
+        scn_log(c->d->log, c->d->user, 1, "node %d: a primitive of mode %d (points/lines) does not take part in the bake", node, pr->mode);
+        return BN_OK;
+    }
+    size_t nv = 0, nn = 0, nt0 = 0, nt1 = 0;
+    float *pos = scn_read_floats(c->lv, pr->position, 3, &nv, err);
+    if (!pos)
+        return err ? err->code : BN_ERR_INVALID;
+    float *nrm = pr->normal >= 0 ? scn_read_floats(c->lv, pr->normal, 3, &nn, err) : NULL;
+    float *t0 = pr->texcoord0 >= 0 ? scn_read_floats(c->lv, pr->texcoord0, 2, &nt0, err) : NULL;
+    float *t1 = pr->texcoord1 >= 0 ? scn_read_floats(c->lv, pr->texcoord1, 2, &nt1, err) : NULL;
+    uint32_t *idx = NULL;
+    size_t ni = nv;
+    bn_result r = BN_OK;
+    if ((pr->normal >= 0 && !nrm) || (pr->texcoord0 >= 0 && !t0) || (pr->texcoord1 >= 0 && !t1)) {
+        r = err ? err->code : BN_ERR_INVALID;
+        goto done;
+    }
+    if (pr->indices >= 0) {
+        ni = c->lv->view->accessors[pr->indices].count;
+        idx = bn_calloc_array(ni ? ni : 1, sizeof(uint32_t));
+        if (!idx) {
+            r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+            goto done;
+        }
+        if ((r = bn_gltf_accessor_read_index(c->lv->doc, pr->indices, idx, ni, err)) != BN_OK)
+            goto done;
+    }
+    size_t ntri = pr->mode == BN_GLTF_MODE_TRIANGLES ? ni / 3 : (ni >= 3 ? ni - 2 : 0);
+    if (!tri_reserve(b, ntri)) {
+        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory for %zu triangles", b->count + ntri);
+        goto done;
+    }
+    bn_mat4d nm; /* normals: inverse transpose of the upper 3x3 */
+    if (!bn_mat4_inverse_d(world, &nm))
+        nm = bn_mat4_identityd();
+    for (size_t t = 0; t < ntri; t++) {
+        size_t k[3];
+        scn_tri_corners(pr->mode, t, k);
+        uint32_t vi[3];
+        int bad = 0;
+        for (int j = 0; j < 3; j++) {
+            vi[j] = idx ? idx[k[j]] : (uint32_t)k[j];
+            bad |= vi[j] >= nv;
+        }
+        if (bad) {
+            r = bn_error_set(err, BN_ERR_INVALID, "%s: node %d: an index points past the %zu vertices", c->lv->input, node, nv);
+            goto done;
+        }
+        size_t o = b->count;
+        float *P = b->pos + 9 * o, *N = b->nrm + 9 * o, *U0 = b->uv0 + 6 * o, *U1 = b->uv1 + 6 * o;
+        for (int j = 0; j < 3; j++) {
+            const float *p = pos + 3 * (size_t)vi[j];
+            bn_vec3d w = bn_mat4_pointd(world, bn_v3d(p[0], p[1], p[2]));
+            P[3 * j] = (float)w.x, P[3 * j + 1] = (float)w.y, P[3 * j + 2] = (float)w.z;
+            if (nrm && vi[j] < nn) {
+                const float *q = nrm + 3 * (size_t)vi[j];
+                /* (M^-1)^T n: transpose applied by swapping the index order */
+                bn_vec3d v3 = bn_v3d(nm.m[0][0] * q[0] + nm.m[0][1] * q[1] + nm.m[0][2] * q[2],
+                                     nm.m[1][0] * q[0] + nm.m[1][1] * q[1] + nm.m[1][2] * q[2],
+                                     nm.m[2][0] * q[0] + nm.m[2][1] * q[1] + nm.m[2][2] * q[2]);
+                v3 = bn_norm3d(v3);
+                N[3 * j] = (float)v3.x, N[3 * j + 1] = (float)v3.y, N[3 * j + 2] = (float)v3.z;
+            } else {
+                N[3 * j] = N[3 * j + 1] = N[3 * j + 2] = 0.0f; /* filled below */
+            }
+            for (int q = 0; q < 2; q++) {
+                U0[2 * j + q] = t0 && vi[j] < nt0 ? t0[2 * (size_t)vi[j] + q] : 0.0f;
+                U1[2 * j + q] = t1 && vi[j] < nt1 ? t1[2 * (size_t)vi[j] + q] : 0.0f;
+            }
+        }
+        if (!nrm) {
+            bn_vec3f e1 = bn_v3f(P[3] - P[0], P[4] - P[1], P[5] - P[2]), e2 = bn_v3f(P[6] - P[0], P[7] - P[1], P[8] - P[2]);
+            bn_vec3f g = bn_norm3f(bn_cross3f(e1, e2));
+            for (int j = 0; j < 3; j++)
+                N[3 * j] = g.x, N[3 * j + 1] = g.y, N[3 * j + 2] = g.z;
+        }
+        int finite = 1;
+        for (int q = 0; q < 9; q++)
+            finite &= isfinite(P[q]) && isfinite(N[q]);
+        if (!finite) {
+            r = bn_error_set(err, BN_ERR_INVALID, "%s: node %d: a vertex position or normal is not finite", c->lv->input, node);
+            goto done;
+        }
+        b->mat[o] = material;
+        b->node[o] = node;
+        b->count++;
+    }
+done:
+    free(pos);
+    free(nrm);
+    free(t0);
+    free(t1);
+    free(idx);
+    return r;
+}
+
+/* ---- lights ---- */
+
+static void add_light(scn_level *lv, int node, const bn_mat4d *world)
+{
+    const bn_gltf_view *v = lv->view;
+    int li = v->nodes[node].light;
+    if (li < 0 || (size_t)li >= v->light_count)
+        return;
+    const bn_gltf_light *g = &v->lights[li];
+    scn_scene *s = &lv->scene;
+    scn_light *nl = bn_realloc_array(s->lights, s->light_count + 1, sizeof *nl);
+    if (!nl)
+        return;
+    s->lights = nl;
+    scn_light *l = &s->lights[s->light_count++];
+    memset(l, 0, sizeof *l);
+    l->type = g->type == BN_LIGHT_DIRECTIONAL ? SCN_LIGHT_DIRECTIONAL : (g->type == BN_LIGHT_SPOT ? SCN_LIGHT_SPOT : SCN_LIGHT_POINT);
+    bn_vec3d p = bn_mat4_pointd(*world, bn_v3d(0, 0, 0));
+    bn_vec3d d = bn_norm3d(bn_mat4_dird(*world, bn_v3d(0, 0, -1)));
+    l->position[0] = (float)p.x, l->position[1] = (float)p.y, l->position[2] = (float)p.z;
+    l->direction[0] = (float)d.x, l->direction[1] = (float)d.y, l->direction[2] = (float)d.z;
+    for (int k = 0; k < 3; k++)
+        l->intensity[k] = (float)(g->color[k] * g->intensity);
+    l->range = (float)g->range;
+    l->cos_inner = (float)cos(g->inner_cone);
+    l->cos_outer = (float)cos(g->outer_cone > 0 ? g->outer_cone : BN_PI / 4);
+}
+
+static double luminance(const float c[3]) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
+
+static bn_result build_emitters(scn_scene *s, bn_error *err)
+{
+    size_t n = 0;
+    for (size_t t = 0; t < s->tri_count; t++) {
+        const scn_material *m = &s->materials[s->material[t]];
+        if (m->emission[0] > 0 || m->emission[1] > 0 || m->emission[2] > 0)
+            n++;
+    }
+    if (!n)
+        return BN_OK;
+    s->emissive_tri = bn_calloc_array(n, sizeof(uint32_t));
+    s->emissive_cdf = bn_calloc_array(n, sizeof(double));
+    if (!s->emissive_tri || !s->emissive_cdf)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    double acc = 0;
+    size_t k = 0;
+    for (size_t t = 0; t < s->tri_count; t++) {
+        const scn_material *m = &s->materials[s->material[t]];
+        if (!(m->emission[0] > 0 || m->emission[1] > 0 || m->emission[2] > 0))
+            continue;
+        const float *p = s->position + 9 * t;
+        bn_vec3d e1 = bn_v3d(p[3] - p[0], p[4] - p[1], p[5] - p[2]), e2 = bn_v3d(p[6] - p[0], p[7] - p[1], p[8] - p[2]);
+        double area = 0.5 * bn_len3d(bn_cross3d(e1, e2));
+        float le[3];
+        for (int q = 0; q < 3; q++)
+            le[q] = m->emission[q] * (m->emissive_tex >= 0 ? s->textures[m->emissive_tex].mean[q] : 1.0f);
+        /* emitted flux of a Lambertian emitter: pi L A per emitting side */
+        double power = BN_PI * luminance(le) * area * (m->double_sided ? 2.0 : 1.0);
+        if (!(power > 0) || !isfinite(power))
+            continue; /* zero-area or black: never sampled */
+        acc += power;
+        s->emissive_tri[k] = (uint32_t)t;
+        s->emissive_cdf[k++] = acc;
+    }
+    s->emissive_count = k;
+    s->emissive_power = acc;
+    for (size_t i = 0; i < k; i++)
+        s->emissive_cdf[i] /= acc > 0 ? acc : 1;
+    return BN_OK;
+}
+
+static bn_result load_sky(const scn_load_desc *d, scn_scene *s, bn_error *err)
+{
+    s->sky_scale = (float)(d->sky_scale > 0 ? d->sky_scale : 1.0);
+    if (!d->sky)
+        return BN_OK;
+    bn_result r = bn_exr_read_rgb(d->sky, &s->sky, err);
+    if (r != BN_OK)
+        return r;
+    s->has_sky = 1;
+    size_t n = (size_t)s->sky.width * s->sky.height;
+    s->sky_cdf = bn_calloc_array(n ? n : 1, sizeof(double));
+    if (!s->sky_cdf)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory for the sky");
+    double acc = 0;
+    for (int y = 0; y < s->sky.height; y++) {
+        /* a pixel row's solid angle is proportional to cos(latitude) */
+        double lat = BN_PI * (0.5 - (y + 0.5) / s->sky.height);
+        double w = cos(lat);
+        for (int x = 0; x < s->sky.width; x++) {
+            const float *p = s->sky.rgb + 3 * ((size_t)y * s->sky.width + x);
+            double l = luminance(p);
+            acc += (l > 0 && isfinite(l) ? l : 0) * w;
+            s->sky_cdf[(size_t)y * s->sky.width + x] = acc;
+        }
+    }
+    s->sky_power = acc * s->sky_scale * (4.0 * BN_PI * BN_PI / 2.0) / (double)n; /* integral of luminance over the sphere */
+    for (size_t i = 0; i < n; i++)
+        s->sky_cdf[i] /= acc > 0 ? acc : 1;
+    return BN_OK;
+}
+
+bn_result scn_level_load(const scn_load_desc *d, scn_level *lv, bn_error *err)
+{
+    memset(lv, 0, sizeof *lv);
+    lv->input = d->input;
+    bn_gltf_load_options lo;
+    memset(&lo, 0, sizeof lo);
+    lo.allow_outside_uris = d->allow_outside_uris;
+    lo.warn = gltf_warn;
+    lo.warn_user = (void *)d;
+    bn_result r = bn_gltf_load(d->input, &lo, &lv->doc, err);
+    if (r != BN_OK)
+        return r;
+    lv->view = bn_gltf_get_view(lv->doc);
+    const bn_gltf_view *v = lv->view;
+    if ((r = bn_ext_read(v, NULL, &lv->ext, err)) != BN_OK)
+        return r;
+    scn_texture_init();
+    size_t nn = v->node_count;
+    lv->world = bn_calloc_array(nn ? nn : 1, sizeof *lv->world);
+    lv->parent = bn_calloc_array(nn ? nn : 1, sizeof(int));
+    lv->in_scene = bn_calloc_array(nn ? nn : 1, 1);
+    lv->node_is_dynamic = bn_calloc_array(nn ? nn : 1, 1);
+    if (!lv->world || !lv->parent || !lv->in_scene || !lv->node_is_dynamic)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    for (size_t i = 0; i < nn; i++)
+        lv->parent[i] = -1;
+    int scene = v->default_scene >= 0 ? v->default_scene : (v->scene_count ? 0 : -1);
+    if (scene >= 0)
+        for (size_t k = 0; k < v->scenes[scene].node_count; k++)
+            walk_nodes(lv, v->scenes[scene].nodes[k], bn_mat4_identityd(), 0);
+    /* dynamic marks: extension flag, animation targets, --dynamic names */
+    for (size_t i = 0; i < nn; i++)
+        if (lv->ext->nodes[i].dynamic || glob_match(d, v->nodes[i].name))
+            lv->node_is_dynamic[i] = 1;
+    for (size_t a = 0; a < v->animation_count; a++)
+        for (size_t k = 0; k < v->animations[a].channel_count; k++) {
+            int tn = v->animations[a].channels[k].node;
+            if (tn >= 0 && (size_t)tn < nn)
+                lv->node_is_dynamic[tn] = 1;
+        }
+    /* propagate to descendants (parents precede children in no particular
+     * order, so iterate to a fixed point; the hierarchy is a forest) */
+    for (int changed = 1, guard = 0; changed && guard < 1000; guard++) {
+        changed = 0;
+        for (size_t i = 0; i < nn; i++)
+            if (!lv->node_is_dynamic[i] && lv->parent[i] >= 0 && lv->node_is_dynamic[lv->parent[i]]) {
+                lv->node_is_dynamic[i] = 1;
+                changed = 1;
+            }
+    }
+    /* materials: one scene material per glTF material, plus the default (last) */
+    loader c = {d, lv};
+    scn_scene *s = &lv->scene;
+    s->materials = bn_calloc_array(v->material_count + 1, sizeof *s->materials);
+    if (!s->materials)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    s->material_count = v->material_count + 1;
+    for (size_t m = 0; m < v->material_count; m++)
+        material_from_gltf(&c, (int)m, &s->materials[m]);
+    material_from_gltf(&c, -1, &s->materials[v->material_count]);
+    /* flatten the static scene */
+    tri_buf b;
+    memset(&b, 0, sizeof b);
+    for (size_t i = 0; i < nn && r == BN_OK; i++) {
+        if (!lv->in_scene[i])
+            continue;
+        const bn_gltf_node *n = &v->nodes[i];
+        if (!lv->node_is_dynamic[i])
+            add_light(lv, (int)i, &lv->world[i]);
+        if (n->mesh < 0 || (size_t)n->mesh >= v->mesh_count)
+            continue;
+        const bn_gltf_mesh *mesh = &v->meshes[n->mesh];
+        if (lv->node_is_dynamic[i]) {
+            if (lv->node_is_dynamic[i] && n->light >= 0)
+                add_light(lv, (int)i, &lv->world[i]);
+            continue;
+        }
+        for (size_t p = 0; p < mesh->primitive_count && r == BN_OK; p++) {
+            int mat = mesh->primitives[p].material;
+            int bm = (mat >= 0 && (size_t)mat < v->material_count) ? mat : (int)v->material_count;
+            r = add_primitive(&c, &b, &mesh->primitives[p], (int)i, lv->world[i], bm, err);
+        }
+    }
+    if (r != BN_OK) {
+        free(b.pos), free(b.nrm), free(b.uv0), free(b.uv1), free(b.mat), free(b.node);
+        return r;
+    }
+    s->tri_count = b.count;
+    s->position = b.pos;
+    s->normal = b.nrm;
+    s->uv0 = b.uv0;
+    s->uv1 = b.uv1;
+    s->material = b.mat;
+    s->node = b.node;
+    for (int k = 0; k < 3; k++) {
+        s->bounds_min[k] = INFINITY;
+        s->bounds_max[k] = -INFINITY;
+    }
+    for (size_t q = 0; q < s->tri_count * 3; q++)
+        for (int k = 0; k < 3; k++) {
+            double x = s->position[3 * q + k];
+            s->bounds_min[k] = fmin(s->bounds_min[k], x);
+            s->bounds_max[k] = fmax(s->bounds_max[k], x);
+        }
+    if (!s->tri_count)
+        for (int k = 0; k < 3; k++)
+            s->bounds_min[k] = s->bounds_max[k] = 0.0;
+    s->diagonal = bn_len3d(bn_v3d(s->bounds_max[0] - s->bounds_min[0], s->bounds_max[1] - s->bounds_min[1],
+                                  s->bounds_max[2] - s->bounds_min[2]));
+    if ((r = build_emitters(s, err)) != BN_OK || (r = load_sky(d, s, err)) != BN_OK)
+        return r;
+    return BN_OK;
+}
+
+void scn_scene_free(scn_scene *s)
+{
+    scn_trace_free(s);
+    free(s->position);
+    free(s->normal);
+    free(s->uv0);
+    free(s->uv1);
+    free(s->material);
+    free(s->node);
+    free(s->materials);
+    free(s->textures);
+    free(s->lights);
+    free(s->emissive_tri);
+    free(s->emissive_cdf);
+    bn_image_rgbf_free(&s->sky);
+    free(s->sky_cdf);
+    memset(s, 0, sizeof *s);
+}
+
+void scn_level_free(scn_level *lv)
+{
+    scn_scene_free(&lv->scene);
+    free(lv->node_is_dynamic);
+    free(lv->in_scene);
+    free(lv->parent);
+    free(lv->world);
+    bn_ext_doc_free(lv->ext);
+    bn_gltf_free(lv->doc);
+    memset(lv, 0, sizeof *lv);
+}
