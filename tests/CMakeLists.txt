@@ -52,6 +52,8 @@ add_test(NAME gltf_validate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.sh
 set_tests_properties(gltf_validate PROPERTIES LABELS "gltf;clients" TIMEOUT 600 SKIP_RETURN_CODE 77)
 bn_add_test(unit_bake_radiance LABELS "unit;baker" LIBS bn_baker)
 target_include_directories(unit_bake_radiance PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
+bn_add_test(unit_bake_stages LABELS "unit;baker" LIBS bn_baker)
+target_include_directories(unit_bake_stages PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
 # Runtime GL foundation and CPU/GPU parity (OSMesa; the GLFW case under xvfb-run).
 bn_add_test(test_runtime_gpu LABELS gpu LIBS bn_runtime_internal)
 bn_add_test(test_parity_gpu LABELS "gpu;parity" LIBS bn_runtime_internal)

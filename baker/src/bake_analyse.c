@@ -13,10 +13,12 @@
  * size (pi/2)/N should not exceed the GGX lobe of its smoothest metal, whose
  * width is about alpha = roughness^2 radians: N = next power of two of
  * (pi/2) / max(alpha, 0.006), clamped to [16, 256] (0.006 rad: 256 texels per
- * face for mirrors). The GGX chain is written when a metal is rough enough for
- * the prefiltered path to be used (roughness >= 0.2) or --specular 1.
- * The VPL set is written when a dynamic metal is rough (roughness >= 0.3:
- * its VPL shading is visible) or --static-gi asks for static indirect light.
+ * face for mirrors). The GGX chain is written when the runtime's rule
+ * (bn_glossy_choose_path with a chain) gives its roughest metal a path other
+ * than the mirror lookup (roughness >= BN_GLOSSY_PREFILTERED_MIN_ROUGHNESS),
+ * or --specular 1. The VPL set is written when a dynamic metal is rough
+ * (roughness >= BAKE_VPL_MIN_ROUGHNESS: its VPL shading is visible) or
+ * --static-gi asks for static indirect light.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -28,9 +30,14 @@
 #include "bn/bn_checked.h"
 #include "bn/bn_fresnel.h"
 #include "bn/bn_fresnel_fit.h"
+#include "bn/bn_glossy.h"
 #include "bn/bn_math.h"
 #include "bn/bn_metals.h"
 #include "bn/bn_spectrum.h"
+
+/* The roughness from which a dynamic metal's VPL shading is visible, so that
+ * the bake writes the VPL set (a baker choice: no runtime rule depends on it). */
+#define BAKE_VPL_MIN_ROUGHNESS 0.3f
 
 __attribute__((format(printf, 2, 3))) static void note(bake_ctx *c, const char *fmt, ...)
 {
@@ -239,8 +246,9 @@ bn_result bake_analyse(bake_ctx *c, bn_error *err)
         if (c->desc->probe_size > 0)
             size = c->desc->probe_size;
         d->probe_size = size;
-        d->need_specular = c->desc->specular > 0 || (c->desc->specular < 0 && d->max_roughness >= 0.2f);
-        if (d->max_roughness >= 0.3f)
+        d->need_specular = c->desc->specular > 0 ||
+                           (c->desc->specular < 0 && bn_glossy_choose_path(d->max_roughness, 1) != BN_GLOSSY_PATH_MIRROR);
+        if (d->max_roughness >= BAKE_VPL_MIN_ROUGHNESS)
             rough_receivers = 1;
         snprintf(d->reason, sizeof d->reason, "probe 6x%d^2 at (%.4g, %.4g, %.4g)%s; roughness %.2f..%.2f%s%s", size,
                  d->probe_position[0], d->probe_position[1], d->probe_position[2],
