@@ -52,7 +52,7 @@ typedef struct opts {
     int runs, texels, size, samples, threads;
 } opts;
 
-static void shade_none(void *user, const bake_surface *y, const float wo[3], bake_rng *rng, float out[3])
+static void shade_none(void *user, const scn_surface *y, const float wo[3], scn_rng *rng, float out[3])
 {
     (void)user, (void)y, (void)wo, (void)rng;
     out[0] = out[1] = out[2] = 0.0f;
@@ -61,7 +61,7 @@ static void shade_none(void *user, const bake_surface *y, const float wo[3], bak
 /* lat-long -> cube with the baker's probe renderer (sky only) */
 static int latlong_to_cube(const bn_image_rgbf *img, int size, int threads, bn_cube_chain *out)
 {
-    bake_scene s;
+    scn_scene s;
     memset(&s, 0, sizeof s);
     s.has_sky = 1;
     s.sky = *img;
@@ -104,7 +104,7 @@ static void markers_init(marker m[6])
     }
 }
 
-/* OpenEXR LatLongMap pixel (x, y) -> direction (the inverse of bake_sky_radiance) */
+/* OpenEXR LatLongMap pixel (x, y) -> direction (the inverse of scn_sky_radiance) */
 static bn_vec3d latlong_dir(double x, double y, int w, int h)
 {
     double lon = -2.0 * BN_PI * (x / (w - 1) - 0.5), lat = -BN_PI * (y / (h - 1) - 0.5);
@@ -477,7 +477,7 @@ int main(int argc, char **argv)
                         "[--texels N] [--size POT>=32] [--samples N] [--threads N]\n");
         return 2;
     }
-    int threads = bake_thread_count(o.threads);
+    int threads = scn_thread_count(o.threads);
     char work[4096];
     snprintf(work, sizeof work, "%s/prefilter-work", o.out);
     mkdir(o.out, 0777);
@@ -575,13 +575,13 @@ int main(int argc, char **argv)
     double *ref_cm = malloc((size_t)levels * o.texels * 3 * sizeof(double));
     if (!dirs || !tex || !ref_ours || !ref_cm)
         return 1;
-    bake_rng rng;
-    bake_rng_seed(&rng, 2024, 7);
+    scn_rng rng;
+    scn_rng_seed(&rng, 2024, 7);
     for (int l = 0; l < levels; l++) {
         int n = o.size >> l;
         for (int k = 0; k < o.texels; k++) {
-            int f = (int)(bake_rng_u32(&rng) % 6), i = (int)(bake_rng_u32(&rng) % (unsigned)n),
-                j = (int)(bake_rng_u32(&rng) % (unsigned)n);
+            int f = (int)(scn_rng_u32(&rng) % 6), i = (int)(scn_rng_u32(&rng) % (unsigned)n),
+                j = (int)(scn_rng_u32(&rng) % (unsigned)n);
             tex[l * o.texels + k] = ((size_t)f * n + j) * n + i;
             dirs[l * o.texels + k] = bn_cube_dir_from_texel((bn_cube_face)f, i, j, n);
         }
@@ -600,7 +600,7 @@ int main(int argc, char **argv)
             continue;
         }
         bf_job jb = {&bs, dirs + (size_t)l * o.texels, bn_ggx_alpha(rough[l]), 1, ref};
-        bake_parallel_for(threads, (size_t)o.texels, bf_task, &jb);
+        scn_parallel_for(threads, (size_t)o.texels, bf_task, &jb);
     }
     /* self-check of the reference: twice the sub-cells on 32 texels of level 1 */
     double self = 0;
@@ -608,7 +608,7 @@ int main(int argc, char **argv)
         int cnt = o.texels < 32 ? o.texels : 32;
         double *fine = malloc((size_t)cnt * 3 * sizeof(double));
         bf_job jb = {&bs, dirs + o.texels, bn_ggx_alpha(rough[1]), 2, fine};
-        bake_parallel_for(threads, (size_t)cnt, bf_task, &jb);
+        scn_parallel_for(threads, (size_t)cnt, bf_task, &jb);
         for (int k = 0; k < cnt * 3; k++)
             self = fmax(self, fabs(fine[k] - ref_ours[(size_t)o.texels * 3 + k]) / fmax(fabs(fine[k]), 1e-12));
         free(fine);
@@ -763,7 +763,7 @@ int main(int argc, char **argv)
                             ref[k * 3 + c] = cm.level[0].rgb[tex[l * o.texels + k] * 3 + c];
                 } else {
                     bf_job jb = {&cs, dirs + (size_t)l * o.texels, bn_ggx_alpha(rough[l]), 1, ref};
-                    bake_parallel_for(threads, (size_t)o.texels, bf_task, &jb);
+                    scn_parallel_for(threads, (size_t)o.texels, bf_task, &jb);
                 }
                 e_cm[l] = error_at(&cm.level[l], tex + (size_t)l * o.texels, ref, o.texels);
             }
