@@ -13,10 +13,12 @@
  * size (pi/2)/N should not exceed the GGX lobe of its smoothest metal, whose
  * width is about alpha = roughness^2 radians: N = next power of two of
  * (pi/2) / max(alpha, 0.006), clamped to [16, 256] (0.006 rad: 256 texels per
- * face for mirrors). The GGX chain is written when a metal is rough enough for
- * the prefiltered path to be used (roughness >= 0.2) or --specular 1.
- * The VPL set is written when a dynamic metal is rough (roughness >= 0.3:
- * its VPL shading is visible) or --static-gi asks for static indirect light.
+ * face for mirrors). The GGX chain is written when the runtime's rule
+ * (bn_glossy_choose_path with a chain) gives its roughest metal a path other
+ * than the mirror lookup (roughness >= BN_GLOSSY_PREFILTERED_MIN_ROUGHNESS),
+ * or --specular 1. The VPL set is written when a dynamic metal is rough
+ * (roughness >= BAKE_VPL_MIN_ROUGHNESS: its VPL shading is visible) or
+ * --static-gi asks for static indirect light.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -28,10 +30,14 @@
 #include "bn/bn_checked.h"
 #include "bn/bn_fresnel.h"
 #include "bn/bn_fresnel_fit.h"
-#include "bn/bn_json.h"
+#include "bn/bn_glossy.h"
 #include "bn/bn_math.h"
 #include "bn/bn_metals.h"
 #include "bn/bn_spectrum.h"
+
+/* The roughness from which a dynamic metal's VPL shading is visible, so that
+ * the bake writes the VPL set (a baker choice: no runtime rule depends on it). */
+#define BAKE_VPL_MIN_ROUGHNESS 0.3f
 
 __attribute__((format(printf, 2, 3))) static void note(bake_ctx *c, const char *fmt, ...)
 {
@@ -56,7 +62,7 @@ __attribute__((format(printf, 2, 3))) static void note(bake_ctx *c, const char *
 /* --metal 'MATERIAL=Au': MATERIAL is a material name or index. */
 static const char *assigned_metal(const bake_ctx *c, int mi)
 {
-    const char *name = c->view->materials[mi].name;
+    const char *name = c->level.view->materials[mi].name;
     for (size_t i = 0; i < c->desc->metal_count; i++) {
         const char *a = c->desc->metal[i], *eq = strrchr(a, '=');
         if (!eq)
@@ -70,28 +76,25 @@ static const char *assigned_metal(const bake_ctx *c, int mi)
     return NULL;
 }
 
-static int input_nk(const bn_gltf_material *g, double n[3], double k[3])
+/* The ior/extinction of the input's BURNISH_metals block of material mi,
+ * when it is valid. A "lut" model's values live in an accessor the baker
+ * does not read: such a block's n, k are not taken (the base colour is). */
+static int input_nk(const bake_ctx *c, size_t mi, double n[3], double k[3])
 {
-    if (!g->extensions_json)
+    const bn_ext_doc *x = c->level.ext;
+    if (!x || mi >= x->material_count)
         return 0;
-    bn_json *j = NULL;
-    bn_error err;
-    if (bn_json_parse(g->extensions_json, strlen(g->extensions_json), "material", &j, &err) != BN_OK)
+    const bn_ext_material *m = &x->materials[mi];
+    if (!m->present || !m->nk_valid || x->material_errors[mi] || m->fresnel.kind == BN_FRESNEL_LUT)
         return 0;
-    bn_ext_parse_ctx pc = {NULL, NULL, "", {0, 0, 0, 0}};
-    bn_ext_material m;
-    int errors = bn_ext_parse_material(&pc, bn_json_get(j, BN_EXT_NAME), &m);
-    bn_json_free(j);
-    if (!m.present || !m.nk_valid || errors)
-        return 0;
-    memcpy(n, m.ior, sizeof m.ior);
-    memcpy(k, m.extinction, sizeof m.extinction);
+    memcpy(n, m->ior, sizeof m->ior);
+    memcpy(k, m->extinction, sizeof m->extinction);
     return 1;
 }
 
 static bn_result analyse_metals(bake_ctx *c, bn_error *err)
 {
-    const bn_gltf_view *v = c->view;
+    const bn_gltf_view *v = c->level.view;
     bn_spectral_rgb rgb;
     bn_metal metals[BN_METAL_COUNT];
     int have_data = 0;
@@ -130,7 +133,7 @@ static bn_result analyse_metals(bake_ctx *c, bn_error *err)
             snprintf(m->metal, sizeof m->metal, "%s", sym);
             m->source = 0;
         } else {
-            if (input_nk(g, n, k)) {
+            if (input_nk(c, mi, n, k)) {
                 m->source = 1;
             } else {
                 double bc[3] = {g->base_color[0], g->base_color[1], g->base_color[2]};
@@ -199,7 +202,7 @@ static int probe_at(const bake_ctx *c, const bake_dynamic *d, double p[3])
         size_t kl = (size_t)(eq - a);
         char idx[16];
         snprintf(idx, sizeof idx, "%d", d->node);
-        const char *name = c->view->nodes[d->node].name;
+        const char *name = c->level.view->nodes[d->node].name;
         if (!((strlen(name) == kl && strncmp(a, name, kl) == 0) || (strlen(idx) == kl && strncmp(a, idx, kl) == 0)))
             continue;
         double x, y, z;
@@ -243,8 +246,9 @@ bn_result bake_analyse(bake_ctx *c, bn_error *err)
         if (c->desc->probe_size > 0)
             size = c->desc->probe_size;
         d->probe_size = size;
-        d->need_specular = c->desc->specular > 0 || (c->desc->specular < 0 && d->max_roughness >= 0.2f);
-        if (d->max_roughness >= 0.3f)
+        d->need_specular = c->desc->specular > 0 ||
+                           (c->desc->specular < 0 && bn_glossy_choose_path(d->max_roughness, 1) != BN_GLOSSY_PATH_MIRROR);
+        if (d->max_roughness >= BAKE_VPL_MIN_ROUGHNESS)
             rough_receivers = 1;
         snprintf(d->reason, sizeof d->reason, "probe 6x%d^2 at (%.4g, %.4g, %.4g)%s; roughness %.2f..%.2f%s%s", size,
                  d->probe_position[0], d->probe_position[1], d->probe_position[2],
@@ -256,6 +260,6 @@ bn_result bake_analyse(bake_ctx *c, bn_error *err)
     c->need_vpl_output = c->desc->static_gi || rough_receivers;
     if (!c->need_vpl_output)
         note(c, "no rough dynamic metal and no --static-gi: the VPL set is used for the bake only, not written");
-    c->vpl_clamp = c->desc->vpl_clamp > 0 ? c->desc->vpl_clamp : 0.01 * (c->scene.diagonal > 0 ? c->scene.diagonal : 1.0);
+    c->vpl_clamp = c->desc->vpl_clamp > 0 ? c->desc->vpl_clamp : 0.01 * (c->level.scene.diagonal > 0 ? c->level.scene.diagonal : 1.0);
     return BN_OK;
 }
