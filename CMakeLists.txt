@@ -49,6 +49,7 @@ add_subdirectory(core)
 add_subdirectory(validator)
 add_subdirectory(baker)
 add_subdirectory(runtime)
+add_subdirectory(bench)
 add_subdirectory(cli)
 
 if(BN_TESTS)

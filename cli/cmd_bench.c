@@ -1,4 +1,5 @@
-/* cmd_bench.c: `burnish bench <study>`: dispatch to the benchmarks. */
+/* cmd_bench.c: `burnish bench <study>`: dispatch to the studies of the bench
+ * library (bn_bench.h), which print through the CLI's streams. */
 #include <limits.h>
 #include <stdio.h>
 #include <string.h>
@@ -67,7 +68,7 @@ static int bench_all(int argc, char **argv)
     }
     char *av[] = {(char *)"bash", script, exe, NULL};
     bn_error err = {0};
-    int rc = bn_cli_run(av, NULL, &err);
+    int rc = bn_bench_run_process(av, NULL, &err);
     if (rc != 0) {
         bn_cli_error("bench all", "%s", rc < 0 ? err.msg : "a study failed (its output is above)");
         return BN_EXIT_INTERNAL;
@@ -86,17 +87,17 @@ int bn_cmd_bench(int argc, char **argv)
         return BN_EXIT_OK;
     }
     if (strcmp(argv[1], "fresnel") == 0)
-        return bn_bench_fresnel(argc - 1, argv + 1);
+        return bn_bench_fresnel(bn_cli_io(), argc - 1, argv + 1);
     if (strcmp(argv[1], "render") == 0)
-        return bn_bench_render(argc - 1, argv + 1);
+        return bn_bench_render(bn_cli_io(), argc - 1, argv + 1);
     if (strcmp(argv[1], "reflection") == 0)
-        return bn_bench_reflection(argc - 1, argv + 1);
+        return bn_bench_reflection(bn_cli_io(), argc - 1, argv + 1);
     if (strcmp(argv[1], "vpl") == 0)
-        return bn_bench_vpl(argc - 1, argv + 1);
+        return bn_bench_vpl(bn_cli_io(), argc - 1, argv + 1);
     if (strcmp(argv[1], "glossy") == 0)
-        return bn_bench_glossy(argc - 1, argv + 1);
+        return bn_bench_glossy(bn_cli_io(), argc - 1, argv + 1);
     if (strcmp(argv[1], "bake") == 0)
-        return bn_bench_bake(argc - 1, argv + 1);
+        return bn_bench_bake(bn_cli_io(), argc - 1, argv + 1);
     if (strcmp(argv[1], "all") == 0)
         return bench_all(argc - 1, argv + 1);
     bn_cli_error("bench", "unknown study \"%s\" (see burnish bench --help)", argv[1]);

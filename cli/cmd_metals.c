@@ -4,7 +4,7 @@
 #include <string.h>
 
 #include "cli.h"
-#include "fresnel_study.h"
+#include "bn/bn_bench.h"
 
 static const char help[] =
     "usage: burnish metals [--json] [--fresnel-error E] [--data-dir DIR]\n"

@@ -124,7 +124,7 @@ int bn_cmd_reference(int argc, char **argv)
     const char *cmd = "reference", *out = NULL, *data = NULL;
     int w = 512, h = 512;
     double t = 0.0, exposure = 1.0, seed_d = 1.0;
-    bn_cli_camera_opts cam_opts;
+    bn_bench_camera_opts cam_opts;
     memset(&cam_opts, 0, sizeof cam_opts);
     cam_opts.camera = -1;
     bn_ref_scene_desc sd;
@@ -183,7 +183,7 @@ int bn_cmd_reference(int argc, char **argv)
     memset(&im, 0, sizeof im);
     unsigned char *ldr = NULL;
     /* the runtime's view of the asset without GL: cameras, animations */
-    bn_cli_warn_ctx wc = {cmd, 1, 0};
+    bn_bench_warn_ctx wc = {cmd, 1, 0, NULL};
     if ((rc = bn_cli_load_asset(cmd, NULL, file, sd.allow_outside_uris, &wc, &asset)) != BN_EXIT_OK)
         goto done;
     rc = BN_EXIT_INTERNAL;
@@ -208,7 +208,7 @@ int bn_cmd_reference(int argc, char **argv)
     int frame_metal = cam_opts.frame_metal;
     cam_opts.frame_metal = 0;
     bn_rt_camera cam;
-    r = bn_cli_camera(asset, &cam_opts, t, (double)w / (double)h, &cam, &err);
+    r = bn_bench_camera(asset, &cam_opts, t, (double)w / (double)h, &cam, &err);
     if (r == BN_OK && frame_metal) {
         int node = bn_ref_scene_first_metal_node(scene);
         double mn[3], mx[3];
@@ -222,12 +222,12 @@ int bn_cmd_reference(int argc, char **argv)
         rc = r == BN_ERR_INVALID_ARG ? BN_EXIT_USAGE : BN_EXIT_INVALID;
         goto done;
     }
-    bn_cli_ref_view cu = {&cam, asset, t};
+    bn_bench_ref_view cu = {&cam, asset, t};
     fd.width = w;
     fd.height = h;
-    fd.ray = bn_cli_ref_cam_ray;
+    fd.ray = bn_bench_ref_cam_ray;
     fd.ray_user = &cu;
-    fd.node_world = bn_cli_ref_node_world;
+    fd.node_world = bn_bench_ref_node_world;
     fd.node_user = &cu;
     fd.znear = cam.znear > 0 ? cam.znear : 0.0;
     fd.forward = cam.forward;

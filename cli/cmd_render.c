@@ -85,7 +85,7 @@ int bn_cmd_render(int argc, char **argv)
     };
     const char *cmd = "render", *out = NULL;
     int w = 512, h = 512, frames = 0, quiet = 0, outside = 0, stats = 0, v;
-    bn_cli_camera_opts cam_opts;
+    bn_bench_camera_opts cam_opts;
     memset(&cam_opts, 0, sizeof cam_opts);
     cam_opts.camera = -1;
     bn_rt_frame_desc fd;
@@ -169,12 +169,12 @@ int bn_cmd_render(int argc, char **argv)
         bn_cli_error(cmd, "no OpenGL 4.5 context: %s", err.msg);
         goto done;
     }
-    bn_cli_warn_ctx wc = {cmd, quiet, 0};
+    bn_bench_warn_ctx wc = {cmd, quiet, 0, NULL};
     if ((rc = bn_cli_load_asset(cmd, ctx, file, outside, &wc, &asset)) != BN_EXIT_OK)
         goto done;
     rc = BN_EXIT_INTERNAL;
     bn_rt_camera cam;
-    r = bn_cli_camera(asset, &cam_opts, fd.time, (double)w / (double)h, &cam, &err);
+    r = bn_bench_camera(asset, &cam_opts, fd.time, (double)w / (double)h, &cam, &err);
     if (r != BN_OK) {
         bn_cli_error(cmd, "%s: %s", file, err.msg);
         rc = r == BN_ERR_INVALID_ARG ? BN_EXIT_USAGE : BN_EXIT_INVALID;

@@ -152,7 +152,7 @@ int bn_cmd_view(int argc, char **argv)
     const char *cmd = "view", *keys = "";
     int w = 1280, h = 720, frames = 0, quiet = 0, outside = 0, v;
     double headlight = -1.0; /* -1: by the asset */
-    bn_cli_camera_opts cam_opts;
+    bn_bench_camera_opts cam_opts;
     memset(&cam_opts, 0, sizeof cam_opts);
     cam_opts.camera = -1;
     view_state s;
@@ -246,14 +246,14 @@ int bn_cmd_view(int argc, char **argv)
         bn_cli_error(cmd, "no window: %s", err.msg);
         goto done;
     }
-    bn_cli_warn_ctx wc = {cmd, quiet, 0};
+    bn_bench_warn_ctx wc = {cmd, quiet, 0, NULL};
     if ((rc = bn_cli_load_asset(cmd, ctx, file, outside, &wc, &asset)) != BN_EXIT_OK)
         goto done;
     rc = BN_EXIT_INTERNAL;
     bn_rt_asset_info info;
     bn_rt_asset_get_info(asset, &info);
     bn_rt_camera cam, home;
-    r = bn_cli_camera(asset, &cam_opts, s.fd.time, (double)w / (double)h, &cam, &err);
+    r = bn_bench_camera(asset, &cam_opts, s.fd.time, (double)w / (double)h, &cam, &err);
     if (r != BN_OK) {
         bn_cli_error(cmd, "%s: %s", file, err.msg);
         rc = r == BN_ERR_INVALID_ARG ? BN_EXIT_USAGE : BN_EXIT_INVALID;

@@ -1,5 +1,5 @@
 /* fresnel_study.c: fit every Fresnel model to every measured metal. */
-#include "fresnel_study.h"
+#include "bn/bn_bench.h"
 
 #include <stdio.h>
 #include <string.h>

@@ -35,7 +35,8 @@
 #include "bn/bn_csv.h"
 #include "bn/bn_exr.h"
 #include "bn/bn_json.h"
-#include "cli.h"
+#include "bn/bn_timer.h"
+#include "harness.h"
 
 static const char help[] =
     "usage: burnish bench bake [options]\n"
@@ -80,7 +81,8 @@ typedef struct bench_ctx {
     char self[PATH_MAX];
     char work[PATH_MAX];
     const char *threads;
-    FILE *out; /* stdout */
+    const bn_bench_io *io;
+    FILE *out; /* io->out */
 } bench_ctx;
 
 static int read_report(const char *path, bake_result *res, bn_error *err)
@@ -130,6 +132,7 @@ static int read_report(const char *path, bake_result *res, bn_error *err)
 static int run_bake(const bench_ctx *b, const char *tag, const char *input, const char *const *extra, int nextra,
                     bake_result *res)
 {
+    const bn_bench_io *io = b->io;
     char out[PATH_MAX + 64], rep[PATH_MAX + 64], log[PATH_MAX + 64];
     snprintf(out, sizeof out, "%s/%s.gltf", b->work, tag);
     snprintf(rep, sizeof rep, "%s/%s.report.json", b->work, tag);
@@ -153,31 +156,19 @@ static int run_bake(const bench_ctx *b, const char *tag, const char *input, cons
     argv[n] = NULL;
     bn_error err;
     bn_error_clear(&err);
-    int rc = bn_cli_run(argv, log, &err);
+    int rc = bn_bench_run_process(argv, log, &err);
     if (rc != 0) {
         if (rc < 0)
-            bn_cli_error(CMD, "%s: %s", tag, err.msg);
+            bn_bench_error(io, CMD, "%s: %s", tag, err.msg);
         else
-            bn_cli_error(CMD, "%s: the bake of %s failed (exit %d); its output is in %s", tag, input, rc, log);
+            bn_bench_error(io, CMD, "%s: the bake of %s failed (exit %d); its output is in %s", tag, input, rc, log);
         return -1;
     }
     if (read_report(rep, res, &err) != 0) {
-        bn_cli_error(CMD, "%s", err.msg);
+        bn_bench_error(io, CMD, "%s", err.msg);
         return -1;
     }
     return 0;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 /* ---- 1. the levels ---- */
@@ -214,9 +205,9 @@ static int bench_scene(const bench_ctx *b, scene_row *row, const char *name, con
         peak[r] = res.peak_mb;
     }
     for (int s = 0; s < BN_STAGE_COUNT; s++)
-        row->seconds[s] = median(sec[s], runs);
-    row->total = median(tot, runs);
-    row->peak_mb = median(peak, runs);
+        row->seconds[s] = bn_median(sec[s], runs);
+    row->total = bn_median(tot, runs);
+    row->peak_mb = bn_median(peak, runs);
     double ps = row->seconds[BN_STAGE_PROBE];
     row->probe_mrays_s = ps > 0 ? row->first.rays[BN_STAGE_PROBE] / ps * 1e-6 : 0;
     row->runs = runs;
@@ -235,6 +226,7 @@ typedef struct prio_row {
 /* Relative RMSE between the level-0 radiance of every probe of two bakes. */
 static int compare_probes(const bench_ctx *b, const char *tag, const char *ref_tag, int nprobes, double *rmse)
 {
+    const bn_bench_io *io = b->io;
     double num = 0, den = 0;
     for (int p = 0; p < nprobes; p++) {
         char pa[PATH_MAX + 96], pb[PATH_MAX + 96];
@@ -248,14 +240,14 @@ static int compare_probes(const bench_ctx *b, const char *tag, const char *ref_t
         memset(&cb, 0, sizeof cb);
         if (bn_exr_read_cube_chain(pa, &ca, &ia, &err) != BN_OK ||
             bn_exr_read_cube_chain(pb, &cb, &ib, &err) != BN_OK) {
-            bn_cli_error(CMD, "%s", err.msg);
+            bn_bench_error(io, CMD, "%s", err.msg);
             bn_cube_chain_free(&ca);
             bn_cube_chain_free(&cb);
             return -1;
         }
         int s = ca.level[0].size;
         if (s != cb.level[0].size) {
-            bn_cli_error(CMD, "%s and %s: probe sizes differ", pa, pb);
+            bn_bench_error(io, CMD, "%s and %s: probe sizes differ", pa, pb);
             bn_cube_chain_free(&ca);
             bn_cube_chain_free(&cb);
             return -1;
@@ -276,6 +268,7 @@ static int compare_probes(const bench_ctx *b, const char *tag, const char *ref_t
 static int bench_priority(const bench_ctx *b, const char *cornell, const double *taus, int ntaus, int size,
                           prio_row *rows, int *nrows)
 {
+    const bn_bench_io *io = b->io;
     char sz[16];
     snprintf(sz, sizeof sz, "%d", size);
     int n = 0;
@@ -307,7 +300,7 @@ static int bench_priority(const bench_ctx *b, const char *cornell, const double 
         if (i == 0) {
             nprobes = (int)res.probes;
             if (nprobes < 1) {
-                bn_cli_error(CMD, "%s: the bake made no probe (no dynamic metal object?)", cornell);
+                bn_bench_error(io, CMD, "%s: the bake made no probe (no dynamic metal object?)", cornell);
                 return -1;
             }
         }
@@ -461,10 +454,9 @@ static void print_targets(FILE *f, const scene_row *sc, int ns, const prio_row *
 
 static int write_plot(const bench_ctx *b, const char *png, const prio_row *rows, int n, bn_error *err)
 {
-    char dat[PATH_MAX + 32], gp[PATH_MAX + 32], tmp[PATH_MAX + 32];
+    char dat[PATH_MAX + 32], gp[PATH_MAX + 32];
     snprintf(dat, sizeof dat, "%s/priority.dat", b->work);
     snprintf(gp, sizeof gp, "%s/priority.gp", b->work);
-    snprintf(tmp, sizeof tmp, "%s.tmp.png", png);
     FILE *f = fopen(dat, "w");
     if (!f) {
         bn_error_set(err, BN_ERR_IO, "%s: %s", dat, strerror(errno));
@@ -479,12 +471,13 @@ static int write_plot(const bench_ctx *b, const char *png, const prio_row *rows,
         fprintf(f, "\n\n");
     }
     fclose(f);
-    f = fopen(gp, "w");
+    char *body = NULL;
+    size_t len = 0;
+    f = open_memstream(&body, &len);
     if (!f) {
-        bn_error_set(err, BN_ERR_IO, "%s: %s", gp, strerror(errno));
+        bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
         return -1;
     }
-    fprintf(f, "set terminal pngcairo size 900,600 font 'sans,10'\nset output '%s'\n", tmp);
     fprintf(f, "set title 'VPL shadow rays against error (Cornell probe; full visibility: %.3g rays)'\n", rows[0].traced);
     fprintf(f, "set logscale xy\nset grid\nset xlabel 'VPL shadow rays traced'\n"
                "set ylabel 'relative RMSE vs full visibility (%%)'\n");
@@ -499,52 +492,47 @@ static int write_plot(const bench_ctx *b, const char *png, const prio_row *rows,
                "%.6g with lines dt 3 lw 2 lc rgb '#606060' title 'noise of the bake (seed 2 vs 1)'\n",
             dat, fmax(100 * rows[1].rmse, 1e-4));
     fclose(f);
-    if (bn_cli_gnuplot(gp, err) != 0)
-        return -1;
-    if (rename(tmp, png) != 0) {
-        bn_error_set(err, BN_ERR_IO, "%s: %s", png, strerror(errno));
-        return -1;
-    }
-    return 0;
+    int rc = bn_bench_gnuplot_png(gp, png, 900, 600, body, err);
+    free(body);
+    return rc;
 }
 
-static int write_text(const char *path, const scene_row *sc, int ns, const prio_row *pr, int np, int size, int csv)
+/* The tables of a run, for bn_bench_write_table. */
+typedef struct tables {
+    const scene_row *sc;
+    int ns;
+    const prio_row *pr;
+    int np, size;
+} tables;
+
+static void write_tables(const void *user, FILE *f, int csv)
 {
-    bn_error err;
-    bn_error_clear(&err);
-    bn_atomic_file af;
-    if (bn_atomic_open(&af, path, &err) != BN_OK) {
-        bn_cli_error(CMD, "%s", err.msg);
-        return -1;
-    }
+    const tables *t = user;
+    const scene_row *sc = t->sc;
+    const prio_row *pr = t->pr;
     if (csv) {
-        fprintf(af.f, "section,level,stage_or_mode,tau,seed,value,unit\n");
-        for (int i = 0; i < ns; i++) {
+        fprintf(f, "section,level,stage_or_mode,tau,seed,value,unit\n");
+        for (int i = 0; i < t->ns; i++) {
             for (int s = 0; s < BN_STAGE_COUNT; s++)
-                fprintf(af.f, "scene,%s,%s,,,%.6g,s\n", sc[i].name, bn_bake_stage_name((bn_bake_stage)s),
+                fprintf(f, "scene,%s,%s,,,%.6g,s\n", sc[i].name, bn_bake_stage_name((bn_bake_stage)s),
                         sc[i].seconds[s]);
-            fprintf(af.f, "scene,%s,total,,,%.6g,s\n", sc[i].name, sc[i].total);
-            fprintf(af.f, "scene,%s,probe_rays_per_s,,,%.6g,Mrays/s\n", sc[i].name, sc[i].probe_mrays_s);
-            fprintf(af.f, "scene,%s,peak_rss,,,%.6g,MiB\n", sc[i].name, sc[i].peak_mb);
+            fprintf(f, "scene,%s,total,,,%.6g,s\n", sc[i].name, sc[i].total);
+            fprintf(f, "scene,%s,probe_rays_per_s,,,%.6g,Mrays/s\n", sc[i].name, sc[i].probe_mrays_s);
+            fprintf(f, "scene,%s,peak_rss,,,%.6g,MiB\n", sc[i].name, sc[i].peak_mb);
         }
-        for (int i = 0; i < np; i++) {
-            fprintf(af.f, "priority,cornell,%s,%g,%d,%.9g,shadow_rays_traced\n", pr[i].mode, pr[i].tau, pr[i].seed,
+        for (int i = 0; i < t->np; i++) {
+            fprintf(f, "priority,cornell,%s,%g,%d,%.9g,shadow_rays_traced\n", pr[i].mode, pr[i].tau, pr[i].seed,
                     pr[i].traced);
-            fprintf(af.f, "priority,cornell,%s,%g,%d,%.9g,rel_rmse\n", pr[i].mode, pr[i].tau, pr[i].seed, pr[i].rmse);
+            fprintf(f, "priority,cornell,%s,%g,%d,%.9g,rel_rmse\n", pr[i].mode, pr[i].tau, pr[i].seed, pr[i].rmse);
         }
     } else {
-        print_scenes(af.f, sc, ns, 1);
-        print_priority(af.f, pr, np, size, 1);
-        print_targets(af.f, sc, ns, pr, np, 1);
+        print_scenes(f, sc, t->ns, 1);
+        print_priority(f, pr, t->np, t->size, 1);
+        print_targets(f, sc, t->ns, pr, t->np, 1);
     }
-    if (bn_atomic_commit(&af, &err) != BN_OK) {
-        bn_cli_error(CMD, "%s", err.msg);
-        return -1;
-    }
-    return 0;
 }
 
-static int parse_taus(const char *s, double *taus, int *n)
+static int parse_taus(const bn_bench_io *io, const char *s, double *taus, int *n)
 {
     *n = 0;
     const char *p = s;
@@ -553,7 +541,7 @@ static int parse_taus(const char *s, double *taus, int *n)
         errno = 0;
         double v = strtod(p, &end);
         if (errno || end == p || !(v > 0 && v < 1) || *n >= MAX_TAUS) {
-            bn_cli_error(CMD, "--taus: expected up to %d numbers in (0, 1) separated by commas, got \"%s\"", MAX_TAUS,
+            bn_bench_error(io, CMD, "--taus: expected up to %d numbers in (0, 1) separated by commas, got \"%s\"", MAX_TAUS,
                          s);
             return 0;
         }
@@ -562,14 +550,14 @@ static int parse_taus(const char *s, double *taus, int *n)
         if (*p == ',')
             p++;
         else if (*p) {
-            bn_cli_error(CMD, "--taus: unexpected \"%s\"", p);
+            bn_bench_error(io, CMD, "--taus: unexpected \"%s\"", p);
             return 0;
         }
     }
     return *n > 0;
 }
 
-int bn_bench_bake(int argc, char **argv)
+int bn_bench_bake(const bn_bench_io *io, int argc, char **argv)
 {
     static const struct option opts[] = {
         {"cornell", required_argument, 0, 'c'},  {"waterbottle", required_argument, 0, 'w'},
@@ -586,7 +574,8 @@ int bn_bench_bake(int argc, char **argv)
     double taus[MAX_TAUS] = {0.01, 0.05, 0.1, 0.2};
     bench_ctx b;
     memset(&b, 0, sizeof b);
-    b.out = stdout;
+    b.io = io;
+    b.out = io->out;
     optind = 1;
     int ch;
     while ((ch = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
@@ -596,71 +585,69 @@ int bn_bench_bake(int argc, char **argv)
         case 'z': zdm2 = optarg; break;
         case 's': sky = optarg; break;
         case 'n':
-            if (!bn_cli_parse_int(CMD, "--runs", optarg, 1, MAX_RUNS, &runs))
-                return BN_EXIT_USAGE;
+            if (!bn_bench_parse_int(io, CMD, "--runs", optarg, 1, MAX_RUNS, &runs))
+                return BN_BENCH_EXIT_USAGE;
             break;
         case 't':
-            if (!parse_taus(optarg, taus, &ntaus))
-                return BN_EXIT_USAGE;
+            if (!parse_taus(io, optarg, taus, &ntaus))
+                return BN_BENCH_EXIT_USAGE;
             break;
         case 'S':
-            if (!bn_cli_parse_int(CMD, "--study-size", optarg, 4, 256, &size) || (size & (size - 1))) {
-                bn_cli_error(CMD, "--study-size: expected a power of two in [4, 256]");
-                return BN_EXIT_USAGE;
+            if (!bn_bench_parse_int(io, CMD, "--study-size", optarg, 4, 256, &size) || (size & (size - 1))) {
+                bn_bench_error(io, CMD, "--study-size: expected a power of two in [4, 256]");
+                return BN_BENCH_EXIT_USAGE;
             }
             break;
         case 'P': priority = 0; break;
         case 'j':
-            if (!bn_cli_parse_int(CMD, "--threads", optarg, 1, 1024, &tmp_threads))
-                return BN_EXIT_USAGE;
+            if (!bn_bench_parse_int(io, CMD, "--threads", optarg, 1, 1024, &tmp_threads))
+                return BN_BENCH_EXIT_USAGE;
             b.threads = optarg;
             break;
         case 'W': work = optarg; break;
         case 'C': csv = optarg; break;
         case 'm': md = optarg; break;
         case 'p': png = optarg; break;
-        case 'h': fputs(help, stdout); return BN_EXIT_OK;
-        default: fputs(help, stderr); return BN_EXIT_USAGE;
+        case 'h': return bn_bench_help(io, help, 1);
+        default: return bn_bench_help(io, help, 0);
         }
     }
-    if (optind < argc) {
-        bn_cli_error(CMD, "unexpected argument \"%s\"", argv[optind]);
-        return BN_EXIT_USAGE;
-    }
+    if (!bn_bench_no_operands(io, CMD, argc, argv, optind))
+        return BN_BENCH_EXIT_USAGE;
     if (!cornell && !wb && !zdm2) {
-        bn_cli_error(CMD, "no level given (--cornell, --waterbottle, --zdm2)");
-        return BN_EXIT_USAGE;
+        bn_bench_error(io, CMD, "no level given (--cornell, --waterbottle, --zdm2)");
+        return BN_BENCH_EXIT_USAGE;
     }
     if (zdm2 && !sky) {
-        bn_cli_error(CMD, "--zdm2 needs --sky FILE.exr");
-        return BN_EXIT_USAGE;
+        bn_bench_error(io, CMD, "--zdm2 needs --sky FILE.exr");
+        return BN_BENCH_EXIT_USAGE;
     }
     const char *inputs[3] = {cornell, wb, zdm2};
     for (int i = 0; i < 3; i++) {
         if (inputs[i] && access(inputs[i], R_OK) != 0) {
-            bn_cli_error(CMD, "%s: %s", inputs[i], strerror(errno));
-            return BN_EXIT_INPUT;
+            bn_bench_error(io, CMD, "%s: %s", inputs[i], strerror(errno));
+            return BN_BENCH_EXIT_INPUT;
         }
     }
     ssize_t sl = readlink("/proc/self/exe", b.self, sizeof b.self - 1);
     if (sl <= 0) {
-        bn_cli_error(CMD, "cannot find this executable (/proc/self/exe)");
-        return BN_EXIT_INTERNAL;
+        bn_bench_error(io, CMD, "cannot find this executable (/proc/self/exe)");
+        return BN_BENCH_EXIT_INTERNAL;
     }
     b.self[sl] = 0;
     int own_work = !work;
     if (work) {
         if (mkdir(work, 0755) != 0 && errno != EEXIST) {
-            bn_cli_error(CMD, "%s: %s", work, strerror(errno));
-            return BN_EXIT_OUTPUT;
+            bn_bench_error(io, CMD, "%s: %s", work, strerror(errno));
+            return BN_BENCH_EXIT_OUTPUT;
         }
         snprintf(b.work, sizeof b.work, "%s", work);
-    } else if (bn_cli_tempdir(b.work, sizeof b.work) != 0) {
-        bn_cli_error(CMD, "cannot make a temporary folder");
-        return BN_EXIT_OUTPUT;
+    } else if (bn_bench_tempdir(b.work, sizeof b.work) != 0) {
+        bn_bench_error(io, CMD, "cannot make a temporary folder");
+        return BN_BENCH_EXIT_OUTPUT;
     }
 
-    int rc = BN_EXIT_OK;
+    int rc = BN_BENCH_EXIT_OK;
     scene_row scenes[3];
     int ns = 0;
     static prio_row prio[2 + 2 * MAX_TAUS];
@@ -678,39 +665,40 @@ int bn_bench_bake(int argc, char **argv)
          10},
     };
     fprintf(b.out, "bench bake: bakes in %s\n", b.work);
-    for (int i = 0; i < 3 && rc == BN_EXIT_OK; i++) {
+    for (int i = 0; i < 3 && rc == BN_BENCH_EXIT_OK; i++) {
         if (!plan[i].input)
             continue;
         if (bench_scene(&b, &scenes[ns], plan[i].name, plan[i].input, plan[i].extra, plan[i].nextra, runs) != 0)
-            rc = BN_EXIT_INTERNAL;
+            rc = BN_BENCH_EXIT_INTERNAL;
         else
             ns++;
     }
-    if (rc == BN_EXIT_OK && priority && cornell &&
+    if (rc == BN_BENCH_EXIT_OK && priority && cornell &&
         bench_priority(&b, cornell, taus, ntaus, size, prio, &np) != 0)
-        rc = BN_EXIT_INTERNAL;
-    if (rc == BN_EXIT_OK) {
+        rc = BN_BENCH_EXIT_INTERNAL;
+    if (rc == BN_BENCH_EXIT_OK) {
         print_scenes(b.out, scenes, ns, 0);
         print_priority(b.out, prio, np, size, 0);
         print_targets(b.out, scenes, ns, prio, np, 0);
-        if (csv && write_text(csv, scenes, ns, prio, np, size, 1) != 0)
-            rc = BN_EXIT_OUTPUT;
-        if (md && write_text(md, scenes, ns, prio, np, size, 0) != 0)
-            rc = BN_EXIT_OUTPUT;
+        tables t = {scenes, ns, prio, np, size};
+        if (csv && bn_bench_write_table(io, CMD, csv, write_tables, &t, 1) != 0)
+            rc = BN_BENCH_EXIT_OUTPUT;
+        if (md && bn_bench_write_table(io, CMD, md, write_tables, &t, 0) != 0)
+            rc = BN_BENCH_EXIT_OUTPUT;
         if (png && np > 0) {
             bn_error err;
             bn_error_clear(&err);
             if (write_plot(&b, png, prio, np, &err) != 0) {
-                bn_cli_error(CMD, "%s", err.msg);
-                rc = BN_EXIT_OUTPUT;
+                bn_bench_error(io, CMD, "%s", err.msg);
+                rc = BN_BENCH_EXIT_OUTPUT;
             } else {
                 fprintf(b.out, "plot: %s\n", png);
             }
         }
     }
-    if (own_work && rc == BN_EXIT_OK)
-        bn_cli_rmtree(b.work);
+    if (own_work && rc == BN_BENCH_EXIT_OK)
+        bn_bench_rmtree(b.work);
     else if (own_work)
-        fprintf(stderr, "burnish " CMD ": the bakes are kept in %s\n", b.work);
+        fprintf(io->err, "burnish " CMD ": the bakes are kept in %s\n", b.work);
     return rc;
 }

@@ -35,8 +35,7 @@
 #include "bn/bn_atomic.h"
 #include "bn/bn_runtime.h"
 #include "bn/bn_timer.h"
-#include "cli.h"
-#include "cli_render.h"
+#include "harness.h"
 
 static const char help[] =
     "usage: burnish bench render FILE.gltf|.glb [options]\n"
@@ -100,18 +99,6 @@ enum {
     O_VPL_TAU, O_NO_VPL
 };
 
-static bn_result render_timed(bn_rt_context *ctx, bn_rt_frames *fr, const bn_rt_asset *a, bn_rt_frame_desc *fd,
-                              double *ms, bn_error *err)
-{
-    double t0 = bn_time_now();
-    bn_result r = bn_rt_render_frame(fr, a, fd, NULL, err);
-    if (r == BN_OK)
-        r = bn_rt_swap(ctx, err); /* OSMesa: glFinish */
-    if (ms)
-        *ms = (bn_time_now() - t0) * 1e3;
-    return r;
-}
-
 /* The configuration's frame settings. The rows of the first block render
  * no VPL term anywhere (its cost is the VPL block's); the full rows take the
  * frame's defaults for the metals' Fresnel, method and glossy path, and the
@@ -144,7 +131,7 @@ static void add(config *cf, int *nc, const char *name, bn_rt_fresnel fresnel, bn
     c->fresnel = fresnel;
     c->method = method;
     c->vpl = c->vpl_static = BN_RT_VPL_OFF;
-    c->glossy = BN_RT_GLOSSY_MIRROR; /* part 1's lookups, whatever the metal's roughness */
+    c->glossy = BN_RT_GLOSSY_MIRROR; /* the first block's mirror lookups, whatever the metal's roughness */
     c->block = block;
 }
 
@@ -197,7 +184,8 @@ static bn_result survey(bn_rt_frames *fr, const bn_rt_asset *a, bn_rt_frame_desc
 
 /* Round robin over the block's configurations: round k renders one timed
  * frame of every configuration with k < its frame count. */
-static bn_result run_block(bn_rt_context *ctx, bn_rt_frames *fr, const bn_rt_asset *a, bn_rt_frame_desc *fd,
+static bn_result run_block(const bn_bench_io *io, bn_rt_context *ctx, bn_rt_frames *fr, const bn_rt_asset *a,
+                           bn_rt_frame_desc *fd,
                            config *cf, int nc, int block, int warmup, int quiet, bn_error *err)
 {
     bn_result r = BN_OK;
@@ -208,21 +196,21 @@ static bn_result run_block(bn_rt_context *ctx, bn_rt_frames *fr, const bn_rt_ass
             n++;
         }
     if (!quiet)
-        fprintf(stderr, "bench render: block %d: %d configurations, up to %d rounds ...\n", block + 1, n, rounds);
+        fprintf(io->err, "bench render: block %d: %d configurations, up to %d rounds ...\n", block + 1, n, rounds);
     for (int i = 0; i < nc && r == BN_OK; i++) {
         if (cf[i].block != block)
             continue;
         set_config(fd, &cf[i]);
         int slow = block == 1 || cf[i].glossy == BN_RT_GLOSSY_CLUSTERS;
         for (int k = 0; k < (slow ? 1 : warmup) && r == BN_OK; k++)
-            r = render_timed(ctx, fr, a, fd, NULL, err);
+            r = bn_bench_frame_timed(ctx, fr, a, fd, NULL, err);
     }
     for (int k = 0; k < rounds && r == BN_OK; k++)
         for (int i = 0; i < nc && r == BN_OK; i++) {
             if (cf[i].block != block || k >= cf[i].frames)
                 continue;
             set_config(fd, &cf[i]);
-            r = render_timed(ctx, fr, a, fd, &cf[i].t[cf[i].n++], err);
+            r = bn_bench_frame_timed(ctx, fr, a, fd, &cf[i].t[cf[i].n++], err);
         }
     return r;
 }
@@ -272,11 +260,11 @@ static void skip_cell(const config *c, char *out, size_t cap)
 static void cut_note(FILE *f)
 {
     fprintf(f, "† the VPL loop of some of the metal's fragments ended early (%s): the row's time is that of a shorter "
-               "loop.\n", bn_cli_vpl_cut_why);
+               "loop.\n", bn_bench_vpl_cut_why);
 }
 
 
-int bn_bench_render(int argc, char **argv)
+int bn_bench_render(const bn_bench_io *io, int argc, char **argv)
 {
     static const struct option opts[] = {
         {"size", required_argument, 0, O_SIZE},     {"frames", required_argument, 0, O_FRAMES},
@@ -291,47 +279,47 @@ int bn_bench_render(int argc, char **argv)
     const char *cmd = "bench render", *csv = NULL, *md = NULL;
     int w = 512, h = 512, frames = 30, warmup = 3, quiet = 0, vpl_frames = 3, no_vpl = 0;
     double fill = 1.6, vpl_fill = 0.8, tau = BN_RT_DEFAULT_VPL_TAU;
-    bn_cli_camera_opts cam_opts;
+    bn_bench_camera_opts cam_opts;
     memset(&cam_opts, 0, sizeof cam_opts);
     cam_opts.camera = -1;
     int c;
     optind = 1;
     while ((c = getopt_long(argc, argv, "qh", opts, NULL)) != -1) {
         switch (c) {
-        case O_SIZE: if (!bn_cli_parse_size(cmd, optarg, &w, &h)) return BN_EXIT_USAGE; break;
-        case O_FRAMES: if (!bn_cli_parse_int(cmd, "--frames", optarg, 20, 1000, &frames)) return BN_EXIT_USAGE; break;
-        case O_WARMUP: if (!bn_cli_parse_int(cmd, "--warmup", optarg, 0, 1000, &warmup)) return BN_EXIT_USAGE; break;
-        case O_FILL: if (!bn_cli_parse_double(cmd, "--fill", optarg, 0.05, 2.0, &fill)) return BN_EXIT_USAGE; break;
-        case O_VPL_FILL: if (!bn_cli_parse_double(cmd, "--vpl-fill", optarg, 0.05, 2.0, &vpl_fill)) return BN_EXIT_USAGE; break;
-        case O_VPL_FRAMES: if (!bn_cli_parse_int(cmd, "--slow-frames", optarg, 1, 1000, &vpl_frames)) return BN_EXIT_USAGE; break;
-        case O_VPL_TAU: if (!bn_cli_parse_double(cmd, "--vpl-threshold", optarg, 1e-6, 1e6, &tau)) return BN_EXIT_USAGE; break;
+        case O_SIZE: if (!bn_bench_parse_size(io, cmd, optarg, &w, &h)) return BN_BENCH_EXIT_USAGE; break;
+        case O_FRAMES: if (!bn_bench_parse_int(io, cmd, "--frames", optarg, 20, 1000, &frames)) return BN_BENCH_EXIT_USAGE; break;
+        case O_WARMUP: if (!bn_bench_parse_int(io, cmd, "--warmup", optarg, 0, 1000, &warmup)) return BN_BENCH_EXIT_USAGE; break;
+        case O_FILL: if (!bn_bench_parse_double(io, cmd, "--fill", optarg, 0.05, 2.0, &fill)) return BN_BENCH_EXIT_USAGE; break;
+        case O_VPL_FILL: if (!bn_bench_parse_double(io, cmd, "--vpl-fill", optarg, 0.05, 2.0, &vpl_fill)) return BN_BENCH_EXIT_USAGE; break;
+        case O_VPL_FRAMES: if (!bn_bench_parse_int(io, cmd, "--slow-frames", optarg, 1, 1000, &vpl_frames)) return BN_BENCH_EXIT_USAGE; break;
+        case O_VPL_TAU: if (!bn_bench_parse_double(io, cmd, "--vpl-threshold", optarg, 1e-6, 1e6, &tau)) return BN_BENCH_EXIT_USAGE; break;
         case O_NO_VPL: no_vpl = 1; break;
-        case O_CAMERA: if (!bn_cli_parse_int(cmd, "--camera", optarg, 0, 1 << 20, &cam_opts.camera)) return BN_EXIT_USAGE; break;
-        case O_LOOK_AT: if (!bn_cli_parse_look_at(cmd, optarg, &cam_opts)) return BN_EXIT_USAGE; break;
-        case O_YFOV: if (!bn_cli_parse_double(cmd, "--yfov", optarg, 1.0, 170.0, &cam_opts.yfov_deg)) return BN_EXIT_USAGE; break;
+        case O_CAMERA: if (!bn_bench_parse_int(io, cmd, "--camera", optarg, 0, 1 << 20, &cam_opts.camera)) return BN_BENCH_EXIT_USAGE; break;
+        case O_LOOK_AT: if (!bn_bench_parse_look_at(io, cmd, optarg, &cam_opts)) return BN_BENCH_EXIT_USAGE; break;
+        case O_YFOV: if (!bn_bench_parse_double(io, cmd, "--yfov", optarg, 1.0, 170.0, &cam_opts.yfov_deg)) return BN_BENCH_EXIT_USAGE; break;
         case O_CSV: csv = optarg; break;
         case O_MD: md = optarg; break;
         case 'q': quiet = 1; break;
-        case 'h': fputs(help, stdout); return BN_EXIT_OK;
-        default: fputs(help, stderr); return BN_EXIT_USAGE;
+        case 'h': return bn_bench_help(io, help, 1);
+        default: return bn_bench_help(io, help, 0);
         }
     }
     if (optind + 1 != argc) {
-        bn_cli_error(cmd, optind >= argc ? "no asset given (a baked level; see burnish bench render --help)"
+        bn_bench_error(io, cmd, optind >= argc ? "no asset given (a baked level; see burnish bench render --help)"
                                          : "one asset at a time");
-        return BN_EXIT_USAGE;
+        return BN_BENCH_EXIT_USAGE;
     }
     const char *file = argv[optind];
     if (cam_opts.look_at && cam_opts.camera >= 0) {
-        bn_cli_error(cmd, "--camera and --look-at exclude each other");
-        return BN_EXIT_USAGE;
+        bn_bench_error(io, cmd, "--camera and --look-at exclude each other");
+        return BN_BENCH_EXIT_USAGE;
     }
 
     enum { MAX_CONFIGS = 48 };
     config cf[MAX_CONFIGS];
     int nc = 0;
     memset(cf, 0, sizeof cf);
-    int rc = BN_EXIT_INTERNAL;
+    int rc = BN_BENCH_EXIT_INTERNAL;
     bn_error err = {0};
     bn_rt_context *ctx = NULL;
     bn_rt_asset *asset = NULL;
@@ -342,38 +330,38 @@ int bn_bench_render(int argc, char **argv)
     cd.height = h;
     bn_result r = bn_rt_context_create(&cd, &ctx, &err);
     if (r != BN_OK) {
-        bn_cli_error(cmd, "no OpenGL 4.5 context: %s", err.msg);
+        bn_bench_error(io, cmd, "no OpenGL 4.5 context: %s", err.msg);
         goto done;
     }
-    bn_cli_warn_ctx wc = {cmd, quiet, 0};
-    if ((rc = bn_cli_load_asset(cmd, ctx, file, 0, &wc, &asset)) != BN_EXIT_OK)
+    bn_bench_warn_ctx wc = {cmd, quiet, 0, NULL};
+    if ((rc = bn_bench_load_asset(io, cmd, ctx, file, 0, &wc, &asset)) != BN_BENCH_EXIT_OK)
         goto done;
-    rc = BN_EXIT_INTERNAL;
+    rc = BN_BENCH_EXIT_INTERNAL;
     bn_rt_asset_info info;
     bn_rt_asset_get_info(asset, &info);
     bn_rt_camera cam, vcam;
-    r = bn_cli_camera(asset, &cam_opts, 0.0, (double)w / (double)h, &cam, &err);
+    r = bn_bench_camera(asset, &cam_opts, 0.0, (double)w / (double)h, &cam, &err);
     if (r != BN_OK) {
-        bn_cli_error(cmd, "%s: %s", file, err.msg);
-        rc = BN_EXIT_INVALID;
+        bn_bench_error(io, cmd, "%s: %s", file, err.msg);
+        rc = BN_BENCH_EXIT_INVALID;
         goto done;
     }
     vcam = cam;
     if (!cam_opts.look_at && cam_opts.camera < 0) { /* frame the first dynamic metal */
         if (!frame_metal(asset, &cam, fill, (double)w / (double)h) ||
             !frame_metal(asset, &vcam, vpl_fill, (double)w / (double)h)) {
-            bn_cli_error(cmd, "%s: no dynamic metal (a BURNISH_metals material with a loaded probe) to measure", file);
-            rc = BN_EXIT_INVALID;
+            bn_bench_error(io, cmd, "%s: no dynamic metal (a BURNISH_metals material with a loaded probe) to measure", file);
+            rc = BN_BENCH_EXIT_INVALID;
             goto done;
         }
     }
     if ((r = bn_rt_frames_create(ctx, NULL, &fr, &err)) != BN_OK) {
-        bn_cli_error(cmd, "%s", err.msg);
+        bn_bench_error(io, cmd, "%s", err.msg);
         goto done;
     }
 
     /* ---- the configurations ---- */
-    /* block 1: the table of part 1 (baseline, + fitted Fresnel, + box, + localized) */
+    /* block 1: the metal shading methods (baseline, + fitted Fresnel, + box, + localized) */
     static const int lin[3] = {8, 16, 32}, sec[4] = {0, 1, 2, 4};
     add(cf, &nc, "baseline: Schlick + classical", BN_RT_FRESNEL_SCHLICK, BN_RT_METHOD_CLASSICAL, 0);
     add(cf, &nc, "+ fitted Fresnel", BN_RT_FRESNEL_FITTED, BN_RT_METHOD_CLASSICAL, 0);
@@ -501,29 +489,29 @@ int bn_bench_render(int argc, char **argv)
         r = bn_rt_frames_prepare(fr, asset, &fd, &err);
         cf[i].t = malloc((size_t)cf[i].frames * sizeof *cf[i].t);
         if (!cf[i].t) {
-            bn_cli_error(cmd, "out of memory");
+            bn_bench_error(io, cmd, "out of memory");
             goto done;
         }
     }
     if (r != BN_OK) {
-        bn_cli_error(cmd, "%s: %s", file, err.msg);
+        bn_bench_error(io, cmd, "%s: %s", file, err.msg);
         goto done;
     }
     if (model) /* "+ Lazanyi Fresnel" for the sample level's silver */
         snprintf(cf[1].name, sizeof cf[1].name, "+ %c%s Fresnel (fitted)", model[0] - 'a' + 'A', model + 1);
     if (metal_draws == 0) {
-        bn_cli_error(cmd, "%s: no dynamic metal (a BURNISH_metals material with a loaded probe) to measure", file);
-        rc = BN_EXIT_INVALID;
+        bn_bench_error(io, cmd, "%s: no dynamic metal (a BURNISH_metals material with a loaded probe) to measure", file);
+        rc = BN_BENCH_EXIT_INVALID;
         goto done;
     }
     fd.camera = &cam;
-    r = run_block(ctx, fr, asset, &fd, cf, nc, 0, warmup, quiet, &err);
+    r = run_block(io, ctx, fr, asset, &fd, cf, nc, 0, warmup, quiet, &err);
     if (r == BN_OK && vbase >= 0) {
         fd.camera = &vcam;
-        r = run_block(ctx, fr, asset, &fd, cf, nc, 1, warmup, quiet, &err);
+        r = run_block(io, ctx, fr, asset, &fd, cf, nc, 1, warmup, quiet, &err);
     }
     if (r != BN_OK) {
-        bn_cli_error(cmd, "%s: %s", file, err.msg);
+        bn_bench_error(io, cmd, "%s: %s", file, err.msg);
         goto done;
     }
     for (int i = 0; i < nc; i++) {
@@ -547,7 +535,7 @@ int bn_bench_render(int argc, char **argv)
 
     /* ---- the table ---- */
     char machine[320];
-    bn_cli_machine(machine, sizeof machine);
+    bn_bench_machine(machine, sizeof machine);
     printf("burnish bench render: %s at %dx%d through OSMesa\n", file, w, h);
     printf("machine: %s\nrenderer: %s; %s\n", machine, bn_rt_renderer(ctx), bn_rt_version(ctx));
     printf("no GPU machine was lent for this run: llvmpipe (CPU rasterizer) only; the EGL table at\n"
@@ -599,11 +587,11 @@ int bn_bench_render(int argc, char **argv)
         printf("(the last row: %s)\n", vmethods);
         for (int i = vbase; i < nc; i++)
             if (cf[i].cut > 0) {
-                cut_note(stdout);
+                cut_note(io->out);
                 break;
             }
     }
-    rc = BN_EXIT_OK;
+    rc = BN_BENCH_EXIT_OK;
     if (csv) {
         bn_atomic_file af;
         if (bn_atomic_open(&af, csv, &err) == BN_OK) {
@@ -621,12 +609,12 @@ int bn_bench_render(int argc, char **argv)
                         cf[i].active > 0 ? sk : "", w, h, cf[i].block ? vmetal_px : metal_px, bn_rt_renderer(ctx));
             }
             if (bn_atomic_commit(&af, &err) != BN_OK) {
-                bn_cli_error(cmd, "%s", err.msg);
-                rc = BN_EXIT_OUTPUT;
+                bn_bench_error(io, cmd, "%s", err.msg);
+                rc = BN_BENCH_EXIT_OUTPUT;
             }
         } else {
-            bn_cli_error(cmd, "%s", err.msg);
-            rc = BN_EXIT_OUTPUT;
+            bn_bench_error(io, cmd, "%s", err.msg);
+            rc = BN_BENCH_EXIT_OUTPUT;
         }
     }
     if (md) {
@@ -680,12 +668,12 @@ int bn_bench_render(int argc, char **argv)
                     }
             }
             if (bn_atomic_commit(&af, &err) != BN_OK) {
-                bn_cli_error(cmd, "%s", err.msg);
-                rc = BN_EXIT_OUTPUT;
+                bn_bench_error(io, cmd, "%s", err.msg);
+                rc = BN_BENCH_EXIT_OUTPUT;
             }
         } else {
-            bn_cli_error(cmd, "%s", err.msg);
-            rc = BN_EXIT_OUTPUT;
+            bn_bench_error(io, cmd, "%s", err.msg);
+            rc = BN_BENCH_EXIT_OUTPUT;
         }
     }
 done:

@@ -23,8 +23,7 @@
 #include "bn/bn_fresnel.h"
 #include "bn/bn_math.h"
 #include "bn/bn_timer.h"
-#include "cli.h"
-#include "fresnel_study.h"
+#include "harness.h"
 
 static const char help[] =
     "usage: burnish bench fresnel [options]\n"
@@ -165,7 +164,7 @@ typedef struct target {
 static int write_plot(const char *png, const bn_fresnel_study *st, const cost_row *rows, int nrows, bn_error *err)
 {
     char dir[512];
-    if (bn_cli_tempdir(dir, sizeof dir) != 0) {
+    if (bn_bench_tempdir(dir, sizeof dir) != 0) {
         bn_error_set(err, BN_ERR_IO, "cannot make a temporary directory");
         return -1;
     }
@@ -226,7 +225,7 @@ static int write_plot(const char *png, const bn_fresnel_study *st, const cost_ro
                dir);
     fprintf(f, "unset multiplot\n");
     fclose(f);
-    if (bn_cli_gnuplot(path, err) == 0) {
+    if (bn_bench_gnuplot(path, err) == 0) {
         char tmp[700];
         snprintf(tmp, sizeof tmp, "%s.tmp.png", png);
         if (rename(tmp, png) == 0)
@@ -237,11 +236,11 @@ static int write_plot(const char *png, const bn_fresnel_study *st, const cost_ro
 out:
     if (rc != 0 && err->msg[0] == '\0')
         bn_error_set(err, BN_ERR_IO, "cannot write plot data in %s", dir);
-    bn_cli_rmtree(dir);
+    bn_bench_rmtree(dir);
     return rc;
 }
 
-int bn_bench_fresnel(int argc, char **argv)
+int bn_bench_fresnel(const bn_bench_io *io, int argc, char **argv)
 {
     static const struct option opts[] = {
         {"csv", required_argument, 0, 'c'},      {"markdown", required_argument, 0, 'm'},
@@ -262,45 +261,43 @@ int bn_bench_fresnel(int argc, char **argv)
         case 'm': md = optarg; break;
         case 'p': png = optarg; break;
         case 's':
-            if (!bn_cli_parse_int("bench fresnel", "--samples", optarg, 1000, 1000000, &samples))
-                return BN_EXIT_USAGE;
+            if (!bn_bench_parse_int(io, "bench fresnel", "--samples", optarg, 1000, 1000000, &samples))
+                return BN_BENCH_EXIT_USAGE;
             break;
         case 'e':
-            if (!bn_cli_parse_int("bench fresnel", "--evals", optarg, 4096, 2000000000, &evals_m))
-                return BN_EXIT_USAGE;
+            if (!bn_bench_parse_int(io, "bench fresnel", "--evals", optarg, 4096, 2000000000, &evals_m))
+                return BN_BENCH_EXIT_USAGE;
             evals = evals_m;
             break;
         case 'r':
-            if (!bn_cli_parse_int("bench fresnel", "--runs", optarg, 1, 64, &runs))
-                return BN_EXIT_USAGE;
+            if (!bn_bench_parse_int(io, "bench fresnel", "--runs", optarg, 1, 64, &runs))
+                return BN_BENCH_EXIT_USAGE;
             break;
         case 'b':
-            if (!bn_cli_parse_double("bench fresnel", "--fresnel-error", optarg, 0.0, 1.0, &budget))
-                return BN_EXIT_USAGE;
+            if (!bn_bench_parse_double(io, "bench fresnel", "--fresnel-error", optarg, 0.0, 1.0, &budget))
+                return BN_BENCH_EXIT_USAGE;
             break;
         case 'd': data = optarg; break;
-        case 'h': fputs(help, stdout); return BN_EXIT_OK;
-        default: fputs(help, stderr); return BN_EXIT_USAGE;
+        case 'h': return bn_bench_help(io, help, 1);
+        default: return bn_bench_help(io, help, 0);
         }
     }
-    if (optind < argc) {
-        bn_cli_error("bench fresnel", "unexpected argument \"%s\"", argv[optind]);
-        return BN_EXIT_USAGE;
-    }
-    const char *dir = bn_cli_data_dir(data);
+    if (!bn_bench_no_operands(io, "bench fresnel", argc, argv, optind))
+        return BN_BENCH_EXIT_USAGE;
+    const char *dir = io->data_dir(data);
     if (!dir) {
-        bn_cli_error("bench fresnel", "no data directory with metals/ found");
-        return BN_EXIT_INPUT;
+        bn_bench_error(io, "bench fresnel", "no data directory with metals/ found");
+        return BN_BENCH_EXIT_INPUT;
     }
     static bn_fresnel_study st;
     bn_error err = {0};
     bn_result r = bn_fresnel_study_run(&st, dir, samples, budget, &err);
     if (r != BN_OK) {
-        bn_cli_error("bench fresnel", "%s", err.msg);
-        return bn_cli_exit_code(r);
+        bn_bench_error(io, "bench fresnel", "%s", err.msg);
+        return bn_bench_exit_code(r);
     }
     const bn_metal_info *cat = bn_metal_catalog();
-    FILE *out = stdout;
+    FILE *out = io->out;
     static const bn_fresnel_fit_method cols[] = {BN_FIT_SCHLICK, BN_FIT_F82_TINT, BN_FIT_LAZANYI_ALPHA6,
                                                  BN_FIT_LAZANYI_MINIMAX, BN_FIT_RATIONAL, BN_FIT_LUT,
                                                  BN_FIT_CONDUCTOR};
@@ -408,7 +405,7 @@ int bn_bench_fresnel(int argc, char **argv)
         for (int i = 0; i < BN_METAL_COUNT; i++)
             rows[k].worst = fmax(rows[k].worst, st.s[i].error[rows[k].fit].max_all);
     if (evals < 10000000)
-        fprintf(stderr, "burnish bench fresnel: note: --evals %ld is below the 1e7 the published figures use\n",
+        fprintf(io->err, "burnish bench fresnel: note: --evals %ld is below the 1e7 the published figures use\n",
                 evals);
     measure_costs(rows, NALL, &p, evals, runs);
     fprintf(out, "CPU cost per RGB evaluation (float, %ld evaluations per run, median of %d runs):\n", evals, runs);
@@ -492,7 +489,7 @@ int bn_bench_fresnel(int argc, char **argv)
                  "effective n,k (a physical conductor) cannot exceed 1.\n",
             st.s[bn_metal_find("Au")].truth.f0[0]);
 
-    int rc = BN_EXIT_OK;
+    int rc = BN_BENCH_EXIT_OK;
     if (csv) {
         bn_atomic_file af;
         if (bn_atomic_open(&af, csv, &err) == BN_OK) {
@@ -510,12 +507,12 @@ int bn_bench_fresnel(int argc, char **argv)
             for (int k = NR; k < NALL; k++)
                 fprintf(af.f, "cost_part,,%s,,,,,%.6g,%.6g\n", rows[k].name, rows[k].ns, rows[k].ratio);
             if (bn_atomic_commit(&af, &err) != BN_OK) {
-                bn_cli_error("bench fresnel", "%s", err.msg);
-                rc = BN_EXIT_OUTPUT;
+                bn_bench_error(io, "bench fresnel", "%s", err.msg);
+                rc = BN_BENCH_EXIT_OUTPUT;
             }
         } else {
-            bn_cli_error("bench fresnel", "%s", err.msg);
-            rc = BN_EXIT_OUTPUT;
+            bn_bench_error(io, "bench fresnel", "%s", err.msg);
+            rc = BN_BENCH_EXIT_OUTPUT;
         }
     }
     if (md) {
@@ -563,19 +560,19 @@ int bn_bench_fresnel(int argc, char **argv)
                         ra->a[0], ra->a[1], ra->a[2]);
             }
             if (bn_atomic_commit(&af, &err) != BN_OK) {
-                bn_cli_error("bench fresnel", "%s", err.msg);
-                rc = BN_EXIT_OUTPUT;
+                bn_bench_error(io, "bench fresnel", "%s", err.msg);
+                rc = BN_BENCH_EXIT_OUTPUT;
             }
         } else {
-            bn_cli_error("bench fresnel", "%s", err.msg);
-            rc = BN_EXIT_OUTPUT;
+            bn_bench_error(io, "bench fresnel", "%s", err.msg);
+            rc = BN_BENCH_EXIT_OUTPUT;
         }
     }
     if (png) {
         bn_error_clear(&err);
         if (write_plot(png, &st, rows, NR, &err) != 0) {
-            bn_cli_error("bench fresnel", "%s", err.msg);
-            rc = BN_EXIT_OUTPUT;
+            bn_bench_error(io, "bench fresnel", "%s", err.msg);
+            rc = BN_BENCH_EXIT_OUTPUT;
         } else {
             fprintf(out, "plot: %s\n", png);
         }

@@ -45,8 +45,7 @@
 #include "bn/bn_reference.h"
 #include "bn/bn_runtime.h"
 #include "bn/bn_timer.h"
-#include "cli.h"
-#include "cli_render.h"
+#include "harness.h"
 
 #define CMD "bench reflection"
 
@@ -59,7 +58,7 @@ static const char help[] =
     "(and shrunk to the centre) by the runtime (classical, box projection, the impostor\n"
     "search at linear {4,8,16,32} x secant {0,1,2,4}, the converged search) and by the\n"
     "reference renderer; relative RMSE and max abs error over the metal pixels, median\n"
-    "frame time (llvmpipe), the issue's targets PASS/FAIL.\n"
+    "frame time (llvmpipe), the targets PASS/FAIL.\n"
     "\n"
     "  --sphere LEVEL      cornell_refl_sphere.gltf (unbaked)\n"
     "  --cube LEVEL        cornell_refl_cube.gltf (unbaked)\n"
@@ -129,6 +128,7 @@ typedef struct bench {
     objdata obj[NOBJ];
     char machine[300], renderer[300];
     const char *images;
+    const bn_bench_io *io;
 } bench;
 
 static void make_variants(bench *b, int probe_size)
@@ -162,55 +162,13 @@ static void set_variant(bn_rt_frame_desc *fd, const variant *v)
     fd->fresnel = BN_RT_FRESNEL_FITTED;
 }
 
-/* ---- callbacks for the reference ---- */
+/* ---- the bake's log (user: the bn_bench_io) ---- */
 
 static void bake_log(void *user, int verbose, const char *line)
 {
-    (void)user;
+    const bn_bench_io *io = user;
     if (!verbose)
-        fprintf(stderr, "%s %s: bake: %s\n", bn_cli_prog, CMD, line);
-}
-
-/* ---- errors ---- */
-
-/* The eroded metal mask: a pixel and its 4 neighbours are metal in the reference. */
-static void error_of(const float *x, const float *ref, const unsigned char *mask, int n, double *rel, double *maxabs)
-{
-    double num = 0, den = 0, mx = 0;
-    for (int p = 0; p < n; p++) {
-        if (!mask[p])
-            continue;
-        for (int k = 0; k < 3; k++) {
-            double d = (double)x[4 * p + k] - ref[4 * p + k];
-            if (!isfinite(d))
-                d = 1e30; /* a non-finite pixel is an error, never hidden */
-            num += d * d;
-            den += (double)ref[4 * p + k] * ref[4 * p + k];
-            mx = fmax(mx, fabs(d));
-        }
-    }
-    *rel = den > 0 ? sqrt(num / den) : NAN;
-    *maxabs = mx;
-}
-
-/* The relative RMSE of min(L, 1): the error of what the present pass shows at
- * exposure 1 (the emitter's reflection, 17 x brighter than the walls, no
- * longer dominates). */
-static double error_ldr(const float *x, const float *ref, const unsigned char *mask, int n)
-{
-    double num = 0, den = 0;
-    for (int p = 0; p < n; p++) {
-        if (!mask[p])
-            continue;
-        for (int k = 0; k < 3; k++) {
-            double a = x[4 * p + k], r = ref[4 * p + k];
-            a = isfinite(a) ? fmin(fmax(a, 0.0), 1.0) : 1e30;
-            r = fmin(fmax(r, 0.0), 1.0);
-            num += (a - r) * (a - r);
-            den += r * r;
-        }
-    }
-    return den > 0 ? sqrt(num / den) : NAN;
+        fprintf(io->err, "%s %s: bake: %s\n", io->prog, CMD, line);
 }
 
 /* ---- the HALF distance copy of a baked level ---- */
@@ -291,16 +249,10 @@ static int var_index(const bench *b, bn_rt_method m, int lin, int sec);
 
 /* ---- one object ---- */
 
-static unsigned char srgb8(double x)
-{
-    x = x > 0 ? (x < 1 ? x : 1) : 0;
-    double c = x <= 0.0031308 ? 12.92 * x : 1.055 * pow(x, 1.0 / 2.4) - 0.055;
-    return (unsigned char)(c * 255.0 + 0.5);
-}
-
 /* dir/object_case_name.png of a linear RGBA image (rows bottom to top). */
 static void save_png(const bench *b, const char *obj, int ci, const char *name, const float *rgba)
 {
+    const bn_bench_io *io = b->io;
     if (!b->images)
         return;
     int n = b->size * b->size;
@@ -309,7 +261,7 @@ static void save_png(const bench *b, const char *obj, int ci, const char *name, 
         return;
     for (int p = 0; p < n; p++) {
         for (int k = 0; k < 3; k++)
-            px[4 * p + k] = srgb8(rgba[4 * p + k]);
+            px[4 * p + k] = bn_bench_srgb8(rgba[4 * p + k]);
         px[4 * p + 3] = 255;
     }
     char path[PATH_MAX + 128], nm[64];
@@ -323,20 +275,8 @@ static void save_png(const bench *b, const char *obj, int ci, const char *name, 
             *q = 'p';
     bn_error err = {0};
     if (bn_rt_write_png_rgba8(path, b->size, b->size, px, &err) != BN_OK)
-        bn_cli_error(CMD, "%s", err.msg);
+        bn_bench_error(io, CMD, "%s", err.msg);
     free(px);
-}
-
-static bn_result render_timed(bn_rt_context *ctx, bn_rt_frames *fr, const bn_rt_asset *a, const bn_rt_frame_desc *fd,
-                              double *ms, bn_error *err)
-{
-    double t0 = bn_time_now();
-    bn_result r = bn_rt_render_frame(fr, a, fd, NULL, err);
-    if (r == BN_OK)
-        r = bn_rt_swap(ctx, err);
-    if (ms)
-        *ms = (bn_time_now() - t0) * 1e3;
-    return r;
 }
 
 static bn_result view_camera(const bench *b, const bn_rt_asset *a, int node, double t, bn_rt_camera *cam, bn_error *err)
@@ -385,12 +325,12 @@ static bn_result runtime_view(const bench *b, bn_rt_context *ctx, bn_rt_frames *
     for (int v = 0; v < b->nvar && r == BN_OK; v++) /* warm-up */
         for (int k = 0; k < 2 && r == BN_OK; k++) {
             set_variant(&fd, &b->var[v]);
-            r = render_timed(ctx, fr, a, &fd, NULL, err);
+            r = bn_bench_frame_timed(ctx, fr, a, &fd, NULL, err);
         }
     for (int k = 0; k < rounds && r == BN_OK; k++)
         for (int v = 0; v < b->nvar && r == BN_OK; v++) {
             set_variant(&fd, &b->var[v]);
-            r = render_timed(ctx, fr, a, &fd, &tt[(size_t)v * rounds + k], err);
+            r = bn_bench_frame_timed(ctx, fr, a, &fd, &tt[(size_t)v * rounds + k], err);
         }
     for (int v = 0; v < b->nvar && r == BN_OK; v++)
         ms[v] = bn_median(tt + (size_t)v * rounds, rounds);
@@ -400,6 +340,7 @@ static bn_result runtime_view(const bench *b, bn_rt_context *ctx, bn_rt_frames *
 
 static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_frames *fr, bn_error *err)
 {
+    const bn_bench_io *io = b->io;
     /* bake */
     char out_dir[PATH_MAX + 32];
     snprintf(out_dir, sizeof out_dir, "%s/%s", b->work, o->name);
@@ -416,8 +357,9 @@ static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_fram
     bd.probe_spp = b->probe_spp;
     bd.threads = b->threads;
     bd.log = bake_log;
+    bd.user = (void *)io;
     if (!b->quiet)
-        fprintf(stderr, "%s %s: baking %s (probe %d, %d spp)\n", bn_cli_prog, CMD, o->level, b->probe_size, b->probe_spp);
+        fprintf(io->err, "%s %s: baking %s (probe %d, %d spp)\n", io->prog, CMD, o->level, b->probe_size, b->probe_spp);
     double t0 = bn_time_now();
     bn_result r = bn_bake(&bd, NULL, err);
     o->bake_s = bn_time_now() - t0;
@@ -457,22 +399,22 @@ static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_fram
         if ((r = view_camera(b, a, node, t, &cam, err)) != BN_OK)
             break;
         /* the reference: two seeds */
-        bn_cli_ref_view cu = {&cam, a, t};
+        bn_bench_ref_view cu = {&cam, a, t};
         bn_ref_frame_desc fd;
         bn_ref_frame_desc_defaults(&fd);
         fd.width = fd.height = b->size;
         fd.spp = b->spp;
         fd.metal_only = 1;
-        fd.ray = bn_cli_ref_cam_ray;
+        fd.ray = bn_bench_ref_cam_ray;
         fd.ray_user = &cu;
-        fd.node_world = bn_cli_ref_node_world;
+        fd.node_world = bn_bench_ref_node_world;
         fd.node_user = &cu;
         fd.znear = cam.znear;
         fd.forward = cam.forward;
         bn_ref_image ra, rb;
         bn_ref_stats sa, sb;
         if (!b->quiet)
-            fprintf(stderr, "%s %s: %s %s: reference (2 x %d spp)\n", bn_cli_prog, CMD, o->name, case_name[ci], b->spp);
+            fprintf(io->err, "%s %s: %s %s: reference (2 x %d spp)\n", io->prog, CMD, o->name, case_name[ci], b->spp);
         fd.seed = 1;
         if ((r = bn_ref_render(rs, &fd, &ra, &sa, err)) != BN_OK)
             break;
@@ -490,7 +432,7 @@ static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_fram
             break;
         }
         double nn = 0, den = 0;
-        o->pixels[ci] = bn_cli_ref_metal_mask(&ra, mask);
+        o->pixels[ci] = bn_bench_ref_metal_mask(&ra, mask);
         for (int p = 0; p < n; p++)
             for (int k = 0; k < 4; k++) {
                 ref[4 * p + k] = 0.5f * (ra.rgba[4 * p + k] + rb.rgba[4 * p + k]);
@@ -505,12 +447,12 @@ static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_fram
         bn_ref_image_free(&rb);
         /* the runtime */
         if (!b->quiet)
-            fprintf(stderr, "%s %s: %s %s: runtime (%d variants, %d rounds)\n", bn_cli_prog, CMD, o->name,
+            fprintf(io->err, "%s %s: %s %s: runtime (%d variants, %d rounds)\n", io->prog, CMD, o->name,
                     case_name[ci], b->nvar, b->frames);
         r = runtime_view(b, ctx, fr, a, &cam, t, imgs, ms, 1, err);
         for (int v = 0; v < b->nvar && r == BN_OK; v++) {
-            error_of(imgs + (size_t)v * n * 4, ref, mask, n, &o->res[ci][v].rel, &o->res[ci][v].maxabs);
-            o->res[ci][v].rel_ldr = error_ldr(imgs + (size_t)v * n * 4, ref, mask, n);
+            bn_bench_rel_rmse_max(imgs + (size_t)v * n * 4, ref, mask, n, &o->res[ci][v].rel, &o->res[ci][v].maxabs);
+            o->res[ci][v].rel_ldr = bn_bench_rel_rmse_ldr(imgs + (size_t)v * n * 4, ref, mask, n);
             o->res[ci][v].ms = ms[v];
         }
         if (r == BN_OK && b->images) {
@@ -536,7 +478,7 @@ static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_fram
             for (int v = 0; v < b->nvar; v++)
                 for (int u = 0; u < v; u++) {
                     double e;
-                    error_of(imgs + (size_t)v * n * 4, imgs + (size_t)u * n * 4, mask, n, &e, &dummy);
+                    bn_bench_rel_rmse_max(imgs + (size_t)v * n * 4, imgs + (size_t)u * n * 4, mask, n, &e, &dummy);
                     mxs = fmax(mxs, e);
                 }
             o->spread_centre = mxs;
@@ -554,7 +496,7 @@ static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_fram
             if (r == BN_OK)
                 r = runtime_view(b, ctx, fr, ah, &cam, t, imgs, ms, 0, err);
             for (int v = 0; v < b->nvar && r == BN_OK; v++)
-                error_of(imgs + (size_t)v * n * 4, ref, mask, n, &o->half[v].rel, &o->half[v].maxabs);
+                bn_bench_rel_rmse_max(imgs + (size_t)v * n * 4, ref, mask, n, &o->half[v].rel, &o->half[v].maxabs);
             bn_rt_asset_free(ah);
             ah = NULL;
         }
@@ -685,7 +627,7 @@ static void print_report(const bench *b, FILE *f, int md)
                     o->pixels[2], o->pixels[3], o->pixels[4]);
     }
     if (md)
-        fprintf(f, "Targets (issue 7):\n\n| | target | measured |\n|---|---|---|\n");
+        fprintf(f, "Targets:\n\n| | target | measured |\n|---|---|---|\n");
     else
         fprintf(f, "\ntargets:\n");
     for (int i = 0; i < nt; i++) {
@@ -696,46 +638,36 @@ static void print_report(const bench *b, FILE *f, int md)
     }
 }
 
-static int write_text(const bench *b, const char *path, int csv)
+static void write_tables(const void *user, FILE *f, int csv)
 {
-    bn_error err = {0};
-    bn_atomic_file af;
-    if (bn_atomic_open(&af, path, &err) != BN_OK) {
-        bn_cli_error(CMD, "%s", err.msg);
-        return -1;
-    }
+    const bench *b = user;
     if (csv) {
-        fprintf(af.f, "object,case,displacement_pct,method,linear,secant,reads,median_ms,rel_rmse,max_abs,ref_noise,"
+        fprintf(f, "object,case,displacement_pct,method,linear,secant,reads,median_ms,rel_rmse,max_abs,ref_noise,"
                       "metal_pixels,rel_rmse_ldr\n");
         for (int oi = 0; oi < NOBJ; oi++)
             for (int ci = 0; ci < NCASE; ci++)
                 for (int v = 0; v < b->nvar; v++) {
                     const objdata *o = &b->obj[oi];
-                    fprintf(af.f, "%s,%s,%g,%s,%d,%d,%d,%.4f,%.6g,%.6g,%.6g,%d,%.6g\n", o->name, case_name[ci],
+                    fprintf(f, "%s,%s,%g,%s,%d,%d,%d,%.4f,%.6g,%.6g,%.6g,%d,%.6g\n", o->name, case_name[ci],
                             case_disp[ci], b->var[v].name, b->var[v].linear, b->var[v].secant, b->var[v].reads,
                             o->res[ci][v].ms, o->res[ci][v].rel, o->res[ci][v].maxabs, o->noise[ci], o->pixels[ci],
                             o->res[ci][v].rel_ldr);
                 }
         for (int oi = 0; oi < NOBJ; oi++)
             for (int v = 0; v < b->nvar; v++)
-                fprintf(af.f, "%s,50%% half distance,50,%s,%d,%d,%d,,%.6g,%.6g,%.6g,%d,\n", b->obj[oi].name,
+                fprintf(f, "%s,50%% half distance,50,%s,%d,%d,%d,,%.6g,%.6g,%.6g,%d,\n", b->obj[oi].name,
                         b->var[v].name, b->var[v].linear, b->var[v].secant, b->var[v].reads, b->obj[oi].half[v].rel,
                         b->obj[oi].half[v].maxabs, b->obj[oi].noise[3], b->obj[oi].pixels[3]);
     } else {
-        print_report(b, af.f, 1);
+        print_report(b, f, 1);
     }
-    if (bn_atomic_commit(&af, &err) != BN_OK) {
-        bn_cli_error(CMD, "%s", err.msg);
-        return -1;
-    }
-    return 0;
 }
 
 static int run_gnuplot(const bench *b, const char *png, const char *script_body, bn_error *err)
 {
     char gp[PATH_MAX + 32];
     snprintf(gp, sizeof gp, "%s/plot.gp", b->work);
-    return bn_cli_gnuplot_png(gp, png, 1000, 620, script_body, err);
+    return bn_bench_gnuplot_png(gp, png, 1000, 620, script_body, err);
 }
 
 static int plot_pareto(const bench *b, const char *png, bn_error *err)
@@ -822,7 +754,7 @@ static int plot_displacement(const bench *b, const char *png, bn_error *err)
     return run_gnuplot(b, png, body, err);
 }
 
-int bn_bench_reflection(int argc, char **argv)
+int bn_bench_reflection(const bn_bench_io *io, int argc, char **argv)
 {
     enum { O_SPHERE = 256, O_CUBE, O_PSIZE, O_PSPP, O_SIZE, O_SPP, O_FRAMES, O_FILL, O_THREADS, O_WORK, O_CSV, O_MD,
            O_PARETO, O_DISP, O_DATA, O_IMAGES, O_VIEW };
@@ -841,6 +773,7 @@ int bn_bench_reflection(int argc, char **argv)
     };
     static bench b; /* large: the results of every case */
     memset(&b, 0, sizeof b);
+    b.io = io;
     b.size = 160, b.spp = 64, b.frames = 21, b.probe_size = 128, b.probe_spp = 16, b.fill = 1.2;
     b.view[0] = -0.3, b.view[1] = -0.6, b.view[2] = -0.75;
     const char *csv = NULL, *md = NULL, *pareto = NULL, *disp = NULL, *work = NULL, *data = NULL;
@@ -853,19 +786,19 @@ int bn_bench_reflection(int argc, char **argv)
         case O_SPHERE: b.obj[0].level = optarg; break;
         case O_CUBE: b.obj[1].level = optarg; break;
         case O_PSIZE:
-            if (!bn_cli_parse_int(CMD, "--probe-size", optarg, 16, 1024, &b.probe_size))
-                return BN_EXIT_USAGE;
+            if (!bn_bench_parse_int(io, CMD, "--probe-size", optarg, 16, 1024, &b.probe_size))
+                return BN_BENCH_EXIT_USAGE;
             if (b.probe_size & (b.probe_size - 1)) {
-                bn_cli_error(CMD, "--probe-size: a power of two, got %d", b.probe_size);
-                return BN_EXIT_USAGE;
+                bn_bench_error(io, CMD, "--probe-size: a power of two, got %d", b.probe_size);
+                return BN_BENCH_EXIT_USAGE;
             }
             break;
-        case O_PSPP: if (!bn_cli_parse_int(CMD, "--probe-spp", optarg, 1, 4096, &b.probe_spp)) return BN_EXIT_USAGE; break;
-        case O_SIZE: if (!bn_cli_parse_int(CMD, "--size", optarg, 16, 2048, &b.size)) return BN_EXIT_USAGE; break;
-        case O_SPP: if (!bn_cli_parse_int(CMD, "--spp", optarg, 1, 1 << 20, &b.spp)) return BN_EXIT_USAGE; break;
-        case O_FRAMES: if (!bn_cli_parse_int(CMD, "--frames", optarg, 3, 1000, &b.frames)) return BN_EXIT_USAGE; break;
-        case O_FILL: if (!bn_cli_parse_double(CMD, "--fill", optarg, 0.1, 2.0, &b.fill)) return BN_EXIT_USAGE; break;
-        case O_THREADS: if (!bn_cli_parse_int(CMD, "--threads", optarg, 1, 256, &b.threads)) return BN_EXIT_USAGE; break;
+        case O_PSPP: if (!bn_bench_parse_int(io, CMD, "--probe-spp", optarg, 1, 4096, &b.probe_spp)) return BN_BENCH_EXIT_USAGE; break;
+        case O_SIZE: if (!bn_bench_parse_int(io, CMD, "--size", optarg, 16, 2048, &b.size)) return BN_BENCH_EXIT_USAGE; break;
+        case O_SPP: if (!bn_bench_parse_int(io, CMD, "--spp", optarg, 1, 1 << 20, &b.spp)) return BN_BENCH_EXIT_USAGE; break;
+        case O_FRAMES: if (!bn_bench_parse_int(io, CMD, "--frames", optarg, 3, 1000, &b.frames)) return BN_BENCH_EXIT_USAGE; break;
+        case O_FILL: if (!bn_bench_parse_double(io, CMD, "--fill", optarg, 0.1, 2.0, &b.fill)) return BN_BENCH_EXIT_USAGE; break;
+        case O_THREADS: if (!bn_bench_parse_int(io, CMD, "--threads", optarg, 1, 256, &b.threads)) return BN_BENCH_EXIT_USAGE; break;
         case O_WORK: work = optarg; break;
         case O_CSV: csv = optarg; break;
         case O_MD: md = optarg; break;
@@ -877,49 +810,49 @@ int bn_bench_reflection(int argc, char **argv)
             int used = 0;
             if (sscanf(optarg, "%lf,%lf,%lf%n", &b.view[0], &b.view[1], &b.view[2], &used) != 3 || optarg[used] ||
                 !(b.view[0] * b.view[0] + b.view[1] * b.view[1] + b.view[2] * b.view[2] > 0)) {
-                bn_cli_error(CMD, "--view: expected DX,DY,DZ (not all 0), got \"%s\"", optarg);
-                return BN_EXIT_USAGE;
+                bn_bench_error(io, CMD, "--view: expected DX,DY,DZ (not all 0), got \"%s\"", optarg);
+                return BN_BENCH_EXIT_USAGE;
             }
             break;
         }
         case 'q': b.quiet = 1; break;
-        case 'h': fputs(help, stdout); return BN_EXIT_OK;
-        default: fputs(help, stderr); return BN_EXIT_USAGE;
+        case 'h': return bn_bench_help(io, help, 1);
+        default: return bn_bench_help(io, help, 0);
         }
     }
     if (optind != argc || !b.obj[0].level || !b.obj[1].level) {
-        bn_cli_error(CMD, optind != argc ? "unexpected argument \"%s\"" : "--sphere and --cube are required (see --help)",
+        bn_bench_error(io, CMD, optind != argc ? "unexpected argument \"%s\"" : "--sphere and --cube are required (see --help)",
                      optind != argc ? argv[optind] : "");
-        return BN_EXIT_USAGE;
+        return BN_BENCH_EXIT_USAGE;
     }
     for (int oi = 0; oi < NOBJ; oi++)
         if (access(b.obj[oi].level, R_OK) != 0) {
-            bn_cli_error(CMD, "%s: cannot be read", b.obj[oi].level);
-            return BN_EXIT_INPUT;
+            bn_bench_error(io, CMD, "%s: cannot be read", b.obj[oi].level);
+            return BN_BENCH_EXIT_INPUT;
         }
-    b.data_dir = bn_cli_data_dir(data);
+    b.data_dir = io->data_dir(data);
     if (!b.data_dir) {
-        bn_cli_error(CMD, "the data directory (measured metals) was not found; --data-dir DIR");
-        return BN_EXIT_INPUT;
+        bn_bench_error(io, CMD, "the data directory (measured metals) was not found; --data-dir DIR");
+        return BN_BENCH_EXIT_INPUT;
     }
     int temp = !work;
     if (work) {
         snprintf(b.work, sizeof b.work, "%s", work);
         if (mkdir(b.work, 0755) != 0 && errno != EEXIST) {
-            bn_cli_error(CMD, "%s: %s", b.work, strerror(errno));
-            return BN_EXIT_OUTPUT;
+            bn_bench_error(io, CMD, "%s: %s", b.work, strerror(errno));
+            return BN_BENCH_EXIT_OUTPUT;
         }
-    } else if (bn_cli_tempdir(b.work, sizeof b.work) != 0) {
-        bn_cli_error(CMD, "cannot make a temporary folder");
-        return BN_EXIT_INTERNAL;
+    } else if (bn_bench_tempdir(b.work, sizeof b.work) != 0) {
+        bn_bench_error(io, CMD, "cannot make a temporary folder");
+        return BN_BENCH_EXIT_INTERNAL;
     }
     if (b.images && mkdir(b.images, 0755) != 0 && errno != EEXIST) {
-        bn_cli_error(CMD, "%s: %s", b.images, strerror(errno));
-        return BN_EXIT_OUTPUT;
+        bn_bench_error(io, CMD, "%s: %s", b.images, strerror(errno));
+        return BN_BENCH_EXIT_OUTPUT;
     }
     make_variants(&b, b.probe_size);
-    bn_cli_machine(b.machine, sizeof b.machine);
-    int rc = BN_EXIT_INTERNAL;
+    bn_bench_machine(b.machine, sizeof b.machine);
+    int rc = BN_BENCH_EXIT_INTERNAL;
     bn_error err = {0};
     bn_rt_context *ctx = NULL;
     bn_rt_frames *fr = NULL;
@@ -929,34 +862,35 @@ int bn_bench_reflection(int argc, char **argv)
     cd.height = b.size;
     bn_result r = bn_rt_context_create(&cd, &ctx, &err);
     if (r != BN_OK) {
-        bn_cli_error(CMD, "no OpenGL 4.5 context: %s", err.msg);
+        bn_bench_error(io, CMD, "no OpenGL 4.5 context: %s", err.msg);
         goto done;
     }
     snprintf(b.renderer, sizeof b.renderer, "%s; %s", bn_rt_renderer(ctx), bn_rt_version(ctx));
     if ((r = bn_rt_frames_create(ctx, NULL, &fr, &err)) != BN_OK) {
-        bn_cli_error(CMD, "%s", err.msg);
+        bn_bench_error(io, CMD, "%s", err.msg);
         goto done;
     }
     for (int oi = 0; oi < NOBJ; oi++) {
         r = run_object(&b, &b.obj[oi], ctx, fr, &err);
         if (r != BN_OK) {
-            bn_cli_error(CMD, "%s: %s", b.obj[oi].level, err.msg);
-            rc = r == BN_ERR_IO || r == BN_ERR_PARSE ? BN_EXIT_INPUT
-                 : (r == BN_ERR_INVALID ? BN_EXIT_INVALID : BN_EXIT_INTERNAL);
+            bn_bench_error(io, CMD, "%s: %s", b.obj[oi].level, err.msg);
+            rc = r == BN_ERR_IO || r == BN_ERR_PARSE ? BN_BENCH_EXIT_INPUT
+                 : (r == BN_ERR_INVALID ? BN_BENCH_EXIT_INVALID : BN_BENCH_EXIT_INTERNAL);
             goto done;
         }
     }
-    print_report(&b, stdout, 0);
-    rc = BN_EXIT_OK;
-    if ((csv && write_text(&b, csv, 1) != 0) || (md && write_text(&b, md, 0) != 0))
-        rc = BN_EXIT_OUTPUT;
+    print_report(&b, io->out, 0);
+    rc = BN_BENCH_EXIT_OK;
+    if ((csv && bn_bench_write_table(io, CMD, csv, write_tables, &b, 1) != 0) ||
+        (md && bn_bench_write_table(io, CMD, md, write_tables, &b, 0) != 0))
+        rc = BN_BENCH_EXIT_OUTPUT;
     if (pareto && plot_pareto(&b, pareto, &err) != 0) {
-        bn_cli_error(CMD, "%s: %s", pareto, err.msg);
-        rc = BN_EXIT_OUTPUT;
+        bn_bench_error(io, CMD, "%s: %s", pareto, err.msg);
+        rc = BN_BENCH_EXIT_OUTPUT;
     }
     if (disp && plot_displacement(&b, disp, &err) != 0) {
-        bn_cli_error(CMD, "%s: %s", disp, err.msg);
-        rc = BN_EXIT_OUTPUT;
+        bn_bench_error(io, CMD, "%s: %s", disp, err.msg);
+        rc = BN_BENCH_EXIT_OUTPUT;
     }
 done:
     bn_rt_frames_destroy(fr);
@@ -966,9 +900,9 @@ done:
         for (int k = 0; k < 4; k++) {
             char p[PATH_MAX + 32];
             snprintf(p, sizeof p, "%s/%s", b.work, sub[k]);
-            bn_cli_rmtree(p);
+            bn_bench_rmtree(p);
         }
-        bn_cli_rmtree(b.work);
+        bn_bench_rmtree(b.work);
     }
     return rc;
 }

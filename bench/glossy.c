@@ -14,7 +14,7 @@
  * and the reference renderer (two seeds). Error: relative RMSE over the
  * sphere's pixels (eroded by a pixel); time: median over --frames round-robin
  * rounds of bn_rt_render_frame + glFinish, the VPL terms off (they light the
- * static scene, not these metals' pixels). Target (issue 7): in every cell
+ * static scene, not these metals' pixels). Target: in every cell
  * the AUTO choice is within 10 % of the better of the best cluster setting
  * and localized prefiltering. */
 #include <errno.h>
@@ -32,8 +32,7 @@
 #include "bn/bn_reference.h"
 #include "bn/bn_runtime.h"
 #include "bn/bn_timer.h"
-#include "cli.h"
-#include "cli_render.h"
+#include "harness.h"
 
 #define CMD "bench glossy"
 
@@ -94,6 +93,7 @@ typedef struct gbench {
     glev lev[NLEV_MAX];
     int nlev;
     char machine[300], renderer[300];
+    const bn_bench_io *io;
 } gbench;
 
 static void make_variants(gbench *b)
@@ -127,32 +127,9 @@ static void set_var(bn_rt_frame_desc *fd, const gvar *v)
     fd->vpl_static = BN_RT_VPL_OFF;
 }
 
-static double rel_err(const float *x, const float *ref, const unsigned char *mask, int n)
-{
-    double num = 0, den = 0;
-    for (int p = 0; p < n; p++)
-        for (int k = 0; mask[p] && k < 3; k++) {
-            double d = (double)x[4 * p + k] - ref[4 * p + k];
-            num += isfinite(d) ? d * d : 1e60;
-            den += (double)ref[4 * p + k] * ref[4 * p + k];
-        }
-    return den > 0 ? sqrt(num / den) : NAN;
-}
-
-static bn_result frame_timed(bn_rt_context *ctx, bn_rt_frames *fr, const bn_rt_asset *a, const bn_rt_frame_desc *fd,
-                             double *ms, bn_error *err)
-{
-    double t0 = bn_time_now();
-    bn_result r = bn_rt_render_frame(fr, a, fd, NULL, err);
-    if (r == BN_OK)
-        r = bn_rt_swap(ctx, err);
-    if (ms)
-        *ms = (bn_time_now() - t0) * 1e3;
-    return r;
-}
-
 static bn_result run_level(gbench *b, glev *L, int li, bn_rt_context *ctx, bn_rt_frames *fr, bn_error *err)
 {
+    const bn_bench_io *io = b->io;
     char dir[PATH_MAX + 32];
     snprintf(dir, sizeof dir, "%s/r%d", b->work, li);
     snprintf(L->baked, sizeof L->baked, "%s/level.gltf", dir);
@@ -169,7 +146,7 @@ static bn_result run_level(gbench *b, glev *L, int li, bn_rt_context *ctx, bn_rt
     bd.specular = 1;
     bd.threads = b->threads;
     if (!b->quiet)
-        fprintf(stderr, "%s %s: baking %s (roughness %g)\n", bn_cli_prog, CMD, L->level, L->roughness);
+        fprintf(io->err, "%s %s: baking %s (roughness %g)\n", io->prog, CMD, L->level, L->roughness);
     double t0 = bn_time_now();
     bn_result r = bn_bake(&bd, NULL, err);
     L->bake_s = bn_time_now() - t0;
@@ -217,20 +194,20 @@ static bn_result run_level(gbench *b, glev *L, int li, bn_rt_context *ctx, bn_rt
         bn_rt_camera cam;
         bn_rt_camera_look_at(&cam, eye, c, NULL, 45.0 * 3.14159265358979323846 / 180.0);
         bn_rt_camera_frame_bounds(&cam, mn, mx, 1.2, 1.0);
-        bn_cli_ref_view cu = {&cam, a, t};
+        bn_bench_ref_view cu = {&cam, a, t};
         bn_ref_frame_desc fd;
         bn_ref_frame_desc_defaults(&fd);
         fd.width = fd.height = b->size;
         fd.spp = b->spp;
         fd.metal_only = 1;
-        fd.ray = bn_cli_ref_cam_ray;
+        fd.ray = bn_bench_ref_cam_ray;
         fd.ray_user = &cu;
-        fd.node_world = bn_cli_ref_node_world;
+        fd.node_world = bn_bench_ref_node_world;
         fd.node_user = &cu;
         fd.znear = cam.znear;
         fd.forward = cam.forward;
         if (!b->quiet)
-            fprintf(stderr, "%s %s: roughness %g, %g %%: reference (2 x %d spp)\n", bn_cli_prog, CMD, L->roughness,
+            fprintf(io->err, "%s %s: roughness %g, %g %%: reference (2 x %d spp)\n", io->prog, CMD, L->roughness,
                     case_disp[ci], b->spp);
         bn_ref_image ra, rb;
         fd.seed = 1;
@@ -241,7 +218,7 @@ static bn_result run_level(gbench *b, glev *L, int li, bn_rt_context *ctx, bn_rt
             bn_ref_image_free(&ra);
             break;
         }
-        L->pixels = bn_cli_ref_metal_mask(&ra, mask);
+        L->pixels = bn_bench_ref_metal_mask(&ra, mask);
         double nn = 0, den = 0;
         for (int p = 0; p < n; p++)
             for (int k = 0; k < 4; k++) {
@@ -277,15 +254,15 @@ static bn_result run_level(gbench *b, glev *L, int li, bn_rt_context *ctx, bn_rt
             }
         }
         for (int v = 0; v < NVAR && r == BN_OK; v++)
-            L->res[ci][v].rel = rel_err(imgs + (size_t)v * n * 4, ref, mask, n);
+            L->res[ci][v].rel = bn_bench_rel_rmse(imgs + (size_t)v * n * 4, ref, mask, n);
         for (int v = 0; v < NVAR && r == BN_OK; v++) {
             set_var(&rd, &b->var[v]);
-            r = frame_timed(ctx, fr, a, &rd, NULL, err);
+            r = bn_bench_frame_timed(ctx, fr, a, &rd, NULL, err);
         }
         for (int k = 0; k < b->frames && r == BN_OK; k++)
             for (int v = 0; v < NVAR && r == BN_OK; v++) {
                 set_var(&rd, &b->var[v]);
-                r = frame_timed(ctx, fr, a, &rd, &tt[(size_t)v * b->frames + k], err);
+                r = bn_bench_frame_timed(ctx, fr, a, &rd, &tt[(size_t)v * b->frames + k], err);
             }
         for (int v = 0; v < NVAR && r == BN_OK; v++)
             L->res[ci][v].ms = bn_median(tt + (size_t)v * b->frames, b->frames);
@@ -359,7 +336,7 @@ static void report(const gbench *b, FILE *f, int md)
             worst = fmax(worst, ratio);
         }
     if (md)
-        fprintf(f, "Target (issue 7): | %s | auto within 10 %% of the better of the best clusters and localized "
+        fprintf(f, "Target: | %s | auto within 10 %% of the better of the best clusters and localized "
                    "prefiltering in every cell | %d of %d cells; worst auto / better = %.2f |\n",
                 pass ? "PASS" : "FAIL", ok, cells, worst);
     else
@@ -368,36 +345,26 @@ static void report(const gbench *b, FILE *f, int md)
                 pass ? "PASS" : "FAIL", ok, cells, worst);
 }
 
-static int write_out(const gbench *b, const char *path, int csv)
+static void write_tables(const void *user, FILE *f, int csv)
 {
-    bn_error err = {0};
-    bn_atomic_file af;
-    if (bn_atomic_open(&af, path, &err) != BN_OK) {
-        bn_cli_error(CMD, "%s", err.msg);
-        return -1;
-    }
+    const gbench *b = user;
     if (csv) {
-        fprintf(af.f, "roughness,displacement_pct,variant,rel_rmse,median_ms,ref_noise\n");
+        fprintf(f, "roughness,displacement_pct,variant,rel_rmse,median_ms,ref_noise\n");
         for (int li = 0; li < b->nlev; li++)
             for (int ci = 0; ci < NCASE; ci++)
                 for (int v = 0; v < NVAR; v++)
-                    fprintf(af.f, "%g,%g,%s,%.6g,%.4f,%.6g\n", b->lev[li].roughness, case_disp[ci], b->var[v].name,
+                    fprintf(f, "%g,%g,%s,%.6g,%.4f,%.6g\n", b->lev[li].roughness, case_disp[ci], b->var[v].name,
                             b->lev[li].res[ci][v].rel, b->lev[li].res[ci][v].ms, b->lev[li].noise[ci]);
     } else {
-        report(b, af.f, 1);
+        report(b, f, 1);
     }
-    if (bn_atomic_commit(&af, &err) != BN_OK) {
-        bn_cli_error(CMD, "%s", err.msg);
-        return -1;
-    }
-    return 0;
 }
 
 static int gnuplot_run(const gbench *b, const char *png, const char *body, bn_error *err)
 {
     char gp[PATH_MAX + 32];
     snprintf(gp, sizeof gp, "%s/glossy.gp", b->work);
-    return bn_cli_gnuplot_png(gp, png, 1100, 700, body, err);
+    return bn_bench_gnuplot_png(gp, png, 1100, 700, body, err);
 }
 
 static int plots(const gbench *b, const char *pareto, const char *disp, bn_error *err)
@@ -460,7 +427,7 @@ static int plots(const gbench *b, const char *pareto, const char *disp, bn_error
     return rc;
 }
 
-int bn_bench_glossy(int argc, char **argv)
+int bn_bench_glossy(const bn_bench_io *io, int argc, char **argv)
 {
     enum { O_LEVEL = 256, O_PSIZE, O_PSPP, O_SIZE, O_SPP, O_FRAMES, O_THREADS, O_WORK, O_CSV, O_MD, O_PARETO, O_DISP,
            O_DATA };
@@ -476,6 +443,7 @@ int bn_bench_glossy(int argc, char **argv)
     };
     static gbench b;
     memset(&b, 0, sizeof b);
+    b.io = io;
     b.size = 96, b.spp = 64, b.frames = 5, b.probe_size = 128, b.probe_spp = 16;
     const char *csv = NULL, *md = NULL, *pareto = NULL, *disp = NULL, *work = NULL, *data = NULL;
     int c;
@@ -486,26 +454,26 @@ int bn_bench_glossy(int argc, char **argv)
             char *eq = strchr(optarg, '=');
             double r;
             if (!eq || b.nlev >= NLEV_MAX || sscanf(optarg, "%lf", &r) != 1 || !(r >= 0 && r <= 1)) {
-                bn_cli_error(CMD, "--level: expected R=LEVEL with 0 <= R <= 1 (at most %d), got \"%s\"", NLEV_MAX, optarg);
-                return BN_EXIT_USAGE;
+                bn_bench_error(io, CMD, "--level: expected R=LEVEL with 0 <= R <= 1 (at most %d), got \"%s\"", NLEV_MAX, optarg);
+                return BN_BENCH_EXIT_USAGE;
             }
             b.lev[b.nlev].roughness = r;
             b.lev[b.nlev++].level = eq + 1;
             break;
         }
         case O_PSIZE:
-            if (!bn_cli_parse_int(CMD, "--probe-size", optarg, 16, 1024, &b.probe_size))
-                return BN_EXIT_USAGE;
+            if (!bn_bench_parse_int(io, CMD, "--probe-size", optarg, 16, 1024, &b.probe_size))
+                return BN_BENCH_EXIT_USAGE;
             if (b.probe_size & (b.probe_size - 1)) {
-                bn_cli_error(CMD, "--probe-size: a power of two, got %d", b.probe_size);
-                return BN_EXIT_USAGE;
+                bn_bench_error(io, CMD, "--probe-size: a power of two, got %d", b.probe_size);
+                return BN_BENCH_EXIT_USAGE;
             }
             break;
-        case O_PSPP: if (!bn_cli_parse_int(CMD, "--probe-spp", optarg, 1, 4096, &b.probe_spp)) return BN_EXIT_USAGE; break;
-        case O_SIZE: if (!bn_cli_parse_int(CMD, "--size", optarg, 16, 2048, &b.size)) return BN_EXIT_USAGE; break;
-        case O_SPP: if (!bn_cli_parse_int(CMD, "--spp", optarg, 1, 1 << 20, &b.spp)) return BN_EXIT_USAGE; break;
-        case O_FRAMES: if (!bn_cli_parse_int(CMD, "--frames", optarg, 3, 1000, &b.frames)) return BN_EXIT_USAGE; break;
-        case O_THREADS: if (!bn_cli_parse_int(CMD, "--threads", optarg, 1, 256, &b.threads)) return BN_EXIT_USAGE; break;
+        case O_PSPP: if (!bn_bench_parse_int(io, CMD, "--probe-spp", optarg, 1, 4096, &b.probe_spp)) return BN_BENCH_EXIT_USAGE; break;
+        case O_SIZE: if (!bn_bench_parse_int(io, CMD, "--size", optarg, 16, 2048, &b.size)) return BN_BENCH_EXIT_USAGE; break;
+        case O_SPP: if (!bn_bench_parse_int(io, CMD, "--spp", optarg, 1, 1 << 20, &b.spp)) return BN_BENCH_EXIT_USAGE; break;
+        case O_FRAMES: if (!bn_bench_parse_int(io, CMD, "--frames", optarg, 3, 1000, &b.frames)) return BN_BENCH_EXIT_USAGE; break;
+        case O_THREADS: if (!bn_bench_parse_int(io, CMD, "--threads", optarg, 1, 256, &b.threads)) return BN_BENCH_EXIT_USAGE; break;
         case O_WORK: work = optarg; break;
         case O_CSV: csv = optarg; break;
         case O_MD: md = optarg; break;
@@ -513,39 +481,39 @@ int bn_bench_glossy(int argc, char **argv)
         case O_DISP: disp = optarg; break;
         case O_DATA: data = optarg; break;
         case 'q': b.quiet = 1; break;
-        case 'h': fputs(help, stdout); return BN_EXIT_OK;
-        default: fputs(help, stderr); return BN_EXIT_USAGE;
+        case 'h': return bn_bench_help(io, help, 1);
+        default: return bn_bench_help(io, help, 0);
         }
     }
     if (optind != argc || b.nlev == 0) {
-        bn_cli_error(CMD, optind != argc ? "unexpected argument \"%s\"" : "at least one --level R=LEVEL (see --help)",
+        bn_bench_error(io, CMD, optind != argc ? "unexpected argument \"%s\"" : "at least one --level R=LEVEL (see --help)",
                      optind != argc ? argv[optind] : "");
-        return BN_EXIT_USAGE;
+        return BN_BENCH_EXIT_USAGE;
     }
     for (int li = 0; li < b.nlev; li++)
         if (access(b.lev[li].level, R_OK) != 0) {
-            bn_cli_error(CMD, "%s: cannot be read", b.lev[li].level);
-            return BN_EXIT_INPUT;
+            bn_bench_error(io, CMD, "%s: cannot be read", b.lev[li].level);
+            return BN_BENCH_EXIT_INPUT;
         }
-    b.data_dir = bn_cli_data_dir(data);
+    b.data_dir = io->data_dir(data);
     if (!b.data_dir) {
-        bn_cli_error(CMD, "the data directory (measured metals) was not found; --data-dir DIR");
-        return BN_EXIT_INPUT;
+        bn_bench_error(io, CMD, "the data directory (measured metals) was not found; --data-dir DIR");
+        return BN_BENCH_EXIT_INPUT;
     }
     int temp = !work;
     if (work) {
         snprintf(b.work, sizeof b.work, "%s", work);
         if (mkdir(b.work, 0755) != 0 && errno != EEXIST) {
-            bn_cli_error(CMD, "%s: %s", b.work, strerror(errno));
-            return BN_EXIT_OUTPUT;
+            bn_bench_error(io, CMD, "%s: %s", b.work, strerror(errno));
+            return BN_BENCH_EXIT_OUTPUT;
         }
-    } else if (bn_cli_tempdir(b.work, sizeof b.work) != 0) {
-        bn_cli_error(CMD, "cannot make a temporary folder");
-        return BN_EXIT_INTERNAL;
+    } else if (bn_bench_tempdir(b.work, sizeof b.work) != 0) {
+        bn_bench_error(io, CMD, "cannot make a temporary folder");
+        return BN_BENCH_EXIT_INTERNAL;
     }
     make_variants(&b);
-    bn_cli_machine(b.machine, sizeof b.machine);
-    int rc = BN_EXIT_INTERNAL;
+    bn_bench_machine(b.machine, sizeof b.machine);
+    int rc = BN_BENCH_EXIT_INTERNAL;
     bn_error err = {0};
     bn_rt_context *ctx = NULL;
     bn_rt_frames *fr = NULL;
@@ -554,27 +522,28 @@ int bn_bench_glossy(int argc, char **argv)
     cd.width = cd.height = b.size;
     bn_result r = bn_rt_context_create(&cd, &ctx, &err);
     if (r != BN_OK) {
-        bn_cli_error(CMD, "no OpenGL 4.5 context: %s", err.msg);
+        bn_bench_error(io, CMD, "no OpenGL 4.5 context: %s", err.msg);
         goto done;
     }
     snprintf(b.renderer, sizeof b.renderer, "%s; %s", bn_rt_renderer(ctx), bn_rt_version(ctx));
     if ((r = bn_rt_frames_create(ctx, NULL, &fr, &err)) != BN_OK) {
-        bn_cli_error(CMD, "%s", err.msg);
+        bn_bench_error(io, CMD, "%s", err.msg);
         goto done;
     }
     for (int li = 0; li < b.nlev; li++)
         if ((r = run_level(&b, &b.lev[li], li, ctx, fr, &err)) != BN_OK) {
-            bn_cli_error(CMD, "%s: %s", b.lev[li].level, err.msg);
-            rc = r == BN_ERR_IO || r == BN_ERR_PARSE ? BN_EXIT_INPUT : (r == BN_ERR_INVALID ? BN_EXIT_INVALID : BN_EXIT_INTERNAL);
+            bn_bench_error(io, CMD, "%s: %s", b.lev[li].level, err.msg);
+            rc = r == BN_ERR_IO || r == BN_ERR_PARSE ? BN_BENCH_EXIT_INPUT : (r == BN_ERR_INVALID ? BN_BENCH_EXIT_INVALID : BN_BENCH_EXIT_INTERNAL);
             goto done;
         }
-    report(&b, stdout, 0);
-    rc = BN_EXIT_OK;
-    if ((csv && write_out(&b, csv, 1) != 0) || (md && write_out(&b, md, 0) != 0))
-        rc = BN_EXIT_OUTPUT;
+    report(&b, io->out, 0);
+    rc = BN_BENCH_EXIT_OK;
+    if ((csv && bn_bench_write_table(io, CMD, csv, write_tables, &b, 1) != 0) ||
+        (md && bn_bench_write_table(io, CMD, md, write_tables, &b, 0) != 0))
+        rc = BN_BENCH_EXIT_OUTPUT;
     if ((pareto || disp) && plots(&b, pareto, disp, &err) != 0) {
-        bn_cli_error(CMD, "%s", err.msg);
-        rc = BN_EXIT_OUTPUT;
+        bn_bench_error(io, CMD, "%s", err.msg);
+        rc = BN_BENCH_EXIT_OUTPUT;
     }
 done:
     bn_rt_frames_destroy(fr);
@@ -583,9 +552,9 @@ done:
         for (int li = 0; li < b.nlev; li++) {
             char p[PATH_MAX + 32];
             snprintf(p, sizeof p, "%s/r%d", b.work, li);
-            bn_cli_rmtree(p);
+            bn_bench_rmtree(p);
         }
-        bn_cli_rmtree(b.work);
+        bn_bench_rmtree(b.work);
     }
     return rc;
 }

@@ -38,8 +38,7 @@
 #include "bn/bn_bake.h"
 #include "bn/bn_runtime.h"
 #include "bn/bn_timer.h"
-#include "cli.h"
-#include "cli_render.h"
+#include "harness.h"
 
 #define CMD "bench vpl"
 
@@ -90,6 +89,7 @@ typedef struct vbench {
     int vpls;
     double bake_s;
     char machine[300], renderer[300];
+    const bn_bench_io *io;
 } vbench;
 
 static void add_var(vbench *b, const char *name, bn_rt_vpl mode, double tau)
@@ -124,32 +124,9 @@ static void set_var(bn_rt_frame_desc *fd, const vvar *v, int count)
     fd->vpl_count = count;
 }
 
-static bn_result frame_timed(bn_rt_context *ctx, bn_rt_frames *fr, const bn_rt_asset *a, const bn_rt_frame_desc *fd,
-                             double *ms, bn_error *err)
-{
-    double t0 = bn_time_now();
-    bn_result r = bn_rt_render_frame(fr, a, fd, NULL, err);
-    if (r == BN_OK)
-        r = bn_rt_swap(ctx, err);
-    if (ms)
-        *ms = (bn_time_now() - t0) * 1e3;
-    return r;
-}
-
-static double rel_rmse(const float *x, const float *ref, int n)
-{
-    double num = 0, den = 0;
-    for (int p = 0; p < n; p++)
-        for (int k = 0; k < 3; k++) {
-            double d = (double)x[4 * p + k] - ref[4 * p + k];
-            num += isfinite(d) ? d * d : 1e60;
-            den += (double)ref[4 * p + k] * ref[4 * p + k];
-        }
-    return den > 0 ? sqrt(num / den) : NAN;
-}
-
 static bn_result run(vbench *b, bn_error *err)
 {
+    const bn_bench_io *io = b->io;
     bn_bake_desc bd;
     bn_bake_desc_defaults(&bd);
     bd.input = b->level;
@@ -162,7 +139,7 @@ static bn_result run(vbench *b, bn_error *err)
     bd.static_gi = 1;
     bd.threads = b->threads;
     if (!b->quiet)
-        fprintf(stderr, "%s %s: baking %s (%d VPLs written)\n", bn_cli_prog, CMD, b->level, bd.vpl_out);
+        fprintf(io->err, "%s %s: baking %s (%d VPLs written)\n", io->prog, CMD, b->level, bd.vpl_out);
     double t0 = bn_time_now();
     bn_result r = bn_bake(&bd, NULL, err);
     b->bake_s = bn_time_now() - t0;
@@ -199,15 +176,15 @@ static bn_result run(vbench *b, bn_error *err)
                          counts[NCOUNT - 1]);
         goto done;
     }
-    bn_cli_camera_opts co;
+    bn_bench_camera_opts co;
     memset(&co, 0, sizeof co);
     co.camera = -1;
     bn_rt_camera cam;
-    if ((r = bn_cli_camera(a, &co, 0.0, 1.0, &cam, err)) != BN_OK)
+    if ((r = bn_bench_camera(a, &co, 0.0, 1.0, &cam, err)) != BN_OK)
         goto done;
     for (int ci = 0; ci < NCOUNT && r == BN_OK; ci++) {
         if (!b->quiet)
-            fprintf(stderr, "%s %s: %d VPLs\n", bn_cli_prog, CMD, counts[ci]);
+            fprintf(io->err, "%s %s: %d VPLs\n", io->prog, CMD, counts[ci]);
         bn_rt_frame_desc fd;
         memset(&fd, 0, sizeof fd);
         fd.camera = &cam;
@@ -237,16 +214,16 @@ static bn_result run(vbench *b, bn_error *err)
                 r = bn_rt_frame_read_rgba32f(fr, imgs + (size_t)v * n * 4, NULL, NULL, err);
         }
         for (int v = 0; v < b->nvar && r == BN_OK; v++)
-            b->res[ci][v].rel = rel_rmse(imgs + (size_t)v * n * 4, imgs, n);
+            b->res[ci][v].rel = bn_bench_rel_rmse(imgs + (size_t)v * n * 4, imgs, NULL, n);
         /* timing, round robin */
         for (int v = 0; v < b->nvar && r == BN_OK; v++) {
             set_var(&fd, &b->var[v], counts[ci]);
-            r = frame_timed(ctx, fr, a, &fd, NULL, err);
+            r = bn_bench_frame_timed(ctx, fr, a, &fd, NULL, err);
         }
         for (int k = 0; k < b->frames && r == BN_OK; k++)
             for (int v = 0; v < b->nvar && r == BN_OK; v++) {
                 set_var(&fd, &b->var[v], counts[ci]);
-                r = frame_timed(ctx, fr, a, &fd, &tt[(size_t)v * b->frames + k], err);
+                r = bn_bench_frame_timed(ctx, fr, a, &fd, &tt[(size_t)v * b->frames + k], err);
             }
         for (int v = 0; v < b->nvar && r == BN_OK; v++)
             b->res[ci][v].ms = bn_median(tt + (size_t)v * b->frames, b->frames);
@@ -305,7 +282,7 @@ static void report(const vbench *b, FILE *f, int md)
     if (any_cut) {
         fprintf(f, "%s%s%s cut: the VPL loop of some fragments ended early (%s), in this row or in the reference "
                    "(full): these numbers measure that limit, not the scheme. Cut fragments per pixel:",
-                sep, md ? "- " : "", dag, bn_cli_vpl_cut_why);
+                sep, md ? "- " : "", dag, bn_bench_vpl_cut_why);
         for (int ci = 0; ci < NCOUNT; ci++) {
             double worst = 0;
             for (int v = 0; v < b->nvar; v++)
@@ -336,29 +313,19 @@ static void report(const vbench *b, FILE *f, int md)
     }
 }
 
-static int write_out(const vbench *b, const char *path, int csv)
+static void write_tables(const void *user, FILE *f, int csv)
 {
-    bn_error err = {0};
-    bn_atomic_file af;
-    if (bn_atomic_open(&af, path, &err) != BN_OK) {
-        bn_cli_error(CMD, "%s", err.msg);
-        return -1;
-    }
+    const vbench *b = user;
     if (csv) {
-        fprintf(af.f, "vpls,visibility,tau,tests_per_pixel,rel_rmse_vs_full,median_ms,cut_per_pixel,cut\n");
+        fprintf(f, "vpls,visibility,tau,tests_per_pixel,rel_rmse_vs_full,median_ms,cut_per_pixel,cut\n");
         for (int ci = 0; ci < NCOUNT; ci++)
             for (int v = 0; v < b->nvar; v++)
-                fprintf(af.f, "%d,%s,%g,%.4f,%.6g,%.4f,%.4f,%d\n", counts[ci], bn_rt_vpl_name(b->var[v].mode),
+                fprintf(f, "%d,%s,%g,%.4f,%.6g,%.4f,%.4f,%d\n", counts[ci], bn_rt_vpl_name(b->var[v].mode),
                         b->var[v].tau, b->res[ci][v].tests_px, b->res[ci][v].rel, b->res[ci][v].ms,
                         b->res[ci][v].cut_px, row_cut(b, ci, v));
     } else {
-        report(b, af.f, 1);
+        report(b, f, 1);
     }
-    if (bn_atomic_commit(&af, &err) != BN_OK) {
-        bn_cli_error(CMD, "%s", err.msg);
-        return -1;
-    }
-    return 0;
 }
 
 static int plot(const vbench *b, const char *png, bn_error *err)
@@ -409,12 +376,12 @@ static int plot(const vbench *b, const char *png, bn_error *err)
     }
     fprintf(f, "\n");
     fclose(f);
-    int rc = bn_cli_gnuplot_png(gp, png, 1000, 620, body, err);
+    int rc = bn_bench_gnuplot_png(gp, png, 1000, 620, body, err);
     free(body);
     return rc;
 }
 
-int bn_bench_vpl(int argc, char **argv)
+int bn_bench_vpl(const bn_bench_io *io, int argc, char **argv)
 {
     enum { O_LEVEL = 256, O_METAL, O_SIZE, O_FRAMES, O_THREADS, O_WORK, O_CSV, O_MD, O_PLOT, O_DATA };
     static const struct option opts[] = {
@@ -428,6 +395,7 @@ int bn_bench_vpl(int argc, char **argv)
     };
     static vbench b;
     memset(&b, 0, sizeof b);
+    b.io = io;
     b.size = 64, b.frames = 5, b.metal = "silver=Ag";
     const char *csv = NULL, *md = NULL, *png = NULL, *work = NULL, *data = NULL;
     int c;
@@ -436,59 +404,60 @@ int bn_bench_vpl(int argc, char **argv)
         switch (c) {
         case O_LEVEL: b.level = optarg; break;
         case O_METAL: b.metal = optarg; break;
-        case O_SIZE: if (!bn_cli_parse_int(CMD, "--size", optarg, 16, 2048, &b.size)) return BN_EXIT_USAGE; break;
-        case O_FRAMES: if (!bn_cli_parse_int(CMD, "--frames", optarg, 3, 1000, &b.frames)) return BN_EXIT_USAGE; break;
-        case O_THREADS: if (!bn_cli_parse_int(CMD, "--threads", optarg, 1, 256, &b.threads)) return BN_EXIT_USAGE; break;
+        case O_SIZE: if (!bn_bench_parse_int(io, CMD, "--size", optarg, 16, 2048, &b.size)) return BN_BENCH_EXIT_USAGE; break;
+        case O_FRAMES: if (!bn_bench_parse_int(io, CMD, "--frames", optarg, 3, 1000, &b.frames)) return BN_BENCH_EXIT_USAGE; break;
+        case O_THREADS: if (!bn_bench_parse_int(io, CMD, "--threads", optarg, 1, 256, &b.threads)) return BN_BENCH_EXIT_USAGE; break;
         case O_WORK: work = optarg; break;
         case O_CSV: csv = optarg; break;
         case O_MD: md = optarg; break;
         case O_PLOT: png = optarg; break;
         case O_DATA: data = optarg; break;
         case 'q': b.quiet = 1; break;
-        case 'h': fputs(help, stdout); return BN_EXIT_OK;
-        default: fputs(help, stderr); return BN_EXIT_USAGE;
+        case 'h': return bn_bench_help(io, help, 1);
+        default: return bn_bench_help(io, help, 0);
         }
     }
     if (optind != argc || !b.level) {
-        bn_cli_error(CMD, optind != argc ? "unexpected argument \"%s\"" : "--level is required (see --help)",
+        bn_bench_error(io, CMD, optind != argc ? "unexpected argument \"%s\"" : "--level is required (see --help)",
                      optind != argc ? argv[optind] : "");
-        return BN_EXIT_USAGE;
+        return BN_BENCH_EXIT_USAGE;
     }
     if (access(b.level, R_OK) != 0) {
-        bn_cli_error(CMD, "%s: cannot be read", b.level);
-        return BN_EXIT_INPUT;
+        bn_bench_error(io, CMD, "%s: cannot be read", b.level);
+        return BN_BENCH_EXIT_INPUT;
     }
-    b.data_dir = bn_cli_data_dir(data);
+    b.data_dir = io->data_dir(data);
     int temp = !work;
     if (work) {
         snprintf(b.work, sizeof b.work, "%s", work);
         if (mkdir(b.work, 0755) != 0 && errno != EEXIST) {
-            bn_cli_error(CMD, "%s: %s", b.work, strerror(errno));
-            return BN_EXIT_OUTPUT;
+            bn_bench_error(io, CMD, "%s: %s", b.work, strerror(errno));
+            return BN_BENCH_EXIT_OUTPUT;
         }
-    } else if (bn_cli_tempdir(b.work, sizeof b.work) != 0) {
-        bn_cli_error(CMD, "cannot make a temporary folder");
-        return BN_EXIT_INTERNAL;
+    } else if (bn_bench_tempdir(b.work, sizeof b.work) != 0) {
+        bn_bench_error(io, CMD, "cannot make a temporary folder");
+        return BN_BENCH_EXIT_INTERNAL;
     }
     snprintf(b.baked, sizeof b.baked, "%s/level.gltf", b.work);
     make_variants(&b);
-    bn_cli_machine(b.machine, sizeof b.machine);
+    bn_bench_machine(b.machine, sizeof b.machine);
     bn_error err = {0};
-    int rc = BN_EXIT_OK;
+    int rc = BN_BENCH_EXIT_OK;
     bn_result r = run(&b, &err);
     if (r != BN_OK) {
-        bn_cli_error(CMD, "%s", err.msg);
-        rc = r == BN_ERR_IO || r == BN_ERR_PARSE ? BN_EXIT_INPUT : (r == BN_ERR_INVALID ? BN_EXIT_INVALID : BN_EXIT_INTERNAL);
+        bn_bench_error(io, CMD, "%s", err.msg);
+        rc = r == BN_ERR_IO || r == BN_ERR_PARSE ? BN_BENCH_EXIT_INPUT : (r == BN_ERR_INVALID ? BN_BENCH_EXIT_INVALID : BN_BENCH_EXIT_INTERNAL);
     } else {
-        report(&b, stdout, 0);
-        if ((csv && write_out(&b, csv, 1) != 0) || (md && write_out(&b, md, 0) != 0))
-            rc = BN_EXIT_OUTPUT;
+        report(&b, io->out, 0);
+        if ((csv && bn_bench_write_table(io, CMD, csv, write_tables, &b, 1) != 0) ||
+            (md && bn_bench_write_table(io, CMD, md, write_tables, &b, 0) != 0))
+            rc = BN_BENCH_EXIT_OUTPUT;
         if (png && plot(&b, png, &err) != 0) {
-            bn_cli_error(CMD, "%s: %s", png, err.msg);
-            rc = BN_EXIT_OUTPUT;
+            bn_bench_error(io, CMD, "%s: %s", png, err.msg);
+            rc = BN_BENCH_EXIT_OUTPUT;
         }
     }
     if (temp)
-        bn_cli_rmtree(b.work);
+        bn_bench_rmtree(b.work);
     return rc;
 }

@@ -1,0 +1,66 @@
+/* harness.h: what the studies repeat: the ends of their option loops,
+ * timing, error metrics, tables, plots, the machine line. Internal to the
+ * bench library. */
+#ifndef BN_BENCH_HARNESS_H
+#define BN_BENCH_HARNESS_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "bn/bn_bench.h"
+#include "bn/bn_runtime.h"
+
+/* ---- options ---- */
+
+/* -h: the help to io->out, BN_BENCH_EXIT_OK; an unknown option: the help to
+ * io->err, BN_BENCH_EXIT_USAGE. */
+int bn_bench_help(const bn_bench_io *io, const char *help, int asked);
+/* An operand left after the options: prints "unexpected argument" and returns
+ * 0; 1 when there is none. */
+int bn_bench_no_operands(const bn_bench_io *io, const char *cmd, int argc, char **argv, int optind);
+
+/* ---- timing ---- */
+
+/* Render fd and swap (OSMesa: glFinish); *ms (when not NULL) the wall time
+ * of both in milliseconds. */
+bn_result bn_bench_frame_timed(bn_rt_context *ctx, bn_rt_frames *fr, const bn_rt_asset *a, const bn_rt_frame_desc *fd,
+                               double *ms, bn_error *err);
+
+/* ---- error metrics over RGBA float images (the 4th channel is ignored) ---- */
+
+/* Relative RMSE of x against ref over the pixels of mask (NULL: every pixel),
+ * sqrt(sum (x - ref)^2 / sum ref^2); a non-finite difference adds 1e60 (an
+ * error, never hidden). NAN when ref is black there. */
+double bn_bench_rel_rmse(const float *x, const float *ref, const unsigned char *mask, int n);
+/* The same over mask with the largest absolute difference in *maxabs; a
+ * non-finite difference counts as 1e30 in both. */
+void bn_bench_rel_rmse_max(const float *x, const float *ref, const unsigned char *mask, int n, double *rel,
+                           double *maxabs);
+/* The relative RMSE of min(L, 1) over mask: the error of what the present
+ * pass shows at exposure 1 (a bright emitter's reflection no longer
+ * dominates); a non-finite pixel of x counts as 1e30. */
+double bn_bench_rel_rmse_ldr(const float *x, const float *ref, const unsigned char *mask, int n);
+
+/* A linear value in [0, 1] (clamped) to an 8-bit sRGB code. */
+unsigned char bn_bench_srgb8(double x);
+
+/* ---- tables and plots ---- */
+
+/* Write path atomically with write(user, f, csv); on failure prints the
+ * error and returns -1. */
+typedef void (*bn_bench_table_fn)(const void *user, FILE *f, int csv);
+int bn_bench_write_table(const bn_bench_io *io, const char *cmd, const char *path, bn_bench_table_fn write,
+                         const void *user, int csv);
+
+/* Run gnuplot on a script file; returns 0 on success. */
+int bn_bench_gnuplot(const char *script_path, bn_error *err);
+/* Write script_path with a pngcairo terminal of w x h pixels, its output a
+ * temporary next to png, then body; run gnuplot on it and rename the image
+ * to png (no partial image at png on failure). Returns 0 on success. */
+int bn_bench_gnuplot_png(const char *script_path, const char *png, int w, int h, const char *body, bn_error *err);
+
+/* "model name, N cores" from /proc/cpuinfo and sysconf (Linux): the machine
+ * line of the reports. */
+void bn_bench_machine(char *out, size_t cap);
+
+#endif
