@@ -202,11 +202,11 @@ static int write_plot(const char *png, const bn_fresnel_study *st, const cost_ro
     for (int k = 0; k < nrows; k++)
         fprintf(f, "%s %.6g %.6g\n", rows[k].name, rows[k].ns, fmax(rows[k].worst, 1e-6));
     fclose(f);
-    snprintf(path, sizeof path, "%s/plot.gp", dir);
-    f = fopen(path, "w");
+    char *body = NULL;
+    size_t len = 0;
+    f = open_memstream(&body, &len);
     if (!f)
         goto out;
-    fprintf(f, "set terminal pngcairo size 1500,900 font 'sans,10'\nset output '%s.tmp.png'\n", png);
     fprintf(f, "set multiplot layout 2,3 title 'Fresnel models vs the spectral truth (max abs error over R,G,B; linear sRGB)'\n");
     fprintf(f, "set logscale y\nset format y '10^{%%L}'\nset yrange [1e-6:1]\nset xrange [0:90]\nset grid\n"
                "set xlabel 'angle of incidence (degrees)'\nset ylabel 'abs error'\nset key top left font ',8'\n");
@@ -225,14 +225,9 @@ static int write_plot(const char *png, const bn_fresnel_study *st, const cost_ro
                dir);
     fprintf(f, "unset multiplot\n");
     fclose(f);
-    if (bn_bench_gnuplot(path, err) == 0) {
-        char tmp[700];
-        snprintf(tmp, sizeof tmp, "%s.tmp.png", png);
-        if (rename(tmp, png) == 0)
-            rc = 0;
-        else
-            bn_error_set(err, BN_ERR_IO, "%s: cannot write", png);
-    }
+    snprintf(path, sizeof path, "%s/plot.gp", dir);
+    rc = bn_bench_gnuplot_png(path, png, 1500, 900, body, err);
+    free(body);
 out:
     if (rc != 0 && err->msg[0] == '\0')
         bn_error_set(err, BN_ERR_IO, "cannot write plot data in %s", dir);

@@ -219,17 +219,7 @@ static bn_result run_level(gbench *b, glev *L, int li, bn_rt_context *ctx, bn_rt
             break;
         }
         L->pixels = bn_bench_ref_metal_mask(&ra, mask);
-        double nn = 0, den = 0;
-        for (int p = 0; p < n; p++)
-            for (int k = 0; k < 4; k++) {
-                ref[4 * p + k] = 0.5f * (ra.rgba[4 * p + k] + rb.rgba[4 * p + k]);
-                if (mask[p] && k < 3) {
-                    double d = (double)ra.rgba[4 * p + k] - rb.rgba[4 * p + k];
-                    nn += d * d / 4.0;
-                    den += (double)ref[4 * p + k] * ref[4 * p + k];
-                }
-            }
-        L->noise[ci] = den > 0 ? sqrt(nn / den) : NAN;
+        L->noise[ci] = bn_bench_ref_mean(ra.rgba, rb.rgba, mask, n, ref);
         bn_ref_image_free(&ra);
         bn_ref_image_free(&rb);
         bn_rt_frame_desc rd;

@@ -456,3 +456,20 @@ void bn_bench_rmtree(const char *dir)
     }
     rmdir(dir);
 }
+
+/* ---- the reference ---- */
+
+double bn_bench_ref_mean(const float *a, const float *b, const unsigned char *mask, int n, float *mean)
+{
+    double nn = 0, den = 0;
+    for (int p = 0; p < n; p++)
+        for (int k = 0; k < 4; k++) {
+            mean[4 * p + k] = 0.5f * (a[4 * p + k] + b[4 * p + k]);
+            if (mask[p] && k < 3) {
+                double d = (double)a[4 * p + k] - b[4 * p + k];
+                nn += d * d / 4.0; /* the mean of two: variance (a - b)^2 / 4 */
+                den += (double)mean[4 * p + k] * mean[4 * p + k];
+            }
+        }
+    return den > 0 ? sqrt(nn / den) : NAN;
+}

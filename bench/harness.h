@@ -41,6 +41,11 @@ void bn_bench_rel_rmse_max(const float *x, const float *ref, const unsigned char
  * dominates); a non-finite pixel of x counts as 1e30. */
 double bn_bench_rel_rmse_ldr(const float *x, const float *ref, const unsigned char *mask, int n);
 
+/* The reference as the mean of two renders at different seeds a and b
+ * (RGBA, n pixels) into mean; returns the mean's relative noise over mask,
+ * sqrt(sum (a - b)^2 / 4 / sum mean^2) (NAN when black there). */
+double bn_bench_ref_mean(const float *a, const float *b, const unsigned char *mask, int n, float *mean);
+
 /* A linear value in [0, 1] (clamped) to an 8-bit sRGB code. */
 unsigned char bn_bench_srgb8(double x);
 

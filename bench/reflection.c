@@ -431,18 +431,8 @@ static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_fram
             r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
             break;
         }
-        double nn = 0, den = 0;
         o->pixels[ci] = bn_bench_ref_metal_mask(&ra, mask);
-        for (int p = 0; p < n; p++)
-            for (int k = 0; k < 4; k++) {
-                ref[4 * p + k] = 0.5f * (ra.rgba[4 * p + k] + rb.rgba[4 * p + k]);
-                if (mask[p] && k < 3) {
-                    double d = (double)ra.rgba[4 * p + k] - rb.rgba[4 * p + k];
-                    nn += d * d / 4.0; /* the mean of two: variance (a - b)^2 / 4 */
-                    den += (double)ref[4 * p + k] * ref[4 * p + k];
-                }
-            }
-        o->noise[ci] = den > 0 ? sqrt(nn / den) : NAN;
+        o->noise[ci] = bn_bench_ref_mean(ra.rgba, rb.rgba, mask, n, ref);
         bn_ref_image_free(&ra);
         bn_ref_image_free(&rb);
         /* the runtime */
