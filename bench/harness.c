@@ -433,6 +433,21 @@ int bn_bench_run_process(char *const argv[], const char *log_path, bn_error *err
     return WEXITSTATUS(st);
 }
 
+int bn_bench_work_dir(const bn_bench_io *io, const char *cmd, const char *work, char *out, size_t cap)
+{
+    if (work) {
+        snprintf(out, cap, "%s", work);
+        if (mkdir(out, 0755) != 0 && errno != EEXIST) {
+            bn_bench_error(io, cmd, "%s: %s", out, strerror(errno));
+            return BN_BENCH_EXIT_OUTPUT;
+        }
+    } else if (bn_bench_tempdir(out, cap) != 0) {
+        bn_bench_error(io, cmd, "cannot make a temporary folder");
+        return BN_BENCH_EXIT_INTERNAL;
+    }
+    return BN_BENCH_EXIT_OK;
+}
+
 int bn_bench_tempdir(char *out, size_t cap)
 {
     const char *t = getenv("TMPDIR");

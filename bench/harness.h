@@ -19,6 +19,11 @@ int bn_bench_help(const bn_bench_io *io, const char *help, int asked);
  * 0; 1 when there is none. */
 int bn_bench_no_operands(const bn_bench_io *io, const char *cmd, int argc, char **argv, int optind);
 
+/* The study's work folder into out: --work DIR (made when missing; its
+ * failure BN_BENCH_EXIT_OUTPUT) or a new temporary folder (failure
+ * BN_BENCH_EXIT_INTERNAL); prints the error. BN_BENCH_EXIT_OK on success. */
+int bn_bench_work_dir(const bn_bench_io *io, const char *cmd, const char *work, char *out, size_t cap);
+
 /* ---- timing ---- */
 
 /* Render fd and swap (OSMesa: glFinish); *ms (when not NULL) the wall time

@@ -428,16 +428,9 @@ int bn_bench_vpl(const bn_bench_io *io, int argc, char **argv)
     }
     b.data_dir = io->data_dir(data);
     int temp = !work;
-    if (work) {
-        snprintf(b.work, sizeof b.work, "%s", work);
-        if (mkdir(b.work, 0755) != 0 && errno != EEXIST) {
-            bn_bench_error(io, CMD, "%s: %s", b.work, strerror(errno));
-            return BN_BENCH_EXIT_OUTPUT;
-        }
-    } else if (bn_bench_tempdir(b.work, sizeof b.work) != 0) {
-        bn_bench_error(io, CMD, "cannot make a temporary folder");
-        return BN_BENCH_EXIT_INTERNAL;
-    }
+    int wrc = bn_bench_work_dir(io, CMD, work, b.work, sizeof b.work);
+    if (wrc != BN_BENCH_EXIT_OK)
+        return wrc;
     snprintf(b.baked, sizeof b.baked, "%s/level.gltf", b.work);
     make_variants(&b);
     bn_bench_machine(b.machine, sizeof b.machine);
