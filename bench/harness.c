@@ -6,6 +6,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <getopt.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -149,6 +150,31 @@ int bn_bench_parse_look_at(const bn_bench_io *io, const char *cmd, const char *s
     }
     o->look_at = 1;
     return 1;
+}
+
+int bn_bench_parse_opt(const bn_bench_io *io, const char *cmd, int c, const char *arg, bn_bench_opts *o)
+{
+    switch (c) {
+    case BN_BENCH_O_SIZE: return bn_bench_parse_int(io, cmd, "--size", arg, 16, 2048, &o->size) ? 1 : -1;
+    case BN_BENCH_O_FRAMES: return bn_bench_parse_int(io, cmd, "--frames", arg, 3, 1000, &o->frames) ? 1 : -1;
+    case BN_BENCH_O_THREADS: return bn_bench_parse_int(io, cmd, "--threads", arg, 1, 256, &o->threads) ? 1 : -1;
+    case BN_BENCH_O_WORK: o->work = arg; return 1;
+    case BN_BENCH_O_CSV: o->csv = arg; return 1;
+    case BN_BENCH_O_MD: o->md = arg; return 1;
+    case BN_BENCH_O_DATA: o->data = arg; return 1;
+    case 'q': o->quiet = 1; return 1;
+    case BN_BENCH_O_PSIZE:
+        if (!bn_bench_parse_int(io, cmd, "--probe-size", arg, 16, 1024, &o->probe_size))
+            return -1;
+        if (o->probe_size & (o->probe_size - 1)) {
+            bn_bench_error(io, cmd, "--probe-size: a power of two, got %d", o->probe_size);
+            return -1;
+        }
+        return 1;
+    case BN_BENCH_O_PSPP: return bn_bench_parse_int(io, cmd, "--probe-spp", arg, 1, 4096, &o->probe_spp) ? 1 : -1;
+    case BN_BENCH_O_SPP: return bn_bench_parse_int(io, cmd, "--spp", arg, 1, 1 << 20, &o->spp) ? 1 : -1;
+    default: return 0;
+    }
 }
 
 /* ---- cameras ---- */

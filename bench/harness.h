@@ -19,6 +19,35 @@ int bn_bench_help(const bn_bench_io *io, const char *help, int asked);
  * 0; 1 when there is none. */
 int bn_bench_no_operands(const bn_bench_io *io, const char *cmd, int argc, char **argv, int optind);
 
+/* The options of the studies that bake a level and measure its frames
+ * (glossy, reflection, vpl), parsed the same way everywhere:
+ *   BN_BENCH_RUN_OPTIONS: --size N (16..2048), --frames N (3..1000),
+ *     --threads N (1..256), --work DIR, --csv FILE, --markdown FILE,
+ *     --data-dir DIR, -q/--quiet;
+ *   BN_BENCH_REF_OPTIONS (bake + reference): --probe-size N (a power of two
+ *     in 16..1024), --probe-spp N (1..4096), --spp N (1..2^20).
+ * The study sets the defaults in a bn_bench_opts and passes every getopt_long
+ * code to bn_bench_parse_opt: 1 parsed, 0 not one of them, -1 a bad value
+ * (the error printed). */
+typedef struct bn_bench_opts {
+    int size, frames, threads, quiet;
+    int probe_size, probe_spp, spp;
+    const char *work, *csv, *md, *data;
+} bn_bench_opts;
+enum {
+    BN_BENCH_O_SIZE = 1000, BN_BENCH_O_FRAMES, BN_BENCH_O_THREADS, BN_BENCH_O_WORK, BN_BENCH_O_CSV, BN_BENCH_O_MD,
+    BN_BENCH_O_DATA, BN_BENCH_O_PSIZE, BN_BENCH_O_PSPP, BN_BENCH_O_SPP
+};
+#define BN_BENCH_RUN_OPTIONS                                                                                         \
+    {"size", required_argument, 0, BN_BENCH_O_SIZE}, {"frames", required_argument, 0, BN_BENCH_O_FRAMES},            \
+        {"threads", required_argument, 0, BN_BENCH_O_THREADS}, {"work", required_argument, 0, BN_BENCH_O_WORK},      \
+        {"csv", required_argument, 0, BN_BENCH_O_CSV}, {"markdown", required_argument, 0, BN_BENCH_O_MD},            \
+        {"data-dir", required_argument, 0, BN_BENCH_O_DATA}, {"quiet", no_argument, 0, 'q'}
+#define BN_BENCH_REF_OPTIONS                                                                                         \
+    {"probe-size", required_argument, 0, BN_BENCH_O_PSIZE}, {"probe-spp", required_argument, 0, BN_BENCH_O_PSPP},    \
+        {"spp", required_argument, 0, BN_BENCH_O_SPP}
+int bn_bench_parse_opt(const bn_bench_io *io, const char *cmd, int c, const char *arg, bn_bench_opts *o);
+
 /* The study's work folder into out: --work DIR (made when missing; its
  * failure BN_BENCH_EXIT_OUTPUT) or a new temporary folder (failure
  * BN_BENCH_EXIT_INTERNAL); prints the error. BN_BENCH_EXIT_OK on success. */

@@ -746,55 +746,33 @@ static int plot_displacement(const bench *b, const char *png, bn_error *err)
 
 int bn_bench_reflection(const bn_bench_io *io, int argc, char **argv)
 {
-    enum { O_SPHERE = 256, O_CUBE, O_PSIZE, O_PSPP, O_SIZE, O_SPP, O_FRAMES, O_FILL, O_THREADS, O_WORK, O_CSV, O_MD,
-           O_PARETO, O_DISP, O_DATA, O_IMAGES, O_VIEW };
+    enum { O_SPHERE = 256, O_CUBE, O_FILL, O_PARETO, O_DISP, O_IMAGES, O_VIEW };
     static const struct option opts[] = {
         {"sphere", required_argument, 0, O_SPHERE}, {"cube", required_argument, 0, O_CUBE},
-        {"probe-size", required_argument, 0, O_PSIZE}, {"probe-spp", required_argument, 0, O_PSPP},
-        {"size", required_argument, 0, O_SIZE},     {"spp", required_argument, 0, O_SPP},
-        {"frames", required_argument, 0, O_FRAMES}, {"fill", required_argument, 0, O_FILL},
-        {"threads", required_argument, 0, O_THREADS}, {"work", required_argument, 0, O_WORK},
-        {"csv", required_argument, 0, O_CSV},       {"markdown", required_argument, 0, O_MD},
-        {"plot-pareto", required_argument, 0, O_PARETO}, {"plot-displacement", required_argument, 0, O_DISP},
-        {"data-dir", required_argument, 0, O_DATA}, {"images", required_argument, 0, O_IMAGES},
-        {"view", required_argument, 0, O_VIEW},
-        {"quiet", no_argument, 0, 'q'},
-        {"help", no_argument, 0, 'h'},              {0, 0, 0, 0},
+        BN_BENCH_RUN_OPTIONS,                       BN_BENCH_REF_OPTIONS,
+        {"fill", required_argument, 0, O_FILL},     {"plot-pareto", required_argument, 0, O_PARETO},
+        {"plot-displacement", required_argument, 0, O_DISP}, {"images", required_argument, 0, O_IMAGES},
+        {"view", required_argument, 0, O_VIEW},     {"help", no_argument, 0, 'h'},
+        {0, 0, 0, 0},
     };
     static bench b; /* large: the results of every case */
     memset(&b, 0, sizeof b);
     b.io = io;
-    b.size = 160, b.spp = 64, b.frames = 21, b.probe_size = 128, b.probe_spp = 16, b.fill = 1.2;
+    bn_bench_opts o = {.size = 160, .spp = 64, .frames = 21, .probe_size = 128, .probe_spp = 16};
+    b.fill = 1.2;
     b.view[0] = -0.3, b.view[1] = -0.6, b.view[2] = -0.75;
-    const char *csv = NULL, *md = NULL, *pareto = NULL, *disp = NULL, *work = NULL, *data = NULL;
+    const char *pareto = NULL, *disp = NULL;
     b.obj[0].name = "sphere";
     b.obj[1].name = "cube";
-    int c;
+    int c, v;
     optind = 1;
     while ((c = getopt_long(argc, argv, "qh", opts, NULL)) != -1) {
         switch (c) {
         case O_SPHERE: b.obj[0].level = optarg; break;
         case O_CUBE: b.obj[1].level = optarg; break;
-        case O_PSIZE:
-            if (!bn_bench_parse_int(io, CMD, "--probe-size", optarg, 16, 1024, &b.probe_size))
-                return BN_BENCH_EXIT_USAGE;
-            if (b.probe_size & (b.probe_size - 1)) {
-                bn_bench_error(io, CMD, "--probe-size: a power of two, got %d", b.probe_size);
-                return BN_BENCH_EXIT_USAGE;
-            }
-            break;
-        case O_PSPP: if (!bn_bench_parse_int(io, CMD, "--probe-spp", optarg, 1, 4096, &b.probe_spp)) return BN_BENCH_EXIT_USAGE; break;
-        case O_SIZE: if (!bn_bench_parse_int(io, CMD, "--size", optarg, 16, 2048, &b.size)) return BN_BENCH_EXIT_USAGE; break;
-        case O_SPP: if (!bn_bench_parse_int(io, CMD, "--spp", optarg, 1, 1 << 20, &b.spp)) return BN_BENCH_EXIT_USAGE; break;
-        case O_FRAMES: if (!bn_bench_parse_int(io, CMD, "--frames", optarg, 3, 1000, &b.frames)) return BN_BENCH_EXIT_USAGE; break;
         case O_FILL: if (!bn_bench_parse_double(io, CMD, "--fill", optarg, 0.1, 2.0, &b.fill)) return BN_BENCH_EXIT_USAGE; break;
-        case O_THREADS: if (!bn_bench_parse_int(io, CMD, "--threads", optarg, 1, 256, &b.threads)) return BN_BENCH_EXIT_USAGE; break;
-        case O_WORK: work = optarg; break;
-        case O_CSV: csv = optarg; break;
-        case O_MD: md = optarg; break;
         case O_PARETO: pareto = optarg; break;
         case O_DISP: disp = optarg; break;
-        case O_DATA: data = optarg; break;
         case O_IMAGES: b.images = optarg; break;
         case O_VIEW: {
             int used = 0;
@@ -805,11 +783,17 @@ int bn_bench_reflection(const bn_bench_io *io, int argc, char **argv)
             }
             break;
         }
-        case 'q': b.quiet = 1; break;
         case 'h': return bn_bench_help(io, help, 1);
-        default: return bn_bench_help(io, help, 0);
+        default:
+            if ((v = bn_bench_parse_opt(io, CMD, c, optarg, &o)) < 0)
+                return BN_BENCH_EXIT_USAGE;
+            if (v == 0)
+                return bn_bench_help(io, help, 0);
         }
     }
+    b.size = o.size, b.frames = o.frames, b.threads = o.threads, b.quiet = o.quiet;
+    b.spp = o.spp, b.probe_size = o.probe_size, b.probe_spp = o.probe_spp;
+    const char *csv = o.csv, *md = o.md, *work = o.work, *data = o.data;
     if (optind != argc || !b.obj[0].level || !b.obj[1].level) {
         bn_bench_error(io, CMD, optind != argc ? "unexpected argument \"%s\"" : "--sphere and --cube are required (see --help)",
                      optind != argc ? argv[optind] : "");

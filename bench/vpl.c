@@ -383,40 +383,35 @@ static int plot(const vbench *b, const char *png, bn_error *err)
 
 int bn_bench_vpl(const bn_bench_io *io, int argc, char **argv)
 {
-    enum { O_LEVEL = 256, O_METAL, O_SIZE, O_FRAMES, O_THREADS, O_WORK, O_CSV, O_MD, O_PLOT, O_DATA };
+    enum { O_LEVEL = 256, O_METAL, O_PLOT };
     static const struct option opts[] = {
         {"level", required_argument, 0, O_LEVEL}, {"metal", required_argument, 0, O_METAL},
-        {"size", required_argument, 0, O_SIZE},   {"frames", required_argument, 0, O_FRAMES},
-        {"threads", required_argument, 0, O_THREADS}, {"work", required_argument, 0, O_WORK},
-        {"csv", required_argument, 0, O_CSV},     {"markdown", required_argument, 0, O_MD},
-        {"plot", required_argument, 0, O_PLOT},   {"data-dir", required_argument, 0, O_DATA},
-        {"quiet", no_argument, 0, 'q'},           {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0},
+        BN_BENCH_RUN_OPTIONS,                     {"plot", required_argument, 0, O_PLOT},
+        {"help", no_argument, 0, 'h'},            {0, 0, 0, 0},
     };
     static vbench b;
     memset(&b, 0, sizeof b);
     b.io = io;
-    b.size = 64, b.frames = 5, b.metal = "silver=Ag";
-    const char *csv = NULL, *md = NULL, *png = NULL, *work = NULL, *data = NULL;
-    int c;
+    bn_bench_opts o = {.size = 64, .frames = 5};
+    b.metal = "silver=Ag";
+    const char *png = NULL;
+    int c, v;
     optind = 1;
     while ((c = getopt_long(argc, argv, "qh", opts, NULL)) != -1) {
         switch (c) {
         case O_LEVEL: b.level = optarg; break;
         case O_METAL: b.metal = optarg; break;
-        case O_SIZE: if (!bn_bench_parse_int(io, CMD, "--size", optarg, 16, 2048, &b.size)) return BN_BENCH_EXIT_USAGE; break;
-        case O_FRAMES: if (!bn_bench_parse_int(io, CMD, "--frames", optarg, 3, 1000, &b.frames)) return BN_BENCH_EXIT_USAGE; break;
-        case O_THREADS: if (!bn_bench_parse_int(io, CMD, "--threads", optarg, 1, 256, &b.threads)) return BN_BENCH_EXIT_USAGE; break;
-        case O_WORK: work = optarg; break;
-        case O_CSV: csv = optarg; break;
-        case O_MD: md = optarg; break;
         case O_PLOT: png = optarg; break;
-        case O_DATA: data = optarg; break;
-        case 'q': b.quiet = 1; break;
         case 'h': return bn_bench_help(io, help, 1);
-        default: return bn_bench_help(io, help, 0);
+        default:
+            if ((v = bn_bench_parse_opt(io, CMD, c, optarg, &o)) < 0)
+                return BN_BENCH_EXIT_USAGE;
+            if (v == 0)
+                return bn_bench_help(io, help, 0);
         }
     }
+    b.size = o.size, b.frames = o.frames, b.threads = o.threads, b.quiet = o.quiet;
+    const char *csv = o.csv, *md = o.md, *work = o.work, *data = o.data;
     if (optind != argc || !b.level) {
         bn_bench_error(io, CMD, optind != argc ? "unexpected argument \"%s\"" : "--level is required (see --help)",
                      optind != argc ? argv[optind] : "");
