@@ -235,6 +235,96 @@ out:
     return rc;
 }
 
+/* The columns of the error tables. */
+static const bn_fresnel_fit_method cols[] = {BN_FIT_SCHLICK, BN_FIT_F82_TINT, BN_FIT_LAZANYI_ALPHA6,
+                                             BN_FIT_LAZANYI_MINIMAX, BN_FIT_RATIONAL, BN_FIT_LUT,
+                                             BN_FIT_CONDUCTOR};
+enum { NC = (int)(sizeof cols / sizeof cols[0]) };
+static const char *short_names[NC] = {"schlick", "f82tint", "lazanyi6", "lazanyi", "rational", "lut64", "eff-nk"};
+static const char ch_name[3] = {'R', 'G', 'B'};
+
+/* What the CSV and Markdown files show, for bn_bench_write_table. */
+typedef struct tables {
+    const bn_fresnel_study *st;
+    const cost_row *rows;
+    int nr, nall;
+    const target *tg;
+    int nt;
+    const double *worst;
+    int samples, runs;
+    long evals;
+    double budget;
+} tables;
+
+static void write_tables(const void *user, FILE *f, int csv)
+{
+    const tables *t = user;
+    const bn_fresnel_study *stp = t->st;
+    const bn_metal_info *cat = bn_metal_catalog();
+    const cost_row *rows = t->rows;
+    const target *tg = t->tg;
+    const double *worst = t->worst;
+    const int NR = t->nr, NALL = t->nall, nt = t->nt, samples = t->samples, runs = t->runs;
+    const long evals = t->evals;
+    const double budget = t->budget;
+    if (csv) {
+        fprintf(f, "section,metal,model,channel,max_abs_error,mean_abs_error,argmax_mu,ns_per_rgb,ratio_to_schlick\n");
+        for (int i = 0; i < BN_METAL_COUNT; i++)
+            for (int fi = 0; fi < BN_FIT_METHOD_COUNT; fi++)
+                for (int ch = 0; ch < 3; ch++) {
+                    const bn_fresnel_error *e = &stp->s[i].error[fi];
+                    fprintf(f, "error,%s,%s,%c,%.9g,%.9g,%.9g,,\n", cat[i].symbol,
+                            bn_fresnel_fit_method_name((bn_fresnel_fit_method)fi), ch_name[ch], e->max[ch],
+                            e->mean[ch], e->argmax_mu[ch]);
+                }
+        for (int k = 0; k < NR; k++)
+            fprintf(f, "cost,,%s,,%.9g,,,%.6g,%.6g\n", rows[k].name, rows[k].worst, rows[k].ns, rows[k].ratio);
+        for (int k = NR; k < NALL; k++)
+            fprintf(f, "cost_part,,%s,,,,,%.6g,%.6g\n", rows[k].name, rows[k].ns, rows[k].ratio);
+        return;
+    }
+    fprintf(f, "Max / mean absolute error against the spectral truth (%d samples of mu in [0, 1]):\n\n", samples);
+    fprintf(f, "| metal | ch |");
+    for (int k = 0; k < NC; k++)
+        fprintf(f, " %s |", short_names[k]);
+    fprintf(f, "\n|---|---|");
+    for (int k = 0; k < NC; k++)
+        fprintf(f, "---|");
+    fputc('\n', f);
+    for (int i = 0; i < BN_METAL_COUNT; i++)
+        for (int ch = 0; ch < 3; ch++) {
+            fprintf(f, "| %s | %c |", cat[i].symbol, ch_name[ch]);
+            for (int k = 0; k < NC; k++)
+                fprintf(f, " %.4f / %.4f |", stp->s[i].error[cols[k]].max[ch], stp->s[i].error[cols[k]].mean[ch]);
+            fputc('\n', f);
+        }
+    fprintf(f, "| **worst** | |");
+    for (int k = 0; k < NC; k++)
+        fprintf(f, " **%.4f** |", worst[k]);
+    fprintf(f, "\n\nCPU cost per RGB evaluation (float, %ld evaluations per run, median of %d runs):\n\n", evals, runs);
+    fprintf(f, "| model | ns / RGB | × Schlick | worst error | form |\n|---|---|---|---|---|\n");
+    for (int k = 0; k < NR; k++)
+        fprintf(f, "| %s | %.3f | %.2f | %.5f | %s |\n", rows[k].name, rows[k].ns, rows[k].ratio, rows[k].worst,
+                rows[k].what);
+    fprintf(f, "\nWhere the time goes (the same loop, inputs and runs; ratios to the same schlick):\n\n");
+    fprintf(f, "| part | ns / RGB | × Schlick | what |\n|---|---|---|---|\n");
+    for (int k = NR; k < NALL; k++)
+        fprintf(f, "| %s | %.3f | %.2f | %s |\n", rows[k].name, rows[k].ns, rows[k].ratio, rows[k].what);
+    fprintf(f, "\nTargets:\n\n| | target | measured |\n|---|---|---|\n");
+    for (int i = 0; i < nt; i++)
+        fprintf(f, "| %s | %s | %s |\n", target_pass[tg[i].pass], tg[i].text, tg[i].value);
+    fprintf(f, "\nFitted models (the pick of the error budget %.3g, and the rational fit):\n\n", budget);
+    fprintf(f, "| metal | F0 (r, g, b) | pick | max error | rational t | rational a |\n|---|---|---|---|---|---|\n");
+    for (int i = 0; i < BN_METAL_COUNT; i++) {
+        const bn_metal_study *m = &stp->s[i];
+        const bn_fresnel_model *ra = &m->model[BN_FIT_RATIONAL];
+        fprintf(f, "| %s | %.4f, %.4f, %.4f | %s | %.4f | %.4g, %.4g, %.4g | %.4f, %.4f, %.4f |\n",
+                cat[i].symbol, m->truth.f0[0], m->truth.f0[1], m->truth.f0[2],
+                bn_fresnel_kind_name(m->budget.kind), m->budget_error.max_all, ra->t[0], ra->t[1], ra->t[2],
+                ra->a[0], ra->a[1], ra->a[2]);
+    }
+}
+
 int bn_bench_fresnel(const bn_bench_io *io, int argc, char **argv)
 {
     static const struct option opts[] = {
@@ -293,12 +383,6 @@ int bn_bench_fresnel(const bn_bench_io *io, int argc, char **argv)
     }
     const bn_metal_info *cat = bn_metal_catalog();
     FILE *out = io->out;
-    static const bn_fresnel_fit_method cols[] = {BN_FIT_SCHLICK, BN_FIT_F82_TINT, BN_FIT_LAZANYI_ALPHA6,
-                                                 BN_FIT_LAZANYI_MINIMAX, BN_FIT_RATIONAL, BN_FIT_LUT,
-                                                 BN_FIT_CONDUCTOR};
-    enum { NC = (int)(sizeof cols / sizeof cols[0]) };
-    static const char *short_names[NC] = {"schlick", "f82tint", "lazanyi6", "lazanyi", "rational", "lut64", "eff-nk"};
-    static const char ch_name[3] = {'R', 'G', 'B'};
 
     fprintf(out, "burnish bench fresnel: %d metals; truth = exact Fresnel of the measured n,k at every 1 nm\n"
                  "of %d-%d nm x CIE 1931 2deg x D65 -> linear sRGB; errors over %d values of mu in [0,1]\n\n",
@@ -485,84 +569,11 @@ int bn_bench_fresnel(const bn_bench_io *io, int argc, char **argv)
             st.s[bn_metal_find("Au")].truth.f0[0]);
 
     int rc = BN_BENCH_EXIT_OK;
-    if (csv) {
-        bn_atomic_file af;
-        if (bn_atomic_open(&af, csv, &err) == BN_OK) {
-            fprintf(af.f, "section,metal,model,channel,max_abs_error,mean_abs_error,argmax_mu,ns_per_rgb,ratio_to_schlick\n");
-            for (int i = 0; i < BN_METAL_COUNT; i++)
-                for (int f = 0; f < BN_FIT_METHOD_COUNT; f++)
-                    for (int ch = 0; ch < 3; ch++) {
-                        const bn_fresnel_error *e = &st.s[i].error[f];
-                        fprintf(af.f, "error,%s,%s,%c,%.9g,%.9g,%.9g,,\n", cat[i].symbol,
-                                bn_fresnel_fit_method_name((bn_fresnel_fit_method)f), ch_name[ch], e->max[ch],
-                                e->mean[ch], e->argmax_mu[ch]);
-                    }
-            for (int k = 0; k < NR; k++)
-                fprintf(af.f, "cost,,%s,,%.9g,,,%.6g,%.6g\n", rows[k].name, rows[k].worst, rows[k].ns, rows[k].ratio);
-            for (int k = NR; k < NALL; k++)
-                fprintf(af.f, "cost_part,,%s,,,,,%.6g,%.6g\n", rows[k].name, rows[k].ns, rows[k].ratio);
-            if (bn_atomic_commit(&af, &err) != BN_OK) {
-                bn_bench_error(io, "bench fresnel", "%s", err.msg);
-                rc = BN_BENCH_EXIT_OUTPUT;
-            }
-        } else {
-            bn_bench_error(io, "bench fresnel", "%s", err.msg);
-            rc = BN_BENCH_EXIT_OUTPUT;
-        }
-    }
-    if (md) {
-        bn_atomic_file af;
-        if (bn_atomic_open(&af, md, &err) == BN_OK) {
-            FILE *f = af.f;
-            fprintf(f, "Max / mean absolute error against the spectral truth (%d samples of mu in [0, 1]):\n\n", samples);
-            fprintf(f, "| metal | ch |");
-            for (int k = 0; k < NC; k++)
-                fprintf(f, " %s |", short_names[k]);
-            fprintf(f, "\n|---|---|");
-            for (int k = 0; k < NC; k++)
-                fprintf(f, "---|");
-            fputc('\n', f);
-            for (int i = 0; i < BN_METAL_COUNT; i++)
-                for (int ch = 0; ch < 3; ch++) {
-                    fprintf(f, "| %s | %c |", cat[i].symbol, ch_name[ch]);
-                    for (int k = 0; k < NC; k++)
-                        fprintf(f, " %.4f / %.4f |", st.s[i].error[cols[k]].max[ch], st.s[i].error[cols[k]].mean[ch]);
-                    fputc('\n', f);
-                }
-            fprintf(f, "| **worst** | |");
-            for (int k = 0; k < NC; k++)
-                fprintf(f, " **%.4f** |", worst[k]);
-            fprintf(f, "\n\nCPU cost per RGB evaluation (float, %ld evaluations per run, median of %d runs):\n\n", evals, runs);
-            fprintf(f, "| model | ns / RGB | × Schlick | worst error | form |\n|---|---|---|---|---|\n");
-            for (int k = 0; k < NR; k++)
-                fprintf(f, "| %s | %.3f | %.2f | %.5f | %s |\n", rows[k].name, rows[k].ns, rows[k].ratio, rows[k].worst,
-                        rows[k].what);
-            fprintf(f, "\nWhere the time goes (the same loop, inputs and runs; ratios to the same schlick):\n\n");
-            fprintf(f, "| part | ns / RGB | × Schlick | what |\n|---|---|---|---|\n");
-            for (int k = NR; k < NALL; k++)
-                fprintf(f, "| %s | %.3f | %.2f | %s |\n", rows[k].name, rows[k].ns, rows[k].ratio, rows[k].what);
-            fprintf(f, "\nTargets:\n\n| | target | measured |\n|---|---|---|\n");
-            for (int i = 0; i < nt; i++)
-                fprintf(f, "| %s | %s | %s |\n", target_pass[tg[i].pass], tg[i].text, tg[i].value);
-            fprintf(f, "\nFitted models (the pick of the error budget %.3g, and the rational fit):\n\n", budget);
-            fprintf(f, "| metal | F0 (r, g, b) | pick | max error | rational t | rational a |\n|---|---|---|---|---|---|\n");
-            for (int i = 0; i < BN_METAL_COUNT; i++) {
-                const bn_metal_study *m = &st.s[i];
-                const bn_fresnel_model *ra = &m->model[BN_FIT_RATIONAL];
-                fprintf(f, "| %s | %.4f, %.4f, %.4f | %s | %.4f | %.4g, %.4g, %.4g | %.4f, %.4f, %.4f |\n",
-                        cat[i].symbol, m->truth.f0[0], m->truth.f0[1], m->truth.f0[2],
-                        bn_fresnel_kind_name(m->budget.kind), m->budget_error.max_all, ra->t[0], ra->t[1], ra->t[2],
-                        ra->a[0], ra->a[1], ra->a[2]);
-            }
-            if (bn_atomic_commit(&af, &err) != BN_OK) {
-                bn_bench_error(io, "bench fresnel", "%s", err.msg);
-                rc = BN_BENCH_EXIT_OUTPUT;
-            }
-        } else {
-            bn_bench_error(io, "bench fresnel", "%s", err.msg);
-            rc = BN_BENCH_EXIT_OUTPUT;
-        }
-    }
+    tables t = {&st, rows, NR, NALL, tg, nt, worst, samples, runs, evals, budget};
+    if (csv && bn_bench_write_table(io, "bench fresnel", csv, write_tables, &t, 1) != 0)
+        rc = BN_BENCH_EXIT_OUTPUT;
+    if (md && bn_bench_write_table(io, "bench fresnel", md, write_tables, &t, 0) != 0)
+        rc = BN_BENCH_EXIT_OUTPUT;
     if (png) {
         bn_error_clear(&err);
         if (write_plot(png, &st, rows, NR, &err) != 0) {
