@@ -177,6 +177,16 @@ int bn_bench_parse_opt(const bn_bench_io *io, const char *cmd, int c, const char
     }
 }
 
+int bn_bench_parse_camera_opt(const bn_bench_io *io, const char *cmd, int c, const char *arg, bn_bench_camera_opts *o)
+{
+    switch (c) {
+    case BN_BENCH_O_CAMERA: return bn_bench_parse_int(io, cmd, "--camera", arg, 0, 1 << 20, &o->camera) ? 1 : -1;
+    case BN_BENCH_O_LOOK_AT: return bn_bench_parse_look_at(io, cmd, arg, o) ? 1 : -1;
+    case BN_BENCH_O_YFOV: return bn_bench_parse_double(io, cmd, "--yfov", arg, 1.0, 170.0, &o->yfov_deg) ? 1 : -1;
+    default: return 0;
+    }
+}
+
 /* ---- cameras ---- */
 
 bn_result bn_bench_camera(const bn_rt_asset *a, const bn_bench_camera_opts *o, double t, double aspect,

@@ -95,7 +95,7 @@ typedef struct config {
 } config;
 
 enum {
-    O_SIZE = 256, O_FRAMES, O_WARMUP, O_FILL, O_CAMERA, O_LOOK_AT, O_YFOV, O_CSV, O_MD, O_VPL_FILL, O_VPL_FRAMES,
+    O_SIZE = 256, O_FRAMES, O_WARMUP, O_FILL, O_CSV, O_MD, O_VPL_FILL, O_VPL_FRAMES,
     O_VPL_TAU, O_NO_VPL
 };
 
@@ -269,8 +269,8 @@ int bn_bench_render(const bn_bench_io *io, int argc, char **argv)
     static const struct option opts[] = {
         {"size", required_argument, 0, O_SIZE},     {"frames", required_argument, 0, O_FRAMES},
         {"warmup", required_argument, 0, O_WARMUP}, {"fill", required_argument, 0, O_FILL},
-        {"camera", required_argument, 0, O_CAMERA}, {"look-at", required_argument, 0, O_LOOK_AT},
-        {"yfov", required_argument, 0, O_YFOV},     {"csv", required_argument, 0, O_CSV},
+        BN_BENCH_CAMERA_OPTIONS,
+        {"csv", required_argument, 0, O_CSV},
         {"markdown", required_argument, 0, O_MD},   {"vpl-fill", required_argument, 0, O_VPL_FILL},
         {"slow-frames", required_argument, 0, O_VPL_FRAMES}, {"vpl-threshold", required_argument, 0, O_VPL_TAU},
         {"no-vpl", no_argument, 0, O_NO_VPL},       {"quiet", no_argument, 0, 'q'},
@@ -294,9 +294,12 @@ int bn_bench_render(const bn_bench_io *io, int argc, char **argv)
         case O_VPL_FRAMES: if (!bn_bench_parse_int(io, cmd, "--slow-frames", optarg, 1, 1000, &vpl_frames)) return BN_BENCH_EXIT_USAGE; break;
         case O_VPL_TAU: if (!bn_bench_parse_double(io, cmd, "--vpl-threshold", optarg, 1e-6, 1e6, &tau)) return BN_BENCH_EXIT_USAGE; break;
         case O_NO_VPL: no_vpl = 1; break;
-        case O_CAMERA: if (!bn_bench_parse_int(io, cmd, "--camera", optarg, 0, 1 << 20, &cam_opts.camera)) return BN_BENCH_EXIT_USAGE; break;
-        case O_LOOK_AT: if (!bn_bench_parse_look_at(io, cmd, optarg, &cam_opts)) return BN_BENCH_EXIT_USAGE; break;
-        case O_YFOV: if (!bn_bench_parse_double(io, cmd, "--yfov", optarg, 1.0, 170.0, &cam_opts.yfov_deg)) return BN_BENCH_EXIT_USAGE; break;
+        case BN_BENCH_O_CAMERA:
+        case BN_BENCH_O_LOOK_AT:
+        case BN_BENCH_O_YFOV:
+            if (bn_bench_parse_camera_opt(io, cmd, c, optarg, &cam_opts) < 0)
+                return BN_BENCH_EXIT_USAGE;
+            break;
         case O_CSV: csv = optarg; break;
         case O_MD: md = optarg; break;
         case 'q': quiet = 1; break;

@@ -58,7 +58,7 @@ static const char help[] =
     "4 the output cannot be written, 5 internal error or interrupted.\n";
 
 enum {
-    O_SIZE = 256, O_CAMERA, O_LOOK_AT, O_YFOV, O_FRAME_METAL, O_TIME, O_SPP, O_SEED, O_FULL, O_DEPTH, O_METAL_ONLY,
+    O_SIZE = 256, O_FRAME_METAL, O_TIME, O_SPP, O_SEED, O_FULL, O_DEPTH, O_METAL_ONLY,
     O_JITTER, O_SKY, O_SKY_SCALE, O_EXPOSURE, O_THREADS, O_DATA, O_OUTSIDE
 };
 
@@ -110,8 +110,8 @@ int bn_cmd_reference(int argc, char **argv)
 {
     static const struct option opts[] = {
         {"output", required_argument, 0, 'o'},     {"size", required_argument, 0, O_SIZE},
-        {"camera", required_argument, 0, O_CAMERA}, {"look-at", required_argument, 0, O_LOOK_AT},
-        {"yfov", required_argument, 0, O_YFOV},    {"frame-metal", no_argument, 0, O_FRAME_METAL},
+        BN_BENCH_CAMERA_OPTIONS,
+        {"frame-metal", no_argument, 0, O_FRAME_METAL},
         {"time", required_argument, 0, O_TIME},    {"spp", required_argument, 0, O_SPP},
         {"seed", required_argument, 0, O_SEED},    {"full", no_argument, 0, O_FULL},
         {"max-depth", required_argument, 0, O_DEPTH}, {"metal-only", no_argument, 0, O_METAL_ONLY},
@@ -138,9 +138,12 @@ int bn_cmd_reference(int argc, char **argv)
         switch (c) {
         case 'o': out = optarg; break;
         case O_SIZE: if (!bn_cli_parse_size(cmd, optarg, &w, &h)) return BN_EXIT_USAGE; break;
-        case O_CAMERA: if (!bn_cli_parse_int(cmd, "--camera", optarg, 0, 1 << 20, &cam_opts.camera)) return BN_EXIT_USAGE; break;
-        case O_LOOK_AT: if (!bn_cli_parse_look_at(cmd, optarg, &cam_opts)) return BN_EXIT_USAGE; break;
-        case O_YFOV: if (!bn_cli_parse_double(cmd, "--yfov", optarg, 1.0, 170.0, &cam_opts.yfov_deg)) return BN_EXIT_USAGE; break;
+        case BN_BENCH_O_CAMERA:
+        case BN_BENCH_O_LOOK_AT:
+        case BN_BENCH_O_YFOV:
+            if (bn_bench_parse_camera_opt(bn_cli_io(), cmd, c, optarg, &cam_opts) < 0)
+                return BN_EXIT_USAGE;
+            break;
         case O_FRAME_METAL: cam_opts.frame_metal = 1; break;
         case O_TIME: if (!bn_cli_parse_double(cmd, "--time", optarg, -1e9, 1e9, &t)) return BN_EXIT_USAGE; break;
         case O_SPP: if (!bn_cli_parse_int(cmd, "--spp", optarg, 1, 1 << 20, &fd.spp)) return BN_EXIT_USAGE; break;

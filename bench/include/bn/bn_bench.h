@@ -78,6 +78,17 @@ typedef struct bn_bench_camera_opts {
     int frame_metal;     /* keep the direction, frame the first dynamic metal */
 } bn_bench_camera_opts;
 
+/* The camera options of the rendering commands and bench render, for
+ * getopt_long: --camera N, --look-at EX,EY,EZ,TX,TY,TZ[,UX,UY,UZ], --yfov DEG
+ * (--frame-metal is the commands' own). bn_bench_parse_camera_opt takes one
+ * (its code c): 1 parsed, 0 not one of them, -1 a bad value (the error
+ * printed). */
+enum { BN_BENCH_O_CAMERA = 1100, BN_BENCH_O_LOOK_AT, BN_BENCH_O_YFOV };
+#define BN_BENCH_CAMERA_OPTIONS                                                                                      \
+    {"camera", required_argument, 0, BN_BENCH_O_CAMERA}, {"look-at", required_argument, 0, BN_BENCH_O_LOOK_AT},     \
+        {"yfov", required_argument, 0, BN_BENCH_O_YFOV}
+int bn_bench_parse_camera_opt(const bn_bench_io *io, const char *cmd, int c, const char *arg, bn_bench_camera_opts *o);
+
 /* "WxH" with 1 <= W, H <= 16384; prints an error and returns 0 on failure. */
 int bn_bench_parse_size(const bn_bench_io *io, const char *cmd, const char *s, int *w, int *h);
 /* "ex,ey,ez,tx,ty,tz[,ux,uy,uz]"; prints an error and returns 0 on failure. */
