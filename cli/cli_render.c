@@ -1,14 +1,11 @@
-/* cli_render.c: options and printing shared by the rendering commands. */
+/* cli_render.c: options and printing shared by the rendering commands (the
+ * camera and asset loading are the bench harness's, with the CLI's streams). */
 #include "cli_render.h"
 
-#include <getopt.h>
-#include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
-#include "bn/bn_math.h"
 #include "cli.h"
 
 int bn_cli_parse_size(const char *cmd, const char *s, int *w, int *h)
