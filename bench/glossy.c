@@ -162,22 +162,8 @@ static bn_result run_level(gbench *b, glev *L, int li, bn_rt_context *ctx, bn_rt
         r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
         goto done;
     }
-    bn_rt_asset_desc ad;
-    memset(&ad, 0, sizeof ad);
-    ad.path = L->baked;
-    if ((r = bn_rt_asset_load(ctx, &ad, &a, err)) != BN_OK)
-        goto done;
-    int node = bn_rt_asset_first_metal_node(a);
-    if (node < 0) {
-        r = bn_error_set(err, BN_ERR_INVALID, "%s: no dynamic metal with a probe", L->baked);
-        goto done;
-    }
-    bn_ref_scene_desc sd;
-    bn_ref_scene_desc_defaults(&sd);
-    sd.input = L->baked;
-    sd.data_dir = b->data_dir;
-    sd.threads = b->threads;
-    if ((r = bn_ref_scene_open(&sd, &rs, err)) != BN_OK)
+    int node = -1;
+    if ((r = bn_bench_open_level(ctx, L->baked, b->data_dir, b->threads, &a, &node, &rs, err)) != BN_OK)
         goto done;
     for (int ci = 0; ci < NCASE && r == BN_OK; ci++) {
         double t = case_time[ci], mn[3], mx[3];

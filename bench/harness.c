@@ -278,6 +278,26 @@ int bn_bench_load_asset(const bn_bench_io *io, const char *cmd, bn_rt_context *c
     return BN_BENCH_EXIT_OK;
 }
 
+bn_result bn_bench_open_level(bn_rt_context *ctx, const char *baked, const char *data_dir, int threads,
+                              bn_rt_asset **a, int *node, bn_ref_scene **rs, bn_error *err)
+{
+    bn_rt_asset_desc ad;
+    memset(&ad, 0, sizeof ad);
+    ad.path = baked;
+    bn_result r = bn_rt_asset_load(ctx, &ad, a, err);
+    if (r != BN_OK)
+        return r;
+    *node = bn_rt_asset_first_metal_node(*a);
+    if (*node < 0)
+        return bn_error_set(err, BN_ERR_INVALID, "%s: no dynamic metal with a probe", baked);
+    bn_ref_scene_desc sd;
+    bn_ref_scene_desc_defaults(&sd);
+    sd.input = baked;
+    sd.data_dir = data_dir;
+    sd.threads = threads;
+    return bn_ref_scene_open(&sd, rs, err);
+}
+
 const char bn_bench_vpl_cut_why[] = "llvmpipe stops every loop of a shader invocation once their iterations together "
                                     "reach 65535 (a guard of its own; a GPU has none)";
 

@@ -53,6 +53,13 @@ int bn_bench_parse_opt(const bn_bench_io *io, const char *cmd, int c, const char
  * BN_BENCH_EXIT_INTERNAL); prints the error. BN_BENCH_EXIT_OK on success. */
 int bn_bench_work_dir(const bn_bench_io *io, const char *cmd, const char *work, char *out, size_t cap);
 
+/* A baked level for a study: the runtime's asset (ctx), its first dynamic
+ * metal node, and the reference renderer's scene (data_dir, threads). On
+ * failure err is set; what was opened is in *a and *rs for the caller to
+ * free. */
+bn_result bn_bench_open_level(bn_rt_context *ctx, const char *baked, const char *data_dir, int threads,
+                              bn_rt_asset **a, int *node, bn_ref_scene **rs, bn_error *err);
+
 /* ---- timing ---- */
 
 /* Render fd and swap (OSMesa: glFinish); *ms (when not NULL) the wall time

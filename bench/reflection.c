@@ -379,19 +379,8 @@ static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_fram
         r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
         goto done;
     }
-    if ((r = bn_rt_asset_load(ctx, &ad, &a, err)) != BN_OK)
-        goto done;
-    int node = bn_rt_asset_first_metal_node(a);
-    if (node < 0) {
-        r = bn_error_set(err, BN_ERR_INVALID, "%s: no dynamic metal with a probe", o->baked);
-        goto done;
-    }
-    bn_ref_scene_desc sd;
-    bn_ref_scene_desc_defaults(&sd);
-    sd.input = o->baked;
-    sd.data_dir = b->data_dir;
-    sd.threads = b->threads;
-    if ((r = bn_ref_scene_open(&sd, &rs, err)) != BN_OK)
+    int node = -1;
+    if ((r = bn_bench_open_level(ctx, o->baked, b->data_dir, b->threads, &a, &node, &rs, err)) != BN_OK)
         goto done;
     for (int ci = 0; ci < NCASE && r == BN_OK; ci++) {
         double t = case_time[ci];
