@@ -1,4 +1,4 @@
-/* bench_bake.c: `burnish bench bake`: the baker's cost and the accuracy of its
+/* bake.c: `burnish bench bake`: the baker's cost and the accuracy of its
  * priority scheme for VPL shadow rays.
  *
  * Every bake runs as a child process (this executable, `bake ... -r report

@@ -1,4 +1,4 @@
-/* bench_fresnel.c: `burnish bench fresnel`: error of every Fresnel model against
+/* fresnel.c: `burnish bench fresnel`: error of every Fresnel model against
  * the spectral truth, and its CPU cost per RGB evaluation.
  *
  * Errors: absolute, over `samples` values of mu uniform in [0, 1], float path.

@@ -1,4 +1,4 @@
-/* bench_glossy.c: `burnish bench glossy`: Thesis III's run time against
+/* glossy.c: `burnish bench glossy`: Thesis III's run time against
  * error. A copper sphere in the Cornell box (both blocks static) at roughness
  * 0.2, 0.4, 0.7 and 1.0 (samples/cornell/make_cornell_reflection.mjs
  * --glossy), baked with its probe (radiance chain + GGX chain) at its rest

@@ -1,4 +1,4 @@
-/* bench_reflection.c: `burnish bench reflection`: Thesis II's run time against
+/* reflection.c: `burnish bench reflection`: Thesis II's run time against
  * error. A mirror-like silver sphere and a mirror-like cube in the Cornell box
  * (both inner blocks static: occluders box projection cannot represent),
  * baked once with the probe at the object's rest position, then moved by the

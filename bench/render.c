@@ -1,4 +1,4 @@
-/* bench_render.c: `burnish bench render FILE`: the frame time of the runtime's
+/* render.c: `burnish bench render FILE`: the frame time of the runtime's
  * metal shading on llvmpipe through OSMesa: the core PBR baseline (Schlick +
  * one environment lookup), + the fitted (Lazanyi) Fresnel, + box projection,
  * + the localized search at linear {8, 16, 32} x secant {0, 1, 2, 4}, the

@@ -1,4 +1,4 @@
-/* bench_vpl.c: `burnish bench vpl`: Thesis IV's run time against error in the
+/* vpl.c: `burnish bench vpl`: Thesis IV's run time against error in the
  * runtime. The level (default: the Cornell sample) is baked with 4096 VPLs
  * written for the static scene (--static-gi); the runtime renders camera 0's
  * view with the static scene's VPL term (bn_rt_frame_desc.vpl_static) for the
