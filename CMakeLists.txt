@@ -51,6 +51,7 @@ add_subdirectory(scene)
 add_subdirectory(baker)
 add_subdirectory(reference)
 add_subdirectory(runtime)
+add_subdirectory(bench)
 add_subdirectory(cli)
 
 if(BN_TESTS)

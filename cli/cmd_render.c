@@ -63,7 +63,7 @@ static void print_help(FILE *f)
 }
 
 enum {
-    O_SIZE = 256, O_CAMERA, O_LOOK_AT, O_YFOV, O_FRAME_METAL, O_TIME, O_METHOD, O_FRESNEL, O_DEBUG, O_LINEAR,
+    O_SIZE = 256, O_FRAME_METAL, O_TIME, O_METHOD, O_FRESNEL, O_DEBUG, O_LINEAR,
     O_LINEAR_MIN, O_SECANT, O_NO_END, O_EXPOSURE, O_FRAMES, O_OUTSIDE, O_HEADLIGHT, O_STATS
 };
 
@@ -71,8 +71,8 @@ int bn_cmd_render(int argc, char **argv)
 {
     static const struct option opts[] = {
         {"output", required_argument, 0, 'o'},    {"size", required_argument, 0, O_SIZE},
-        {"camera", required_argument, 0, O_CAMERA}, {"look-at", required_argument, 0, O_LOOK_AT},
-        {"yfov", required_argument, 0, O_YFOV},   {"frame-metal", no_argument, 0, O_FRAME_METAL},
+        BN_BENCH_CAMERA_OPTIONS,
+        {"frame-metal", no_argument, 0, O_FRAME_METAL},
         {"time", required_argument, 0, O_TIME},   {"method", required_argument, 0, O_METHOD},
         {"fresnel", required_argument, 0, O_FRESNEL}, {"debug", required_argument, 0, O_DEBUG},
         {"linear", required_argument, 0, O_LINEAR}, {"linear-min", required_argument, 0, O_LINEAR_MIN},
@@ -85,7 +85,7 @@ int bn_cmd_render(int argc, char **argv)
     };
     const char *cmd = "render", *out = NULL;
     int w = 512, h = 512, frames = 0, quiet = 0, outside = 0, stats = 0, v;
-    bn_cli_camera_opts cam_opts;
+    bn_bench_camera_opts cam_opts;
     memset(&cam_opts, 0, sizeof cam_opts);
     cam_opts.camera = -1;
     bn_rt_frame_desc fd;
@@ -96,9 +96,12 @@ int bn_cmd_render(int argc, char **argv)
         switch (c) {
         case 'o': out = optarg; break;
         case O_SIZE: if (!bn_cli_parse_size(cmd, optarg, &w, &h)) return BN_EXIT_USAGE; break;
-        case O_CAMERA: if (!bn_cli_parse_int(cmd, "--camera", optarg, 0, 1 << 20, &cam_opts.camera)) return BN_EXIT_USAGE; break;
-        case O_LOOK_AT: if (!bn_cli_parse_look_at(cmd, optarg, &cam_opts)) return BN_EXIT_USAGE; break;
-        case O_YFOV: if (!bn_cli_parse_double(cmd, "--yfov", optarg, 1.0, 170.0, &cam_opts.yfov_deg)) return BN_EXIT_USAGE; break;
+        case BN_BENCH_O_CAMERA:
+        case BN_BENCH_O_LOOK_AT:
+        case BN_BENCH_O_YFOV:
+            if (bn_bench_parse_camera_opt(bn_cli_io(), cmd, c, optarg, &cam_opts) < 0)
+                return BN_EXIT_USAGE;
+            break;
         case O_FRAME_METAL: cam_opts.frame_metal = 1; break;
         case O_TIME: if (!bn_cli_parse_double(cmd, "--time", optarg, -1e9, 1e9, &fd.time)) return BN_EXIT_USAGE; break;
         case O_METHOD:
@@ -169,12 +172,12 @@ int bn_cmd_render(int argc, char **argv)
         bn_cli_error(cmd, "no OpenGL 4.5 context: %s", err.msg);
         goto done;
     }
-    bn_cli_warn_ctx wc = {cmd, quiet, 0};
+    bn_bench_warn_ctx wc = {cmd, quiet, 0, NULL};
     if ((rc = bn_cli_load_asset(cmd, ctx, file, outside, &wc, &asset)) != BN_EXIT_OK)
         goto done;
     rc = BN_EXIT_INTERNAL;
     bn_rt_camera cam;
-    r = bn_cli_camera(asset, &cam_opts, fd.time, (double)w / (double)h, &cam, &err);
+    r = bn_bench_camera(asset, &cam_opts, fd.time, (double)w / (double)h, &cam, &err);
     if (r != BN_OK) {
         bn_cli_error(cmd, "%s: %s", file, err.msg);
         rc = r == BN_ERR_INVALID_ARG ? BN_EXIT_USAGE : BN_EXIT_INVALID;

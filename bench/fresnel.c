@@ -1,4 +1,4 @@
-/* bench_fresnel.c: `burnish bench fresnel`: error of every Fresnel model against
+/* fresnel.c: `burnish bench fresnel`: error of every Fresnel model against
  * the spectral truth, and its CPU cost per RGB evaluation.
  *
  * Errors: absolute, over `samples` values of mu uniform in [0, 1], float path.
@@ -23,8 +23,7 @@
 #include "bn/bn_fresnel.h"
 #include "bn/bn_math.h"
 #include "bn/bn_timer.h"
-#include "cli.h"
-#include "fresnel_study.h"
+#include "harness.h"
 
 static const char help[] =
     "usage: burnish bench fresnel [options]\n"
@@ -165,7 +164,7 @@ typedef struct target {
 static int write_plot(const char *png, const bn_fresnel_study *st, const cost_row *rows, int nrows, bn_error *err)
 {
     char dir[512];
-    if (bn_cli_tempdir(dir, sizeof dir) != 0) {
+    if (bn_bench_tempdir(dir, sizeof dir) != 0) {
         bn_error_set(err, BN_ERR_IO, "cannot make a temporary directory");
         return -1;
     }
@@ -203,11 +202,11 @@ static int write_plot(const char *png, const bn_fresnel_study *st, const cost_ro
     for (int k = 0; k < nrows; k++)
         fprintf(f, "%s %.6g %.6g\n", rows[k].name, rows[k].ns, fmax(rows[k].worst, 1e-6));
     fclose(f);
-    snprintf(path, sizeof path, "%s/plot.gp", dir);
-    f = fopen(path, "w");
+    char *body = NULL;
+    size_t len = 0;
+    f = open_memstream(&body, &len);
     if (!f)
         goto out;
-    fprintf(f, "set terminal pngcairo size 1500,900 font 'sans,10'\nset output '%s.tmp.png'\n", png);
     fprintf(f, "set multiplot layout 2,3 title 'Fresnel models vs the spectral truth (max abs error over R,G,B; linear sRGB)'\n");
     fprintf(f, "set logscale y\nset format y '10^{%%L}'\nset yrange [1e-6:1]\nset xrange [0:90]\nset grid\n"
                "set xlabel 'angle of incidence (degrees)'\nset ylabel 'abs error'\nset key top left font ',8'\n");
@@ -226,22 +225,107 @@ static int write_plot(const char *png, const bn_fresnel_study *st, const cost_ro
                dir);
     fprintf(f, "unset multiplot\n");
     fclose(f);
-    if (bn_cli_gnuplot(path, err) == 0) {
-        char tmp[700];
-        snprintf(tmp, sizeof tmp, "%s.tmp.png", png);
-        if (rename(tmp, png) == 0)
-            rc = 0;
-        else
-            bn_error_set(err, BN_ERR_IO, "%s: cannot write", png);
-    }
+    snprintf(path, sizeof path, "%s/plot.gp", dir);
+    rc = bn_bench_gnuplot_png(path, png, 1500, 900, body, err);
+    free(body);
 out:
     if (rc != 0 && err->msg[0] == '\0')
         bn_error_set(err, BN_ERR_IO, "cannot write plot data in %s", dir);
-    bn_cli_rmtree(dir);
+    bn_bench_rmtree(dir);
     return rc;
 }
 
-int bn_bench_fresnel(int argc, char **argv)
+/* The columns of the error tables. */
+static const bn_fresnel_fit_method cols[] = {BN_FIT_SCHLICK, BN_FIT_F82_TINT, BN_FIT_LAZANYI_ALPHA6,
+                                             BN_FIT_LAZANYI_MINIMAX, BN_FIT_RATIONAL, BN_FIT_LUT,
+                                             BN_FIT_CONDUCTOR};
+enum { NC = (int)(sizeof cols / sizeof cols[0]) };
+static const char *short_names[NC] = {"schlick", "f82tint", "lazanyi6", "lazanyi", "rational", "lut64", "eff-nk"};
+static const char ch_name[3] = {'R', 'G', 'B'};
+
+/* What the CSV and Markdown files show, for bn_bench_write_table. */
+typedef struct tables {
+    const bn_fresnel_study *st;
+    const cost_row *rows;
+    int nr, nall;
+    const target *tg;
+    int nt;
+    const double *worst;
+    int samples, runs;
+    long evals;
+    double budget;
+} tables;
+
+static void write_tables(const void *user, FILE *f, int csv)
+{
+    const tables *t = user;
+    const bn_fresnel_study *stp = t->st;
+    const bn_metal_info *cat = bn_metal_catalog();
+    const cost_row *rows = t->rows;
+    const target *tg = t->tg;
+    const double *worst = t->worst;
+    const int NR = t->nr, NALL = t->nall, nt = t->nt, samples = t->samples, runs = t->runs;
+    const long evals = t->evals;
+    const double budget = t->budget;
+    if (csv) {
+        fprintf(f, "section,metal,model,channel,max_abs_error,mean_abs_error,argmax_mu,ns_per_rgb,ratio_to_schlick\n");
+        for (int i = 0; i < BN_METAL_COUNT; i++)
+            for (int fi = 0; fi < BN_FIT_METHOD_COUNT; fi++)
+                for (int ch = 0; ch < 3; ch++) {
+                    const bn_fresnel_error *e = &stp->s[i].error[fi];
+                    fprintf(f, "error,%s,%s,%c,%.9g,%.9g,%.9g,,\n", cat[i].symbol,
+                            bn_fresnel_fit_method_name((bn_fresnel_fit_method)fi), ch_name[ch], e->max[ch],
+                            e->mean[ch], e->argmax_mu[ch]);
+                }
+        for (int k = 0; k < NR; k++)
+            fprintf(f, "cost,,%s,,%.9g,,,%.6g,%.6g\n", rows[k].name, rows[k].worst, rows[k].ns, rows[k].ratio);
+        for (int k = NR; k < NALL; k++)
+            fprintf(f, "cost_part,,%s,,,,,%.6g,%.6g\n", rows[k].name, rows[k].ns, rows[k].ratio);
+        return;
+    }
+    fprintf(f, "Max / mean absolute error against the spectral truth (%d samples of mu in [0, 1]):\n\n", samples);
+    fprintf(f, "| metal | ch |");
+    for (int k = 0; k < NC; k++)
+        fprintf(f, " %s |", short_names[k]);
+    fprintf(f, "\n|---|---|");
+    for (int k = 0; k < NC; k++)
+        fprintf(f, "---|");
+    fputc('\n', f);
+    for (int i = 0; i < BN_METAL_COUNT; i++)
+        for (int ch = 0; ch < 3; ch++) {
+            fprintf(f, "| %s | %c |", cat[i].symbol, ch_name[ch]);
+            for (int k = 0; k < NC; k++)
+                fprintf(f, " %.4f / %.4f |", stp->s[i].error[cols[k]].max[ch], stp->s[i].error[cols[k]].mean[ch]);
+            fputc('\n', f);
+        }
+    fprintf(f, "| **worst** | |");
+    for (int k = 0; k < NC; k++)
+        fprintf(f, " **%.4f** |", worst[k]);
+    fprintf(f, "\n\nCPU cost per RGB evaluation (float, %ld evaluations per run, median of %d runs):\n\n", evals, runs);
+    fprintf(f, "| model | ns / RGB | × Schlick | worst error | form |\n|---|---|---|---|---|\n");
+    for (int k = 0; k < NR; k++)
+        fprintf(f, "| %s | %.3f | %.2f | %.5f | %s |\n", rows[k].name, rows[k].ns, rows[k].ratio, rows[k].worst,
+                rows[k].what);
+    fprintf(f, "\nWhere the time goes (the same loop, inputs and runs; ratios to the same schlick):\n\n");
+    fprintf(f, "| part | ns / RGB | × Schlick | what |\n|---|---|---|---|\n");
+    for (int k = NR; k < NALL; k++)
+        fprintf(f, "| %s | %.3f | %.2f | %s |\n", rows[k].name, rows[k].ns, rows[k].ratio, rows[k].what);
+    fprintf(f, "\nTargets:\n\n| | target | measured |\n|---|---|---|\n");
+    for (int i = 0; i < nt; i++)
+        fprintf(f, "| %s | %s | %s |\n", target_pass[tg[i].pass], tg[i].text, tg[i].value);
+    fprintf(f, "\nFitted models (the pick of the error budget %.3g, and the rational fit):\n\n", budget);
+    fprintf(f, "| metal | F0 (r, g, b) | pick | max error | rational t | rational a |\n|---|---|---|---|---|---|\n");
+    for (int i = 0; i < BN_METAL_COUNT; i++) {
+        const bn_metal_study *m = &stp->s[i];
+        const bn_fresnel_model *ra = &m->model[BN_FIT_RATIONAL];
+        fprintf(f, "| %s | %.4f, %.4f, %.4f | %s | %.4f | %.4g, %.4g, %.4g | %.4f, %.4f, %.4f |\n",
+                cat[i].symbol, m->truth.f0[0], m->truth.f0[1], m->truth.f0[2],
+                bn_fresnel_kind_name(m->budget.kind), m->budget_error.max_all, ra->t[0], ra->t[1], ra->t[2],
+                ra->a[0], ra->a[1], ra->a[2]);
+    }
+}
+
+int bn_bench_fresnel(const bn_bench_io *io, int argc, char **argv)
 {
     static const struct option opts[] = {
         {"csv", required_argument, 0, 'c'},      {"markdown", required_argument, 0, 'm'},
@@ -262,51 +346,43 @@ int bn_bench_fresnel(int argc, char **argv)
         case 'm': md = optarg; break;
         case 'p': png = optarg; break;
         case 's':
-            if (!bn_cli_parse_int("bench fresnel", "--samples", optarg, 1000, 1000000, &samples))
-                return BN_EXIT_USAGE;
+            if (!bn_bench_parse_int(io, "bench fresnel", "--samples", optarg, 1000, 1000000, &samples))
+                return BN_BENCH_EXIT_USAGE;
             break;
         case 'e':
-            if (!bn_cli_parse_int("bench fresnel", "--evals", optarg, 4096, 2000000000, &evals_m))
-                return BN_EXIT_USAGE;
+            if (!bn_bench_parse_int(io, "bench fresnel", "--evals", optarg, 4096, 2000000000, &evals_m))
+                return BN_BENCH_EXIT_USAGE;
             evals = evals_m;
             break;
         case 'r':
-            if (!bn_cli_parse_int("bench fresnel", "--runs", optarg, 1, 64, &runs))
-                return BN_EXIT_USAGE;
+            if (!bn_bench_parse_int(io, "bench fresnel", "--runs", optarg, 1, 64, &runs))
+                return BN_BENCH_EXIT_USAGE;
             break;
         case 'b':
-            if (!bn_cli_parse_double("bench fresnel", "--fresnel-error", optarg, 0.0, 1.0, &budget))
-                return BN_EXIT_USAGE;
+            if (!bn_bench_parse_double(io, "bench fresnel", "--fresnel-error", optarg, 0.0, 1.0, &budget))
+                return BN_BENCH_EXIT_USAGE;
             break;
         case 'd': data = optarg; break;
-        case 'h': fputs(help, stdout); return BN_EXIT_OK;
-        default: fputs(help, stderr); return BN_EXIT_USAGE;
+        case 'h': return bn_bench_help(io, help, 1);
+        default: return bn_bench_help(io, help, 0);
         }
     }
-    if (optind < argc) {
-        bn_cli_error("bench fresnel", "unexpected argument \"%s\"", argv[optind]);
-        return BN_EXIT_USAGE;
-    }
-    const char *dir = bn_cli_data_dir(data);
+    if (!bn_bench_no_operands(io, "bench fresnel", argc, argv, optind))
+        return BN_BENCH_EXIT_USAGE;
+    const char *dir = io->data_dir(data);
     if (!dir) {
-        bn_cli_error("bench fresnel", "no data directory with metals/ found");
-        return BN_EXIT_INPUT;
+        bn_bench_error(io, "bench fresnel", "no data directory with metals/ found");
+        return BN_BENCH_EXIT_INPUT;
     }
     static bn_fresnel_study st;
     bn_error err = {0};
     bn_result r = bn_fresnel_study_run(&st, dir, samples, budget, &err);
     if (r != BN_OK) {
-        bn_cli_error("bench fresnel", "%s", err.msg);
-        return bn_cli_exit_code(r);
+        bn_bench_error(io, "bench fresnel", "%s", err.msg);
+        return bn_bench_exit_code(r);
     }
     const bn_metal_info *cat = bn_metal_catalog();
-    FILE *out = stdout;
-    static const bn_fresnel_fit_method cols[] = {BN_FIT_SCHLICK, BN_FIT_F82_TINT, BN_FIT_LAZANYI_ALPHA6,
-                                                 BN_FIT_LAZANYI_MINIMAX, BN_FIT_RATIONAL, BN_FIT_LUT,
-                                                 BN_FIT_CONDUCTOR};
-    enum { NC = (int)(sizeof cols / sizeof cols[0]) };
-    static const char *short_names[NC] = {"schlick", "f82tint", "lazanyi6", "lazanyi", "rational", "lut64", "eff-nk"};
-    static const char ch_name[3] = {'R', 'G', 'B'};
+    FILE *out = io->out;
 
     fprintf(out, "burnish bench fresnel: %d metals; truth = exact Fresnel of the measured n,k at every 1 nm\n"
                  "of %d-%d nm x CIE 1931 2deg x D65 -> linear sRGB; errors over %d values of mu in [0,1]\n\n",
@@ -408,7 +484,7 @@ int bn_bench_fresnel(int argc, char **argv)
         for (int i = 0; i < BN_METAL_COUNT; i++)
             rows[k].worst = fmax(rows[k].worst, st.s[i].error[rows[k].fit].max_all);
     if (evals < 10000000)
-        fprintf(stderr, "burnish bench fresnel: note: --evals %ld is below the 1e7 the published figures use\n",
+        fprintf(io->err, "burnish bench fresnel: note: --evals %ld is below the 1e7 the published figures use\n",
                 evals);
     measure_costs(rows, NALL, &p, evals, runs);
     fprintf(out, "CPU cost per RGB evaluation (float, %ld evaluations per run, median of %d runs):\n", evals, runs);
@@ -492,90 +568,17 @@ int bn_bench_fresnel(int argc, char **argv)
                  "effective n,k (a physical conductor) cannot exceed 1.\n",
             st.s[bn_metal_find("Au")].truth.f0[0]);
 
-    int rc = BN_EXIT_OK;
-    if (csv) {
-        bn_atomic_file af;
-        if (bn_atomic_open(&af, csv, &err) == BN_OK) {
-            fprintf(af.f, "section,metal,model,channel,max_abs_error,mean_abs_error,argmax_mu,ns_per_rgb,ratio_to_schlick\n");
-            for (int i = 0; i < BN_METAL_COUNT; i++)
-                for (int f = 0; f < BN_FIT_METHOD_COUNT; f++)
-                    for (int ch = 0; ch < 3; ch++) {
-                        const bn_fresnel_error *e = &st.s[i].error[f];
-                        fprintf(af.f, "error,%s,%s,%c,%.9g,%.9g,%.9g,,\n", cat[i].symbol,
-                                bn_fresnel_fit_method_name((bn_fresnel_fit_method)f), ch_name[ch], e->max[ch],
-                                e->mean[ch], e->argmax_mu[ch]);
-                    }
-            for (int k = 0; k < NR; k++)
-                fprintf(af.f, "cost,,%s,,%.9g,,,%.6g,%.6g\n", rows[k].name, rows[k].worst, rows[k].ns, rows[k].ratio);
-            for (int k = NR; k < NALL; k++)
-                fprintf(af.f, "cost_part,,%s,,,,,%.6g,%.6g\n", rows[k].name, rows[k].ns, rows[k].ratio);
-            if (bn_atomic_commit(&af, &err) != BN_OK) {
-                bn_cli_error("bench fresnel", "%s", err.msg);
-                rc = BN_EXIT_OUTPUT;
-            }
-        } else {
-            bn_cli_error("bench fresnel", "%s", err.msg);
-            rc = BN_EXIT_OUTPUT;
-        }
-    }
-    if (md) {
-        bn_atomic_file af;
-        if (bn_atomic_open(&af, md, &err) == BN_OK) {
-            FILE *f = af.f;
-            fprintf(f, "Max / mean absolute error against the spectral truth (%d samples of mu in [0, 1]):\n\n", samples);
-            fprintf(f, "| metal | ch |");
-            for (int k = 0; k < NC; k++)
-                fprintf(f, " %s |", short_names[k]);
-            fprintf(f, "\n|---|---|");
-            for (int k = 0; k < NC; k++)
-                fprintf(f, "---|");
-            fputc('\n', f);
-            for (int i = 0; i < BN_METAL_COUNT; i++)
-                for (int ch = 0; ch < 3; ch++) {
-                    fprintf(f, "| %s | %c |", cat[i].symbol, ch_name[ch]);
-                    for (int k = 0; k < NC; k++)
-                        fprintf(f, " %.4f / %.4f |", st.s[i].error[cols[k]].max[ch], st.s[i].error[cols[k]].mean[ch]);
-                    fputc('\n', f);
-                }
-            fprintf(f, "| **worst** | |");
-            for (int k = 0; k < NC; k++)
-                fprintf(f, " **%.4f** |", worst[k]);
-            fprintf(f, "\n\nCPU cost per RGB evaluation (float, %ld evaluations per run, median of %d runs):\n\n", evals, runs);
-            fprintf(f, "| model | ns / RGB | × Schlick | worst error | form |\n|---|---|---|---|---|\n");
-            for (int k = 0; k < NR; k++)
-                fprintf(f, "| %s | %.3f | %.2f | %.5f | %s |\n", rows[k].name, rows[k].ns, rows[k].ratio, rows[k].worst,
-                        rows[k].what);
-            fprintf(f, "\nWhere the time goes (the same loop, inputs and runs; ratios to the same schlick):\n\n");
-            fprintf(f, "| part | ns / RGB | × Schlick | what |\n|---|---|---|---|\n");
-            for (int k = NR; k < NALL; k++)
-                fprintf(f, "| %s | %.3f | %.2f | %s |\n", rows[k].name, rows[k].ns, rows[k].ratio, rows[k].what);
-            fprintf(f, "\nTargets:\n\n| | target | measured |\n|---|---|---|\n");
-            for (int i = 0; i < nt; i++)
-                fprintf(f, "| %s | %s | %s |\n", target_pass[tg[i].pass], tg[i].text, tg[i].value);
-            fprintf(f, "\nFitted models (the pick of the error budget %.3g, and the rational fit):\n\n", budget);
-            fprintf(f, "| metal | F0 (r, g, b) | pick | max error | rational t | rational a |\n|---|---|---|---|---|---|\n");
-            for (int i = 0; i < BN_METAL_COUNT; i++) {
-                const bn_metal_study *m = &st.s[i];
-                const bn_fresnel_model *ra = &m->model[BN_FIT_RATIONAL];
-                fprintf(f, "| %s | %.4f, %.4f, %.4f | %s | %.4f | %.4g, %.4g, %.4g | %.4f, %.4f, %.4f |\n",
-                        cat[i].symbol, m->truth.f0[0], m->truth.f0[1], m->truth.f0[2],
-                        bn_fresnel_kind_name(m->budget.kind), m->budget_error.max_all, ra->t[0], ra->t[1], ra->t[2],
-                        ra->a[0], ra->a[1], ra->a[2]);
-            }
-            if (bn_atomic_commit(&af, &err) != BN_OK) {
-                bn_cli_error("bench fresnel", "%s", err.msg);
-                rc = BN_EXIT_OUTPUT;
-            }
-        } else {
-            bn_cli_error("bench fresnel", "%s", err.msg);
-            rc = BN_EXIT_OUTPUT;
-        }
-    }
+    int rc = BN_BENCH_EXIT_OK;
+    tables t = {&st, rows, NR, NALL, tg, nt, worst, samples, runs, evals, budget};
+    if (csv && bn_bench_write_table(io, "bench fresnel", csv, write_tables, &t, 1) != 0)
+        rc = BN_BENCH_EXIT_OUTPUT;
+    if (md && bn_bench_write_table(io, "bench fresnel", md, write_tables, &t, 0) != 0)
+        rc = BN_BENCH_EXIT_OUTPUT;
     if (png) {
         bn_error_clear(&err);
         if (write_plot(png, &st, rows, NR, &err) != 0) {
-            bn_cli_error("bench fresnel", "%s", err.msg);
-            rc = BN_EXIT_OUTPUT;
+            bn_bench_error(io, "bench fresnel", "%s", err.msg);
+            rc = BN_BENCH_EXIT_OUTPUT;
         } else {
             fprintf(out, "plot: %s\n", png);
         }
