@@ -12,9 +12,20 @@ find_path(BN_STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 find_path(BN_NLOHMANN_INCLUDE_DIR json.hpp PATH_SUFFIXES nlohmann REQUIRED)
 find_library(BN_STB_LIBRARY stb REQUIRED)
 
+# The shim over tinygltf, one concern a file (README.md says which holds what).
 add_library(bn_gltf STATIC
   tinygltf_impl.cpp
-  bn_gltf_shim.cpp
+  gltf_common.cpp
+  gltf_accessor.cpp
+  gltf_load.cpp
+  gltf_load_resources.cpp
+  gltf_load_prepare.cpp
+  gltf_load_check.cpp
+  gltf_view.cpp
+  gltf_save.cpp
+  gltf_save_edit.cpp
+  gltf_save_model.cpp
+  gltf_save_json.cpp
   bn_draco_enc.cpp
 )
 set_target_properties(bn_gltf PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
