@@ -175,6 +175,23 @@ std::vector<uint8_t> read_raw(const bn_gltf_doc *doc, int index)
     return out;
 }
 
+namespace {
+
+/* A bn_gltf_accessor_read_* call: arguments checked, then read inside guard. */
+template <class T>
+bn_result read_api(const char *fn, const bn_gltf_doc *doc, int accessor, T *out, size_t out_capacity, bn_error *err,
+                   void (*read)(const bn_gltf_doc *, int, T *, size_t))
+{
+    if (!doc || (!out && out_capacity))
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "%s: doc and out are required", fn);
+    return guard(err, [&]() -> bn_result {
+        read(doc, accessor, out, out_capacity);
+        return BN_OK;
+    });
+}
+
+} // namespace
+
 } // namespace bn_gltf_internal
 
 using namespace bn_gltf_internal;
@@ -182,21 +199,11 @@ using namespace bn_gltf_internal;
 extern "C" bn_result bn_gltf_accessor_read_float(const bn_gltf_doc *doc, int accessor, float *out,
                                                  size_t out_capacity, bn_error *err)
 {
-    if (!doc || (!out && out_capacity))
-        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_gltf_accessor_read_float: doc and out are required");
-    return guard(err, [&]() -> bn_result {
-        read_float_impl(doc, accessor, out, out_capacity);
-        return BN_OK;
-    });
+    return read_api("bn_gltf_accessor_read_float", doc, accessor, out, out_capacity, err, read_float_impl);
 }
 
 extern "C" bn_result bn_gltf_accessor_read_index(const bn_gltf_doc *doc, int accessor, uint32_t *out,
                                                  size_t out_capacity, bn_error *err)
 {
-    if (!doc || (!out && out_capacity))
-        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_gltf_accessor_read_index: doc and out are required");
-    return guard(err, [&]() -> bn_result {
-        read_index_impl(doc, accessor, out, out_capacity);
-        return BN_OK;
-    });
+    return read_api("bn_gltf_accessor_read_index", doc, accessor, out, out_capacity, err, read_index_impl);
 }

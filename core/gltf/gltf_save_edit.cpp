@@ -139,22 +139,20 @@ void apply_edit(SaveCtx *ctx, const bn_gltf_edit *edit)
         S.extensions[kExtName] = parse_edit_json(edit->root_extension_json, "edit: root " + std::string(kExtName));
         ctx->edited_root = ctx->any_burnish = true;
     }
-    if (edit->material_extension_json)
-        for (size_t i = 0; i < M.materials.size(); i++)
-            if (const char *t = edit->material_extension_json[i]) {
-                S.materials[i].extensions[kExtName] =
-                    parse_edit_json(t, "edit: /materials/" + num(i) + "/extensions/" + kExtName);
-                ctx->edited_mat[i] = 1;
+    /* the BURNISH_metals objects of materials or nodes: texts[i] for items[i] */
+    auto objects = [&](const char *const *texts, size_t n, auto &items, const char *array, std::vector<char> &edited) {
+        if (!texts)
+            return;
+        for (size_t i = 0; i < n; i++)
+            if (const char *t = texts[i]) {
+                items[i].extensions[kExtName] =
+                    parse_edit_json(t, "edit: /" + std::string(array) + "/" + num(i) + "/extensions/" + kExtName);
+                edited[i] = 1;
                 ctx->any_burnish = true;
             }
-    if (edit->node_extension_json)
-        for (size_t i = 0; i < M.nodes.size(); i++)
-            if (const char *t = edit->node_extension_json[i]) {
-                S.nodes[i].extensions[kExtName] =
-                    parse_edit_json(t, "edit: /nodes/" + num(i) + "/extensions/" + kExtName);
-                ctx->edited_node[i] = 1;
-                ctx->any_burnish = true;
-            }
+    };
+    objects(edit->material_extension_json, M.materials.size(), S.materials, "materials", ctx->edited_mat);
+    objects(edit->node_extension_json, M.nodes.size(), S.nodes, "nodes", ctx->edited_node);
     if (edit->base_color)
         for (size_t i = 0; i < M.materials.size(); i++) {
             if (edit->base_color_set && !edit->base_color_set[i])
