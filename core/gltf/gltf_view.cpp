@@ -1,7 +1,9 @@
 /* gltf_view.cpp: the plain C views of bn_gltf.h (bn_gltf_view and the
  * arrays it points into), built once after a load from the tinygltf model. */
 #include <cstring>
+#include <initializer_list>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gltf_doc.hpp"
@@ -13,6 +15,15 @@ namespace {
 
 const char *cstr(const std::string &s) { return s.c_str(); }
 const char *json_or_null(const std::string &s) { return is_null_json_text(s) ? nullptr : s.c_str(); }
+
+/* The enum value a glTF string names, otherwise when it names none. */
+template <class E> E named(const std::string &s, std::initializer_list<std::pair<const char *, E>> names, E otherwise)
+{
+    for (const auto &n : names)
+        if (s == n.first)
+            return n.second;
+    return otherwise;
+}
 
 bn_gltf_texture_ref tex_ref(int index, int texcoord, double scale)
 {
@@ -118,8 +129,7 @@ void build_views(bn_gltf_doc *doc)
             if (s.IsNumber())
                 v.emissive_strength = s.GetNumberAsDouble();
         }
-        v.alpha_mode = mt.alphaMode == "MASK" ? BN_ALPHA_MASK : mt.alphaMode == "BLEND" ? BN_ALPHA_BLEND
-                                                                                         : BN_ALPHA_OPAQUE;
+        v.alpha_mode = named(mt.alphaMode, {{"MASK", BN_ALPHA_MASK}, {"BLEND", BN_ALPHA_BLEND}}, BN_ALPHA_OPAQUE);
         v.alpha_cutoff = mt.alphaCutoff;
         v.double_sided = mt.doubleSided ? 1 : 0;
         v.extensions_json = json_or_null(mt.extensions_json_string);
@@ -158,9 +168,9 @@ void build_views(bn_gltf_doc *doc)
         bn_gltf_light v;
         std::memset(&v, 0, sizeof v);
         v.name = cstr(l.name);
-        v.type = l.type == "point" ? BN_LIGHT_POINT : l.type == "spot" ? BN_LIGHT_SPOT
-                                                   : l.type == "directional" ? BN_LIGHT_DIRECTIONAL
-                                                                             : static_cast<bn_gltf_light_type>(0);
+        v.type = named(l.type,
+                       {{"point", BN_LIGHT_POINT}, {"spot", BN_LIGHT_SPOT}, {"directional", BN_LIGHT_DIRECTIONAL}},
+                       static_cast<bn_gltf_light_type>(0));
         for (int c = 0; c < 3; c++)
             v.color[c] = l.color.size() == 3 ? l.color[size_t(c)] : 1.0;
         v.intensity = l.intensity;
@@ -221,20 +231,20 @@ void build_views(bn_gltf_doc *doc)
             bn_gltf_anim_channel v;
             v.sampler = c.sampler;
             v.node = c.target_node;
-            v.path = c.target_path == "translation" ? BN_ANIM_TRANSLATION
-                     : c.target_path == "rotation"  ? BN_ANIM_ROTATION
-                     : c.target_path == "scale"     ? BN_ANIM_SCALE
-                     : c.target_path == "weights"   ? BN_ANIM_WEIGHTS
-                                                    : static_cast<bn_gltf_anim_path>(0);
+            v.path = named(c.target_path,
+                           {{"translation", BN_ANIM_TRANSLATION},
+                            {"rotation", BN_ANIM_ROTATION},
+                            {"scale", BN_ANIM_SCALE},
+                            {"weights", BN_ANIM_WEIGHTS}},
+                           static_cast<bn_gltf_anim_path>(0));
             doc->v_channels[i].push_back(v);
         }
         for (const auto &s : an.samplers) {
             bn_gltf_anim_sampler v;
             v.input = s.input;
             v.output = s.output;
-            v.interpolation = s.interpolation == "STEP"          ? BN_INTERP_STEP
-                              : s.interpolation == "CUBICSPLINE" ? BN_INTERP_CUBICSPLINE
-                                                                 : BN_INTERP_LINEAR;
+            v.interpolation = named(s.interpolation, {{"STEP", BN_INTERP_STEP}, {"CUBICSPLINE", BN_INTERP_CUBICSPLINE}},
+                                    BN_INTERP_LINEAR);
             doc->v_asamplers[i].push_back(v);
         }
         bn_gltf_animation v;
