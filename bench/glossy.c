@@ -123,8 +123,8 @@ static void set_var(bn_rt_frame_desc *fd, const gvar *v)
     fd->secant_steps = 0;
     /* the VPL terms light the static scene and diffuse lobes, not a metallic-1
      * metal's pixels: off, so that the frame time is the probe term's */
-    fd->vpl = BN_RT_VPL_OFF;
-    fd->vpl_static = BN_RT_VPL_OFF;
+    fd->vpl = BN_VPL_OFF;
+    fd->vpl_static = BN_VPL_OFF;
 }
 
 static bn_result run_level(gbench *b, glev *L, int li, bn_rt_context *ctx, bn_rt_frames *fr, bn_error *err)

@@ -82,7 +82,7 @@ typedef struct config {
     int linear, secant; /* 0: not used by the method */
     bn_rt_glossy glossy;
     int face;           /* clusters: the level's face size, 0 the rule's */
-    bn_rt_vpl vpl, vpl_static;
+    bn_vpl_mode vpl, vpl_static;
     int vpl_count;      /* 0: all */
     int full;           /* the frame's defaults: the full metal shading */
     int block;          /* 0 the metal block, 1 the VPL block */
@@ -130,7 +130,7 @@ static void add(config *cf, int *nc, const char *name, bn_rt_fresnel fresnel, bn
     snprintf(c->name, sizeof c->name, "%s", name);
     c->fresnel = fresnel;
     c->method = method;
-    c->vpl = c->vpl_static = BN_RT_VPL_OFF;
+    c->vpl = c->vpl_static = BN_VPL_OFF;
     c->glossy = BN_RT_GLOSSY_MIRROR; /* the first block's mirror lookups, whatever the metal's roughness */
     c->block = block;
 }
@@ -169,10 +169,10 @@ static bn_result survey(bn_rt_frames *fr, const bn_rt_asset *a, bn_rt_frame_desc
                 *model = bn_rt_asset_material_fresnel(a, d->material);
             m2 |= d->path == BN_RT_PATH_MIRROR || d->path == BN_RT_PATH_PREFILTERED;
             m3 |= d->path == BN_RT_PATH_CLUSTERS || d->path == BN_RT_PATH_PREFILTERED;
-            m4 |= d->vpl != BN_RT_VPL_OFF;
+            m4 |= d->vpl != BN_VPL_OFF;
         } else {
             (*static_draws)++;
-            vpl_static |= d->vpl != BN_RT_VPL_OFF;
+            vpl_static |= d->vpl != BN_VPL_OFF;
         }
     }
     if (methods)
@@ -229,21 +229,21 @@ static const char *glossy_cell(const config *c) { return c->full ? "auto" : bn_r
 
 static void vpl_cell(const config *c, char *out, size_t cap)
 {
-    if (c->full && c->vpl == BN_RT_VPL_DEFAULT) {
+    if (c->full && c->vpl == BN_VPL_DEFAULT) {
         snprintf(out, cap, "defaults");
         return;
     }
-    if (c->vpl == BN_RT_VPL_OFF && c->vpl_static == BN_RT_VPL_OFF) {
+    if (c->vpl == BN_VPL_OFF && c->vpl_static == BN_VPL_OFF) {
         snprintf(out, cap, "-");
         return;
     }
     char n[16] = "all";
     if (c->vpl_count > 0)
         snprintf(n, sizeof n, "%d", c->vpl_count);
-    if (c->vpl != BN_RT_VPL_OFF)
-        snprintf(out, cap, "%s %s", n, bn_rt_vpl_name(c->vpl));
+    if (c->vpl != BN_VPL_OFF)
+        snprintf(out, cap, "%s %s", n, bn_vpl_mode_name(c->vpl));
     else
-        snprintf(out, cap, "%s static %s", n, bn_rt_vpl_name(c->vpl_static));
+        snprintf(out, cap, "%s static %s", n, bn_vpl_mode_name(c->vpl_static));
 }
 
 /* a dagger: llvmpipe's loop limit (65535 iterations per shader invocation,
@@ -278,7 +278,7 @@ int bn_bench_render(const bn_bench_io *io, int argc, char **argv)
     };
     const char *cmd = "bench render", *csv = NULL, *md = NULL;
     int w = 512, h = 512, frames = 30, warmup = 3, quiet = 0, vpl_frames = 3, no_vpl = 0;
-    double fill = 1.6, vpl_fill = 0.8, tau = BN_RT_DEFAULT_VPL_TAU;
+    double fill = 1.6, vpl_fill = 0.8, tau = BN_VPL_TAU_RUNTIME;
     bn_bench_camera_opts cam_opts;
     memset(&cam_opts, 0, sizeof cam_opts);
     cam_opts.camera = -1;
@@ -394,7 +394,7 @@ int bn_bench_render(const bn_bench_io *io, int argc, char **argv)
         memset(&pd, 0, sizeof pd);
         pd.camera = &cam;
         pd.glossy = BN_RT_GLOSSY_PREFILTERED;
-        pd.vpl = pd.vpl_static = BN_RT_VPL_OFF;
+        pd.vpl = pd.vpl_static = BN_VPL_OFF;
         bn_rt_frame_stats st;
         r = bn_rt_render_frame(fr, asset, &pd, &st, &err);
         for (int k = 0; r == BN_OK && k < st.draws; k++)
@@ -421,7 +421,7 @@ int bn_bench_render(const bn_bench_io *io, int argc, char **argv)
         add(cf, &nc, "baseline: Schlick + classical", BN_RT_FRESNEL_SCHLICK, BN_RT_METHOD_CLASSICAL, 1);
         cf[vbase].frames = vpl_frames;
         static const int counts[3] = {256, 1024, 4096};
-        static const bn_rt_vpl modes[3] = {BN_RT_VPL_UNSHADOWED, BN_RT_VPL_WARD, BN_RT_VPL_ROULETTE};
+        static const bn_vpl_mode modes[3] = {BN_VPL_UNSHADOWED, BN_VPL_WARD, BN_VPL_ROULETTE};
         static const char *const mnames[3] = {"no visibility", "Ward", "roulette"};
         for (int i = 0; i < 3; i++) {
             if (counts[i] > info.vpls)
@@ -439,12 +439,12 @@ int bn_bench_render(const bn_bench_io *io, int argc, char **argv)
         char name[64];
         snprintf(name, sizeof name, "baseline + static: %d VPLs, no vis.", info.vpls);
         add(cf, &nc, name, BN_RT_FRESNEL_SCHLICK, BN_RT_METHOD_CLASSICAL, 1);
-        cf[nc - 1].vpl_static = BN_RT_VPL_UNSHADOWED;
+        cf[nc - 1].vpl_static = BN_VPL_UNSHADOWED;
         cf[nc - 1].frames = vpl_frames;
         add(cf, &nc, "full shading incl. the static VPLs", BN_RT_FRESNEL_FITTED, BN_RT_METHOD_LOCALIZED, 1);
         cf[nc - 1].full = 1;
         cf[nc - 1].glossy = BN_RT_GLOSSY_AUTO;
-        cf[nc - 1].vpl = cf[nc - 1].vpl_static = BN_RT_VPL_DEFAULT;
+        cf[nc - 1].vpl = cf[nc - 1].vpl_static = BN_VPL_DEFAULT;
         cf[nc - 1].frames = vpl_frames;
     }
 

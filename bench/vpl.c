@@ -70,7 +70,7 @@ static const int counts[NCOUNT] = {256, 1024, 2048, 4096};
 
 typedef struct vvar {
     char name[32];
-    bn_rt_vpl mode;
+    bn_vpl_mode mode;
     double tau;
 } vvar;
 
@@ -92,7 +92,7 @@ typedef struct vbench {
     const bn_bench_io *io;
 } vbench;
 
-static void add_var(vbench *b, const char *name, bn_rt_vpl mode, double tau)
+static void add_var(vbench *b, const char *name, bn_vpl_mode mode, double tau)
 {
     vvar *v = &b->var[b->nvar++];
     snprintf(v->name, sizeof v->name, "%s", name);
@@ -102,17 +102,17 @@ static void add_var(vbench *b, const char *name, bn_rt_vpl mode, double tau)
 
 static void make_variants(vbench *b)
 {
-    add_var(b, "full", BN_RT_VPL_FULL, 0);
-    add_var(b, "unshadowed", BN_RT_VPL_UNSHADOWED, 0);
+    add_var(b, "full", BN_VPL_FULL, 0);
+    add_var(b, "unshadowed", BN_VPL_UNSHADOWED, 0);
     static const double wt[4] = {0.02, 0.05, 0.1, 0.2}, rt[4] = {0.01, 0.02, 0.05, 0.1};
     char nm[32];
     for (int i = 0; i < 4; i++) {
         snprintf(nm, sizeof nm, "Ward tau %g", wt[i]);
-        add_var(b, nm, BN_RT_VPL_WARD, wt[i]);
+        add_var(b, nm, BN_VPL_WARD, wt[i]);
     }
     for (int i = 0; i < 4; i++) {
         snprintf(nm, sizeof nm, "roulette tau %g", rt[i]);
-        add_var(b, nm, BN_RT_VPL_ROULETTE, rt[i]);
+        add_var(b, nm, BN_VPL_ROULETTE, rt[i]);
     }
 }
 
@@ -296,8 +296,8 @@ static void report(const vbench *b, FILE *f, int md)
     for (int ci = 0; ci < NCOUNT; ci++) {
         const vres *full = &b->res[ci][0];
         for (int v = 2; v < b->nvar; v++) {
-            if (!((b->var[v].mode == BN_RT_VPL_WARD && b->var[v].tau == 0.1) ||
-                  (b->var[v].mode == BN_RT_VPL_ROULETTE && b->var[v].tau == 0.02)))
+            if (!((b->var[v].mode == BN_VPL_WARD && b->var[v].tau == 0.1) ||
+                  (b->var[v].mode == BN_VPL_ROULETTE && b->var[v].tau == 0.02)))
                 continue;
             const vres *r = &b->res[ci][v];
             if (row_cut(b, ci, v)) {
@@ -320,7 +320,7 @@ static void write_tables(const void *user, FILE *f, int csv)
         fprintf(f, "vpls,visibility,tau,tests_per_pixel,rel_rmse_vs_full,median_ms,cut_per_pixel,cut\n");
         for (int ci = 0; ci < NCOUNT; ci++)
             for (int v = 0; v < b->nvar; v++)
-                fprintf(f, "%d,%s,%g,%.4f,%.6g,%.4f,%.4f,%d\n", counts[ci], bn_rt_vpl_name(b->var[v].mode),
+                fprintf(f, "%d,%s,%g,%.4f,%.6g,%.4f,%.4f,%d\n", counts[ci], bn_vpl_mode_name(b->var[v].mode),
                         b->var[v].tau, b->res[ci][v].tests_px, b->res[ci][v].rel, b->res[ci][v].ms,
                         b->res[ci][v].cut_px, row_cut(b, ci, v));
     } else {
@@ -343,7 +343,7 @@ static int plot(const vbench *b, const char *png, bn_error *err)
         for (int m = 0; m < 2; m++) {
             fprintf(f, "# %d %s\n", counts[ci], m ? "roulette" : "Ward");
             for (int v = 0; v < b->nvar; v++)
-                if (b->var[v].mode == (m ? BN_RT_VPL_ROULETTE : BN_RT_VPL_WARD) && !row_cut(b, ci, v))
+                if (b->var[v].mode == (m ? BN_VPL_ROULETTE : BN_VPL_WARD) && !row_cut(b, ci, v))
                     fprintf(f, "%.4f %.6g %g\n", fmax(b->res[ci][v].tests_px, 1e-3), fmax(100 * b->res[ci][v].rel, 1e-4),
                             b->var[v].tau);
             fprintf(f, "\n\n");

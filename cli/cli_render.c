@@ -65,15 +65,15 @@ int bn_cli_parse_shading(const char *cmd, int c, const char *arg, bn_rt_frame_de
         return -1;
     case BN_CLI_O_VPL:
     case BN_CLI_O_VPL_STATIC:
-        if ((v = bn_rt_vpl_from_name(arg)) < 0) {
+        if ((v = bn_vpl_mode_from_name(arg)) < 0) {
             bn_cli_error(cmd, "--%s: expected off, unshadowed, full, ward or roulette, got \"%s\"",
                          c == BN_CLI_O_VPL ? "vpl" : "vpl-static", arg);
             return -1;
         }
         if (c == BN_CLI_O_VPL)
-            fd->vpl = (bn_rt_vpl)v;
+            fd->vpl = (bn_vpl_mode)v;
         else
-            fd->vpl_static = (bn_rt_vpl)v;
+            fd->vpl_static = (bn_vpl_mode)v;
         return 1;
     case BN_CLI_O_VPL_THRESHOLD:
         return bn_cli_parse_double(cmd, "--vpl-threshold", arg, 1e-6, 1e6, &fd->vpl_threshold) ? 1 : -1;
@@ -98,13 +98,13 @@ void bn_cli_print_draw_stats(const bn_rt_asset *a, const bn_rt_frame_stats *st)
         snprintf(node, sizeof node, "%d %.20s", d->node, nn ? nn : "");
         snprintf(mat, sizeof mat, "%d %.14s", d->material, mn ? mn : "");
         snprintf(level, sizeof level, d->cluster_face > 0 ? "6x%d^2" : "-", d->cluster_face);
-        if (d->vpl == BN_RT_VPL_OFF)
+        if (d->vpl == BN_VPL_OFF)
             snprintf(vpl, sizeof vpl, "-");
         else
-            snprintf(vpl, sizeof vpl, "%s%s%s", bn_rt_vpl_name(d->vpl), d->vpl_diffuse_only ? " diffuse" : "",
+            snprintf(vpl, sizeof vpl, "%s%s%s", bn_vpl_mode_name(d->vpl), d->vpl_diffuse_only ? " diffuse" : "",
                      d->vpl_probe >= 0 ? " (probe)" : "");
-        int tests = d->vpl == BN_RT_VPL_FULL || d->vpl == BN_RT_VPL_WARD || d->vpl == BN_RT_VPL_ROULETTE;
-        if (d->vpl != BN_RT_VPL_OFF && !tests) {
+        int tests = d->vpl == BN_VPL_FULL || d->vpl == BN_VPL_WARD || d->vpl == BN_VPL_ROULETTE;
+        if (d->vpl != BN_VPL_OFF && !tests) {
             snprintf(skip, sizeof skip, "(no tests)");
         } else if (d->vpl_active > 0) {
             snprintf(skip, sizeof skip, "%.1f %% of %lld", 100.0 * (1.0 - (double)d->vpl_tested / (double)d->vpl_active),

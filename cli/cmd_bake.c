@@ -42,7 +42,7 @@ static const char help[] =
     "  --vpl-bake N             bounce VPLs the bake itself evaluates, clustered (default 4096; 0 = all)\n"
     "  --vpl-clamp D            minimum distance of the geometry term (default 1% of the level's diagonal)\n"
     "  --vpl-threshold T        priority threshold tau of VPL shadow rays (default 0.02)\n"
-    "  --visibility MODE        rr (default: unbiased Russian roulette, p = min(1, c/(tau C))),\n"
+    "  --visibility MODE        roulette (default: unbiased Russian roulette, p = min(1, c/(tau C))),\n"
     "                           ward (Ward 1991: trace until the rest is below tau; classic tau 0.1) or full\n"
     "  --static-gi              also write the VPL set for the static scene's indirect light\n"
     "  --draco                  Draco-compress the output meshes (--draco-fallback keeps uncompressed ones)\n"
@@ -121,9 +121,10 @@ static int parse_default_material(const char *s, bn_bake_desc *d)
     for (int i = 0; i < 5; i++)
         if (!(v[i] >= 0 && v[i] <= 1))
             return 0;
-    memcpy(d->default_base_color, v, sizeof d->default_base_color);
+    for (int i = 0; i < 3; i++) /* bn_bake.h: 0 is the default, BN_BAKE_ZERO is 0 */
+        d->default_base_color[i] = v[i] ? v[i] : BN_BAKE_ZERO;
     d->default_metallic = v[3];
-    d->default_roughness = v[4];
+    d->default_roughness = v[4] ? v[4] : BN_BAKE_ZERO;
     d->default_material = 1;
     return 1;
 }
@@ -177,6 +178,7 @@ int bn_cmd_bake(int argc, char **argv)
         case O_SKY: d.sky = optarg; break;
         case O_SKY_SCALE:
             if (!bn_cli_parse_double("bake", "--sky-scale", optarg, 0, 1e12, &d.sky_scale)) goto out;
+            d.sky_scale = d.sky_scale == 0 ? BN_BAKE_ZERO : d.sky_scale;
             break;
         case O_DYNAMIC: if (!push(&dyn, &d.dynamic_count, optarg)) goto oom; break;
         case O_METAL:
@@ -199,7 +201,10 @@ int bn_cmd_bake(int argc, char **argv)
                 goto out;
             }
             break;
-        case O_FERR: if (!bn_cli_parse_double("bake", "--fresnel-error", optarg, 0, 1, &d.fresnel_error)) goto out; break;
+        case O_FERR:
+            if (!bn_cli_parse_double("bake", "--fresnel-error", optarg, 0, 1, &d.fresnel_error)) goto out;
+            d.fresnel_error = d.fresnel_error == 0 ? BN_BAKE_ZERO : d.fresnel_error;
+            break;
         case O_PSIZE:
             if (!bn_cli_parse_int("bake", "--probe-size", optarg, 1, 8192, &ival)) goto out;
             if (ival & (ival - 1)) {
@@ -210,9 +215,9 @@ int bn_cmd_bake(int argc, char **argv)
             break;
         case O_PSPP: if (!bn_cli_parse_int("bake", "--probe-spp", optarg, 1, 4096, &d.probe_spp)) goto out; break;
         case O_SPEC:
-            if (strcmp(optarg, "auto") == 0) d.specular = -1;
-            else if (strcmp(optarg, "0") == 0) d.specular = 0;
-            else if (strcmp(optarg, "1") == 0) d.specular = 1;
+            if (strcmp(optarg, "auto") == 0) d.specular = BN_BAKE_SPECULAR_AUTO;
+            else if (strcmp(optarg, "0") == 0) d.specular = BN_BAKE_SPECULAR_NEVER;
+            else if (strcmp(optarg, "1") == 0) d.specular = BN_BAKE_SPECULAR_ALWAYS;
             else {
                 bn_cli_error("bake", "--specular: expected auto, 0 or 1, got \"%s\"", optarg);
                 goto out;
@@ -220,28 +225,39 @@ int bn_cmd_bake(int argc, char **argv)
             break;
         case O_VPATHS:
             if (!bn_cli_parse_int("bake", "--vpl-paths", optarg, 0, 1000000000, &ival)) goto out;
-            d.vpl_paths = ival;
+            d.vpl_paths = ival ? ival : BN_BAKE_ZERO;
             break;
-        case O_VDEPTH: if (!bn_cli_parse_int("bake", "--vpl-depth", optarg, 0, 64, &d.vpl_depth)) goto out; break;
-        case O_VOUT: if (!bn_cli_parse_int("bake", "--vpl-out", optarg, 0, 1 << 24, &d.vpl_out)) goto out; break;
-        case O_VBAKE: if (!bn_cli_parse_int("bake", "--vpl-bake", optarg, 0, 1 << 24, &d.vpl_bake)) goto out; break;
+        case O_VDEPTH:
+            if (!bn_cli_parse_int("bake", "--vpl-depth", optarg, 0, 64, &d.vpl_depth)) goto out;
+            d.vpl_depth = d.vpl_depth ? d.vpl_depth : BN_BAKE_ZERO;
+            break;
+        case O_VOUT:
+            if (!bn_cli_parse_int("bake", "--vpl-out", optarg, 0, 1 << 24, &d.vpl_out)) goto out;
+            d.vpl_out = d.vpl_out ? d.vpl_out : BN_BAKE_ALL;
+            break;
+        case O_VBAKE:
+            if (!bn_cli_parse_int("bake", "--vpl-bake", optarg, 0, 1 << 24, &d.vpl_bake)) goto out;
+            d.vpl_bake = d.vpl_bake ? d.vpl_bake : BN_BAKE_ALL;
+            break;
         case O_VCLAMP: if (!bn_cli_parse_double("bake", "--vpl-clamp", optarg, 0, 1e12, &d.vpl_clamp)) goto out; break;
-        case O_VTHR: if (!bn_cli_parse_double("bake", "--vpl-threshold", optarg, 0, 1, &d.vpl_threshold)) goto out; break;
+        case O_VTHR:
+            if (!bn_cli_parse_double("bake", "--vpl-threshold", optarg, 0, 1, &d.vpl_threshold)) goto out;
+            d.vpl_threshold = d.vpl_threshold == 0 ? BN_BAKE_ZERO : d.vpl_threshold;
+            break;
         case O_VIS:
-            if (strcmp(optarg, "ward") == 0) d.visibility = BN_VIS_WARD;
-            else if (strcmp(optarg, "rr") == 0) d.visibility = BN_VIS_RUSSIAN_ROULETTE;
-            else if (strcmp(optarg, "full") == 0) d.visibility = BN_VIS_FULL;
-            else {
-                bn_cli_error("bake", "--visibility: expected ward, rr or full, got \"%s\"", optarg);
+            ival = bn_vpl_mode_from_name(optarg);
+            if (ival != BN_VPL_ROULETTE && ival != BN_VPL_WARD && ival != BN_VPL_FULL) {
+                bn_cli_error("bake", "--visibility: expected roulette, ward or full, got \"%s\"", optarg);
                 goto out;
             }
+            d.visibility = (bn_vpl_mode)ival;
             break;
         case O_SGI: d.static_gi = 1; break;
         case O_DRACO: d.draco = 1; break;
         case O_DRACOFB: d.draco = 1; d.draco_fallback = 1; break;
         case O_SEED:
             if (!bn_cli_parse_double("bake", "--seed", optarg, 0, 4294967295.0, &dval)) goto out;
-            d.seed = (unsigned long)dval;
+            d.seed = dval ? (unsigned long)dval : (unsigned long)BN_BAKE_ZERO;
             break;
         case O_THREADS: if (!bn_cli_parse_int("bake", "--threads", optarg, 0, 256, &d.threads)) goto out; break;
         case O_OUTSIDE: d.allow_outside_uris = 1; break;

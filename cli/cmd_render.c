@@ -250,8 +250,8 @@ int bn_cmd_render(int argc, char **argv)
     if (!quiet)
         printf("wrote %s (%dx%d, %s, method %s, fresnel %s, glossy %s, vpl %s / static %s, debug %s)\n", out, w, h,
                exr ? "linear EXR" : "sRGB PNG", bn_rt_method_name(fd.method), bn_rt_fresnel_name(fd.fresnel),
-               bn_rt_glossy_name(fd.glossy), bn_rt_vpl_name(fd.vpl),
-               fd.vpl_static == BN_RT_VPL_DEFAULT ? "unshadowed" : bn_rt_vpl_name(fd.vpl_static),
+               bn_rt_glossy_name(fd.glossy), bn_vpl_mode_name(fd.vpl ? fd.vpl : BN_RT_VPL_DYNAMIC_DEFAULT),
+               bn_vpl_mode_name(fd.vpl_static ? fd.vpl_static : BN_RT_VPL_STATIC_DEFAULT),
                bn_rt_debug_name(fd.debug));
     rc = BN_EXIT_OK;
 done:

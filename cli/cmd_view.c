@@ -355,7 +355,7 @@ int bn_cmd_view(int argc, char **argv)
                      "H: hide   1-5 M F D: methods, views",
                      frame_ms, nt, st.cpu_ms, in.width, in.height, bn_rt_method_name(s.fd.method),
                      bn_rt_fresnel_name(s.fd.fresnel), bn_rt_debug_name(s.fd.debug), bn_rt_glossy_name(s.fd.glossy),
-                     info.vpls > 0 ? bn_rt_vpl_name(s.fd.vpl) : "none", info.vpls, s.linear, s.secant, s.exposure,
+                     info.vpls > 0 ? bn_vpl_mode_name(s.fd.vpl ? s.fd.vpl : BN_RT_VPL_DYNAMIC_DEFAULT) : "none", info.vpls, s.linear, s.secant, s.exposure,
                      s.headlight_on, s.fd.time, info.duration > 0.0 ? (s.playing ? " playing" : " paused") : "",
                      st.draws, st.draws_metal);
             int scale = in.height >= 1000 ? 2 : 1;

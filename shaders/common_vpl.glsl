@@ -67,10 +67,12 @@ const float VPL_FLT_MIN = 1.17549435e-38; // C's FLT_MIN
 const float VPL_PI = 3.14159265358979323846;
 
 // Modes (bn_vpl.h BN_VPL_*).
-const int VPL_UNSHADOWED = 0;
-const int VPL_FULL = 1;
-const int VPL_WARD = 2;
-const int VPL_ROULETTE = 3;
+// The values of bn_vpl_mode (bn_vpl.h); DEFAULT (0) and OFF (1) never reach
+// vpl_shade: like an unknown value they give UNSHADOWED.
+const int VPL_UNSHADOWED = 2;
+const int VPL_FULL = 3;
+const int VPL_WARD = 4;
+const int VPL_ROULETTE = 5;
 
 // The metal lobe's Fresnel (bn_vpl.h BN_VPL_FRESNEL_*).
 const int VPL_FRESNEL_CORE = 0;      // Schlick with F0 = base_color

@@ -141,11 +141,11 @@ static void check_paths(bn_rt_frames *fr, const bn_rt_asset *rough, const bn_rt_
         /* roughness 0.5: alpha 0.25, 2.44 / 0.25 = 9.8 -> 16^2, level 1 of the 32^2 probe */
         CHECK(m->cluster_face == (m->path == BN_RT_PATH_CLUSTERS ? 16 : 0));
         /* the sphere is metallic everywhere: its VPL term only on the VPL path (every lobe) */
-        CHECK_MSG((m->vpl != BN_RT_VPL_OFF) == (m->path == BN_RT_PATH_VPL), "glossy %s: metal vpl %s",
-                  bn_rt_glossy_name(cases[k].g), bn_rt_vpl_name(m->vpl));
+        CHECK_MSG((m->vpl != BN_VPL_OFF) == (m->path == BN_RT_PATH_VPL), "glossy %s: metal vpl %s",
+                  bn_rt_glossy_name(cases[k].g), bn_vpl_mode_name(m->vpl));
         CHECK(has_define(fr, m->program, "BN_HAS_VPL") == (m->path == BN_RT_PATH_VPL));
         if (m->path == BN_RT_PATH_VPL)
-            CHECK(m->vpl == BN_RT_VPL_WARD && !m->vpl_diffuse_only && m->vpl_probe >= 0);
+            CHECK(m->vpl == BN_VPL_WARD && !m->vpl_diffuse_only && m->vpl_probe >= 0);
         /* the prefiltered path: E_F; the mirror path without the GGX chain's define under localized */
         CHECK(has_define(fr, m->program, "BN_HAS_SPECULAR_CHAIN") == 0);
     }
@@ -163,9 +163,9 @@ static void check_paths(bn_rt_frames *fr, const bn_rt_asset *rough, const bn_rt_
             const char *name = bn_rt_asset_node_name(rough, d->node);
             int dynamic = strncmp(name, "tall_box", 8) == 0; /* the sample's dynamic object without a metal */
             if (dynamic) {
-                dyn_ward += d->vpl == BN_RT_VPL_WARD && d->vpl_probe >= 0;
+                dyn_ward += d->vpl == BN_VPL_WARD && d->vpl_probe >= 0;
             } else {
-                stat_unsh += d->vpl == BN_RT_VPL_UNSHADOWED && d->vpl_probe < 0;
+                stat_unsh += d->vpl == BN_VPL_UNSHADOWED && d->vpl_probe < 0;
                 CHECK(has_define(fr, d->program, "BN_VPL_MODE") && has_define(fr, d->program, "BN_HAS_VPL"));
             }
         }
@@ -175,15 +175,15 @@ static void check_paths(bn_rt_frames *fr, const bn_rt_asset *rough, const bn_rt_
     fd.cluster_face = 0;
     fd.glossy = BN_RT_GLOSSY_AUTO;
     /* --vpl off (both) and an asset without VPLs: no VPL code anywhere */
-    fd.vpl = fd.vpl_static = BN_RT_VPL_OFF;
+    fd.vpl = fd.vpl_static = BN_VPL_OFF;
     if (render(fr, rough, &fd, &st, "vpl off"))
         for (int k = 0; k < st.draws; k++)
-            CHECK(st.draw[k].vpl == BN_RT_VPL_OFF && !has_define(fr, st.draw[k].program, "BN_HAS_VPL"));
+            CHECK(st.draw[k].vpl == BN_VPL_OFF && !has_define(fr, st.draw[k].program, "BN_HAS_VPL"));
     memset(&fd, 0, sizeof fd);
     fd.camera = cam;
     if (render(fr, plain, &fd, &st, "golden sample")) {
         for (int k = 0; k < st.draws; k++)
-            CHECK(st.draw[k].vpl == BN_RT_VPL_OFF && !has_define(fr, st.draw[k].program, "BN_HAS_VPL"));
+            CHECK(st.draw[k].vpl == BN_VPL_OFF && !has_define(fr, st.draw[k].program, "BN_HAS_VPL"));
         const bn_rt_draw_stats *m = metal_draw(&st);
         /* roughness 0.05: the mirror path, no cluster loop, no chain read */
         CHECK(m && m->path == BN_RT_PATH_MIRROR && !has_define(fr, m->program, "GLOSSY_PATH_CLUSTERS"));
@@ -200,13 +200,13 @@ static void check_counters(bn_rt_frames *fr, const bn_rt_asset *a, const bn_rt_c
     fd.camera = cam;
     fd.count_vpl = 1;
     fd.glossy = BN_RT_GLOSSY_VPL; /* the metal too: every lobe, priority visibility */
-    static const bn_rt_vpl modes[4] = {BN_RT_VPL_UNSHADOWED, BN_RT_VPL_FULL, BN_RT_VPL_WARD, BN_RT_VPL_ROULETTE};
+    static const bn_vpl_mode modes[4] = {BN_VPL_UNSHADOWED, BN_VPL_FULL, BN_VPL_WARD, BN_VPL_ROULETTE};
     double mean[4] = {0};
     long long act[4] = {0}, tst[4] = {0};
     for (int k = 0; k < 4; k++) {
         fd.vpl = fd.vpl_static = modes[k];
         bn_rt_frame_stats st;
-        if (!render(fr, a, &fd, &st, bn_rt_vpl_name(modes[k])))
+        if (!render(fr, a, &fd, &st, bn_vpl_mode_name(modes[k])))
             continue;
         CHECK(nonfinite(fr, &mean[k]) == 0);
         for (int i = 0; i < st.draws; i++) {
@@ -217,7 +217,7 @@ static void check_counters(bn_rt_frames *fr, const bn_rt_asset *a, const bn_rt_c
             tst[k] += d->vpl_tested;
         }
         printf("vpl %-10s: %lld active VPL contributions, %lld tested (%.1f %% skipped), mean radiance %.5g\n",
-               bn_rt_vpl_name(modes[k]), act[k], tst[k], act[k] ? 100.0 * (1.0 - (double)tst[k] / act[k]) : 0.0,
+               bn_vpl_mode_name(modes[k]), act[k], tst[k], act[k] ? 100.0 * (1.0 - (double)tst[k] / act[k]) : 0.0,
                mean[k]);
     }
     CHECK(act[0] > 0 && tst[0] == 0);
@@ -236,28 +236,28 @@ static long sweep(bn_rt_frames *fr, const bn_rt_asset *a, const bn_rt_camera *ca
         bn_rt_glossy g;
         int face, mode;
         bn_rt_method method;
-        bn_rt_vpl vpl, vpl_static;
+        bn_vpl_mode vpl, vpl_static;
         bn_rt_debug debug;
     } cfg;
     static const cfg cfgs[] = {
-        {BN_RT_GLOSSY_AUTO, 0, 0, 0, BN_RT_VPL_WARD, BN_RT_VPL_FULL, 0},
-        {BN_RT_GLOSSY_CLUSTERS, 0, 1, 0, BN_RT_VPL_FULL, BN_RT_VPL_WARD, 0},
-        {BN_RT_GLOSSY_CLUSTERS, 0, 2, 0, BN_RT_VPL_ROULETTE, BN_RT_VPL_ROULETTE, 0},
-        {BN_RT_GLOSSY_CLUSTERS, 0, 3, 0, BN_RT_VPL_UNSHADOWED, BN_RT_VPL_UNSHADOWED, 0},
-        {BN_RT_GLOSSY_CLUSTERS, 4, 1, 0, BN_RT_VPL_WARD, BN_RT_VPL_OFF, 0},
-        {BN_RT_GLOSSY_CLUSTERS, 2, 0, 0, BN_RT_VPL_WARD, BN_RT_VPL_OFF, 0},
-        {BN_RT_GLOSSY_PREFILTERED, 0, 0, BN_RT_METHOD_LOCALIZED, BN_RT_VPL_WARD, BN_RT_VPL_OFF, 0},
-        {BN_RT_GLOSSY_PREFILTERED, 0, 0, BN_RT_METHOD_CLASSICAL, BN_RT_VPL_WARD, BN_RT_VPL_OFF, 0},
-        {BN_RT_GLOSSY_PREFILTERED, 0, 0, BN_RT_METHOD_BOX, BN_RT_VPL_WARD, BN_RT_VPL_OFF, 0},
-        {BN_RT_GLOSSY_MIRROR, 0, 0, BN_RT_METHOD_LOCALIZED, BN_RT_VPL_WARD, BN_RT_VPL_OFF, 0},
-        {BN_RT_GLOSSY_MIRROR, 0, 0, BN_RT_METHOD_REFERENCE, BN_RT_VPL_WARD, BN_RT_VPL_OFF, 0},
-        {BN_RT_GLOSSY_VPL, 0, 0, 0, BN_RT_VPL_FULL, BN_RT_VPL_OFF, 0},
-        {BN_RT_GLOSSY_VPL, 0, 0, 0, BN_RT_VPL_ROULETTE, BN_RT_VPL_OFF, 0},
-        {BN_RT_GLOSSY_AUTO, 0, 0, 0, BN_RT_VPL_WARD, BN_RT_VPL_UNSHADOWED, BN_RT_DEBUG_PATH},
-        {BN_RT_GLOSSY_VPL, 0, 0, 0, BN_RT_VPL_WARD, BN_RT_VPL_OFF, BN_RT_DEBUG_VPL},
-        {BN_RT_GLOSSY_CLUSTERS, 0, 0, 0, BN_RT_VPL_OFF, BN_RT_VPL_OFF, BN_RT_DEBUG_REFLECTION},
-        {BN_RT_GLOSSY_PREFILTERED, 0, 0, 0, BN_RT_VPL_OFF, BN_RT_VPL_OFF, BN_RT_DEBUG_ITERATIONS},
-        {BN_RT_GLOSSY_PREFILTERED, 0, 0, 0, BN_RT_VPL_OFF, BN_RT_VPL_OFF, BN_RT_DEBUG_HIT_DISTANCE},
+        {BN_RT_GLOSSY_AUTO, 0, 0, 0, BN_VPL_WARD, BN_VPL_FULL, 0},
+        {BN_RT_GLOSSY_CLUSTERS, 0, 1, 0, BN_VPL_FULL, BN_VPL_WARD, 0},
+        {BN_RT_GLOSSY_CLUSTERS, 0, 2, 0, BN_VPL_ROULETTE, BN_VPL_ROULETTE, 0},
+        {BN_RT_GLOSSY_CLUSTERS, 0, 3, 0, BN_VPL_UNSHADOWED, BN_VPL_UNSHADOWED, 0},
+        {BN_RT_GLOSSY_CLUSTERS, 4, 1, 0, BN_VPL_WARD, BN_VPL_OFF, 0},
+        {BN_RT_GLOSSY_CLUSTERS, 2, 0, 0, BN_VPL_WARD, BN_VPL_OFF, 0},
+        {BN_RT_GLOSSY_PREFILTERED, 0, 0, BN_RT_METHOD_LOCALIZED, BN_VPL_WARD, BN_VPL_OFF, 0},
+        {BN_RT_GLOSSY_PREFILTERED, 0, 0, BN_RT_METHOD_CLASSICAL, BN_VPL_WARD, BN_VPL_OFF, 0},
+        {BN_RT_GLOSSY_PREFILTERED, 0, 0, BN_RT_METHOD_BOX, BN_VPL_WARD, BN_VPL_OFF, 0},
+        {BN_RT_GLOSSY_MIRROR, 0, 0, BN_RT_METHOD_LOCALIZED, BN_VPL_WARD, BN_VPL_OFF, 0},
+        {BN_RT_GLOSSY_MIRROR, 0, 0, BN_RT_METHOD_REFERENCE, BN_VPL_WARD, BN_VPL_OFF, 0},
+        {BN_RT_GLOSSY_VPL, 0, 0, 0, BN_VPL_FULL, BN_VPL_OFF, 0},
+        {BN_RT_GLOSSY_VPL, 0, 0, 0, BN_VPL_ROULETTE, BN_VPL_OFF, 0},
+        {BN_RT_GLOSSY_AUTO, 0, 0, 0, BN_VPL_WARD, BN_VPL_UNSHADOWED, BN_RT_DEBUG_PATH},
+        {BN_RT_GLOSSY_VPL, 0, 0, 0, BN_VPL_WARD, BN_VPL_OFF, BN_RT_DEBUG_VPL},
+        {BN_RT_GLOSSY_CLUSTERS, 0, 0, 0, BN_VPL_OFF, BN_VPL_OFF, BN_RT_DEBUG_REFLECTION},
+        {BN_RT_GLOSSY_PREFILTERED, 0, 0, 0, BN_VPL_OFF, BN_VPL_OFF, BN_RT_DEBUG_ITERATIONS},
+        {BN_RT_GLOSSY_PREFILTERED, 0, 0, 0, BN_VPL_OFF, BN_VPL_OFF, BN_RT_DEBUG_HIT_DISTANCE},
     };
     long bad = 0;
     for (size_t k = 0; k < sizeof cfgs / sizeof cfgs[0]; k++) {
@@ -275,8 +275,8 @@ static long sweep(bn_rt_frames *fr, const bn_rt_asset *a, const bn_rt_camera *ca
         bn_rt_frame_stats st;
         char what[160];
         snprintf(what, sizeof what, "%s: glossy %s face %d mode %d method %s vpl %s/%s debug %s", scene,
-                 bn_rt_glossy_name(c->g), c->face, c->mode, bn_rt_method_name(c->method), bn_rt_vpl_name(c->vpl),
-                 bn_rt_vpl_name(c->vpl_static), bn_rt_debug_name(c->debug));
+                 bn_rt_glossy_name(c->g), c->face, c->mode, bn_rt_method_name(c->method), bn_vpl_mode_name(c->vpl),
+                 bn_vpl_mode_name(c->vpl_static), bn_rt_debug_name(c->debug));
         if (!render(fr, a, &fd, &st, what))
             continue;
         long b = nonfinite(fr, NULL);

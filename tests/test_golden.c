@@ -110,7 +110,7 @@ typedef struct glossy_golden {
     golden g;
     bn_rt_glossy glossy;
     int face, mode;
-    bn_rt_vpl vpl, vpl_static;
+    bn_vpl_mode vpl, vpl_static;
 } glossy_golden;
 static const glossy_golden glossy_goldens[] = {
     {{"clusters", 0, 0, 0, 0.0, SEARCH(64), "SEARCH: the rule's clusters (6 x 16^2, AUTO), VPLs: the tall box's Ward"},
@@ -120,26 +120,26 @@ static const glossy_golden glossy_goldens[] = {
     {{"clusters_8_disc", 0, 0, 0, 0.0, SEARCH(64), "SEARCH: 6 x 8^2, the disc everywhere"},
      BN_RT_GLOSSY_CLUSTERS, 8, BN_GLOSSY_DISC, 0, 0},
     {{"clusters_4_unlocalized", 0, 0, 0, 0.0, EXACT, "EXACT: 6 x 4^2 seen from o; no VPL visibility (off)"},
-     BN_RT_GLOSSY_CLUSTERS, 4, BN_GLOSSY_UNLOCALIZED, BN_RT_VPL_OFF, BN_RT_VPL_OFF},
+     BN_RT_GLOSSY_CLUSTERS, 4, BN_GLOSSY_UNLOCALIZED, BN_VPL_OFF, BN_VPL_OFF},
     {{"prefiltered", 0, 0, 0, 0.0, SEARCH(64), "SEARCH: the GGX chain x E_F along the impostor's hit"},
      BN_RT_GLOSSY_PREFILTERED, 0, 0, 0, 0},
     {{"prefiltered_classical", BN_RT_METHOD_CLASSICAL, 0, 0, 0.0, EXACT,
       "EXACT: the GGX chain x E_F along R; unshadowed VPLs"},
-     BN_RT_GLOSSY_PREFILTERED, 0, 0, BN_RT_VPL_UNSHADOWED, 0},
+     BN_RT_GLOSSY_PREFILTERED, 0, 0, BN_VPL_UNSHADOWED, 0},
     {{"mirror", 0, 0, 0, 0.0, SEARCH(64), "SEARCH: part 1's lookup on a rough metal (the radiance chain at the lobe's level)"},
      BN_RT_GLOSSY_MIRROR, 0, 0, 0, 0},
     {{"vpl_ward", 0, 0, 0, 0.0, SEARCH(64), "SEARCH: the metal lit by the VPLs, Ward 10 %"},
-     BN_RT_GLOSSY_VPL, 0, 0, BN_RT_VPL_WARD, 0},
+     BN_RT_GLOSSY_VPL, 0, 0, BN_VPL_WARD, 0},
     {{"vpl_roulette", 0, 0, 0, 0.0, SEARCH(64), "SEARCH: Russian roulette (the pixel's hash as seed: deterministic)"},
-     BN_RT_GLOSSY_VPL, 0, 0, BN_RT_VPL_ROULETTE, BN_RT_VPL_ROULETTE},
+     BN_RT_GLOSSY_VPL, 0, 0, BN_VPL_ROULETTE, BN_VPL_ROULETTE},
     {{"vpl_full", 0, 0, 0, 0.0, SEARCH(64), "SEARCH: every VPL tested, the static scene too"},
-     BN_RT_GLOSSY_VPL, 0, 0, BN_RT_VPL_FULL, BN_RT_VPL_FULL},
+     BN_RT_GLOSSY_VPL, 0, 0, BN_VPL_FULL, BN_VPL_FULL},
     {{"vpl_off", 0, 0, 0, 0.0, EXACT, "EXACT: no VPL term (part 1's black walls), the clusters"},
-     0, 0, 0, BN_RT_VPL_OFF, BN_RT_VPL_OFF},
+     0, 0, 0, BN_VPL_OFF, BN_VPL_OFF},
     {{"debug_path", 0, 0, BN_RT_DEBUG_PATH, 0.0, EXACT, "EXACT: the path view (clusters orange, VPL-lit static violet)"},
      0, 0, 0, 0, 0},
     {{"debug_vpl", 0, 0, BN_RT_DEBUG_VPL, 0.0, SEARCH(255), "SEARCH: the share of VPLs tested (Ward) as a heat map"},
-     BN_RT_GLOSSY_VPL, 0, 0, BN_RT_VPL_WARD, BN_RT_VPL_WARD},
+     BN_RT_GLOSSY_VPL, 0, 0, BN_VPL_WARD, BN_VPL_WARD},
 };
 enum { NGLOSSY = sizeof glossy_goldens / sizeof glossy_goldens[0] };
 

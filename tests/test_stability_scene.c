@@ -529,7 +529,7 @@ static void test_vpl_on_surface(void)
         r = bake_vpl(&c, &err);
     }
     if (r == BN_OK)
-        r = scn_radiance_prepare(&c.level.scene, &c.vpls_all, c.vpl_clamp, BN_VIS_RUSSIAN_ROULETTE, 0.02, &rad, &err);
+        r = scn_radiance_prepare(&c.level.scene, &c.vpls_all, c.vpl_clamp, BN_VPL_ROULETTE, 0.02, &rad, &err);
     CHECK_MSG(r == BN_OK, "%s", err.msg);
     long bad = 0, n = 0;
     scn_rng rng;

@@ -42,7 +42,7 @@ static void tctx_init(tctx *t, long paths, int depth, int vpl_out, unsigned long
     t->d.vpl_depth = depth;
     t->d.vpl_out = vpl_out;
     t->d.vpl_threshold = 0.1;
-    t->d.visibility = BN_VIS_WARD;
+    t->d.visibility = BN_VPL_WARD;
     t->d.sky_scale = 1.0;
     t->d.seed = seed;
     t->d.threads = threads;
@@ -158,7 +158,7 @@ static void shade(const scn_radiance *r, const scn_surface *p, size_t n, uint64_
     count_finite(out, 3 * n);
 }
 
-static scn_radiance *prepare(const bake_ctx *c, bn_bake_visibility vis, double tau)
+static scn_radiance *prepare(const bake_ctx *c, bn_vpl_mode vis, double tau)
 {
     scn_radiance *r = NULL;
     bn_error err = {0};
@@ -360,7 +360,7 @@ static void check_sources(void)
          * factor to the 1 x 1 opening 1 above (4 corner rectangles 0.5 x 0.5) */
         bake_ctx c0 = t.c;
         memset(&c0.vpls_all, 0, sizeof c0.vpls_all);
-        scn_radiance *r = prepare(&c0, BN_VIS_FULL, 0.1);
+        scn_radiance *r = prepare(&c0, BN_VPL_FULL, 0.1);
         scn_surface y;
         memset(&y, 0, sizeof y);
         y.p[1] = -0.5f;
@@ -406,7 +406,7 @@ static void check_direct(void)
     bake_fixture_desc fd = grey_room(rho, le, 0.3, 0);
     CHECK(room_build(&t, &fd));
     bake_ctx c0 = t.c; /* no VPLs: direct light only */
-    scn_radiance *r = prepare(&c0, BN_VIS_FULL, 0.1);
+    scn_radiance *r = prepare(&c0, BN_VPL_FULL, 0.1);
     scn_surface y;
     memset(&y, 0, sizeof y);
     y.p[1] = -0.5f;
@@ -438,7 +438,7 @@ static void check_direct(void)
     t.c.level.scene.materials[3].emission[0] = t.c.level.scene.materials[3].emission[1] = t.c.level.scene.materials[3].emission[2] = 0;
     t.c.level.scene.emissive_count = 0;
     c0 = t.c;
-    r = prepare(&c0, BN_VIS_FULL, 0.1);
+    r = prepare(&c0, BN_VPL_FULL, 0.1);
     float out[3];
     scn_rng rng;
     scn_rng_seed(&rng, 1, 1);
@@ -520,8 +520,8 @@ static void check_clustering(void)
         cc.vpls_all = t.c.vpls_out;
         cc.vpls_all.depth = dc;
         memset(&c0.vpls_all, 0, sizeof c0.vpls_all);
-        scn_radiance *ra = prepare(&ca, BN_VIS_FULL, 0.1), *rc = prepare(&cc, BN_VIS_FULL, 0.1);
-        scn_radiance *rd = prepare(&c0, BN_VIS_FULL, 0.1);
+        scn_radiance *ra = prepare(&ca, BN_VPL_FULL, 0.1), *rc = prepare(&cc, BN_VPL_FULL, 0.1);
+        scn_radiance *rd = prepare(&c0, BN_VPL_FULL, 0.1);
         float La[3 * M], Lc[3 * M], Ld[3 * M];
         shade(ra, pts, n, 1, La, NULL);
         shade(rc, pts, n, 1, Lc, NULL);
@@ -629,7 +629,7 @@ static void check_determinism(void)
     size_t n = probe_points(&t1.c.level.scene, o, M, pts);
     CHECK(n == M);
     for (int mode = 0; mode < 3; mode++) {
-        bn_bake_visibility vis = mode == 0 ? BN_VIS_WARD : mode == 1 ? BN_VIS_RUSSIAN_ROULETTE : BN_VIS_FULL;
+        bn_vpl_mode vis = mode == 0 ? BN_VPL_WARD : mode == 1 ? BN_VPL_ROULETTE : BN_VPL_FULL;
         scn_radiance *r1 = prepare(&t1.c, vis, 0.1), *r2 = prepare(&t2.c, vis, 0.1);
         float a[3 * M], b[3 * M], c1[3 * M], c2[3 * M];
         shade(r1, pts, n, 5, a, NULL);
@@ -737,10 +737,10 @@ static void check_visibility(void)
 
     bake_ctx c0 = t.c;
     memset(&c0.vpls_all, 0, sizeof c0.vpls_all);
-    scn_radiance *rd = prepare(&c0, BN_VIS_FULL, tau);
-    scn_radiance *rf = prepare(&t.c, BN_VIS_FULL, tau);
-    scn_radiance *rw = prepare(&t.c, BN_VIS_WARD, tau);
-    scn_radiance *rr = prepare(&t.c, BN_VIS_RUSSIAN_ROULETTE, tau);
+    scn_radiance *rd = prepare(&c0, BN_VPL_FULL, tau);
+    scn_radiance *rf = prepare(&t.c, BN_VPL_FULL, tau);
+    scn_radiance *rw = prepare(&t.c, BN_VPL_WARD, tau);
+    scn_radiance *rr = prepare(&t.c, BN_VPL_ROULETTE, tau);
     static float Ld[3 * M], Lf[3 * M], Lw[3 * M], Lr[3 * M];
     scn_radiance_stats sf = {0}, sw = {0}, sr = {0}, sd = {0};
     shade(rd, pts, n, 1, Ld, &sd);
@@ -830,7 +830,7 @@ static void check_visibility(void)
     /* a sweep over tau: rays against the relative RMSE (one RR stream) */
     const double taus[5] = {0.02, 0.05, 0.1, 0.2, 0.5};
     for (int q = 0; q < 5; q++) {
-        scn_radiance *w = prepare(&t.c, BN_VIS_WARD, taus[q]), *u = prepare(&t.c, BN_VIS_RUSSIAN_ROULETTE, taus[q]);
+        scn_radiance *w = prepare(&t.c, BN_VPL_WARD, taus[q]), *u = prepare(&t.c, BN_VPL_ROULETTE, taus[q]);
         scn_radiance_stats s1 = {0}, s2 = {0};
         shade(w, pts, n, 1, Lw, &s1);
         shade(u, pts, n, 1, Lr, &s2);
@@ -882,7 +882,7 @@ static void check_scale(void)
         double o[3] = {0.1 * s, 0.05 * s, 0.2 * s};
         n[si] = probe_points(&t.c.level.scene, o, M, pts[si]);
         for (int m = 0; m < 2; m++) {
-            scn_radiance *r = prepare(&t.c, m == 0 ? BN_VIS_WARD : BN_VIS_FULL, 0.1);
+            scn_radiance *r = prepare(&t.c, m == 0 ? BN_VPL_WARD : BN_VPL_FULL, 0.1);
             shade(r, pts[si], n[si], 8, L[m][si], NULL);
             scn_radiance_free(r);
         }
@@ -935,7 +935,7 @@ static void check_self_shadow(void)
         size_t n = probe_points(&t.c.level.scene, o, M, pts);
         bake_ctx c0 = t.c;
         memset(&c0.vpls_all, 0, sizeof c0.vpls_all);
-        scn_radiance *rd = prepare(&c0, BN_VIS_FULL, 0.1), *rf = prepare(&t.c, BN_VIS_FULL, 0.1);
+        scn_radiance *rd = prepare(&c0, BN_VPL_FULL, 0.1), *rf = prepare(&t.c, BN_VPL_FULL, 0.1);
         float Ld[3 * M], Lf[3 * M];
         shade(rd, pts, n, 1, Ld, NULL);
         shade(rf, pts, n, 1, Lf, NULL);
@@ -1000,7 +1000,7 @@ static void check_adversarial(void)
         c1.vpls_all.position = P, c1.vpls_all.normal = N, c1.vpls_all.flux = F, c1.vpls_all.depth = Dp;
         memset(&c0.vpls_all, 0, sizeof c0.vpls_all);
         for (int mode = 0; mode < 3; mode++) {
-            bn_bake_visibility vis = mode == 0 ? BN_VIS_WARD : mode == 1 ? BN_VIS_RUSSIAN_ROULETTE : BN_VIS_FULL;
+            bn_vpl_mode vis = mode == 0 ? BN_VPL_WARD : mode == 1 ? BN_VPL_ROULETTE : BN_VPL_FULL;
             scn_radiance *r1 = prepare(&c1, vis, 0.1), *r0 = prepare(&c0, vis, 0.1);
             float a[3], b[3];
             scn_radiance_stats st = {0};
@@ -1022,7 +1022,7 @@ static void check_adversarial(void)
             F[3 * 3 + 1] = 1;
         }
         /* broken surfaces */
-        scn_radiance *r = prepare(&t.c, BN_VIS_WARD, 0.1);
+        scn_radiance *r = prepare(&t.c, BN_VPL_WARD, 0.1);
         scn_surface bad = y;
         float out[3];
         bad.p[0] = NAN;
@@ -1057,7 +1057,7 @@ static void check_adversarial(void)
         CHECK(h.hit && t.c.level.scene.material[h.tri] == 3);
         scn_surface y;
         scn_surface_at(&t.c.level.scene, &h, up, &y);
-        scn_radiance *r = prepare(&t.c, BN_VIS_WARD, 0.1);
+        scn_radiance *r = prepare(&t.c, BN_VPL_WARD, 0.1);
         float out[3];
         shade(r, &y, 1, 1, out, NULL);
         CHECK(out[0] >= 17.0f && out[1] >= 12.0f && out[2] >= 4.0f);
@@ -1068,7 +1068,7 @@ static void check_adversarial(void)
         int32_t Dp[1] = {1};
         c1.vpls_all.count = 1, c1.vpls_all.position = P, c1.vpls_all.normal = N, c1.vpls_all.flux = F;
         c1.vpls_all.depth = Dp;
-        scn_radiance *r1 = prepare(&c1, BN_VIS_FULL, 0.1);
+        scn_radiance *r1 = prepare(&c1, BN_VPL_FULL, 0.1);
         shade(r1, &y, 1, 1, out, NULL);
         scn_radiance_free(r1);
         scn_radiance_free(r);
@@ -1115,8 +1115,9 @@ static void check_adversarial(void)
         scn_surface pts[32];
         double o[3] = {0.2, 0.1, 0.2};
         size_t n = probe_points(s, o, 32, pts);
+        static const bn_vpl_mode modes[3] = {BN_VPL_ROULETTE, BN_VPL_WARD, BN_VPL_FULL};
         for (int mode = 0; mode < 3; mode++) {
-            scn_radiance *r = prepare(&t.c, (bn_bake_visibility)mode, 0.1);
+            scn_radiance *r = prepare(&t.c, modes[mode], 0.1);
             float out[3 * 32];
             shade(r, pts, n, 2, out, NULL);
             scn_radiance_free(r);
@@ -1141,8 +1142,9 @@ static void check_adversarial(void)
         memset(&y, 0, sizeof y);
         y.ng[1] = y.ns[1] = 1;
         y.albedo[0] = y.albedo[1] = y.albedo[2] = 0.5f;
+        static const bn_vpl_mode modes[3] = {BN_VPL_ROULETTE, BN_VPL_WARD, BN_VPL_FULL};
         for (int mode = 0; mode < 3; mode++) {
-            scn_radiance *r = prepare(&t.c, (bn_bake_visibility)mode, 0.1);
+            scn_radiance *r = prepare(&t.c, modes[mode], 0.1);
             float out[3];
             shade(r, &y, 1, 1, out, NULL);
             CHECK_NEAR(out[0], 0.5 / BN_PI, 1e-6); /* I / d^2 = 1, no occluder */
@@ -1165,7 +1167,7 @@ static void check_adversarial(void)
         scn_surface pts[16];
         double o[3] = {0.2, 0.1, 0.2};
         size_t n = probe_points(&t.c.level.scene, o, 16, pts);
-        scn_radiance *r = prepare(&t.c, BN_VIS_WARD, 0.1);
+        scn_radiance *r = prepare(&t.c, BN_VPL_WARD, 0.1);
         float out[3 * 16];
         shade(r, pts, n, 1, out, NULL);
         int zero = 1;
@@ -1180,9 +1182,10 @@ static void check_adversarial(void)
         tctx t;
         tctx_init(&t, 10, 1, 0, 1, 1);
         scn_radiance *r = NULL;
-        CHECK(scn_radiance_prepare(&t.c.level.scene, &t.c.vpls_all, t.c.vpl_clamp, BN_VIS_WARD, NAN, &r, &err) == BN_ERR_INVALID_ARG && !r);
-        CHECK(scn_radiance_prepare(&t.c.level.scene, &t.c.vpls_all, t.c.vpl_clamp, BN_VIS_WARD, -1, &r, &err) == BN_ERR_INVALID_ARG && !r);
-        CHECK(scn_radiance_prepare(&t.c.level.scene, &t.c.vpls_all, t.c.vpl_clamp, (bn_bake_visibility)7, 0.1, &r, &err) == BN_ERR_INVALID_ARG && !r);
+        CHECK(scn_radiance_prepare(&t.c.level.scene, &t.c.vpls_all, t.c.vpl_clamp, BN_VPL_WARD, NAN, &r, &err) == BN_ERR_INVALID_ARG && !r);
+        CHECK(scn_radiance_prepare(&t.c.level.scene, &t.c.vpls_all, t.c.vpl_clamp, BN_VPL_WARD, -1, &r, &err) == BN_ERR_INVALID_ARG && !r);
+        CHECK(scn_radiance_prepare(&t.c.level.scene, &t.c.vpls_all, t.c.vpl_clamp, (bn_vpl_mode)7, 0.1, &r, &err) == BN_ERR_INVALID_ARG && !r);
+        CHECK(scn_radiance_prepare(&t.c.level.scene, &t.c.vpls_all, t.c.vpl_clamp, BN_VPL_UNSHADOWED, 0.1, &r, &err) == BN_ERR_INVALID_ARG && !r);
         scn_radiance_free(NULL);
     }
     printf("measure: adversarial: non-finite outputs %zu\n", nonfinite - nf0);

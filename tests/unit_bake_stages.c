@@ -127,7 +127,7 @@ static void test_analyse(const char *level)
     }
     /* --specular 0, --probe-size 32 */
     quiet_desc(&d, level);
-    d.specular = 0;
+    d.specular = BN_BAKE_SPECULAR_NEVER;
     d.probe_size = 32;
     if (analyse(&d, &st, &c)) {
         const bake_dynamic *ro = find(&c, "rough"), *sm = find(&c, "sphere");

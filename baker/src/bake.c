@@ -21,23 +21,39 @@ const char *bn_bake_stage_name(bn_bake_stage s)
     return (s >= 0 && s < BN_STAGE_COUNT) ? stage_names[s] : "?";
 }
 
+/* A field's value: 0 -> def, BN_BAKE_ZERO -> 0, else itself. */
+static double pick(double v, double def) { return v == 0 ? def : (v == BN_BAKE_ZERO ? 0 : v); }
+
+/* The public desc (zero: the default, sentinels) as the values the stages
+ * read (vpl_out, vpl_bake: 0 = every VPL). Idempotent: the defaults are
+ * values that resolve to themselves. */
+static void resolve_desc(const bn_bake_desc *in, bn_bake_desc *d)
+{
+    *d = *in;
+    d->sky_scale = pick(in->sky_scale, 1.0);
+    if (in->default_base_color[0] == 0 && in->default_base_color[1] == 0 && in->default_base_color[2] == 0)
+        d->default_base_color[0] = d->default_base_color[1] = d->default_base_color[2] = 0.5;
+    else
+        for (int k = 0; k < 3; k++)
+            d->default_base_color[k] = pick(in->default_base_color[k], 0.0);
+    d->default_metallic = pick(in->default_metallic, 0.0);
+    d->default_roughness = pick(in->default_roughness, 1.0);
+    d->fresnel_error = pick(in->fresnel_error, 0.005);
+    d->vpl_paths = (long)pick((double)in->vpl_paths, 20000);
+    d->vpl_depth = (int)pick(in->vpl_depth, 4);
+    d->vpl_out = in->vpl_out == 0 ? 1024 : (in->vpl_out == BN_BAKE_ALL ? 0 : in->vpl_out);
+    d->vpl_bake = in->vpl_bake == 0 ? 4096 : (in->vpl_bake == BN_BAKE_ALL ? 0 : in->vpl_bake);
+    d->vpl_threshold = pick(in->vpl_threshold, BN_VPL_TAU_BAKE);
+    d->visibility = in->visibility == BN_VPL_DEFAULT ? BN_VPL_ROULETTE : in->visibility;
+    d->probe_spp = in->probe_spp == 0 ? 4 : in->probe_spp;
+    d->seed = in->seed == 0 ? 1 : (in->seed == (unsigned long)BN_BAKE_ZERO ? 0 : in->seed);
+}
+
 void bn_bake_desc_defaults(bn_bake_desc *d)
 {
-    memset(d, 0, sizeof *d);
-    d->sky_scale = 1.0;
-    d->default_base_color[0] = d->default_base_color[1] = d->default_base_color[2] = 0.5;
-    d->default_metallic = 0.0;
-    d->default_roughness = 1.0;
-    d->fresnel_error = 0.005;
-    d->vpl_paths = 20000;
-    d->vpl_depth = 4;
-    d->vpl_out = 1024;
-    d->vpl_bake = 4096;
-    d->vpl_threshold = 0.02;
-    d->visibility = BN_VIS_RUSSIAN_ROULETTE;
-    d->probe_spp = 4;
-    d->specular = -1;
-    d->seed = 1;
+    bn_bake_desc zero;
+    memset(&zero, 0, sizeof zero);
+    resolve_desc(&zero, d);
 }
 
 void bn_bake_cancel(void) { scn_cancel(); }
@@ -60,7 +76,9 @@ static bn_result check_desc(const bn_bake_desc *d, bn_error *err)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "%s: refusing to overwrite the input", d->report);
     if (!(d->fresnel_error >= 0) || d->vpl_paths < 0 || d->vpl_depth < 0 || d->vpl_out < 0 || d->vpl_bake < 0 || !(d->vpl_threshold >= 0) ||
         d->probe_size < 0 || d->probe_size > BN_EXR_MAX_FACE || (d->probe_size & (d->probe_size - 1)) ||
-        d->probe_spp < 1 || !(d->vpl_clamp >= 0) || !(d->sky_scale >= 0))
+        d->probe_spp < 1 || !(d->vpl_clamp >= 0) || !(d->sky_scale >= 0) ||
+        (d->visibility != BN_VPL_FULL && d->visibility != BN_VPL_WARD && d->visibility != BN_VPL_ROULETTE) ||
+        (int)d->specular < 0 || d->specular > BN_BAKE_SPECULAR_ALWAYS)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "an option is out of range");
     return BN_OK;
 }
@@ -103,6 +121,9 @@ bn_result bn_bake(const bn_bake_desc *d, bn_bake_stats *stats, bn_error *err)
         stats = &local;
     memset(stats, 0, sizeof *stats);
     stats->failed_stage = BN_STAGE_COUNT;
+    bn_bake_desc rd;
+    resolve_desc(d, &rd);
+    d = &rd;
     bn_result r = check_desc(d, err);
     if (r != BN_OK)
         return r;

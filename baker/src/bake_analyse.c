@@ -246,15 +246,16 @@ bn_result bake_analyse(bake_ctx *c, bn_error *err)
         if (c->desc->probe_size > 0)
             size = c->desc->probe_size;
         d->probe_size = size;
-        d->need_specular = c->desc->specular > 0 ||
-                           (c->desc->specular < 0 && bn_glossy_choose_path(d->max_roughness, 1) != BN_GLOSSY_PATH_MIRROR);
+        d->need_specular = c->desc->specular == BN_BAKE_SPECULAR_ALWAYS ||
+                           (c->desc->specular == BN_BAKE_SPECULAR_AUTO &&
+                            bn_glossy_choose_path(d->max_roughness, 1) != BN_GLOSSY_PATH_MIRROR);
         if (d->max_roughness >= BAKE_VPL_MIN_ROUGHNESS)
             rough_receivers = 1;
         snprintf(d->reason, sizeof d->reason, "probe 6x%d^2 at (%.4g, %.4g, %.4g)%s; roughness %.2f..%.2f%s%s", size,
                  d->probe_position[0], d->probe_position[1], d->probe_position[2],
                  c->desc->probe_size > 0 ? " (--probe-size)" : "", d->min_roughness, d->max_roughness,
                  d->need_specular ? ", GGX chain" : ", no GGX chain (mirror-like metals only)",
-                 c->desc->specular == 0 ? " (--specular 0)" : "");
+                 c->desc->specular == BN_BAKE_SPECULAR_NEVER ? " (--specular 0)" : "");
         note(c, "dynamic object \"%s\" (node %d): %s", d->name, d->node, d->reason);
     }
     c->need_vpl_output = c->desc->static_gi || rough_receivers;

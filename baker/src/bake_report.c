@@ -12,10 +12,6 @@
 #include "bn/bn_fresnel_fit.h"
 #include "bn/bn_json.h"
 
-static const char *vis_name(bn_bake_visibility v)
-{
-    return v == BN_VIS_FULL ? "full" : (v == BN_VIS_RUSSIAN_ROULETTE ? "russian-roulette" : "ward");
-}
 
 #define NUM(o, k, x) ok &= bn_json_set(o, k, bn_json_new_number((double)(x)))
 #define STR(o, k, s) ok &= bn_json_set(o, k, bn_json_new_string(s))
@@ -35,10 +31,10 @@ bn_json *bake_report_json(const bake_ctx *c, int full)
     NUM(set, "vplBake", d->vpl_bake);
     NUM(set, "vplClamp", c->vpl_clamp);
     NUM(set, "vplThreshold", d->vpl_threshold);
-    STR(set, "visibility", vis_name(d->visibility));
+    STR(set, "visibility", bn_vpl_mode_name(d->visibility));
     NUM(set, "probeSize", d->probe_size);
     NUM(set, "probeSpp", d->probe_spp);
-    NUM(set, "specular", d->specular);
+    NUM(set, "specular", d->specular == BN_BAKE_SPECULAR_AUTO ? -1 : d->specular == BN_BAKE_SPECULAR_ALWAYS ? 1 : 0);
     ok &= bn_json_set(set, "staticGI", bn_json_new_bool(d->static_gi));
     ok &= bn_json_set(set, "draco", bn_json_new_bool(d->draco));
     if (d->sky) {

@@ -361,6 +361,7 @@ int bn_ext_parse_root(const bn_ext_parse_ctx *ctx, const bn_json *v, bn_ext_root
     out->present = 1;
     check_members(&p, v, root_members);
     const char *ver = get_string(&p, v, "version", 1);
+    out->version = dup_string(ver);
     if (ver) {
         int maj = -1, min = -1, used = 0;
         if (sscanf(ver, "%d.%d%n", &maj, &min, &used) != 2 || ver[used] != '\0' || maj < 0 || min < 0)
@@ -423,6 +424,7 @@ void bn_ext_root_free(bn_ext_root *r)
     free(r->probes);
     free(r->generator);
     bn_json_free(r->bake);
+    free(r->version);
     memset(r, 0, sizeof *r);
 }
 

@@ -259,7 +259,7 @@ bn_vpl_resultf bn_vpl_shade_customf(const bn_vpl_set *set, bn_vpl_visibility_fn 
     n = bn_scale3f(n, 1.0f / nl);
     v = bn_scale3f(v, 1.0f / vl);
     tau = tau > 0.0f ? (tau < FLT_MAX ? tau : FLT_MAX) : 0.0f;
-    if (mode < BN_VPL_UNSHADOWED || mode > BN_VPL_ROULETTE)
+    if (mode < BN_VPL_UNSHADOWED || mode > BN_VPL_ROULETTE) /* DEFAULT, OFF, unknown */
         mode = BN_VPL_UNSHADOWED;
     int passes = (mode == BN_VPL_WARD || mode == BN_VPL_ROULETTE) ? 2 : 1;
 
@@ -348,4 +348,19 @@ bn_vpl_resultf bn_vpl_shade_customf(const bn_vpl_set *set, bn_vpl_visibility_fn 
     r.unshadowed = satmax3f(unsh);
     r.total = satmaxf(C);
     return r;
+}
+
+static const char *const mode_names[BN_VPL_MODE_COUNT] = {"default", "off", "unshadowed", "full", "ward", "roulette"};
+
+const char *bn_vpl_mode_name(bn_vpl_mode m)
+{
+    return (int)m >= 0 && m < BN_VPL_MODE_COUNT ? mode_names[m] : "?";
+}
+
+int bn_vpl_mode_from_name(const char *s)
+{
+    for (int i = 1; s && i < BN_VPL_MODE_COUNT; i++) /* "default" is not a name to ask for */
+        if (strcmp(s, mode_names[i]) == 0)
+            return i;
+    return -1;
 }

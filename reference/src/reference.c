@@ -120,8 +120,8 @@ static bn_result read_settings(const char *path, ref_settings *bd, int *found, c
             snprintf(sky_name, sky_cap, "%s", sky);
         const char *vis = bn_json_string(bn_json_get(set, "visibility"));
         if (vis)
-            bd->visibility = strcmp(vis, "full") == 0 ? BN_VIS_FULL
-                             : strcmp(vis, "ward") == 0 ? BN_VIS_WARD : BN_VIS_RUSSIAN_ROULETTE;
+            bd->visibility = strcmp(vis, "full") == 0 ? BN_VPL_FULL
+                             : strcmp(vis, "ward") == 0 ? BN_VPL_WARD : BN_VPL_ROULETTE;
         const bn_json *dm = bn_json_get(set, "defaultMaterial");
         if (bn_json_is(dm, BN_JSON_OBJECT)) {
             bd->default_material = 1;
@@ -452,7 +452,7 @@ bn_result bn_ref_scene_open(const bn_ref_scene_desc *d, bn_ref_scene **out, bn_e
     bd->vpl_depth = SCN_DEFAULT_VPL_DEPTH;
     bd->vpl_bake = SCN_DEFAULT_VPL_BAKE;
     bd->vpl_threshold = SCN_DEFAULT_VPL_THRESHOLD;
-    bd->visibility = BN_VIS_RUSSIAN_ROULETTE;
+    bd->visibility = BN_VPL_ROULETTE;
     bd->sky_scale = SCN_DEFAULT_SKY_SCALE;
     for (int k = 0; k < 3; k++)
         bd->default_base_color[k] = SCN_DEFAULT_BASE_COLOR;

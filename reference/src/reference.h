@@ -53,7 +53,7 @@ typedef struct ref_settings {
     long vpl_paths;
     int vpl_depth, vpl_bake;
     double vpl_clamp, vpl_threshold;
-    bn_bake_visibility visibility;
+    bn_vpl_mode visibility;
     double sky_scale;
     int default_material;
     double default_base_color[3], default_metallic, default_roughness;

@@ -84,43 +84,54 @@ char *rt_dup_str(const char *s)
     return d;
 }
 
+static void keep_first(char **slot, const bn_diag *d)
+{
+    if (*slot)
+        return;
+    char line[BN_ERROR_MSG_MAX];
+    snprintf(line, sizeof line, "%s (%s at %s)", d->message, bn_diag_code(d->id), d->pointer[0] ? d->pointer : "/");
+    *slot = rt_dup_str(line);
+}
+
+/* Each error diagnostic goes to the object its pointer names. */
 static void on_diag(void *user, const bn_diag *d)
 {
     rt_loader *L = user;
     if (bn_diag_severity(d->id) != BN_SEV_ERROR)
         return;
-    if (L->diag_errors++ == 0)
-        snprintf(L->diag, sizeof L->diag, "%s (%s at %s)", d->message, bn_diag_code(d->id),
-                 d->pointer[0] ? d->pointer : "/");
+    size_t i = 0;
+    int used = 0;
+    if (sscanf(d->pointer, "/materials/%zu/%n", &i, &used) == 1 && used > 0 && i < L->v->material_count)
+        keep_first(&L->diag_material[i], d);
+    else if ((used = 0, sscanf(d->pointer, "/nodes/%zu/%n", &i, &used) == 1) && used > 0 && i < L->v->node_count)
+        keep_first(&L->diag_node[i], d);
+    else
+        keep_first(&L->diag_root, d);
 }
 
-bn_ext_parse_ctx rt_load_parse_ctx(rt_loader *L, const char *prefix)
+bn_result rt_load_ext(rt_loader *L, bn_error *err)
 {
+    L->diag_material = calloc(L->v->material_count ? L->v->material_count : 1, sizeof *L->diag_material);
+    L->diag_node = calloc(L->v->node_count ? L->v->node_count : 1, sizeof *L->diag_node);
+    if (!L->diag_material || !L->diag_node)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
     bn_ext_parse_ctx pc;
     memset(&pc, 0, sizeof pc);
     pc.emit = on_diag;
     pc.user = L;
-    pc.prefix = prefix;
-    pc.counts.accessors = L->v->accessor_count;
-    pc.counts.buffer_views = L->v->buffer_view_count;
-    pc.counts.nodes = L->v->node_count;
-    pc.counts.materials = L->v->material_count;
-    L->diag[0] = '\0';
-    L->diag_errors = 0;
-    return pc;
+    return bn_ext_read(L->v, &pc, &L->ext, err);
 }
 
-/* The BURNISH_metals member of an object's raw "extensions" text (NULL when
- * absent); *doc receives the parsed text, freed by the caller. */
-const bn_json *rt_load_ext_member(const char *json, const char *name, bn_json **doc)
+void rt_load_ext_free(rt_loader *L)
 {
-    *doc = NULL;
-    if (!json)
-        return NULL;
-    bn_error e;
-    if (bn_json_parse(json, strlen(json), name, doc, &e) != BN_OK)
-        return NULL;
-    return bn_json_get(*doc, BN_EXT_NAME);
+    for (size_t i = 0; L->diag_material && i < L->v->material_count; i++)
+        free(L->diag_material[i]);
+    for (size_t i = 0; L->diag_node && i < L->v->node_count; i++)
+        free(L->diag_node[i]);
+    free(L->diag_material);
+    free(L->diag_node);
+    free(L->diag_root);
+    bn_ext_doc_free(L->ext);
 }
 
 /* ---- >>accessors ---- */
@@ -246,7 +257,7 @@ bn_result bn_rt_asset_load(bn_rt_context *ctx, const bn_rt_asset_desc *desc, bn_
         }
     }
     free(L.image_tex);
-    bn_ext_root_free(&L.root);
+    rt_load_ext_free(&L);
     bn_gltf_free(L.doc);
     if (r != BN_OK) {
         bn_rt_asset_free(a);

@@ -28,12 +28,14 @@ typedef struct rt_loader {
     bn_gltf_doc *doc;
     const bn_gltf_view *v;
     const char *file;           /* the asset path, for messages */
-    bn_ext_root root;
+    bn_ext_doc *ext;            /* the document's BURNISH_metals, parsed once (bn_ext_read) */
+    const bn_ext_root *root;    /* &ext->root, or an empty root when the extension is ignored */
     int ext_ok;                 /* the extension is read (version 1.x) */
     GLuint *image_tex;          /* image_count * 2: linear, sRGB */
     int unsupported_skin, unsupported_weights, unsupported_mode;
-    char diag[BN_ERROR_MSG_MAX]; /* first error diagnostic of the last parse */
-    int diag_errors;
+    char *diag_root;            /* first error diagnostic of the root value (NULL: none) */
+    char **diag_material;       /* material_count: the first error diagnostic of each */
+    char **diag_node;           /* node_count: the same per node */
 } rt_loader;
 
 /* One warning through desc->warn: "<file>: " and the formatted message. */
@@ -43,12 +45,11 @@ __attribute__((format(printf, 3, 4)))
 void rt_load_warn(rt_loader *L, bn_rt_warning code, const char *fmt, ...);
 /* A malloc'd copy of s ("" for NULL); NULL when out of memory. */
 char *rt_dup_str(const char *s);
-/* The parse context of a BURNISH_metals block at JSON pointer `prefix`: the
- * document's counts; the first error diagnostic goes to L->diag. */
-bn_ext_parse_ctx rt_load_parse_ctx(rt_loader *L, const char *prefix);
-/* The BURNISH_metals member of an object's raw "extensions" text (NULL when
- * absent); *doc receives the parsed text, freed by the caller. */
-const bn_json *rt_load_ext_member(const char *json, const char *name, bn_json **doc);
+/* Parse the document's BURNISH_metals once (L->ext), each object's first
+ * error diagnostic kept for its warning (L->diag_*). */
+bn_result rt_load_ext(rt_loader *L, bn_error *err);
+/* Free what rt_load_ext made. */
+void rt_load_ext_free(rt_loader *L);
 /* count * comps floats of an accessor, checked for its type and finite. */
 bn_result rt_load_floats(rt_loader *L, int acc, int comps, float **out, size_t *count, bn_error *err);
 

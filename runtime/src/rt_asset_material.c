@@ -239,39 +239,34 @@ bn_result rt_load_materials(rt_loader *L, bn_error *err)
         if (r != BN_OK)
             return r;
         /* BURNISH_metals */
-        bn_json *doc = NULL;
-        const bn_json *ext = rt_load_ext_member(g->extensions_json, "material extensions", &doc);
-        if (ext)
+        const bn_ext_material *em = &L->ext->materials[i];
+        int errors = L->ext->material_errors[i];
+        int has = em->present || errors > 0; /* a member that is not an object is an error */
+        if (has)
             a->info.has_extension = 1;
-        if (ext && L->ext_ok) {
-            char prefix[64];
-            snprintf(prefix, sizeof prefix, "/materials/%zu/extensions", i);
-            bn_ext_parse_ctx pc = rt_load_parse_ctx(L, prefix);
-            bn_ext_material em;
-            int errors = bn_ext_parse_material(&pc, ext, &em);
-            if (errors > 0 || em.fresnel.kind == BN_FRESNEL_INVALID) {
+        if (has && L->ext_ok) {
+            if (errors > 0 || em->fresnel.kind == BN_FRESNEL_INVALID) {
                 rt_load_warn(L, BN_RT_WARN_MATERIAL, "material %zu (%s): BURNISH_metals is invalid: %s: core PBR", i, m->name,
-                      L->diag[0] ? L->diag : "the Fresnel model is unusable");
+                      L->diag_material[i] ? L->diag_material[i] : "the Fresnel model is unusable");
             } else {
                 m->metal = 1;
-                m->kind = em.fresnel.kind;
+                m->kind = em->fresnel.kind;
                 double f0[3];
-                bn_ext_material_f0(&em, f0);
+                bn_ext_material_f0(em, f0);
                 for (int c = 0; c < 3; c++) {
                     m->f0[c] = (float)f0[c];
-                    m->a[c] = (float)em.fresnel.a[c];
-                    m->alpha[c] = (float)em.fresnel.alpha[c];
-                    m->tint[c] = (float)em.fresnel.tint[c];
-                    m->t[c] = (float)em.fresnel.t[c];
-                    m->ior[c] = (float)em.ior[c];
-                    m->extinction[c] = (float)em.extinction[c];
+                    m->a[c] = (float)em->fresnel.a[c];
+                    m->alpha[c] = (float)em->fresnel.alpha[c];
+                    m->tint[c] = (float)em->fresnel.tint[c];
+                    m->t[c] = (float)em->fresnel.t[c];
+                    m->ior[c] = (float)em->ior[c];
+                    m->extinction[c] = (float)em->extinction[c];
                 }
-                m->nk_valid = em.nk_valid;
+                m->nk_valid = em->nk_valid;
                 if (m->kind == BN_FRESNEL_LUT)
-                    r = load_lut(L, mi, em.lut_accessor, m, err);
+                    r = load_lut(L, mi, em->lut_accessor, m, err);
             }
         }
-        bn_json_free(doc);
         if (r != BN_OK)
             return r;
         if (m->metal)

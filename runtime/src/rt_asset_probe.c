@@ -37,9 +37,9 @@ static bn_result resource_bytes(rt_loader *L, int ri, char *path, size_t cap, ui
     *size = 0;
     *owned = 0;
     path[0] = '\0';
-    if (ri < 0 || (size_t)ri >= L->root.resource_count)
+    if (ri < 0 || (size_t)ri >= L->root->resource_count)
         return bn_error_set(err, BN_ERR_INVALID, "resource %d does not exist", ri);
-    const bn_ext_resource *res = &L->root.resources[ri];
+    const bn_ext_resource *res = &L->root->resources[ri];
     if (res->uri) {
         if (bn_uri_is_data(res->uri)) {
             bn_result r = bn_data_uri_decode(res->uri, BN_DATA_URI_MAX, NULL, 0, data, size, err);
@@ -69,7 +69,7 @@ static bn_result read_chain(rt_loader *L, int ri, const char *what, bn_cube_chai
     size_t size;
     int owned;
     bn_result r = resource_bytes(L, ri, path, sizeof path, &data, &size, &owned, err);
-    const bn_ext_resource *res = ri >= 0 && (size_t)ri < L->root.resource_count ? &L->root.resources[ri] : NULL;
+    const bn_ext_resource *res = ri >= 0 && (size_t)ri < L->root->resource_count ? &L->root->resources[ri] : NULL;
     snprintf(label, label_cap, "%s", res && res->uri && !bn_uri_is_data(res->uri) ? res->uri : what);
     if (r != BN_OK)
         return r;
@@ -159,7 +159,7 @@ GLuint rt_probe_array_view(const bn_gl *gl, GLuint cube, GLenum fmt, int levels)
 
 static bn_result load_probe(rt_loader *L, int pi, rt_probe *P, bn_error *err)
 {
-    const bn_ext_probe *ep = &L->root.probes[pi];
+    const bn_ext_probe *ep = &L->root->probes[pi];
     P->name = rt_dup_str(ep->name ? ep->name : "");
     if (!P->name)
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
@@ -244,16 +244,19 @@ static bn_result load_probe(rt_loader *L, int pi, rt_probe *P, bn_error *err)
 bn_result rt_load_root(rt_loader *L, bn_error *err)
 {
     bn_rt_asset *a = L->a;
-    bn_json *doc = NULL;
-    const bn_json *ext = rt_load_ext_member(L->v->extensions_json, "root extensions", &doc);
+    static const bn_ext_root no_root;
+    bn_result r = rt_load_ext(L, err);
+    if (r != BN_OK)
+        return r;
+    const bn_ext_root *root = &L->ext->root;
+    int errors = L->ext->root_errors;
+    L->root = root;
     L->ext_ok = 1;
-    if (ext) {
+    if (root->present || errors > 0) { /* a member that is not an object is an error */
         a->info.has_extension = 1;
-        bn_ext_parse_ctx pc = rt_load_parse_ctx(L, "/extensions");
-        int errors = bn_ext_parse_root(&pc, ext, &L->root);
         /* spec #fallback-rules: every 1.x is read; another major (or a
          * version that is not MAJOR.MINOR) ignores the whole extension */
-        const char *ver = bn_json_string(bn_json_get(ext, "version"));
+        const char *ver = root->version;
         int maj = 1, min = 0, used = 0;
         if (ver && (sscanf(ver, "%d.%d%n", &maj, &min, &used) != 2 || ver[used] != '\0'))
             maj = -1;
@@ -261,22 +264,20 @@ bn_result rt_load_root(rt_loader *L, bn_error *err)
             rt_load_warn(L, BN_RT_WARN_EXTENSION_VERSION, "BURNISH_metals version \"%s\": only 1.x is read; the extension "
                   "is ignored: core PBR", ver ? ver : "?");
             L->ext_ok = 0;
-            bn_ext_root_free(&L->root);
-            memset(&L->root, 0, sizeof L->root);
+            L->root = &no_root;
         } else if (errors > 0) {
             rt_load_warn(L, BN_RT_WARN_EXTENSION_INVALID, "the root BURNISH_metals has %d error%s, first: %s; what parses is used",
-                  errors, errors == 1 ? "" : "s", L->diag);
+                  errors, errors == 1 ? "" : "s", L->diag_root ? L->diag_root : "");
         }
     }
-    bn_json_free(doc);
     if (!L->ext_ok)
         return BN_OK;
-    a->probes = calloc(L->root.probe_count ? L->root.probe_count : 1, sizeof *a->probes);
+    a->probes = calloc(L->root->probe_count ? L->root->probe_count : 1, sizeof *a->probes);
     if (!a->probes)
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
-    a->probe_count = (int)L->root.probe_count;
+    a->probe_count = (int)L->root->probe_count;
     for (int i = 0; i < a->probe_count; i++) {
-        bn_result r = load_probe(L, i, &a->probes[i], err);
+        r = load_probe(L, i, &a->probes[i], err);
         if (r != BN_OK)
             return r;
         a->info.probes_loaded += a->probes[i].loaded;
@@ -292,7 +293,7 @@ bn_result rt_load_root(rt_loader *L, bn_error *err)
  * dropped with a warning (no VPL term); the load goes on. */
 bn_result rt_load_vpls(rt_loader *L, bn_error *err)
 {
-    const bn_ext_vpls *ev = &L->root.vpls;
+    const bn_ext_vpls *ev = &L->root->vpls;
     if (!L->ext_ok || !ev->present)
         return BN_OK;
     float *arr[3] = {NULL, NULL, NULL};

@@ -233,22 +233,17 @@ bn_result rt_load_nodes(rt_loader *L, bn_error *err)
         d->probe = -1;
         if (g->skin >= 0 && !L->unsupported_skin++)
             rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "node %d (%s): skins are not supported: drawn unskinned", i, d->name);
-        bn_json *doc = NULL;
-        const bn_json *ext = rt_load_ext_member(g->extensions_json, "node extensions", &doc);
-        if (ext) {
+        const bn_ext_node *en = &L->ext->nodes[i];
+        if (en->present || L->diag_node[i]) { /* a member that is not an object is an error */
             a->info.has_extension = 1;
             if (L->ext_ok) {
-                char prefix[64];
-                snprintf(prefix, sizeof prefix, "/nodes/%d/extensions", i);
-                bn_ext_parse_ctx pc = rt_load_parse_ctx(L, prefix);
-                bn_ext_node en;
-                if (bn_ext_parse_node(&pc, ext, L->root.probe_count, &en) > 0)
-                    rt_load_warn(L, BN_RT_WARN_EXTENSION_INVALID, "node %d (%s): BURNISH_metals: %s", i, d->name, L->diag);
-                d->dynamic = en.dynamic;
-                d->probe_own = en.probe;
+                if (L->diag_node[i])
+                    rt_load_warn(L, BN_RT_WARN_EXTENSION_INVALID, "node %d (%s): BURNISH_metals: %s", i, d->name,
+                                 L->diag_node[i]);
+                d->dynamic = en->dynamic;
+                d->probe_own = en->probe;
             }
         }
-        bn_json_free(doc);
     }
     /* parents: the first parent wins; a second parent or a cycle is cut */
     for (int i = 0; i < n; i++)

@@ -149,8 +149,8 @@ static bn_result resolve_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_r
         d->fresnel >= BN_RT_FRESNEL_COUNT || (int)d->debug < 0 || d->debug >= BN_RT_DEBUG_COUNT)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "render: method %d, fresnel %d, debug %d", (int)d->method,
                             (int)d->fresnel, (int)d->debug);
-    if ((int)d->glossy < 0 || d->glossy >= BN_RT_GLOSSY_COUNT || (int)d->vpl < 0 || d->vpl >= BN_RT_VPL_COUNT ||
-        (int)d->vpl_static < 0 || d->vpl_static >= BN_RT_VPL_COUNT ||
+    if ((int)d->glossy < 0 || d->glossy >= BN_RT_GLOSSY_COUNT || (int)d->vpl < 0 || d->vpl >= BN_VPL_MODE_COUNT ||
+        (int)d->vpl_static < 0 || d->vpl_static >= BN_VPL_MODE_COUNT ||
         !(d->cluster_face == 0 || d->cluster_face == 2 || d->cluster_face == 4 || d->cluster_face == 8 ||
           d->cluster_face == 16) ||
         d->cluster_mode < 0 || d->cluster_mode > BN_GLOSSY_UNLOCALIZED || d->vpl_count < 0 ||
@@ -177,9 +177,9 @@ static bn_result resolve_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_r
     f->glossy = d->glossy == BN_RT_GLOSSY_DEFAULT ? BN_RT_GLOSSY_AUTO : d->glossy;
     f->cluster_face = d->cluster_face;
     f->cluster_mode = d->cluster_mode;
-    f->vpl = d->vpl == BN_RT_VPL_DEFAULT ? BN_RT_VPL_WARD : d->vpl;
-    f->vpl_static = d->vpl_static == BN_RT_VPL_DEFAULT ? BN_RT_VPL_UNSHADOWED : d->vpl_static;
-    f->vpl_tau = (float)(d->vpl_threshold > 0.0 ? d->vpl_threshold : BN_RT_DEFAULT_VPL_TAU);
+    f->vpl = d->vpl == BN_VPL_DEFAULT ? BN_RT_VPL_DYNAMIC_DEFAULT : d->vpl;
+    f->vpl_static = d->vpl_static == BN_VPL_DEFAULT ? BN_RT_VPL_STATIC_DEFAULT : d->vpl_static;
+    f->vpl_tau = (float)(d->vpl_threshold > 0.0 ? d->vpl_threshold : BN_VPL_TAU_RUNTIME);
     f->vpl_count = d->vpl_count;
     f->count_vpl = d->count_vpl != 0;
     double proj[16];
@@ -537,7 +537,7 @@ static void draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame 
     if (dr->kind == BN_RT_DRAW_METAL)
         set_metal(gl, p, m, &a->probes[dr->probe], f, pl, r->karis_tex);
     int vprobe = -1;
-    if (pl->vpl != BN_RT_VPL_OFF) {
+    if (pl->vpl != BN_VPL_OFF) {
         set_vpl(gl, p, a, dr, pl, f);
         set1i(gl, p->loc[U_DRAW_INDEX], (int)(st - r->stats));
         if (dr->kind == BN_RT_DRAW_METAL) {
@@ -789,7 +789,7 @@ bn_result bn_rt_render_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_
         gl->GetNamedBufferSubData(r->vpl_stats_buf, 0, (GLsizeiptr)((size_t)nstat * RT_VPL_STAT_WORDS * sizeof *c),
                                   c);
         for (int k = 0; k < nstat; k++)
-            if (r->stats[k].vpl != BN_RT_VPL_OFF) {
+            if (r->stats[k].vpl != BN_VPL_OFF) {
                 const GLuint *w = c + (size_t)RT_VPL_STAT_WORDS * (size_t)k;
                 r->stats[k].vpl_active = (long long)w[0] + ((long long)w[1] << 32);
                 r->stats[k].vpl_tested = (long long)w[2] + ((long long)w[3] << 32);

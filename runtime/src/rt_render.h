@@ -71,7 +71,7 @@ typedef struct rt_plan {
     bn_rt_path path;     /* METAL: the probe term */
     int define_path;     /* the GLOSSY_PATH_* compiled (bn_rt_path; NONE compiles MIRROR) */
     int face, lod;       /* CLUSTERS: the level's face size and index */
-    bn_rt_vpl vpl;       /* OFF or the mode run */
+    bn_vpl_mode vpl;       /* OFF or the mode run */
     int diffuse_only;    /* the VPLs light the diffuse lobe only */
     int dielectric;      /* METAL: metallic can be < 1 */
     GLuint dfg;          /* PREFILTERED: the material's E_F table */
@@ -132,7 +132,7 @@ typedef struct frame {
     int linear, linear_min, secant, options;
     bn_rt_glossy glossy;
     int cluster_face, cluster_mode;
-    bn_rt_vpl vpl, vpl_static;
+    bn_vpl_mode vpl, vpl_static;
     float vpl_tau;
     int vpl_count, count_vpl;
     double exposure;
@@ -163,7 +163,7 @@ bn_fresnel_kind rt_draw_fresnel(const rt_material *m, bn_rt_fresnel mode);
 /* The probe method a metal draw uses. */
 bn_rt_method rt_draw_method(const rt_probe *p, bn_rt_method m);
 /* The VPL modes that trace shadow rays (they need a probe's distance impostor). */
-int rt_vpl_tests(bn_rt_vpl v);
+int rt_vpl_tests(bn_vpl_mode v);
 /* The draw's plan under the frame's settings, and its program. */
 void rt_draw_plan(const bn_rt_asset *a, const rt_draw *dr, const frame *f, rt_plan *pl);
 bn_result rt_draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_draw *dr, const rt_plan *pl,

@@ -49,14 +49,12 @@ static const char *const debug_names[BN_RT_DEBUG_COUNT] = {"none",       "fresne
                                                             "distance",   "path",     "vpl"};
 static const char *const glossy_names[BN_RT_GLOSSY_COUNT] = {"auto", "auto", "mirror", "prefiltered", "clusters",
                                                              "vpl"};
-static const char *const vpl_names[BN_RT_VPL_COUNT] = {"ward", "off", "unshadowed", "full", "ward", "roulette"};
 static const char *const path_names[BN_RT_PATH_COUNT] = {"none", "mirror", "prefiltered", "clusters", "vpl"};
 
 const char *bn_rt_method_name(bn_rt_method m) { return (int)m >= 0 && m < BN_RT_METHOD_COUNT ? method_names[m] : "?"; }
 const char *bn_rt_fresnel_name(bn_rt_fresnel f) { return (int)f >= 0 && f < BN_RT_FRESNEL_COUNT ? fresnel_names[f] : "?"; }
 const char *bn_rt_debug_name(bn_rt_debug d) { return (int)d >= 0 && d < BN_RT_DEBUG_COUNT ? debug_names[d] : "?"; }
 const char *bn_rt_glossy_name(bn_rt_glossy g) { return (int)g >= 0 && g < BN_RT_GLOSSY_COUNT ? glossy_names[g] : "?"; }
-const char *bn_rt_vpl_name(bn_rt_vpl v) { return (int)v >= 0 && v < BN_RT_VPL_COUNT ? vpl_names[v] : "?"; }
 const char *bn_rt_path_name(bn_rt_path p) { return (int)p >= 0 && p < BN_RT_PATH_COUNT ? path_names[p] : "?"; }
 
 static int from_name(const char *const *names, int count, const char *s)
@@ -75,7 +73,6 @@ int bn_rt_debug_from_name(const char *s)
     return from_name(debug_names, BN_RT_DEBUG_COUNT, s);
 }
 int bn_rt_glossy_from_name(const char *s) { return from_name(glossy_names, BN_RT_GLOSSY_COUNT, s); }
-int bn_rt_vpl_from_name(const char *s) { return from_name(vpl_names, BN_RT_VPL_COUNT, s); }
 
 /* ---- >>programs ---- */
 
@@ -266,7 +263,7 @@ bn_rt_method rt_draw_method(const rt_probe *p, bn_rt_method m)
 }
 
 /* The VPL modes that trace shadow rays need a probe's distance impostor. */
-int rt_vpl_tests(bn_rt_vpl v) { return v == BN_RT_VPL_FULL || v == BN_RT_VPL_WARD || v == BN_RT_VPL_ROULETTE; }
+int rt_vpl_tests(bn_vpl_mode v) { return v == BN_VPL_FULL || v == BN_VPL_WARD || v == BN_VPL_ROULETTE; }
 
 static int any_probe(const bn_rt_asset *a)
 {
@@ -289,12 +286,12 @@ static int any_probe(const bn_rt_asset *a)
 void rt_draw_plan(const bn_rt_asset *a, const rt_draw *dr, const frame *f, rt_plan *pl)
 {
     memset(pl, 0, sizeof *pl);
-    pl->vpl = BN_RT_VPL_OFF;
+    pl->vpl = BN_VPL_OFF;
     const rt_material *m = rt_asset_material(a, dr->material);
     /* dynamic objects (a probe may serve them) take the frame's vpl, the
      * static scene vpl_static */
-    bn_rt_vpl mode = dr->kind == BN_RT_DRAW_METAL || a->nodes[dr->node].dynamic ? f->vpl : f->vpl_static;
-    int has_vpl = a->vpls.count > 0 && mode != BN_RT_VPL_OFF;
+    bn_vpl_mode mode = dr->kind == BN_RT_DRAW_METAL || a->nodes[dr->node].dynamic ? f->vpl : f->vpl_static;
+    int has_vpl = a->vpls.count > 0 && mode != BN_VPL_OFF;
     int may_dielectric = m->metallic < 1.0f || m->mr_tex.tex != 0;
     int vpl_lobes_all = 1;
     if (dr->kind == BN_RT_DRAW_METAL) {
@@ -332,7 +329,7 @@ void rt_draw_plan(const bn_rt_asset *a, const rt_draw *dr, const frame *f, rt_pl
         pl->vpl = mode;
     }
     if (rt_vpl_tests(pl->vpl) && dr->kind != BN_RT_DRAW_METAL && !any_probe(a))
-        pl->vpl = BN_RT_VPL_UNSHADOWED;
+        pl->vpl = BN_VPL_UNSHADOWED;
 }
 
 bn_result rt_draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_draw *dr, const rt_plan *pl,
@@ -361,12 +358,9 @@ bn_result rt_draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_draw *
         if (pl->dielectric && (pl->define_path == BN_RT_PATH_PREFILTERED || pl->define_path == BN_RT_PATH_CLUSTERS))
             def_add(&d, "BN_METAL_DIELECTRIC");
     }
-    if (pl->vpl != BN_RT_VPL_OFF) {
+    if (pl->vpl != BN_VPL_OFF) {
         def_add(&d, "BN_HAS_VPL");
-        int mode = pl->vpl == BN_RT_VPL_FULL ? BN_VPL_FULL
-                   : pl->vpl == BN_RT_VPL_WARD ? BN_VPL_WARD
-                   : pl->vpl == BN_RT_VPL_ROULETTE ? BN_VPL_ROULETTE
-                                                   : BN_VPL_UNSHADOWED;
+        int mode = rt_vpl_tests(pl->vpl) ? (int)pl->vpl : BN_VPL_UNSHADOWED;
         def_addf(&d, "BN_VPL_MODE=%d", mode);
         def_addf(&d, "BN_VPL_LOBES=%d", pl->diffuse_only ? BN_VPL_LOBES_DIFFUSE : BN_VPL_LOBES_ALL);
         if (f->count_vpl) {
@@ -386,7 +380,7 @@ bn_result rt_draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_draw *
     }
     /* glTF applies occlusion to indirect light only: the probe term of a
      * metal, the VPL term */
-    if ((metal || pl->vpl != BN_RT_VPL_OFF) && m->occlusion_tex.tex)
+    if ((metal || pl->vpl != BN_VPL_OFF) && m->occlusion_tex.tex)
         def_add(&d, "BN_HAS_OCCLUSION_TEXTURE");
     if (m->emissive_tex.tex)
         def_add(&d, "BN_HAS_EMISSIVE_TEXTURE");

@@ -16,12 +16,12 @@
  * and 0 where x = y_j. Visibility follows Thesis IV's priority scheme: the
  * unshadowed contribution c_j (the luminance of E_j without V) of every VPL
  * first, then shadow rays by mode:
- *   BN_VIS_FULL  a ray for every VPL with c_j > 0 (the reference);
- *   BN_VIS_WARD  Ward 1991: rays in decreasing c_j until the untested rest
+ *   BN_VPL_FULL  a ray for every VPL with c_j > 0 (the reference);
+ *   BN_VPL_WARD  Ward 1991: rays in decreasing c_j until the untested rest
  *                U < tau x the tested total T; the rest scaled by the tested
  *                ratio sum(V c) / sum(c). Biased, bounded: |error| <= U <
  *                tau / (1 + tau) x C in luminance (C = sum c_j);
- *   BN_VIS_RUSSIAN_ROULETTE  a ray with probability p_j = min(1, c_j / (tau C)),
+ *   BN_VPL_ROULETTE  a ray with probability p_j = min(1, c_j / (tau C)),
  *                weight V / p_j, untraced VPLs add 0 (unbiased; expected rays
  *                <= #{c_j >= tau C} + 1 / tau).
  *
@@ -52,7 +52,7 @@ enum { RAD_EMISSIVE_SAMPLES = 16, RAD_SKY_SAMPLES = 16, RAD_BLOCK = 256, RAD_KEY
 
 struct scn_radiance {
     const scn_scene *s;
-    bn_bake_visibility vis;
+    bn_vpl_mode vis;
     double tau;
     float clamp2;
     double eps_scene;
@@ -118,7 +118,7 @@ static double spot_falloff(double cos_outer, double cos_inner, double ct)
 
 /* ---- prepare / free ---- */
 
-bn_result scn_radiance_prepare(const scn_scene *s, const scn_vpls *v, double clamp_distance, bn_bake_visibility vis,
+bn_result scn_radiance_prepare(const scn_scene *s, const scn_vpls *v, double clamp_distance, bn_vpl_mode vis,
                                double tau, scn_radiance **out, bn_error *err)
 {
     if (!out)
@@ -126,7 +126,7 @@ bn_result scn_radiance_prepare(const scn_scene *s, const scn_vpls *v, double cla
     *out = NULL;
     if (!s || !v)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "scn_radiance_prepare: no scene or VPL set");
-    if (vis != BN_VIS_WARD && vis != BN_VIS_RUSSIAN_ROULETTE && vis != BN_VIS_FULL)
+    if (vis != BN_VPL_WARD && vis != BN_VPL_ROULETTE && vis != BN_VPL_FULL)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "unknown visibility mode %d", (int)vis);
     if (!(tau >= 0) || !isfinite(tau))
         return bn_error_set(err, BN_ERR_INVALID_ARG, "the VPL threshold must be finite and >= 0");
@@ -396,7 +396,7 @@ static void vpl_indirect(const scn_radiance *r, const double xd[3], const double
     float g[RAD_BLOCK], cj[RAD_BLOCK];
     double C = 0;
     double H[RAD_KEYS];
-    int ward = r->vis == BN_VIS_WARD;
+    int ward = r->vis == BN_VPL_WARD;
     if (ward)
         memset(H, 0, sizeof H);
     /* pass 1: C (and Ward's histogram) */
@@ -448,7 +448,7 @@ static void vpl_indirect(const scn_radiance *r, const double xd[3], const double
                 continue;
             size_t j = j0 + k;
             double w = 1.0;
-            if (r->vis == BN_VIS_WARD) {
+            if (r->vis == BN_VPL_WARD) {
                 unsigned key = c_key(c);
                 if (key < kstar || (key == kstar && r->tau > 0 && C - T_above < r->tau * T_above)) {
                     rest[0] += (double)r->fr[j] * g[k];
@@ -460,7 +460,7 @@ static void vpl_indirect(const scn_radiance *r, const double xd[3], const double
                 tested += c;
                 if (key == kstar)
                     T_above += c; /* the tested sum so far (bins above k* and this bin's tested members) */
-            } else if (r->vis == BN_VIS_RUSSIAN_ROULETTE) {
+            } else if (r->vis == BN_VPL_ROULETTE) {
                 double p = tauC > 0 ? c / tauC : 1.0;
                 if (p < 1.0) {
                     if (!(scn_rng_double(&roulette) < p)) {
@@ -482,7 +482,7 @@ static void vpl_indirect(const scn_radiance *r, const double xd[3], const double
             acc[2] += w * r->fb[j] * g[k];
         }
     }
-    if (r->vis == BN_VIS_WARD && tested > 0) {
+    if (r->vis == BN_VPL_WARD && tested > 0) {
         double ratio = passed / tested;
         ratio = ratio > 1 ? 1 : ratio;
         for (int q = 0; q < 3; q++)

@@ -1,8 +1,7 @@
 /* bn_bake.h: the BURNISH_metals baker as a library: a glTF 2.0 level in, the
  * same level plus probes, radiance mips and virtual point lights out.
  *
- *   bn_bake_desc d;
- *   bn_bake_desc_defaults(&d);
+ *   bn_bake_desc d = {0};
  *   d.input = "level.gltf"; d.output = "baked/level.gltf";
  *   bn_bake_stats stats;
  *   bn_result r = bn_bake(&d, &stats, &err);
@@ -18,15 +17,28 @@
 
 #include <stddef.h>
 
-#include "bn/bn_bake_visibility.h"
+#include "bn/bn_vpl.h"
 #include "bn/bn_error.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-/* bn_bake_visibility (BN_VIS_RUSSIAN_ROULETTE = 0, the default; BN_VIS_WARD;
- * BN_VIS_FULL): bn/bn_bake_visibility.h. */
+/* Zero is every field's default: a zero-initialized desc with input and
+ * output set bakes as `burnish bake IN -o OUT` does, and
+ * bn_bake_desc_defaults() writes the same defaults out as values. Where zero
+ * is also a value one may ask for, BN_BAKE_ZERO asks for it (integer and
+ * floating-point fields alike); vpl_out and vpl_bake take BN_BAKE_ALL for
+ * every VPL. */
+#define BN_BAKE_ZERO (-1)
+#define BN_BAKE_ALL (-1)
+
+/* Whether the GGX-prefiltered chain is written. */
+typedef enum bn_bake_specular {
+    BN_BAKE_SPECULAR_AUTO = 0, /* for metals rough enough that the runtime's glossy rule leaves the mirror path */
+    BN_BAKE_SPECULAR_NEVER,
+    BN_BAKE_SPECULAR_ALWAYS
+} bn_bake_specular;
 
 typedef enum bn_bake_stage {
     BN_STAGE_LOAD = 0, BN_STAGE_ANALYSE, BN_STAGE_VPL, BN_STAGE_RADIANCE, BN_STAGE_PROBE, BN_STAGE_WRITE,
@@ -42,7 +54,7 @@ typedef struct bn_bake_desc {
     const char *output;                /* .gltf or .glb; probe EXRs go next to it */
     const char *report;                /* -r report.json, or NULL */
     const char *sky;                   /* --sky lat-long EXR for rays that leave the level, or NULL */
-    double sky_scale;                  /* multiplies the sky's values (default 1) */
+    double sky_scale;                  /* multiplies the sky's values (0: 1) */
     const char *const *dynamic;        /* --dynamic NAME globs (node names) */
     size_t dynamic_count;
     const char *const *metal;          /* --metal 'MATERIAL=Au' (material name or index, metal symbol) */
@@ -50,22 +62,22 @@ typedef struct bn_bake_desc {
     const char *const *probe_at;       /* --probe-at 'NODE=x,y,z' */
     size_t probe_at_count;
     int default_material;              /* 1: primitives without a material get default_base_color, ... */
-    double default_base_color[3];      /* (default 0.5 grey) */
-    double default_metallic, default_roughness; /* (default 0, 1) */
-    double fresnel_error;              /* budget of the fitted Fresnel (default 0.005) */
-    long vpl_paths;                    /* light paths traced (default 20000) */
-    int vpl_depth;                     /* maximum diffuse bounces of a path (default 4) */
-    int vpl_out;                       /* VPLs written after clustering (default 1024; 0 = all) */
-    int vpl_bake;                      /* bounce VPLs the radiance stage evaluates, clustered (default 4096; 0 = all) */
-    double vpl_clamp;                  /* geometry-term clamp distance in scene units (0 = 1% of the level's diagonal) */
-    double vpl_threshold;              /* tau of the priority scheme (default 0.02; Ward's classic value is 0.1) */
-    bn_bake_visibility visibility;     /* default BN_VIS_RUSSIAN_ROULETTE */
-    int probe_size;                    /* face size of level 0 (0 = from the needs analysis) */
-    int probe_spp;                     /* rays per level-0 texel (default 4, >= 4) */
-    int specular;                      /* -1 auto (default), 0 never, 1 always write the GGX chain */
+    double default_base_color[3];      /* (all 0: 0.5 grey; a component BN_BAKE_ZERO: 0) */
+    double default_metallic, default_roughness; /* (0: 0 and 1) */
+    double fresnel_error;              /* budget of the fitted Fresnel (0: 0.005) */
+    long vpl_paths;                    /* light paths traced (0: 20000) */
+    int vpl_depth;                     /* maximum diffuse bounces of a path (0: 4) */
+    int vpl_out;                       /* VPLs written after clustering (0: 1024; BN_BAKE_ALL: all) */
+    int vpl_bake;                      /* bounce VPLs the radiance stage evaluates, clustered (0: 4096; BN_BAKE_ALL: all) */
+    double vpl_clamp;                  /* geometry-term clamp distance in scene units (0: 1% of the level's diagonal) */
+    double vpl_threshold;              /* tau of the priority scheme (0: BN_VPL_TAU_BAKE, bn_vpl.h says why) */
+    bn_vpl_mode visibility;            /* DEFAULT: ROULETTE; FULL, WARD or ROULETTE (OFF, UNSHADOWED: refused) */
+    int probe_size;                    /* face size of level 0 (0: from the needs analysis) */
+    int probe_spp;                     /* rays per level-0 texel (0: 4) */
+    bn_bake_specular specular;         /* AUTO (default), NEVER, ALWAYS write the GGX chain */
     int static_gi;                     /* 1: write the VPL set for the static scene's indirect light too */
     int draco, draco_fallback;         /* Draco-encode output meshes (with an uncompressed fallback) */
-    unsigned long seed;                /* default 1 */
+    unsigned long seed;                /* 0: 1; (unsigned long)BN_BAKE_ZERO: 0 */
     int threads;                       /* 0 = all cores */
     int allow_outside_uris;
     /* progress: called from the baking thread with done <= total per stage */
@@ -75,6 +87,7 @@ typedef struct bn_bake_desc {
     void *user;
 } bn_bake_desc;
 
+/* Fill d with the defaults as values (what a zero desc means). */
 void bn_bake_desc_defaults(bn_bake_desc *d);
 
 typedef struct bn_bake_stage_stats {

@@ -70,6 +70,7 @@ typedef struct bn_ext_vpls {
 typedef struct bn_ext_root {
     int present;
     int version_major, version_minor;
+    char *version;              /* the "version" string as written, NULL when absent */
     char *generator;
     bn_ext_resource *resources;
     size_t resource_count;

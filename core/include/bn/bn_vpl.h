@@ -176,13 +176,43 @@ extern "C" {
 #define BN_VPL_MIN_CLAMP 1e-6 /* a clamp below this (or NaN) is taken as this (metres) */
 #define BN_VPL_MAX_BINS 256   /* cap of bn_vpl_options.ward_bins */
 
-/* Shading modes. */
+/* VPL visibility: the one concept of the baker's static radiance, the
+ * reference renderer and the runtime (spec #virtual-point-lights, "V however
+ * the runtime computes it"). 0 is the consumer's default:
+ *   the bake (bn_bake_desc.visibility)       ROULETTE, tau BN_VPL_TAU_BAKE
+ *   the runtime, dynamic objects (vpl)       WARD,     tau BN_VPL_TAU_RUNTIME
+ *   the runtime, the static scene (vpl_static) UNSHADOWED
+ * OFF exists only in the runtime (no VPL term); the baker refuses OFF and
+ * UNSHADOWED. bn_vpl_shadef takes DEFAULT, OFF or an unknown value as
+ * UNSHADOWED. The numbers are the GLSL constants VPL_* of
+ * shaders/common_vpl.glsl (the parity test passes C's values). */
 typedef enum bn_vpl_mode {
-    BN_VPL_UNSHADOWED = 0, /* V = 1, no test */
-    BN_VPL_FULL = 1,       /* every active VPL tested */
-    BN_VPL_WARD = 2,       /* Ward 1991 with the histogram */
-    BN_VPL_ROULETTE = 3    /* Russian roulette, p = min(1, c / (tau C)) */
+    BN_VPL_DEFAULT = 0,    /* the consumer's default (above) */
+    BN_VPL_OFF = 1,        /* no VPL term */
+    BN_VPL_UNSHADOWED = 2, /* V = 1, no test */
+    BN_VPL_FULL = 3,       /* every active VPL tested (the reference) */
+    BN_VPL_WARD = 4,       /* Ward 1991: tests in decreasing contribution until the untested rest is below
+                              tau times the tested sum, the rest scaled by the visible share (biased, bounded) */
+    BN_VPL_ROULETTE = 5,   /* Russian roulette: a test with p = min(1, c / (tau C)), weight 1 / p (unbiased) */
+    BN_VPL_MODE_COUNT
 } bn_vpl_mode;
+
+/* The default tau of each consumer, two on purpose: tau means a different
+ * thing in each scheme and the two consumers pay differently for a test.
+ * The bake is offline and its default scheme is roulette, whose expected
+ * test count grows as 1 / tau: it takes the small tau whose error stays well
+ * under 1 % (burnish bench bake, docs/BENCHMARKS.md "bake"). The runtime pays
+ * per pixel and frame and its default scheme is Ward's, whose tau bounds the
+ * untested rest relative to the tested sum: Ward's classic 10 % (Ward 1991;
+ * docs/methods.md §4.3). */
+#define BN_VPL_TAU_BAKE 0.02
+#define BN_VPL_TAU_RUNTIME 0.1
+
+/* Names, one spelling for every command line and report: "default", "off",
+ * "unshadowed", "full", "ward", "roulette" ("?" for an unknown value). */
+const char *bn_vpl_mode_name(bn_vpl_mode m);
+/* The mode of a name other than "default"; -1 when unknown. */
+int bn_vpl_mode_from_name(const char *s);
 
 /* The metal lobe's Fresnel F_B (spec #fresnel-models). */
 typedef enum bn_vpl_fresnel {

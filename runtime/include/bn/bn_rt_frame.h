@@ -10,6 +10,7 @@
 #include "bn/bn_rt_asset.h"
 #include "bn/bn_rt_camera.h"
 #include "bn/bn_rt_context.h"
+#include "bn/bn_vpl.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -62,17 +63,11 @@ typedef enum bn_rt_glossy {
     BN_RT_GLOSSY_COUNT
 } bn_rt_glossy;
 
-/* The VPL term (Thesis IV) of the static scene and of dynamic objects. */
-typedef enum bn_rt_vpl {
-    BN_RT_VPL_DEFAULT = 0,      /* = WARD (dynamic objects), UNSHADOWED (the static scene) */
-    BN_RT_VPL_OFF,              /* no VPL term (no VPL code compiled) */
-    BN_RT_VPL_UNSHADOWED,       /* every VPL, visibility 1 */
-    BN_RT_VPL_FULL,             /* every active VPL tested (the reference) */
-    BN_RT_VPL_WARD,             /* priority: tests in decreasing contribution until the rest is below tau
-                                   times the tested sum, the rest scaled by the visible share (Ward 1991) */
-    BN_RT_VPL_ROULETTE,         /* priority: a test with p = min(1, c / (tau C)), weight 1 / p (unbiased) */
-    BN_RT_VPL_COUNT
-} bn_rt_vpl;
+/* The VPL term (Thesis IV) of the static scene and of dynamic objects: a
+ * bn_vpl_mode (bn/bn_vpl.h, the one enum of the baker, the reference and the
+ * runtime). DEFAULT resolves to these: */
+#define BN_RT_VPL_DYNAMIC_DEFAULT BN_VPL_WARD      /* dynamic objects (near a probe) */
+#define BN_RT_VPL_STATIC_DEFAULT BN_VPL_UNSHADOWED /* the static scene */
 
 /* The variant of the localized search (bn_rt_frame_desc.search). */
 typedef enum bn_rt_search {
@@ -114,19 +109,19 @@ typedef enum bn_rt_output {
  *                   the clusters read the level with faces of that size (6 x face^2 lights)
  *   cluster_mode    0: AUTO (disc within 8 projected radii, far field beyond); 1 far field,
  *                   2 disc, 3 unlocalized (bn_glossy_mode)
- *   vpl             WARD (bn_rt_vpl): the VPL term of dynamic objects (those near a probe);
+ *   vpl             WARD (bn_vpl_mode): the VPL term of dynamic objects (those near a probe);
  *                   ignored for an asset without VPLs
  *   vpl_static      UNSHADOWED: the VPL term of the static scene (bn_vpl.h measured what
  *                   impostor visibility buys on walls far from the probe: rel RMSE 0.27
  *                   against 0.28 without it, for about 18 fetches per test)
- *   vpl_threshold   0: BN_RT_DEFAULT_VPL_TAU; the priority threshold tau (a uniform)
+ *   vpl_threshold   0: BN_VPL_TAU_RUNTIME; the priority threshold tau (a uniform)
  *   vpl_count       0: every VPL of the set; else the first vpl_count (the set is sorted by
  *                   flux: the strongest)
  *   count_vpl       1: count, per draw, the active VPLs and the visibility tests of its
  *                   fragments (bn_rt_draw_stats.vpl_*; atomics in a permutation of their own) */
 enum { BN_RT_SECANT_NONE = -1, BN_RT_DEFAULT_LINEAR = 16, BN_RT_DEFAULT_SECANT = 1 };
 /* Ward's classic 10 % (Ward 1991; METHODS.md 4.3). */
-#define BN_RT_DEFAULT_VPL_TAU 0.1
+#define BN_VPL_TAU_RUNTIME 0.1
 typedef struct bn_rt_frame_desc {
     const bn_rt_camera *camera;
     int width, height;
@@ -143,7 +138,7 @@ typedef struct bn_rt_frame_desc {
     int count_samples;
     bn_rt_glossy glossy;
     int cluster_face, cluster_mode;
-    bn_rt_vpl vpl, vpl_static;
+    bn_vpl_mode vpl, vpl_static;
     double vpl_threshold;
     int vpl_count;
     int count_vpl;
@@ -173,7 +168,7 @@ typedef struct bn_rt_draw_stats {
     long long samples;          /* samples passed (count_samples), else -1 */
     bn_rt_path path;            /* METAL: the probe term */
     int cluster_face;           /* CLUSTERS: the level's face size (6 x face^2 lights), else 0 */
-    bn_rt_vpl vpl;              /* the VPL term of the draw: OFF, or the mode it ran (UNSHADOWED where
+    bn_vpl_mode vpl;              /* the VPL term of the draw: OFF, or the mode it ran (UNSHADOWED where
                                    no probe gives visibility) */
     int vpl_diffuse_only;       /* the VPLs lit the diffuse lobe only (a dynamic metal) */
     int vpl_probe;              /* the probe whose impostor gave visibility, -1: none */
@@ -234,13 +229,11 @@ const char *bn_rt_method_name(bn_rt_method m);
 const char *bn_rt_fresnel_name(bn_rt_fresnel f);
 const char *bn_rt_debug_name(bn_rt_debug d);
 const char *bn_rt_glossy_name(bn_rt_glossy g);
-const char *bn_rt_vpl_name(bn_rt_vpl v);
 const char *bn_rt_path_name(bn_rt_path p);
 int bn_rt_method_from_name(const char *s);
 int bn_rt_fresnel_from_name(const char *s);
 int bn_rt_debug_from_name(const char *s);
 int bn_rt_glossy_from_name(const char *s);
-int bn_rt_vpl_from_name(const char *s);
 
 #ifdef __cplusplus
 }

@@ -28,7 +28,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "bn/bn_bake_visibility.h"
+#include "bn/bn_vpl.h"
 #include "bn/bn_error.h"
 #include "bn/bn_exr.h"
 #include "bn/bn_ext.h"
@@ -279,7 +279,7 @@ typedef struct scn_radiance_stats {
 typedef struct scn_radiance scn_radiance; /* opaque */
 /* vpls: the bounce set (scn_vpl_radiance_set); clamp: the geometry-term
  * clamp distance (<= 0: 1 % of the scene's diagonal). */
-bn_result scn_radiance_prepare(const scn_scene *s, const scn_vpls *vpls, double clamp, bn_bake_visibility vis,
+bn_result scn_radiance_prepare(const scn_scene *s, const scn_vpls *vpls, double clamp, bn_vpl_mode vis,
                                double tau, scn_radiance **out, bn_error *err);
 void scn_radiance_eval(const scn_radiance *r, const scn_surface *y, const float wo[3], scn_rng *rng, float out[3],
                        scn_radiance_stats *st);
