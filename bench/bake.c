@@ -9,7 +9,7 @@
  *     --runs bakes), probe rays per second (the probe stage's rays, which
  *     include the shadow rays of the radiance evaluated at its hits, over its
  *     median time), peak RSS, counts.
- *  2. Priority scheme (METHODS.md 4.3), on the Cornell level with a smaller
+ *  2. Priority scheme (docs/methods.md §4.3), on the Cornell level with a smaller
  *     probe (--study-size): full visibility is the reference; Russian roulette
  *     and Ward at each tau are compared with it at the same seed. Since the
  *     roulette has its own random stream (bake_radiance.c), every mode traces

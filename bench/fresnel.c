@@ -149,7 +149,7 @@ static void measure_costs(cost_row *rows, int nrows, const cost_params *p, long 
     }
 }
 
-/* ---- monochromatic comparison (METHODS.md 1.5) ---- */
+/* ---- monochromatic comparison (docs/methods.md §1.5) ---- */
 static const double mono_wl[3] = {630.0, 532.0, 465.0};
 
 static const char *const target_pass[2] = {"FAIL", "PASS"};
@@ -411,7 +411,7 @@ int bn_bench_fresnel(const bn_bench_io *io, int argc, char **argv)
     fprintf(out, "\n\n");
 
     /* Monochromatic comparison. */
-    fprintf(out, "Monochromatic curves at 630/532/465 nm (n,k interpolated; compare METHODS.md 1.5,\n"
+    fprintf(out, "Monochromatic curves at 630/532/465 nm (n,k interpolated; compare docs/methods.md §1.5,\n"
                  "whose Ag/Al/Au/Cu n,k come from pbrt-v4 and differ from these tables): max error\n");
     fprintf(out, "%-8s %-18s %-16s %-9s %-9s %-9s %s\n", "metal", "n, k", "schlick max/mean", "lazanyi6", "rational",
             "lazanyi", "lazanyi (alpha, a)");

@@ -58,7 +58,7 @@ float fresnel__dip_pow(float x, float x2)
 #endif
 }
 
-// Exact unpolarized conductor Fresnel in real arithmetic (METHODS.md 1.1;
+// Exact unpolarized conductor Fresnel in real arithmetic (docs/methods.md §1.1;
 // Lagarde, "Memo on Fresnel equations"). With s^2 = 1 - mu^2:
 //   t0 = n^2 - k^2 - s^2,  A = sqrt(t0^2 + 4 n^2 k^2),  a = sqrt((A + t0) / 2)
 //   Rs = (A + mu^2 - 2 a mu) / (A + mu^2 + 2 a mu)

@@ -292,8 +292,8 @@ glossy_result glossy_clusters(sampler2DArray radiance, sampler2DArray distance, 
 
 // ---- (2) prefiltered ----
 
-// L_spec(dir, lod(r)) * dfg: the level of r (shading_specular_lod, the GLSL
-// twin of bn_glossy_specular_lodf as well), the two levels around it, each bilinear,
+// L_spec(dir, lod(r)) * dfg: the level of r (shading_specular_lod, twin of
+// bn_shading_specular_lodf), the two levels around it, each bilinear,
 // mixed linearly; count clamped to the chain's levels; a zero or non-finite
 // dir gives 0 (bn_glossy_prefilteredf).
 vec3 glossy_prefiltered(samplerCube specular, sampler1D roughness, int count, vec3 dir, float r, vec3 dfg)
@@ -303,7 +303,7 @@ vec3 glossy_prefiltered(samplerCube specular, sampler1D roughness, int count, ve
     if (levels < 1 || !glossy__finite3(dir) || !(ld > 0.0 && ld <= GLOSSY_FLT_MAX))
         return vec3(0.0);
     count = count < levels ? count : levels;
-    float lod = shading_specular_lod(roughness, count, r); // bn_glossy_specular_lodf
+    float lod = shading_specular_lod(roughness, count, r); // bn_shading_specular_lodf
     int i0 = int(floor(lod));
     int i1 = i0 + 1 < count ? i0 + 1 : (count > 0 ? count - 1 : 0);
     float w = lod - float(i0);

@@ -74,12 +74,10 @@ float shading_probe_lod(float alpha, int size, int levels)
 
 // The level of a GGX-prefiltered chain for perceptual roughness r; the
 // chain's roughness values are texel i of `roughness` (R32F, texelFetch).
-// The one GLSL copy of the rule: it mirrors bn_shading_specular_lodf
-// (core/include/bn/bn_shading.h); core's bn_glossy_specular_lodf
-// (bn_glossy.c) is the same rule, and common_glossy.glsl's glossy_prefiltered
-// reads its levels here. Parity: test_parity_shading (against
-// bn_shading_specular_lodf) and test_parity_glossy_gpu's helpers (against
-// bn_glossy_specular_lodf).
+// The one GLSL copy of the rule, twin of the one C copy
+// bn_shading_specular_lodf (core/include/bn/bn_shading.h); common_glossy.glsl's
+// glossy_prefiltered reads its levels here. Parity: test_parity_shading and
+// test_parity_glossy_gpu's helpers, both against bn_shading_specular_lodf.
 float shading_specular_lod(sampler1D roughness, int count, float r)
 {
     if (count < 2)
@@ -97,7 +95,7 @@ float shading_specular_lod(sampler1D roughness, int count, float r)
 }
 
 // Luminance of linear sRGB (Rec. 709 Y): 0.2126 R + 0.7152 G + 0.0722 B, the
-// GLSL twin of core's bn_vpl_luminancef (bn_vpl.h; the same products summed
+// GLSL twin of core's bn_luminancef (bn_math.h; the same products summed
 // left to right). The one GLSL copy: common_vpl.glsl's priority schemes weigh
 // the VPLs by it.
 float shading_luminance(vec3 c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }

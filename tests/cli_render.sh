@@ -101,7 +101,7 @@ fi
 "$bin" bench render "$baked" --size 64x64 --frames 20 --warmup 1 --csv "$tmp/r.csv" \
     --markdown "$tmp/r.md" -q >"$tmp/bench.txt" 2>&1
 check "bench render" 0 $?
-# 15 rows of part 1, the clusters at 4, 8, 16, the full shading (no GGX chain, no VPLs in this bake)
+# 15 rows of the mirror paths, the clusters at 4, 8, 16, the full shading (no GGX chain, no VPLs in this bake)
 [ "$(grep -c '^"' "$tmp/r.csv")" = 19 ] || { echo "FAIL: bench render csv rows: $(cat "$tmp/r.csv")"; fail=1; }
 grep -q "^target: the full metal shading .*\(PASS\|FAIL\)" "$tmp/bench.txt" ||
     { echo "FAIL: bench render has no full-shading target line"; fail=1; }

@@ -5,8 +5,8 @@
  *
  * Checks (tolerances and where they come from):
  *  - outputs finite and in [0, 1] (every F0 here comes from n, k, so <= 1);
- *  - F(mu = 1) = F0 and F(mu = 0) = 1 within 1e-6 (the issue's bound);
- *  - float vs double within 1e-5 (the issue's bound) plus the function's own
+ *  - F(mu = 1) = F0 and F(mu = 0) = 1 within 1e-6 (the stated bound);
+ *  - float vs double within 1e-5 (the stated bound) plus the function's own
  *    conditioning: the largest change of the double function when n, k and mu
  *    move by 4 float ulps (2^-22 relative). Where the exact Fresnel has an
  *    infinite slope (a dielectric's critical angle, n < 1, k = 0) no float

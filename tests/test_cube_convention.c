@@ -1,5 +1,5 @@
 /* test_cube_convention.c: the texel the baker writes is the texel texture()
- * reads (STYLE.md 7.4). A cube chain is made exactly as the baker writes one
+ * reads (docs/conventions.md §2). A cube chain is made exactly as the baker writes one
  * (bn_exr.h: level i, texel (face f, row j, column i) at (f s + j) s + i;
  * faces in GL target order) with a distinct value per texel, uploaded face
  * by face with glTexImage2D as-is, and sampled with textureLod on the GPU:

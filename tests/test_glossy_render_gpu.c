@@ -5,7 +5,7 @@
  *               a GGX chain and a VPL set are baked for it);
  *   wall.gltf   the same sphere moved 1.9 m into the back wall: its front
  *               half is in the room, and the ring where it cuts the wall
- *               holds shaded points on the wall (METHODS.md 3.4: the far
+ *               holds shaded points on the wall (docs/methods.md §3.4: the far
  *               field diverges there, the disc saturates, the texel of the
  *               wall is x itself);
  *   ato.gltf    the probe's reference point on the sphere's front pole

@@ -1,5 +1,5 @@
 /* test_parity_glossy_gpu.c: CPU <-> GPU parity of shaders/common_glossy.glsl
- * and bn_glossy (STYLE.md section 7), under OSMesa.
+ * and bn_glossy (docs/conventions.md §1), under OSMesa.
  *
  * The environment of unit_glossy.c (glossy_scene.h: the room [-1, 1]^3 with
  * the inner block and the skylight seen from o = PROBE), as a complete
@@ -75,6 +75,7 @@
 #include "bn/bn_fresnel.h"
 #include "bn/bn_fresnel_fit.h"
 #include "bn/bn_glossy.h"
+#include "bn/bn_shading.h"
 #include "gpu_test.h"
 #include "glossy_scene.h"
 #include "rt_asset.h"
@@ -455,7 +456,7 @@ static c_out c_eval(const draw *dw, const tables *T, int idx, const float *a, co
         put4(r.o0, d.x, d.y, d.z, bn_glossy_texel_solid_anglef(i, j, nn));
         int size = 1 << (idx % 9), levels = 1 + (idx / 9) % 10, face = 1 << ((idx / 90) % 6);
         put4(r.o1, (float)bn_glossy_cluster_facef(rough), (float)bn_glossy_cluster_lod(size, levels, face),
-             bn_glossy_specular_lodf(ROUGH, 1 + idx % 8 < LEVELS ? 1 + idx % 8 : LEVELS, rough), 0);
+             bn_shading_specular_lodf(ROUGH, 1 + idx % 8 < LEVELS ? 1 + idx % 8 : LEVELS, rough), 0);
     } else if (dw->op == 2) {
         int d[4];
         for (int m = 0; m < 4; m++)

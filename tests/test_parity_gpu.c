@@ -1,5 +1,5 @@
-/* test_parity_gpu.c: CPU <-> GPU parity of the common_*.glsl twins (STYLE.md
- * section 7). For each function, shaders/test_parity.frag evaluates the GLSL
+/* test_parity_gpu.c: CPU <-> GPU parity of the common_*.glsl twins (docs/conventions.md
+ * §1). For each function, shaders/test_parity.frag evaluates the GLSL
  * twin on a grid of input tuples (one per pixel, read with texelFetch from
  * RGBA32F textures, so both sides see the same float bits) into an RGBA32F
  * target; the C twin evaluates the same tuples; the results must agree

@@ -1,5 +1,5 @@
 /* test_parity_reflect_gpu.c: CPU <-> GPU parity of shaders/common_reflect.glsl
- * and bn_reflect (STYLE.md section 7), under OSMesa.
+ * and bn_reflect (docs/conventions.md §1), under OSMesa.
  *
  * The distance impostor of unit_reflect.c (the probe at o in the room
  * [-1, 1]^3; a second scene adds an inner block and a skylight) is uploaded

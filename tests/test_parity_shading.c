@@ -1,5 +1,5 @@
 /* test_parity_shading.c: CPU <-> GPU parity of shaders/common_shading.glsl and
- * core/include/bn/bn_shading.h (STYLE.md section 7), under OSMesa. For each
+ * core/include/bn/bn_shading.h (docs/conventions.md §1), under OSMesa. For each
  * function, shaders/test_parity_shading.frag evaluates the GLSL twin on a grid
  * of input tuples (one per pixel, texelFetch from RGBA32F textures, so both
  * sides see the same float bits) into an RGBA32F target, and the C twin

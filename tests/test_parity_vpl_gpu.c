@@ -1,5 +1,5 @@
 /* test_parity_vpl_gpu.c: CPU <-> GPU parity of shaders/common_vpl.glsl and
- * bn_vpl (STYLE.md section 7), under OSMesa.
+ * bn_vpl (docs/conventions.md §1), under OSMesa.
  *
  * The scene of unit_vpl.c (reflect_scene.h: the room [-1, 1]^3 with the
  * inner block, no skylight), its distance impostor seen from o = PROBE
@@ -431,7 +431,7 @@ static c_out c_eval(const draw *dw, const bn_reflect_sampler *dist, int idx, bn_
         bn_vec3f phi = bn_v3f(vflux[3 * j], vflux[3 * j + 1], vflux[3 * j + 2]);
         if (dw->op == 1) {
             bn_vec3f c = bn_vpl_contribf(m, CLAMP_DIST, x, n, v, y, ny, phi);
-            put3(r.o0, c, bn_vpl_luminancef(c));
+            put3(r.o0, c, bn_luminancef(c));
         } else {
             int f = 0;
             int vis = bn_vpl_visiblef(dist, &probe, x, y, &f);

@@ -191,7 +191,7 @@ static void test_furnace(void)
                    rough[ri], mus[mi], mean, S, e, S * e, rel, se / (S * e));
             CHECK(metal == n);          /* every pixel sees the metal */
             CHECK(st.bad_samples == 0);
-            /* the issue's 1 %; the Monte Carlo standard error must be well below it
+            /* the stated 1 %; the Monte Carlo standard error must be well below it
              * (<= 0.3 %: 1 % is then > 3 standard errors) for the comparison to mean anything */
             CHECK_MSG(fabs(rel) <= 0.01, "roughness %.1f n.v %.2f: %+.4f", rough[ri], mus[mi], rel);
             CHECK_MSG(se / (S * e) <= 0.003, "standard error %.4f", se / (S * e));

@@ -1,5 +1,5 @@
-/* test_stability_scene.c: numerical stability at the scene level (issue 7,
- * section 3), seeded and small.
+/* test_stability_scene.c: numerical stability at the scene level (the hazards of
+ * docs/methods.md §7), seeded and small.
  *
  *   scale        the same Cornell-like level at 1e-3 and 1e3 of its size (its
  *                point light's intensity x scale^2, so radiance is unchanged;
@@ -383,7 +383,7 @@ static void scale_level(int light)
                 d[k] = (float)(c.level[0].distance[k] / s);
             double ed = d ? rel_rmse(d, base.level[0].distance, n, 1, 1) : 1.0;
             printf("%s, scale %g: probe radiance rel. RMSE %.2e, distance / scale rel. RMSE %.2e\n", tag, s, er, ed);
-            /* the issue's 1e-3 relative; at powers of two the same values */
+            /* the stated bound, 1e-3 relative; at powers of two the same values */
             CHECK_MSG(er <= (exact ? 0.0 : 1e-3), "scale %g: probe radiance %.3g", s, er);
             CHECK_MSG(ed <= (exact ? 0.0 : 1e-3), "scale %g: probe distance %.3g", s, ed);
             free(d);
@@ -411,7 +411,7 @@ static void scale_level(int light)
             }
             double e = rel_rmse(ref[i], ref[0], (size_t)W * W, 4, 3);
             printf("%s, scale %g: reference frame rel. RMSE %.2e\n", tag, s, e);
-            /* the reference's own rays in float (Embree): the issue's 1e-3 */
+            /* the reference's own rays in float (Embree): the same 1e-3 */
             CHECK_MSG(e <= 1e-3, "scale %g: reference %.3g", s, e);
         }
     }

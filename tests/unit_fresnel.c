@@ -1,6 +1,6 @@
 /* unit_fresnel.c: the exact conductor Fresnel and the approximations:
  * agreement of the two exact forms, limits, Gulbrandsen's mapping, the error
- * anchors of docs METHODS.md 1.5 (pbrt-v4 n, k, monochromatic), and the float
+ * anchors of docs/methods.md §1.5 (pbrt-v4 n, k, monochromatic), and the float
  * log2/exp2 of the Lazanyi float form (bn_fastmath.h) over every float of the
  * domain that form uses, with its RGB form. */
 #include <stdint.h>
@@ -57,7 +57,7 @@ static void check_limits(void)
     /* Glass n = 1.5 at normal incidence: 4 %. */
     CHECK_NEAR(bn_fresnel_conductor_d(1.5, 0.0, 1.0), 0.04, 1e-12);
     /* F82-tint with tint 1 is Schlick; with a physical tint it is Lazanyi's
-     * alpha = 6 form (METHODS.md 1.4). */
+     * alpha = 6 form (docs/methods.md §1.4). */
     CHECK_NEAR(bn_fresnel_f82tint_d(0.6, 1.0, 0.3), bn_fresnel_schlick_d(0.6, 0.3), 1e-15);
     double mb = 1.0 / 7.0, sb = bn_fresnel_schlick_d(0.6, mb), fb = 0.5;
     double b = (sb - fb) / (mb * pow(1 - mb, 6));
@@ -84,7 +84,7 @@ static void check_gulbrandsen(void)
         CHECK_NEAR(bn_fresnel_f0_d(n[c], k[c]), bc[c], 1e-9);
 }
 
-/* METHODS.md 1.5: monochromatic curves for pbrt-v4's n, k, errors over theta
+/* docs/methods.md §1.5: monochromatic curves for pbrt-v4's n, k, errors over theta
  * uniform in [0, 90 deg], 901 samples. An anchor printed with d decimals
  * matches when our value rounds to it at d decimals, either directly or after
  * a first rounding at d + 1 decimals (Cr G: we compute LS6 = 0.02045, which
@@ -154,7 +154,7 @@ static void check_methods_anchors(void)
             int ok = 0;
             for (int i = 0; i < 9; i++)
                 ok |= rounds_to(e[i].v[q], rows[r].a[q], rows[r].dec[q]);
-            CHECK_MSG(ok, "%s: %s %.5f, METHODS %.*f", rows[r].what, names[q], e[4].v[q], rows[r].dec[q], rows[r].a[q]);
+            CHECK_MSG(ok, "%s: %s %.5f, anchor %.*f", rows[r].what, names[q], e[4].v[q], rows[r].dec[q], rows[r].a[q]);
         }
     }
 }

@@ -18,7 +18,7 @@
  * below).
  *
  * The material is gold as an exact conductor per channel (n, k at 630, 532,
- * 465 nm of METHODS 1.5): a Fresnel that no Schlick F0 reproduces.
+ * 465 nm of docs/methods.md §1.5): a Fresnel that no Schlick F0 reproduces.
  *
  * Cases: x at 0, 10, 25, 50 % of the half size from o in random directions,
  * and x at 0.2 and 0.05 from a random wall with the normal facing that wall
@@ -51,6 +51,7 @@
 #include "bn/bn_fresnel.h"
 #include "bn/bn_fresnel_fit.h"
 #include "bn/bn_glossy.h"
+#include "bn/bn_shading.h"
 #include "bn/bn_reflect.h"
 #include "bn_test.h"
 #include "glossy_scene.h"
@@ -651,16 +652,16 @@ static void check_helpers(void)
     CHECK(bn_glossy_cluster_lod(0, 0, 16) == 0);
 
     /* the specular chain's level from roughness[] */
-    CHECK(bn_glossy_specular_lodf(SPEC_ROUGH, SPEC_LEVELS, 0.0f) == 0.0f);
-    CHECK(bn_glossy_specular_lodf(SPEC_ROUGH, SPEC_LEVELS, SPEC_ROUGH[1]) == 1.0f);
-    CHECK(bn_glossy_specular_lodf(SPEC_ROUGH, SPEC_LEVELS, 1.0f) == 4.0f);
-    CHECK(bn_glossy_specular_lodf(SPEC_ROUGH, SPEC_LEVELS, 2.0f) == 4.0f);
-    CHECK_NEAR(bn_glossy_specular_lodf(SPEC_ROUGH, SPEC_LEVELS, 0.75f), 3.5, 1e-6);
-    CHECK_NEAR(bn_glossy_specular_lodf(SPEC_ROUGH, SPEC_LEVELS, 0.4f), 2.0 + (0.4 - 0.29289322) / (0.5 - 0.29289322),
+    CHECK(bn_shading_specular_lodf(SPEC_ROUGH, SPEC_LEVELS, 0.0f) == 0.0f);
+    CHECK(bn_shading_specular_lodf(SPEC_ROUGH, SPEC_LEVELS, SPEC_ROUGH[1]) == 1.0f);
+    CHECK(bn_shading_specular_lodf(SPEC_ROUGH, SPEC_LEVELS, 1.0f) == 4.0f);
+    CHECK(bn_shading_specular_lodf(SPEC_ROUGH, SPEC_LEVELS, 2.0f) == 4.0f);
+    CHECK_NEAR(bn_shading_specular_lodf(SPEC_ROUGH, SPEC_LEVELS, 0.75f), 3.5, 1e-6);
+    CHECK_NEAR(bn_shading_specular_lodf(SPEC_ROUGH, SPEC_LEVELS, 0.4f), 2.0 + (0.4 - 0.29289322) / (0.5 - 0.29289322),
                1e-6);
-    CHECK(bn_glossy_specular_lodf(SPEC_ROUGH, SPEC_LEVELS, NAN) == 0.0f);
-    CHECK(bn_glossy_specular_lodf(SPEC_ROUGH, 1, 0.5f) == 0.0f);
-    CHECK(bn_glossy_specular_lodf(NULL, 5, 0.5f) == 0.0f);
+    CHECK(bn_shading_specular_lodf(SPEC_ROUGH, SPEC_LEVELS, NAN) == 0.0f);
+    CHECK(bn_shading_specular_lodf(SPEC_ROUGH, 1, 0.5f) == 0.0f);
+    CHECK(bn_shading_specular_lodf(NULL, 5, 0.5f) == 0.0f);
 }
 
 /* ---- the cluster sum in a furnace: the sum of the lobe over the texels ---- */
@@ -817,7 +818,7 @@ static void check_dfg(void)
     CHECK(worst_karis > 5.0 * worst_size[2]);
 }
 
-/* ---- guards (METHODS 3.4): every output finite, counted ---- */
+/* ---- guards (docs/methods.md §3.4): every output finite, counted ---- */
 
 static long nonfinite;
 

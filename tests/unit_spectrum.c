@@ -20,7 +20,7 @@ int main(void)
     for (int i = 0; i < s.count; i++)
         one[i] = 1.0;
     double rgb[3];
-    /* A perfect reflector is white: (1, 1, 1) within 1e-4 (the bound). */
+    /* A perfect reflector is white: (1, 1, 1) within 1e-4 (the stated bound). */
     bn_spectral_to_rgb(&s, one, rgb);
     for (int c = 0; c < 3; c++)
         CHECK_NEAR(rgb[c], 1.0, 1e-4);

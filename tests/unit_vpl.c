@@ -840,7 +840,7 @@ static void check_unbiased(const vplset *V, const point *P, const pdata *D)
     CHECK_MSG(zmax < 5.0, "roulette biased? z = %.2f", zmax);
     /* the statistic has power: roulette without its 1/p weight is rejected everywhere */
     CHECK_MSG(zbias_min > 5.0, "the unbiasedness test cannot see a dropped 1/p weight (z %.2f)", zbias_min);
-    /* METHODS 4.3: expected tests <= #{c >= tau C} + 1 / tau; the mean over 1024 seeds within 5 standard errors */
+    /* docs/methods.md §4.3: expected tests <= #{c >= tau C} + 1 / tau; the mean over 1024 seeds within 5 standard errors */
     CHECK_MSG(tests_z_max < 5.0, "roulette tests above their bound by %.2f standard errors", tests_z_max);
 }
 

@@ -1,5 +1,5 @@
 /* bake_analyse.c: stage 2. What each dynamic object and material needs, and
- * what is skipped (DESIGN.md §5). Every decision is noted for the report.
+ * what is skipped (docs/design.md §1). Every decision is noted for the report.
  *
  * Metals: every material whose metallicFactor is 1 becomes a conductor. Its
  * n, k come, in this order, from --metal 'MATERIAL=Au' (a measured metal:

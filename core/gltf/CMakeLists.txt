@@ -4,7 +4,7 @@
 #
 # Never link -ltinygltf: libdraco.so exports an older tinygltf of its own, and
 # only the definitions compiled here are guaranteed to be the ones called
-# (ECOSYSTEM.md 0.5). stb_image comes from libstb, named explicitly (libdraco
+# (docs/ecosystem.md §1). stb_image comes from libstb, named explicitly (libdraco
 # happens to export stbi_* too) and listed before draco.
 find_package(draco CONFIG REQUIRED)
 find_path(BN_TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)

@@ -5,7 +5,7 @@
  *
  * Why a shim: bn_gltf.h is a C API over tinygltf 2.7.0 (implementation
  * compiled in tinygltf_impl.cpp) and Draco, and tinygltf 2.7.0 alone is not
- * safe or not faithful enough (ECOSYSTEM.md section 3 has the details).
+ * safe or not faithful enough (docs/ecosystem.md §2 has the details).
  *
  * Load pipeline:
  *  1. GLB container parsed and checked here (chunk bounds, truncation).

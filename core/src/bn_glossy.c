@@ -14,6 +14,7 @@
 #include "bn/bn_cubemap.h"
 #include "bn/bn_fresnel.h"
 #include "bn/bn_reflect.h"
+#include "bn/bn_shading.h"
 
 #define TWO_PIf (2.0f * BN_PIf)
 
@@ -88,7 +89,7 @@ bn_vec3f bn_glossy_fresnelf(const bn_fresnel_model *m, float mu)
  * 0.04 %, 2.9 % for 4x and 16x the texels), where the localization's own
  * error takes over. At roughness 0.2 every level is poor (16^2, 22-27 %, is
  * the least bad): point-sampled texels cannot carry a lobe that narrow
- * (METHODS 3.3: only "moderately glossy" lobes); use the prefiltered path. */
+ * (docs/methods.md §3.3: only "moderately glossy" lobes); use the prefiltered path. */
 int bn_glossy_cluster_facef(float roughness)
 {
     float x = (float)BN_GLOSSY_LEVEL_C / bn_ggx_alphaf(roughness);
@@ -192,22 +193,6 @@ bn_glossy_resultf bn_glossy_clustersf(const bn_cube_level *level, float far, bn_
 
 /* >>prefiltered */
 
-float bn_glossy_specular_lodf(const float *roughness, int count, float r)
-{
-    if (count < 2 || !roughness)
-        return 0.0f;
-    if (!(r > roughness[0]))
-        return 0.0f;
-    if (r >= roughness[count - 1])
-        return (float)(count - 1);
-    int i = 0;
-    while (i < count - 2 && r >= roughness[i + 1])
-        i++;
-    float lo = roughness[i], hi = roughness[i + 1];
-    float w = hi > lo ? (r - lo) / (hi - lo) : 0.0f;
-    return (float)i + w;
-}
-
 bn_vec3f bn_glossy_prefilteredf(const bn_cube_chain *specular, const float *roughness, int count, bn_vec3f dir,
                                 float r, bn_vec3f dfg)
 {
@@ -216,7 +201,7 @@ bn_vec3f bn_glossy_prefilteredf(const bn_cube_chain *specular, const float *roug
     if (!specular || specular->levels < 1 || !finite3f(dir) || !(ld > 0.0f && ld <= FLT_MAX))
         return zero;
     count = count < specular->levels ? count : specular->levels;
-    float lod = bn_glossy_specular_lodf(roughness, count, r);
+    float lod = bn_shading_specular_lodf(roughness, count, r);
     int i0 = (int)floorf(lod);
     int i1 = i0 + 1 < count ? i0 + 1 : (count > 0 ? count - 1 : 0);
     float w = lod - (float)i0;

@@ -292,7 +292,7 @@ bn_vpl_resultf bn_vpl_shade_customf(const bn_vpl_set *set, bn_vpl_visibility_fn 
             bn_vec3f ny = bn_v3f(set->normal[q], set->normal[q + 1], set->normal[q + 2]);
             bn_vec3f phi = bn_v3f(set->flux[q], set->flux[q + 1], set->flux[q + 2]);
             bn_vec3f c3 = bn_vpl_contribf(m, set->clamp_dist, x, n, v, y, ny, phi);
-            float c = bn_vpl_luminancef(c3);
+            float c = bn_luminancef(c3);
             if (!(c >= FLT_MIN))
                 continue;
             float wgt = 1.0f;

@@ -309,7 +309,6 @@ static bn_result build_materials(bn_ref_scene *s, const bn_ref_scene_desc *d, bn
 
 /* ---- light tables ---- */
 
-static double lum3(const float c[3]) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
 
 static bn_result build_emitters(bn_ref_scene *s, bn_error *err)
 {
@@ -359,7 +358,7 @@ static bn_result build_sky(bn_ref_scene *s, bn_error *err)
                 sky_cell_dir(2.0 * BN_PI * (i + fi) / s->sky_w, -1.0 + 2.0 * (j + fj) / s->sky_h, w);
                 float wf[3] = {(float)w[0], (float)w[1], (float)w[2]}, L[3];
                 scn_sky_radiance(sc, wf, L);
-                double l = lum3(L);
+                double l = bn_luminance_f(L);
                 m = fmax(m, l > 0 && isfinite(l) ? l : 0.0);
             }
             s->sky_p[(size_t)j * s->sky_w + i] = m;

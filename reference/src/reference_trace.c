@@ -93,7 +93,6 @@ static double eps_at(const tctx *c, const double p[3])
 }
 
 static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static double lum(const double c[3]) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
 static int finite3(const double a[3]) { return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]); }
 
 static int unit(double v[3])
@@ -285,7 +284,7 @@ static void nee(tctx *c, const surf *x, const double o[3], double eps, bsdf_fn b
         double I[3];
         for (int k = 0; k < 3; k++)
             I[k] = l->intensity[k] > 0 && isfinite(l->intensity[k]) ? l->intensity[k] : 0.0;
-        if (!(lum(I) > 0))
+        if (!(bn_luminance_d(I) > 0))
             continue;
         double ld[3] = {l->direction[0], l->direction[1], l->direction[2]};
         if (!unit(ld))
@@ -318,7 +317,7 @@ static void nee(tctx *c, const surf *x, const double o[3], double eps, bsdf_fn b
             continue;
         double fc[3], pdf;
         bsdf(bu, w, fc, &pdf);
-        if (!(lum(fc) > 0))
+        if (!(bn_luminance_d(fc) > 0))
             continue;
         if (!unoccluded(c, o, w, tmax))
             continue;
@@ -366,7 +365,7 @@ static void nee(tctx *c, const surf *x, const double o[3], double eps, bsdf_fn b
                         double fc[3], pb;
                         bsdf(bu, w, fc, &pb);
                         double pl = p_t / (0.5 * a2) * d2 / cl; /* solid-angle pdf */
-                        if (lum(le) > 0 && lum(fc) > 0 && pl > 0 && isfinite(pl)) {
+                        if (bn_luminance_d(le) > 0 && bn_luminance_d(fc) > 0 && pl > 0 && isfinite(pl)) {
                             double el = eps_at(c, p);
                             double tmax = dist - eps - el - 32.0 * FLT_EPSILON * dist;
                             if (unoccluded(c, o, w, tmax)) {
@@ -388,11 +387,11 @@ static void nee(tctx *c, const surf *x, const double o[3], double eps, bsdf_fn b
         if (dot3(w, x->ng) > 0 && pl > 0) {
             double fc[3], pb;
             bsdf(bu, w, fc, &pb);
-            if (lum(fc) > 0) {
+            if (bn_luminance_d(fc) > 0) {
                 float wf[3] = {(float)w[0], (float)w[1], (float)w[2]}, Ls[3];
                 scn_sky_radiance(sc, wf, Ls);
                 double le[3] = {Ls[0], Ls[1], Ls[2]};
-                if (lum(le) > 0 && unoccluded(c, o, w, INFINITY)) {
+                if (bn_luminance_d(le) > 0 && unoccluded(c, o, w, INFINITY)) {
                     double wl = mis(pl, pb);
                     for (int k = 0; k < 3; k++)
                         L[k] += fc[k] * (le[k] > 0 && isfinite(le[k]) ? le[k] : 0.0) * wl / pl;
@@ -498,7 +497,7 @@ static void path(tctx *c, const double org[3], const double dir[3], double tmin0
         resolve(c, &h, w, &y);
         double wo[3] = {-w[0], -w[1], -w[2]};
         /* emission: MIS against the emitter sampler for static emitters */
-        if (lum(y.emission) > 0) {
+        if (bn_luminance_d(y.emission) > 0) {
             double wm = 1.0;
             if (prev_pdf > 0 && !y.dynamic)
                 wm = mis(prev_pdf, emitter_pdf(s, y.tri, h.t, dot3(y.ng, wo)));
@@ -585,7 +584,7 @@ static void path(tctx *c, const double org[3], const double dir[3], double tmin0
             }
         }
         memcpy(o, ob, sizeof o);
-        if (!finite3(beta) || !(lum(beta) > 0))
+        if (!finite3(beta) || !(bn_luminance_d(beta) > 0))
             return;
     }
 }

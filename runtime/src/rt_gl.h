@@ -3,7 +3,7 @@
  *
  * Why a table: libOSMesa.so.8 exports every gl* symbol itself, and so does
  * libGL; a binary that links both binds a direct call to whichever comes
- * first (docs ECOSYSTEM.md section 10). Here GL_GLEXT_PROTOTYPES stays
+ * first (docs/ecosystem.md §5.1). Here GL_GLEXT_PROTOTYPES stays
  * undefined, so <GL/glcorearb.h> declares only the PFN... types: a direct
  * call such as glClear() is an implicit declaration, an error under -Werror.
  *

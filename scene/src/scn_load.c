@@ -332,7 +332,6 @@ static void add_light(scn_level *lv, int node, const bn_mat4d *world)
     l->cos_outer = (float)cos(g->outer_cone > 0 ? g->outer_cone : BN_PI / 4);
 }
 
-static double luminance(const float c[3]) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
 
 static bn_result build_emitters(scn_scene *s, bn_error *err)
 {
@@ -361,7 +360,7 @@ static bn_result build_emitters(scn_scene *s, bn_error *err)
         for (int q = 0; q < 3; q++)
             le[q] = m->emission[q] * (m->emissive_tex >= 0 ? s->textures[m->emissive_tex].mean[q] : 1.0f);
         /* emitted flux of a Lambertian emitter: pi L A per emitting side */
-        double power = BN_PI * luminance(le) * area * (m->double_sided ? 2.0 : 1.0);
+        double power = BN_PI * bn_luminance_f(le) * area * (m->double_sided ? 2.0 : 1.0);
         if (!(power > 0) || !isfinite(power))
             continue; /* zero-area or black: never sampled */
         acc += power;
@@ -395,7 +394,7 @@ static bn_result load_sky(const scn_load_desc *d, scn_scene *s, bn_error *err)
         double w = cos(lat);
         for (int x = 0; x < s->sky.width; x++) {
             const float *p = s->sky.rgb + 3 * ((size_t)y * s->sky.width + x);
-            double l = luminance(p);
+            double l = bn_luminance_f(p);
             acc += (l > 0 && isfinite(l) ? l : 0) * w;
             s->sky_cdf[(size_t)y * s->sky.width + x] = acc;
         }

@@ -63,7 +63,6 @@ struct scn_radiance {
     float *block;
 };
 
-static double lumd(const double c[3]) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
 
 static int finite_coord3(const float v[3])
 {
@@ -165,7 +164,7 @@ bn_result scn_radiance_prepare(const scn_scene *s, const scn_vpls *v, double cla
             continue;
         for (int q = 0; q < 3; q++)
             fl[q] = f[q] > 0 && isfinite(f[q]) ? f[q] / BN_PI : 0.0;
-        double y = lumd(fl);
+        double y = bn_luminance_d(fl);
         if (!(y > 0) || !isfinite((float)y))
             continue;
         r->px[k] = p[0], r->py[k] = p[1], r->pz[k] = p[2];
@@ -198,7 +197,7 @@ static void direct_punctual(const scn_radiance *r, const double x[3], const doub
         double I[3];
         for (int c = 0; c < 3; c++)
             I[c] = l->intensity[c] > 0 && isfinite(l->intensity[c]) ? l->intensity[c] : 0.0;
-        if (!(lumd(I) > 0))
+        if (!(bn_luminance_d(I) > 0))
             continue;
         double ld[3];
         if (!unit3(l->direction, ld))
@@ -297,7 +296,7 @@ static void direct_emissive(const scn_radiance *r, const double x[3], const doub
         double le[3];
         for (int c = 0; c < 3; c++)
             le[c] = sf.emission[c] > 0 && isfinite(sf.emission[c]) ? sf.emission[c] : 0.0;
-        if (!(lumd(le) > 0))
+        if (!(bn_luminance_d(le) > 0))
             continue;
         float pf[3] = {(float)p[0], (float)p[1], (float)p[2]};
         double e_l = eps_at(r, pf), tg[3] = {p[0] + n[0] * e_l, p[1] + n[1] * e_l, p[2] + n[2] * e_l};

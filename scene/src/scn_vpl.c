@@ -59,8 +59,6 @@ enum { VPL_TASK_PATHS = 64, VPL_HALTON_DIMS = 11, VPL_MAX_DEPTH = 64 };
 
 /* ---- small helpers ---- */
 
-static double lum(const double c[3]) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
-static double lumf(const float c[3]) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
 
 static int finite3f(const float v[3]) { return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]); }
 
@@ -209,7 +207,7 @@ typedef struct vpl_task_out {
 static double light_power(const scn_light *l)
 {
     double I[3] = {l->intensity[0], l->intensity[1], l->intensity[2]};
-    double y = lum(I);
+    double y = bn_luminance_d(I);
     if (!(y > 0) || !isfinite(y))
         return 0.0;
     switch (l->type) {
@@ -236,7 +234,7 @@ static double sky_power_estimate(const scn_scene *s)
             double lon = 2.0 * BN_PI * (i + 0.5) / nu;
             float d[3] = {(float)(cos(lat) * sin(lon)), (float)sin(lat), (float)(cos(lat) * cos(lon))}, L[3];
             scn_sky_radiance(s, d, L);
-            double y = lumf(L);
+            double y = bn_luminance_f(L);
             acc += (y > 0 && isfinite(y) ? y : 0.0) * cos(lat);
         }
     }
@@ -247,7 +245,7 @@ static double sky_power_estimate(const scn_scene *s)
 
 static void store(vpl_task_out *o, size_t cap, const float p[3], const float n[3], const double f[3], int depth)
 {
-    double y = lum(f);
+    double y = bn_luminance_d(f);
     if (!(y > 0) || !isfinite(y) || !finite3f(p) || !finite3f(n) || o->count >= cap)
         return;
     vpl_rec *r = &o->rec[o->count++];
@@ -316,7 +314,7 @@ static void trace_path(const vpl_job *j, uint64_t i, vpl_task_out *o, size_t cap
         bn_vec3d p = bn_add3d(a, bn_add3d(bn_scale3d(e1, hit.u), bn_scale3d(e2, hit.v)));
         float pf[3] = {(float)p.x, (float)p.y, (float)p.z}, nf[3] = {(float)n.x, (float)n.y, (float)n.z};
         store(o, cap, pf, nf, flux, 0);
-        if (!(lum(flux) > 0))
+        if (!(bn_luminance_d(flux) > 0))
             return;
         dir = cosine_dir(n, h[3], h[4]);
         org = bn_add3d(p, bn_scale3d(n, ray_eps(s, pf, 0.0)));
@@ -331,7 +329,7 @@ static void trace_path(const vpl_job *j, uint64_t i, vpl_task_out *o, size_t cap
         double w = BN_PI * R * R / pdf * scale;
         for (int c = 0; c < 3; c++)
             flux[c] = (L[c] > 0 && isfinite(L[c]) ? L[c] : 0.0) * w;
-        if (!(lum(flux) > 0))
+        if (!(bn_luminance_d(flux) > 0))
             return;
         dir = bn_neg3d(ws);
         bn_vec3d t, b;
@@ -381,7 +379,7 @@ static void trace_path(const vpl_job *j, uint64_t i, vpl_task_out *o, size_t cap
                 flux[c] = I[c] * w * scale;
             range = l->range > 0 && isfinite(l->range) ? l->range : 0.0;
         }
-        if (!(lum(flux) > 0))
+        if (!(bn_luminance_d(flux) > 0))
             return;
     }
 
@@ -509,7 +507,7 @@ static int vpls_sort(scn_vpls *v)
         return 0;
     }
     for (size_t i = 0; i < n; i++) {
-        k[i].key = lumf(v->flux + 3 * i);
+        k[i].key = bn_luminance_f(v->flux + 3 * i);
         k[i].index = (uint32_t)i;
     }
     qsort(k, n, sizeof *k, cmp_desc);
@@ -626,7 +624,7 @@ static void cluster_emit(cluster_job *cj, const uint32_t *m, size_t n)
     for (size_t a = 0; a < n; a++) {
         uint32_t i = m[a];
         const float *fi = in->flux + 3 * i;
-        double w = lumf(fi);
+        double w = bn_luminance_f(fi);
         for (int c = 0; c < 3; c++) {
             f[c] += fi[c];
             p[c] += w * in->position[3 * i + c];
@@ -692,14 +690,14 @@ static void cluster_split(cluster_job *cj, uint32_t *m, size_t n, size_t k)
     /* the split where the flux luminance reaches k1 / k of the set's */
     double tot = 0, acc = 0;
     for (size_t q = 0; q < n; q++)
-        tot += lumf(cj->in->flux + 3 * (size_t)m[q]);
+        tot += bn_luminance_f(cj->in->flux + 3 * (size_t)m[q]);
     /* with a slack of 1e-4 of the mean member's flux: equal fluxes (an
      * emitter's VPLs) reach k1 / k exactly, and their float rounding (~1e-7
      * relative, differently at another scale) must not decide that tie */
     size_t n1 = 0;
     double target = tot * (double)k1 / (double)k + 1e-4 * tot / (double)n;
-    while (n1 < n && acc + lumf(cj->in->flux + 3 * (size_t)m[n1]) <= target)
-        acc += lumf(cj->in->flux + 3 * (size_t)m[n1++]);
+    while (n1 < n && acc + bn_luminance_f(cj->in->flux + 3 * (size_t)m[n1]) <= target)
+        acc += bn_luminance_f(cj->in->flux + 3 * (size_t)m[n1++]);
     n1 = n1 < k1 ? k1 : (n1 > n - k2 ? n - k2 : n1);
     cluster_split(cj, m, n1, k1);
     cluster_split(cj, m + n1, n - n1, k2);
@@ -725,14 +723,14 @@ bn_result scn_vpl_cluster(const scn_scene *s, const scn_vpls *in, size_t k, scn_
     /* the flux relative to the set's (flux scales with the level's size^2) */
     double ltot = 0.0;
     for (size_t i = 0; i < n; i++)
-        ltot += lumf(in->flux + 3 * i);
+        ltot += bn_luminance_f(in->flux + 3 * i);
     double inv_l = ltot > 0.0 && isfinite(ltot) ? 1.0 / ltot : 1.0;
     for (size_t i = 0; i < n; i++) {
         cj.idx[i] = (uint32_t)i;
         int64_t *f = cj.quant + i * VPL_CLUSTER_NKEY;
         for (int a = 0; a < 6; a++)
             f[a] = quantize(feature(&cj, (uint32_t)i, a));
-        f[6] = quantize_flux(lumf(in->flux + 3 * i) * inv_l);
+        f[6] = quantize_flux(bn_luminance_f(in->flux + 3 * i) * inv_l);
     }
     cluster_split(&cj, cj.idx, n, k);
     free(cj.idx);
@@ -777,7 +775,7 @@ bn_result scn_vpl_trace(const scn_scene *s, long paths, int depth, unsigned long
         double pw = light_power(l);
         if (l->type == SCN_LIGHT_DIRECTIONAL) {
             double e[3] = {l->intensity[0], l->intensity[1], l->intensity[2]};
-            double y = lum(e);
+            double y = bn_luminance_d(e);
             pw = y > 0 && isfinite(y) ? BN_PI * j.radius * j.radius * y : 0.0;
         }
         if (pw > 0 && isfinite(pw))

@@ -78,7 +78,7 @@ for r in 20 40 70 100; do glossy+=(--level "$(awk "BEGIN { print $r / 100 }")=$s
     | tee "$out/glossy.txt"
 splice "$here/docs/BENCHMARKS.md" glossy "$out/glossy.md"
 
-echo "== bench render: the metal shading's frame time on llvmpipe (issue 5's and 6's table)"
+echo "== bench render: the metal shading's frame time on llvmpipe (docs/BENCHMARKS.md, render)"
 # The sample level baked as docs/runtime.md's runs: a GGX chain (--specular 1) for
 # the prefiltered row and 4096 VPLs (--static-gi) for the VPL block.
 "$bin" bake "$here/samples/cornell/cornell_sphere.gltf" -o "$out/render_level/cornell_full.gltf" --metal silver=Ag \

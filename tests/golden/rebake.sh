@@ -7,7 +7,7 @@
 #
 # Why the inputs are committed: the bake is byte-identical for a seed at any
 # thread count on one machine, but was not across machines: the goldens
-# written on one machine (and passed by CI at stop 9) failed on another with
+# written on one machine (and passed by CI there) failed on another with
 # the same Debian packages (a clean export of the same commit): 1,640 of
 # 16,384 pixels of cornell_classical.png differed by up to 18 levels, the
 # debug views that read only the probe's distance (geometry) stayed

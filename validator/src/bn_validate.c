@@ -14,6 +14,7 @@
 #include "bn/bn_checked.h"
 #include "bn/bn_csv.h"
 #include "bn/bn_exr.h"
+#include "bn/bn_math.h"
 #include "bn/bn_probe_check.h"
 #include "bn/bn_ext.h"
 #include "bn/bn_fresnel.h"
@@ -629,7 +630,7 @@ static void check_vpls(vctx *v)
         double len = sqrt((double)nn[0] * nn[0] + (double)nn[1] * nn[1] + (double)nn[2] * nn[2]);
         if (fabs(len - 1.0) > 1e-3 && !bad_norm++)
             issue(v, BN_DIAG_VPL_NORMAL_NOT_UNIT, vl, "virtual light %zu: |normal| = %g", i, len);
-        double y = 0.2126 * f[0] + 0.7152 * f[1] + 0.0722 * f[2];
+        double y = bn_luminance_f(f);
         if (y > prev_y * (1.0 + 1e-6) && !unsorted++)
             issue(v, BN_DIAG_VPL_NOT_SORTED, vl, "virtual light %zu is brighter (Y %g) than the one before (Y %g)", i, y, prev_y);
         prev_y = y;

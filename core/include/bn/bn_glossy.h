@@ -103,7 +103,7 @@
  *
  * L_spec: the specular chain (spec #the-specular-chain, level i prefiltered
  * for roughness[i]) read with GL's seamless bilinear filter in each of the two
- * levels around lod and mixed linearly (bn_glossy_specular_lodf: the
+ * levels around lod and mixed linearly (bn_shading_specular_lodf: the
  * roughness[] interpolation). dir is R (unlocalized), or the localized
  * direction from o to the hit of the distance-impostor search
  * (bn_reflect_impostorf's `dir`): the caller passes it.
@@ -268,15 +268,8 @@ bn_glossy_resultf bn_glossy_clustersf(const bn_cube_level *level, float far, bn_
 
 /* ---- (2) prefiltered ---- */
 
-/* The (fractional) level of a specular chain for perceptual roughness r; the
- * levels hold roughness[0 .. count-1], strictly increasing (the spec):
- *   r <= roughness[0] (or NaN)  -> 0;   r >= roughness[count-1] -> count - 1;
- *   else i + (r - roughness[i]) / (roughness[i+1] - roughness[i]).
- * count < 2 gives 0. GLSL: the roughness values are a sampler1D read with
- * texelFetch (as fresnel_lut's table). */
-float bn_glossy_specular_lodf(const float *roughness, int count, float r);
 /* L_spec(dir, lod) * dfg: the specular chain read in direction dir (world;
- * need not be unit) at bn_glossy_specular_lodf(roughness, count, r), each of
+ * need not be unit) at bn_shading_specular_lodf(roughness, count, r), each of
  * the two levels bilinearly (GL seamless), mixed linearly. count is clamped
  * to the chain's levels. A zero or non-finite dir, or no chain, gives 0. */
 bn_vec3f bn_glossy_prefilteredf(const bn_cube_chain *specular, const float *roughness, int count, bn_vec3f dir,

@@ -138,11 +138,11 @@ static inline float bn_shading_probe_lodf(float alpha, int size, int levels)
  *   r >= roughness[count - 1] -> count - 1
  *   else i + (r - roughness[i]) / (roughness[i+1] - roughness[i]),
  *        roughness[i] <= r < roughness[i+1]
- * count < 1 gives 0. (GLSL: the roughness values are a sampler1D read
+ * count < 2 or no table gives 0. (GLSL: the roughness values are a sampler1D read
  * with texelFetch, as fresnel_lut's table.) */
 static inline float bn_shading_specular_lodf(const float *roughness, int count, float r)
 {
-    if (count < 2)
+    if (count < 2 || !roughness)
         return 0.0f;
     if (!(r > roughness[0]))
         return 0.0f;

@@ -299,8 +299,7 @@ static inline float bn_vpl_uniformf(uint32_t seed, uint32_t j)
     return (float)(bn_vpl_hash(seed, j) >> 8) * (1.0f / 16777216.0f);
 }
 
-/* Luminance of linear sRGB (Rec. 709 Y). */
-static inline float bn_vpl_luminancef(bn_vec3f c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+/* Luminance: bn_luminancef (bn_math.h), GLSL shading_luminance. */
 
 /* ---- one VPL ---- */
 

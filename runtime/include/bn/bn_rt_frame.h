@@ -55,7 +55,7 @@ typedef enum bn_rt_glossy {
     BN_RT_GLOSSY_DEFAULT = 0,   /* = AUTO */
     BN_RT_GLOSSY_AUTO,          /* the spec's rule from the roughness: mirror < 0.2 <= prefiltered (with a
                                    GGX chain) < 0.39 <= clusters (bn_glossy_choose_path) */
-    BN_RT_GLOSSY_MIRROR,        /* every metal: the reflection ray's lookup of the method (part 1) */
+    BN_RT_GLOSSY_MIRROR,        /* every metal: the reflection ray's lookup of the method */
     BN_RT_GLOSSY_PREFILTERED,   /* every metal with a GGX chain: the chain x E_F along the method's direction */
     BN_RT_GLOSSY_CLUSTERS,      /* every metal: the Thesis III cluster sum (no reflection ray) */
     BN_RT_GLOSSY_VPL,           /* every metal: no probe term, the VPLs light every lobe (an asset without
@@ -120,7 +120,7 @@ typedef enum bn_rt_output {
  *   count_vpl       1: count, per draw, the active VPLs and the visibility tests of its
  *                   fragments (bn_rt_draw_stats.vpl_*; atomics in a permutation of their own) */
 enum { BN_RT_SECANT_NONE = -1, BN_RT_DEFAULT_LINEAR = 16, BN_RT_DEFAULT_SECANT = 1 };
-/* Ward's classic 10 % (Ward 1991; METHODS.md 4.3). */
+/* Ward's classic 10 % (Ward 1991; docs/methods.md §4.3). */
 #define BN_VPL_TAU_RUNTIME 0.1
 typedef struct bn_rt_frame_desc {
     const bn_rt_camera *camera;
