@@ -1,0 +1,67 @@
+/* validate.h: the validator's internal header: the context every rule
+ * reads, the diagnostics sink, the JSON and file helpers (bn_validate.c), and
+ * the two checklists: core glTF (validate_core.c) and BURNISH_metals
+ * (validate_ext.c). */
+#ifndef BN_VALIDATE_INTERNAL_H
+#define BN_VALIDATE_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "bn/bn_diag.h"
+#include "bn/bn_ext.h"
+#include "bn/bn_json.h"
+#include "bn/bn_validate.h"
+
+typedef struct vbuf {
+    uint8_t *data;   /* owned, or pointing into the GLB */
+    size_t size;
+    int owned;
+    int ok;          /* loaded and at least byteLength long */
+    size_t byte_length;
+} vbuf;
+
+typedef struct vctx {
+    const bn_validate_options *opt;
+    bn_validate_report *rep;
+    const bn_json *doc;
+    const char *name;
+    const char *base_dir;
+    const uint8_t *glb_bin;
+    size_t glb_bin_size;
+    int has_glb_bin;
+    vbuf *buffers;
+    size_t buffer_count;
+    /* sizes of the core arrays */
+    size_t n_accessors, n_views, n_buffers, n_meshes, n_materials, n_nodes, n_scenes, n_textures, n_images,
+        n_samplers, n_cameras, n_skins, n_animations, n_lights;
+    bn_ext_root root;
+    bn_ext_material *materials;
+    bn_ext_node *nodes;
+    int *probe_used;
+} vctx;
+
+const bn_json *vld_ext_of(const bn_json *obj);
+int vld_index_member(const bn_json *obj, const char *key);
+int vld_is_index(const bn_json *j);
+__attribute__((format(printf, 4, 5))) void vld_issue(vctx *v, bn_diag_id id, const bn_json *at, const char *fmt, ...);
+const bn_json *vld_item(const bn_json *doc, const char *key, size_t i);
+int vld_load_uri(vctx *v, const char *uri, const bn_json *at, bn_diag_id fail_id, uint8_t **data, size_t *size);
+double vld_num_or(const bn_json *obj, const char *key, double def);
+int vld_ref(vctx *v, const bn_json *obj, const char *key, size_t count, const char *array);
+int vld_ref_item(vctx *v, const bn_json *j, size_t count, const char *array);
+int vld_size_member(const bn_json *obj, const char *key, size_t def, size_t *out);
+void vld_check_accessors(vctx *v);
+void vld_check_animations_skins(vctx *v);
+void vld_check_asset(vctx *v);
+void vld_check_buffer_views(vctx *v);
+void vld_check_buffers(vctx *v);
+void vld_check_materials_core(vctx *v);
+void vld_check_meshes(vctx *v);
+void vld_check_nodes_core(vctx *v, int *parent);
+const uint8_t *vld_vec3f_data(vctx *v, int acc, const bn_json *at, size_t *count, size_t *stride);
+void vld_check_extension(vctx *v);
+/* The bn_diag_fn of the parsers: every diagnostic into the report (user: the vctx). */
+void vld_sink(void *user, const bn_diag *d);
+
+#endif

@@ -1,0 +1,348 @@
+/* validate_core.c: the core glTF checks a runtime relies on (asset,
+ * buffers, views, accessors, meshes, materials, nodes, animations, skins),
+ * as checklists, one function per object kind. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bn/bn_checked.h"
+#include "bn/bn_csv.h"
+#include "bn/bn_exr.h"
+#include "bn/bn_ext.h"
+#include "bn/bn_fresnel.h"
+#include "bn/bn_json.h"
+#include "bn/bn_math.h"
+#include "bn/bn_probe_check.h"
+#include "bn/bn_uri.h"
+#include "validate.h"
+
+/* ---- core glTF ---- */
+
+void vld_check_asset(vctx *v)
+{
+    const bn_json *asset = bn_json_get(v->doc, "asset");
+    const char *ver = bn_json_string(bn_json_get(asset, "version"));
+    if (!ver || ver[0] != '2' || ver[1] != '.')
+        vld_issue(v, BN_DIAG_ASSET_VERSION, asset ? asset : v->doc, "asset.version must be \"2.x\"%s%s%s",
+              ver ? " (is \"" : "", ver ? ver : "", ver ? "\")" : "");
+    const char *gen = bn_json_string(bn_json_get(asset, "generator"));
+    if (gen)
+        snprintf(v->rep->info.generator, sizeof v->rep->info.generator, "%s", gen);
+}
+
+void vld_check_buffers(vctx *v)
+{
+    v->buffers = bn_calloc_array(v->n_buffers ? v->n_buffers : 1, sizeof *v->buffers);
+    if (!v->buffers)
+        return;
+    v->buffer_count = v->n_buffers;
+    for (size_t i = 0; i < v->n_buffers; i++) {
+        const bn_json *b = vld_item(v->doc, "buffers", i);
+        if (!b)
+            continue;
+        const bn_json *bl = bn_json_get(b, "byteLength");
+        if (!bl) {
+            vld_issue(v, BN_DIAG_REQUIRED_MISSING, b, "\"byteLength\" is required");
+            continue;
+        }
+        if (!vld_is_index(bl) || bl->number < 1) {
+            vld_issue(v, BN_DIAG_VALUE_OUT_OF_RANGE, bl, "byteLength must be an integer >= 1");
+            continue;
+        }
+        vbuf *vb = &v->buffers[i];
+        vb->byte_length = (size_t)bl->number;
+        const bn_json *uri = bn_json_get(b, "uri");
+        if (uri && uri->type != BN_JSON_STRING) {
+            vld_issue(v, BN_DIAG_TYPE_MISMATCH, uri, "\"uri\" must be a string");
+            continue;
+        }
+        if (!uri) {
+            if (i == 0 && v->has_glb_bin) {
+                vb->data = (uint8_t *)v->glb_bin;
+                vb->size = v->glb_bin_size;
+            } else {
+                vld_issue(v, BN_DIAG_BUFFER_UNREADABLE, b, "buffer %zu has no uri and is not the GLB BIN chunk", i);
+                continue;
+            }
+        } else if (vld_load_uri(v, uri->string, uri, BN_DIAG_BUFFER_UNREADABLE, &vb->data, &vb->size) == 0) {
+            vb->owned = 1;
+        } else {
+            continue;
+        }
+        if (vb->size < vb->byte_length) {
+            vld_issue(v, BN_DIAG_BUFFER_UNREADABLE, b, "buffer %zu holds %zu bytes, byteLength says %zu", i, vb->size,
+                  vb->byte_length);
+            continue;
+        }
+        vb->ok = 1;
+    }
+}
+
+static size_t component_size(int ct)
+{
+    switch (ct) {
+    case 5120: case 5121: return 1;
+    case 5122: case 5123: return 2;
+    case 5125: case 5126: return 4;
+    default: return 0;
+    }
+}
+
+static int type_components(const char *t)
+{
+    static const struct { const char *n; int c; } types[] = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4},
+                                                              {"MAT2", 4},   {"MAT3", 9}, {"MAT4", 16}};
+    for (size_t i = 0; t && i < sizeof types / sizeof types[0]; i++)
+        if (strcmp(t, types[i].n) == 0)
+            return types[i].c;
+    return 0;
+}
+
+void vld_check_buffer_views(vctx *v)
+{
+    for (size_t i = 0; i < v->n_views; i++) {
+        const bn_json *bv = vld_item(v->doc, "bufferViews", i);
+        if (!bv)
+            continue;
+        if (!bn_json_get(bv, "buffer"))
+            vld_issue(v, BN_DIAG_REQUIRED_MISSING, bv, "\"buffer\" is required");
+        int b = vld_ref(v, bv, "buffer", v->n_buffers, "buffers");
+        double off = vld_num_or(bv, "byteOffset", 0), len = vld_num_or(bv, "byteLength", -1);
+        if (len < 1 || off < 0 || off != floor(off) || len != floor(len)) {
+            vld_issue(v, BN_DIAG_VALUE_OUT_OF_RANGE, bv, "byteOffset/byteLength must be integers (byteLength >= 1)");
+            continue;
+        }
+        double stride = vld_num_or(bv, "byteStride", 0);
+        if (bn_json_get(bv, "byteStride") && !(stride >= 4 && stride <= 252 && fmod(stride, 4) == 0))
+            vld_issue(v, BN_DIAG_VALUE_OUT_OF_RANGE, bn_json_get(bv, "byteStride"), "byteStride must be a multiple of 4 in [4, 252]");
+        if (b >= 0 && v->buffers && v->buffers[b].byte_length && off + len > (double)v->buffers[b].byte_length)
+            vld_issue(v, BN_DIAG_ACCESSOR_OUT_OF_BOUNDS, bv, "bytes [%.0f, %.0f) lie beyond buffer %d (%zu bytes)", off,
+                  off + len, b, v->buffers[b].byte_length);
+    }
+}
+
+/* Byte range of accessor data within its bufferView is checked with
+ * overflow-checked size arithmetic: offset + stride * (count - 1) + elem <= length. */
+void vld_check_accessors(vctx *v)
+{
+    for (size_t i = 0; i < v->n_accessors; i++) {
+        const bn_json *a = vld_item(v->doc, "accessors", i);
+        if (!a)
+            continue;
+        const bn_json *ctj = bn_json_get(a, "componentType"), *tj = bn_json_get(a, "type"), *cj = bn_json_get(a, "count");
+        if (!ctj || !tj || !cj) {
+            vld_issue(v, BN_DIAG_REQUIRED_MISSING, a, "componentType, type and count are required");
+            continue;
+        }
+        size_t cs = vld_is_index(ctj) ? component_size((int)ctj->number) : 0;
+        if (!cs || ctj->number == 5124) {
+            vld_issue(v, BN_DIAG_ENUM_VALUE, ctj, "componentType is not a glTF component type");
+            continue;
+        }
+        int comps = type_components(bn_json_string(tj));
+        if (!comps) {
+            vld_issue(v, BN_DIAG_ENUM_VALUE, tj, "type is not SCALAR, VEC2..4 or MAT2..4");
+            continue;
+        }
+        if (!vld_is_index(cj) || cj->number < 1) {
+            vld_issue(v, BN_DIAG_VALUE_OUT_OF_RANGE, cj, "count must be an integer >= 1");
+            continue;
+        }
+        int bvi = vld_ref(v, a, "bufferView", v->n_views, "bufferViews");
+        if (bvi < 0)
+            continue;
+        const bn_json *bv = vld_item(v->doc, "bufferViews", (size_t)bvi);
+        double bo = vld_num_or(a, "byteOffset", 0);
+        if (bo < 0 || bo != floor(bo) || bo > 4294967295.0) {
+            vld_issue(v, BN_DIAG_VALUE_OUT_OF_RANGE, bn_json_get(a, "byteOffset"), "byteOffset must be an integer >= 0");
+            continue;
+        }
+        size_t elem = cs * (size_t)comps;
+        size_t stride;
+        if (vld_size_member(bv, "byteStride", 0, &stride) != 0)
+            continue; /* reported by check_buffer_views */
+        if (stride == 0)
+            stride = elem;
+        size_t count = (size_t)cj->number, end = 0;
+        double vlen = vld_num_or(bv, "byteLength", 0);
+        int overflow = !bn_size_mul_add(stride, count - 1, elem, &end) || !bn_size_add(end, (size_t)bo, &end);
+        if (overflow)
+            vld_issue(v, BN_DIAG_ACCESSOR_OUT_OF_BOUNDS, a, "accessor %zu: its byte range overflows", i);
+        else if ((double)end > vlen)
+            vld_issue(v, BN_DIAG_ACCESSOR_OUT_OF_BOUNDS, a, "accessor %zu needs %zu bytes of bufferView %d, which has %.0f", i,
+                  end, bvi, vlen);
+    }
+}
+
+/* Pointer to accessor data as VEC3 FLOAT; NULL (and an issue) when it is not
+ * readable as such. */
+const uint8_t *vld_vec3f_data(vctx *v, int acc, const bn_json *at, size_t *count, size_t *stride)
+{
+    const bn_json *a = vld_item(v->doc, "accessors", (size_t)acc);
+    if (!a)
+        return NULL;
+    if (vld_num_or(a, "componentType", 0) != 5126 || !bn_json_string(bn_json_get(a, "type")) ||
+        strcmp(bn_json_string(bn_json_get(a, "type")), "VEC3") != 0) {
+        vld_issue(v, BN_DIAG_ACCESSOR_TYPE, at, "accessor %d must be VEC3 FLOAT", acc);
+        return NULL;
+    }
+    if (bn_json_get(a, "sparse")) {
+        vld_issue(v, BN_DIAG_ACCESSOR_TYPE, at, "accessor %d must not be sparse", acc);
+        return NULL;
+    }
+    int bvi = vld_index_member(a, "bufferView");
+    const bn_json *bv = bvi >= 0 ? vld_item(v->doc, "bufferViews", (size_t)bvi) : NULL;
+    if (!bv)
+        return NULL;
+    int b = vld_index_member(bv, "buffer");
+    if (b < 0 || (size_t)b >= v->buffer_count || !v->buffers[b].ok)
+        return NULL;
+    size_t n, st, off_v, off_a, off, end;
+    if (vld_size_member(a, "count", 0, &n) || vld_size_member(bv, "byteStride", 12, &st) ||
+        vld_size_member(bv, "byteOffset", 0, &off_v) || vld_size_member(a, "byteOffset", 0, &off_a))
+        return NULL; /* reported by the core checks */
+    if (st < 12)
+        st = 12;
+    if (n == 0 || !bn_size_add(off_v, off_a, &off) || !bn_size_mul_add(st, n - 1, 12, &end) ||
+        !bn_size_add(end, off, &end) || end > v->buffers[b].size)
+        return NULL; /* ACCESSOR_OUT_OF_BOUNDS was reported */
+    *count = n;
+    *stride = st;
+    return v->buffers[b].data + off;
+}
+
+void vld_check_meshes(vctx *v)
+{
+    for (size_t i = 0; i < v->n_meshes; i++) {
+        const bn_json *m = vld_item(v->doc, "meshes", i);
+        const bn_json *prims = bn_json_get(m, "primitives");
+        if (!m)
+            continue;
+        if (!bn_json_is(prims, BN_JSON_ARRAY) || prims->count == 0) {
+            vld_issue(v, prims ? BN_DIAG_TYPE_MISMATCH : BN_DIAG_REQUIRED_MISSING, prims ? prims : m,
+                  "\"primitives\" must be a non-empty array");
+            continue;
+        }
+        for (size_t p = 0; p < prims->count; p++) {
+            const bn_json *pr = prims->items[p];
+            const bn_json *attrs = bn_json_get(pr, "attributes");
+            for (size_t k = 0; k < bn_json_count(attrs); k++)
+                vld_ref_item(v, attrs->items[k], v->n_accessors, "accessors");
+            vld_ref(v, pr, "indices", v->n_accessors, "accessors");
+            vld_ref(v, pr, "material", v->n_materials, "materials");
+            const bn_json *targets = bn_json_get(pr, "targets");
+            for (size_t t = 0; t < bn_json_count(targets); t++)
+                for (size_t k = 0; k < bn_json_count(targets->items[t]); k++)
+                    vld_ref_item(v, targets->items[t]->items[k], v->n_accessors, "accessors");
+        }
+    }
+}
+
+static void check_texture_ref(vctx *v, const bn_json *ti)
+{
+    if (ti)
+        vld_ref(v, ti, "index", v->n_textures, "textures");
+}
+
+void vld_check_materials_core(vctx *v)
+{
+    for (size_t i = 0; i < v->n_materials; i++) {
+        const bn_json *m = vld_item(v->doc, "materials", i);
+        const bn_json *pbr = bn_json_get(m, "pbrMetallicRoughness");
+        check_texture_ref(v, bn_json_get(pbr, "baseColorTexture"));
+        check_texture_ref(v, bn_json_get(pbr, "metallicRoughnessTexture"));
+        check_texture_ref(v, bn_json_get(m, "normalTexture"));
+        check_texture_ref(v, bn_json_get(m, "occlusionTexture"));
+        check_texture_ref(v, bn_json_get(m, "emissiveTexture"));
+    }
+    for (size_t i = 0; i < v->n_textures; i++) {
+        const bn_json *t = vld_item(v->doc, "textures", i);
+        vld_ref(v, t, "source", v->n_images, "images");
+        vld_ref(v, t, "sampler", v->n_samplers, "samplers");
+    }
+    for (size_t i = 0; i < v->n_images; i++) {
+        const bn_json *im = vld_item(v->doc, "images", i);
+        vld_ref(v, im, "bufferView", v->n_views, "bufferViews");
+        const char *uri = bn_json_string(bn_json_get(im, "uri"));
+        if (uri && !bn_uri_is_data(uri)) {
+            char path[4096];
+            bn_error err;
+            if (bn_uri_resolve(v->base_dir ? v->base_dir : ".", uri, v->opt->allow_outside_uris, path, sizeof path, &err) ==
+                BN_ERR_INVALID)
+                vld_issue(v, BN_DIAG_URI_ESCAPES, bn_json_get(im, "uri"), "%s", err.msg);
+        }
+    }
+}
+
+void vld_check_nodes_core(vctx *v, int *parent)
+{
+    for (size_t i = 0; i < v->n_nodes; i++)
+        parent[i] = -1;
+    for (size_t i = 0; i < v->n_nodes; i++) {
+        const bn_json *n = vld_item(v->doc, "nodes", i);
+        if (!n)
+            continue;
+        vld_ref(v, n, "mesh", v->n_meshes, "meshes");
+        vld_ref(v, n, "camera", v->n_cameras, "cameras");
+        vld_ref(v, n, "skin", v->n_skins, "skins");
+        const bn_json *lp = bn_json_get(bn_json_get(n, "extensions"), "KHR_lights_punctual");
+        if (lp)
+            vld_ref(v, lp, "light", v->n_lights, "KHR_lights_punctual.lights");
+        const bn_json *ch = bn_json_get(n, "children");
+        for (size_t k = 0; k < bn_json_count(ch); k++) {
+            int c = vld_ref_item(v, ch->items[k], v->n_nodes, "nodes");
+            if (c < 0)
+                continue;
+            if ((size_t)c == i)
+                vld_issue(v, BN_DIAG_NODE_HIERARCHY, ch->items[k], "node %zu is its own child", i);
+            else if (parent[c] >= 0)
+                vld_issue(v, BN_DIAG_NODE_HIERARCHY, ch->items[k], "node %d has two parents (%d and %zu)", c, parent[c], i);
+            else
+                parent[c] = (int)i;
+        }
+    }
+    /* cycles: walk up from every node; more than n steps means a loop */
+    for (size_t i = 0; i < v->n_nodes; i++) {
+        size_t steps = 0;
+        for (int p = parent[i]; p >= 0 && steps <= v->n_nodes; p = parent[p])
+            steps++;
+        if (steps > v->n_nodes) {
+            vld_issue(v, BN_DIAG_NODE_HIERARCHY, vld_item(v->doc, "nodes", i), "node %zu is part of a cycle", i);
+            break;
+        }
+    }
+    for (size_t s = 0; s < v->n_scenes; s++) {
+        const bn_json *nodes = bn_json_get(vld_item(v->doc, "scenes", s), "nodes");
+        for (size_t k = 0; k < bn_json_count(nodes); k++)
+            vld_ref_item(v, nodes->items[k], v->n_nodes, "nodes");
+    }
+    vld_ref(v, v->doc, "scene", v->n_scenes, "scenes");
+}
+
+void vld_check_animations_skins(vctx *v)
+{
+    for (size_t i = 0; i < v->n_animations; i++) {
+        const bn_json *a = vld_item(v->doc, "animations", i);
+        const bn_json *samplers = bn_json_get(a, "samplers"), *channels = bn_json_get(a, "channels");
+        for (size_t k = 0; k < bn_json_count(samplers); k++) {
+            vld_ref(v, samplers->items[k], "input", v->n_accessors, "accessors");
+            vld_ref(v, samplers->items[k], "output", v->n_accessors, "accessors");
+        }
+        for (size_t k = 0; k < bn_json_count(channels); k++) {
+            vld_ref(v, channels->items[k], "sampler", bn_json_count(samplers), "the animation's samplers");
+            vld_ref(v, bn_json_get(channels->items[k], "target"), "node", v->n_nodes, "nodes");
+        }
+    }
+    for (size_t i = 0; i < v->n_skins; i++) {
+        const bn_json *s = vld_item(v->doc, "skins", i);
+        vld_ref(v, s, "inverseBindMatrices", v->n_accessors, "accessors");
+        vld_ref(v, s, "skeleton", v->n_nodes, "nodes");
+        const bn_json *j = bn_json_get(s, "joints");
+        for (size_t k = 0; k < bn_json_count(j); k++)
+            vld_ref_item(v, j->items[k], v->n_nodes, "nodes");
+    }
+}
+
