@@ -57,6 +57,9 @@ add_subdirectory(cli)
 if(BN_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # The layering of docs/architecture.md on the sources' #include lines.
+  add_test(NAME layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check-layers.sh ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(layers PROPERTIES LABELS "unit")
 endif()
 
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/burnish)
