@@ -544,3 +544,50 @@ double bn_bench_ref_mean(const float *a, const float *b, const unsigned char *ma
         }
     return den > 0 ? sqrt(nn / den) : NAN;
 }
+
+int bn_bench_check_levels(const bn_bench_io *io, const char *cmd, const char *const *levels, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (access(levels[i], R_OK) != 0) {
+            bn_bench_error(io, cmd, "%s: cannot be read", levels[i]);
+            return BN_BENCH_EXIT_INPUT;
+        }
+    return BN_BENCH_EXIT_OK;
+}
+
+int bn_bench_data_dir(const bn_bench_io *io, const char *cmd, const char *data, const char **out)
+{
+    *out = io->data_dir(data);
+    if (!*out) {
+        bn_bench_error(io, cmd, "the data directory (measured metals) was not found; --data-dir DIR");
+        return BN_BENCH_EXIT_INPUT;
+    }
+    return BN_BENCH_EXIT_OK;
+}
+
+int bn_bench_open_gl(const bn_bench_io *io, const char *cmd, int w, int h, bn_rt_context **ctx, bn_rt_frames **fr,
+                     char *renderer, size_t cap)
+{
+    bn_error err = {0};
+    bn_rt_context_desc cd;
+    memset(&cd, 0, sizeof cd);
+    cd.width = w;
+    cd.height = h;
+    if (bn_rt_context_create(&cd, ctx, &err) != BN_OK) {
+        bn_bench_error(io, cmd, "no OpenGL 4.5 context: %s", err.msg);
+        return BN_BENCH_EXIT_INTERNAL;
+    }
+    if (renderer)
+        snprintf(renderer, cap, "%s; %s", bn_rt_renderer(*ctx), bn_rt_version(*ctx));
+    if (fr && bn_rt_frames_create(*ctx, NULL, fr, &err) != BN_OK) {
+        bn_bench_error(io, cmd, "%s", err.msg);
+        return BN_BENCH_EXIT_INTERNAL;
+    }
+    return BN_BENCH_EXIT_OK;
+}
+
+int bn_bench_level_exit(bn_result r)
+{
+    return r == BN_ERR_IO || r == BN_ERR_PARSE ? BN_BENCH_EXIT_INPUT
+           : (r == BN_ERR_INVALID ? BN_BENCH_EXIT_INVALID : BN_BENCH_EXIT_INTERNAL);
+}

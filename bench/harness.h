@@ -52,6 +52,21 @@ int bn_bench_parse_opt(const bn_bench_io *io, const char *cmd, int c, const char
  * failure BN_BENCH_EXIT_OUTPUT) or a new temporary folder (failure
  * BN_BENCH_EXIT_INTERNAL); prints the error. BN_BENCH_EXIT_OK on success. */
 int bn_bench_work_dir(const bn_bench_io *io, const char *cmd, const char *work, char *out, size_t cap);
+/* A study's exit code for a level that failed with r: 2 unreadable or
+ * unparsable, 3 invalid, else 5 (internal). */
+int bn_bench_level_exit(bn_result r);
+/* Each of the n levels readable: BN_BENCH_EXIT_OK, else BN_BENCH_EXIT_INPUT
+ * with "LEVEL: cannot be read" printed. */
+int bn_bench_check_levels(const bn_bench_io *io, const char *cmd, const char *const *levels, int n);
+/* The measured data's folder (--data-dir or the CLI's lookup) into *out:
+ * BN_BENCH_EXIT_OK, else BN_BENCH_EXIT_INPUT with the reason printed. */
+int bn_bench_data_dir(const bn_bench_io *io, const char *cmd, const char *data, const char **out);
+/* A headless GL 4.5 context of w x h, and a frame renderer when fr is not
+ * NULL; renderer (may be NULL) gets "RENDERER; VERSION". BN_BENCH_EXIT_OK,
+ * else BN_BENCH_EXIT_INTERNAL with the reason printed (what was made is in
+ * *ctx / *fr for the caller to destroy). */
+int bn_bench_open_gl(const bn_bench_io *io, const char *cmd, int w, int h, bn_rt_context **ctx, bn_rt_frames **fr,
+                     char *renderer, size_t cap);
 
 /* A baked level for a study: the runtime's asset (ctx), its first dynamic
  * metal node, and the reference renderer's scene (data_dir, threads). On

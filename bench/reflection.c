@@ -788,16 +788,14 @@ int bn_bench_reflection(const bn_bench_io *io, int argc, char **argv)
                      optind != argc ? argv[optind] : "");
         return BN_BENCH_EXIT_USAGE;
     }
+    const char *levels[NOBJ];
     for (int oi = 0; oi < NOBJ; oi++)
-        if (access(b.obj[oi].level, R_OK) != 0) {
-            bn_bench_error(io, CMD, "%s: cannot be read", b.obj[oi].level);
-            return BN_BENCH_EXIT_INPUT;
-        }
-    b.data_dir = io->data_dir(data);
-    if (!b.data_dir) {
-        bn_bench_error(io, CMD, "the data directory (measured metals) was not found; --data-dir DIR");
-        return BN_BENCH_EXIT_INPUT;
-    }
+        levels[oi] = b.obj[oi].level;
+    int irc = bn_bench_check_levels(io, CMD, levels, NOBJ);
+    if (irc == BN_BENCH_EXIT_OK)
+        irc = bn_bench_data_dir(io, CMD, data, &b.data_dir);
+    if (irc != BN_BENCH_EXIT_OK)
+        return irc;
     int temp = !work;
     int wrc = bn_bench_work_dir(io, CMD, work, b.work, sizeof b.work);
     if (wrc != BN_BENCH_EXIT_OK)
@@ -812,26 +810,13 @@ int bn_bench_reflection(const bn_bench_io *io, int argc, char **argv)
     bn_error err = {0};
     bn_rt_context *ctx = NULL;
     bn_rt_frames *fr = NULL;
-    bn_rt_context_desc cd;
-    memset(&cd, 0, sizeof cd);
-    cd.width = b.size;
-    cd.height = b.size;
-    bn_result r = bn_rt_context_create(&cd, &ctx, &err);
-    if (r != BN_OK) {
-        bn_bench_error(io, CMD, "no OpenGL 4.5 context: %s", err.msg);
+    if (bn_bench_open_gl(io, CMD, b.size, b.size, &ctx, &fr, b.renderer, sizeof b.renderer) != BN_BENCH_EXIT_OK)
         goto done;
-    }
-    snprintf(b.renderer, sizeof b.renderer, "%s; %s", bn_rt_renderer(ctx), bn_rt_version(ctx));
-    if ((r = bn_rt_frames_create(ctx, NULL, &fr, &err)) != BN_OK) {
-        bn_bench_error(io, CMD, "%s", err.msg);
-        goto done;
-    }
     for (int oi = 0; oi < NOBJ; oi++) {
-        r = run_object(&b, &b.obj[oi], ctx, fr, &err);
+        bn_result r = run_object(&b, &b.obj[oi], ctx, fr, &err);
         if (r != BN_OK) {
             bn_bench_error(io, CMD, "%s: %s", b.obj[oi].level, err.msg);
-            rc = r == BN_ERR_IO || r == BN_ERR_PARSE ? BN_BENCH_EXIT_INPUT
-                 : (r == BN_ERR_INVALID ? BN_BENCH_EXIT_INVALID : BN_BENCH_EXIT_INTERNAL);
+            rc = bn_bench_level_exit(r);
             goto done;
         }
     }

@@ -417,10 +417,9 @@ int bn_bench_vpl(const bn_bench_io *io, int argc, char **argv)
                      optind != argc ? argv[optind] : "");
         return BN_BENCH_EXIT_USAGE;
     }
-    if (access(b.level, R_OK) != 0) {
-        bn_bench_error(io, CMD, "%s: cannot be read", b.level);
-        return BN_BENCH_EXIT_INPUT;
-    }
+    int irc = bn_bench_check_levels(io, CMD, &b.level, 1);
+    if (irc != BN_BENCH_EXIT_OK)
+        return irc;
     b.data_dir = io->data_dir(data);
     int temp = !work;
     int wrc = bn_bench_work_dir(io, CMD, work, b.work, sizeof b.work);
