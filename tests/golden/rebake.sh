@@ -31,9 +31,9 @@ trap 'rm -rf "$tmp"' EXIT
 cmake -DIN="$root/samples/cornell/cornell_sphere.gltf" -DOUT="$tmp/src_rough/rough.gltf" -DROUGHNESS=0.5 \
     -DBURNISH="$burnish" -DBAKED="$tmp/rough/rough.gltf" \
     "-DBAKE_ARGS=--metal;silver=Ag;--probe-size;32;--probe-spp;1;--vpl-paths;2000;--vpl-bake;256;--vpl-out;128;--threads;2;-q" \
-    -P "$root/tests/cornell_variant.cmake"
+    -P "$root/tests/lib/cornell_variant.cmake"
 rm -rf "$out"
 mkdir -p "$out"
 cp -r "$tmp/cornell" "$tmp/rough" "$out/"
 "$burnish" validate "$out/cornell/cornell.gltf" "$out/rough/rough.gltf"
-LSAN_OPTIONS=suppressions=$root/tests/lsan.supp BURNISH_UPDATE_GOLDEN=1 "$build/tests/test_golden"
+LSAN_OPTIONS=suppressions=$root/tests/lib/lsan.supp BURNISH_UPDATE_GOLDEN=1 "$build/tests/test_golden"

@@ -5,7 +5,7 @@
 # no partial output on failure or interruption, the input is never touched.
 set -u
 bin=$1
-here=$(cd "$(dirname "$0")/.." && pwd)
+here=$(cd "$(dirname "$0")/../.." && pwd)
 level="$here/samples/cornell/cornell_sphere.gltf"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail=0

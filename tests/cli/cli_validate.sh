@@ -3,7 +3,7 @@
 # JSON reports (Khronos glTF-Validator shape), --max-issues.
 set -u
 bin=$1
-fx="$(cd "$(dirname "$0")" && pwd)/validator"
+fx="$(cd "$(dirname "$0")/.." && pwd)/validator"
 fail=0
 check() { if [ "$2" != "$3" ]; then echo "FAIL: $1: exit $3, expected $2"; fail=1; else echo "ok: $1"; fi; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT

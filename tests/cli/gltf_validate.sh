@@ -4,7 +4,7 @@
 # (tests/tools/gltf_validate.mjs). Exits 77 (skipped) without node, without
 # the installed gltf-validator package or without ../shared/data.
 set -u
-here=$(cd "$(dirname "$0")" && pwd)
+here=$(cd "$(dirname "$0")/.." && pwd)
 writer=$1
 out=$2
 command -v node >/dev/null 2>&1 || { echo "gltf_validate: node not found, skipped"; exit 77; }

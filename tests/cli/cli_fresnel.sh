@@ -3,7 +3,7 @@
 # commands: help, version, exit codes, data-dir errors, outputs.
 set -u
 bin=$1
-here=$(cd "$(dirname "$0")/.." && pwd)
+here=$(cd "$(dirname "$0")/../.." && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0

@@ -14,7 +14,7 @@ set -u
 bin=$1
 baked=$2
 rough=${3:-}
-here=$(cd "$(dirname "$0")/.." && pwd)
+here=$(cd "$(dirname "$0")/../.." && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
@@ -84,8 +84,8 @@ if [ -n "$rough" ]; then
 fi
 
 # view: a window under Xvfb, every key once, then quit
-if [ -x "$here/tests/xvfb_run.sh" ]; then
-    LSAN_OPTIONS="${LSAN_OPTIONS:-}:detect_leaks=0" "$here/tests/xvfb_run.sh" "$bin" view "$baked" --size 160x120 \
+if [ -x "$here/tests/lib/xvfb_run.sh" ]; then
+    LSAN_OPTIONS="${LSAN_OPTIONS:-}:detect_leaks=0" "$here/tests/lib/xvfb_run.sh" "$bin" view "$baked" --size 160x120 \
         --frames 20 --keys "MFD12345<>()-=HLCR_" >"$tmp/out" 2>&1
     rc=$?
     if [ $rc = 77 ]; then
