@@ -1,6 +1,6 @@
 #!/bin/sh
 # rebake.sh: bake the inputs of test_golden into tests/golden/input/ with the
-# fixtures' settings (tests/CMakeLists.txt: bake_golden_sample and
+# fixtures' settings (tests/golden/CMakeLists.txt: bake_golden_sample and
 # bake_glossy_sample), then rewrite the golden images from them:
 #
 #   tests/golden/rebake.sh BUILD_DIR        (e.g. build/test)
