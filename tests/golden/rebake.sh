@@ -1,6 +1,6 @@
 #!/bin/sh
 # rebake.sh: bake the inputs of test_golden into tests/golden/input/ with the
-# fixtures' settings (tests/CMakeLists.txt: bake_golden_sample and
+# fixtures' settings (tests/golden/CMakeLists.txt: bake_golden_sample and
 # bake_glossy_sample), then rewrite the golden images from them:
 #
 #   tests/golden/rebake.sh BUILD_DIR        (e.g. build/test)
@@ -31,9 +31,9 @@ trap 'rm -rf "$tmp"' EXIT
 cmake -DIN="$root/samples/cornell/cornell_sphere.gltf" -DOUT="$tmp/src_rough/rough.gltf" -DROUGHNESS=0.5 \
     -DBURNISH="$burnish" -DBAKED="$tmp/rough/rough.gltf" \
     "-DBAKE_ARGS=--metal;silver=Ag;--probe-size;32;--probe-spp;1;--vpl-paths;2000;--vpl-bake;256;--vpl-out;128;--threads;2;-q" \
-    -P "$root/tests/cornell_variant.cmake"
+    -P "$root/tests/lib/cornell_variant.cmake"
 rm -rf "$out"
 mkdir -p "$out"
 cp -r "$tmp/cornell" "$tmp/rough" "$out/"
 "$burnish" validate "$out/cornell/cornell.gltf" "$out/rough/rough.gltf"
-LSAN_OPTIONS=suppressions=$root/tests/lsan.supp BURNISH_UPDATE_GOLDEN=1 "$build/tests/test_golden"
+LSAN_OPTIONS=suppressions=$root/tests/lib/lsan.supp BURNISH_UPDATE_GOLDEN=1 "$build/tests/test_golden"
