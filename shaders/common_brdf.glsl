@@ -5,7 +5,7 @@
 // bn_brdf.h; each function here cites its equation. Spec:
 // spec/BURNISH_metals/README.md#shading-a-metal (core's GGX BRDF, alpha =
 // roughness^2) and #the-specular-chain (GGX prefiltering).
-// Parity: tests/test_parity_gpu.c (table in shaders/README.md).
+// Parity: tests/parity/test_parity.c (table in shaders/README.md).
 //
 // Conventions: directions in the local shading frame, z = the normal; mu a
 // cosine; v and l point away from the surface; alpha = roughness^2 >=

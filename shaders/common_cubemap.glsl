@@ -1,8 +1,8 @@
 // common_cubemap.glsl: cube-map addressing that follows OpenGL exactly, the
 // GLSL twin of core/include/bn/bn_cubemap.h (bn_cube_X[f] <-> cube_X).
 // Normative: spec/BURNISH_metals/README.md#cube-faces-and-texel-addressing.
-// Parity: tests/test_parity_gpu.c; that texture() on a samplerCube reads the
-// texel this addressing names: tests/test_cube_convention.c.
+// Parity: tests/parity/test_parity.c; that texture() on a samplerCube reads the
+// texel this addressing names: tests/parity/test_cube_convention.c.
 //
 // Faces are numbered as GL's targets: 0 = +X, 1 = -X, 2 = +Y, 3 = -Y, 4 = +Z,
 // 5 = -Z (GL_TEXTURE_CUBE_MAP_POSITIVE_X + face). OpenGL 4.5 core, section

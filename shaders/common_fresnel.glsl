@@ -2,7 +2,7 @@
 // float forms in core/include/bn/bn_fresnel.h (bn_fresnel_X_f <-> fresnel_X:
 // same parameters in the same order, same constants, same clamps).
 // Normative formulas: spec/BURNISH_metals/README.md#fresnel-models.
-// Parity: tests/test_parity_gpu.c (table in shaders/README.md).
+// Parity: tests/parity/test_parity.c (table in shaders/README.md).
 //
 // mu = cos(theta) between the incident direction and the normal (the half
 // vector in microfacet use); n + i k the complex index of the metal.
@@ -18,7 +18,7 @@
 // not return NaN; min/max/clamp with a NaN operand return either operand),
 // so these functions use clamp(), which is equal to the C for every finite
 // input, and promise nothing for NaN. What llvmpipe does with NaN and with
-// denormals (flushed to zero) is measured by tests/test_parity_gpu.c and
+// denormals (flushed to zero) is measured by tests/parity/test_parity.c and
 // recorded in shaders/README.md. Explicit isnan/isinf tests stand where C
 // gives NaN a meaning other than a clamp bound (n -> 1, a lazanyi weight);
 // a driver that assumes no NaN may compile them away.

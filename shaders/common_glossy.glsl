@@ -9,7 +9,7 @@
 // The method, its formulas and every guard are documented at the head of
 // bn_glossy.h; this file follows core/src/bn_glossy.c expression by
 // expression (same order of operations and of the sums).
-// Parity: tests/test_parity_glossy_gpu.c (table in shaders/README.md).
+// Parity: tests/parity/test_parity_glossy.c (table in shaders/README.md).
 // Normative: spec/BURNISH_metals/README.md#probe-images,
 // #cube-faces-and-texel-addressing, #distance, #the-radiance-chain,
 // #the-specular-chain, #fresnel-models, #shading-a-metal.

@@ -5,7 +5,7 @@
 // (Szirmay-Kalos et al. 2005; Umenhoffer et al. 2007, GPU Gems 3 ch. 17).
 // The algorithm, its formulas and every guard are documented at the head of
 // bn_reflect.h; this file follows core/src/bn_reflect.c expression by
-// expression. Parity: tests/test_parity_reflect_gpu.c (shaders/README.md).
+// expression. Parity: tests/parity/test_parity_reflect.c (shaders/README.md).
 // Normative data: spec/BURNISH_metals/README.md#probe-images, #distance,
 // #influence-box.
 //

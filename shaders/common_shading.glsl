@@ -5,7 +5,7 @@
 // (bn_shading_Xf <-> shading_X: same parameters in the same order, same
 // constants, same branches); formulas and sources are in bn_shading.h.
 // Normative: spec/BURNISH_metals/README.md#shading-a-metal.
-// Parity: tests/test_parity_shading.c (table in shaders/README.md).
+// Parity: tests/parity/test_parity_shading.c (table in shaders/README.md).
 
 #ifndef COMMON_SHADING_GLSL
 #define COMMON_SHADING_GLSL
@@ -77,7 +77,7 @@ float shading_probe_lod(float alpha, int size, int levels)
 // The one GLSL copy of the rule, twin of the one C copy
 // bn_shading_specular_lodf (core/include/bn/bn_shading.h); common_glossy.glsl's
 // glossy_prefiltered reads its levels here. Parity: test_parity_shading and
-// test_parity_glossy_gpu's helpers, both against bn_shading_specular_lodf.
+// test_parity_glossy's helpers, both against bn_shading_specular_lodf.
 float shading_specular_lod(sampler1D roughness, int count, float r)
 {
     if (count < 2)

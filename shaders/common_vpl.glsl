@@ -7,7 +7,7 @@
 // distance impostor with reflect_impostor (common_reflect.glsl). The
 // formulas, modes and guards are documented at the head of bn_vpl.h; this
 // file follows core/src/bn_vpl.c expression by expression.
-// Parity: tests/test_parity_vpl_gpu.c. Normative:
+// Parity: tests/parity/test_parity_vpl.c. Normative:
 // spec/BURNISH_metals/README.md#virtual-point-lights, #shading-a-metal,
 // #virtualLights, #distance.
 //

@@ -1,6 +1,6 @@
 #version 450 core
 // test_parity.frag: evaluates one common_* function per pixel for the
-// CPU/GPU parity test (tests/test_parity_gpu.c). The test injects exactly one
+// CPU/GPU parity test (tests/parity/test_parity.c). The test injects exactly one
 // BN_PARITY_<FUNCTION> define; each pixel reads its input tuple (up to 8
 // floats) from two RGBA32F textures with texelFetch, so the GPU sees the same
 // float bits as the C twin, and writes up to 4 results to an RGBA32F target.
@@ -82,7 +82,7 @@ void main()
     r.x = float(cube_texel_from_dir(a.xyz, int(a.w), i, j));
     r.yz = vec2(float(i), float(j));
 #elif defined(BN_PARITY_CUBE_FETCH)
-    // The hardware's cube addressing (tests/test_cube_convention.c): a.xyz
+    // The hardware's cube addressing (tests/parity/test_cube_convention.c): a.xyz
     // the direction, a.w the level of detail.
     r = textureLod(u_cube, a.xyz, a.w);
 #else

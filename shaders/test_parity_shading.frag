@@ -1,6 +1,6 @@
 #version 450 core
 // test_parity_shading.frag: evaluates one common_shading.glsl function per
-// pixel for the CPU/GPU parity test tests/test_parity_shading.c. The test
+// pixel for the CPU/GPU parity test tests/parity/test_parity_shading.c. The test
 // injects one BN_PARITY_SHADING_<FUNCTION> define; each pixel reads its input
 // tuple (up to 16 floats) from four RGBA32F textures with texelFetch (the
 // same float bits as the C twin) and writes up to 3 results.

@@ -82,7 +82,7 @@ bn_vec3f bn_glossy_fresnelf(const bn_fresnel_model *m, float mu)
  * D = D(0) / 2 at tan^2 theta_h = alpha^2 (sqrt 2 - 1), theta_l = 2 theta_h):
  *     M >= pi / (1.29 alpha) = BN_GLOSSY_LEVEL_C / alpha.
  * So 16^2 for roughness < 0.55, 8^2 up to 0.78, 4^2 above; 2^2 is never
- * chosen. Measured (tests/unit_glossy.c, per-level table, x at 0 to 50 % of
+ * chosen. Measured (tests/unit/unit_glossy.c, per-level table, x at 0 to 50 % of
  * the half size from o, gold): the chosen level's mean error is within 1.3x
  * of the best level's or below 1.5 % (roughness 0.7 on 8^2: 0.2 % at o, 3.5 %
  * at 50 %; roughness 1 on 4^2: 0.9 %, 2.9 %; 16^2 gives 0.05 %, 3.6 % and

@@ -1,6 +1,6 @@
 /* rt_asset.h: the runtime's asset record (rt_asset*.c load it, rt_render*.c
  * draw it, rt_camera.c reads its cameras), the animation sampler, which
- * needs no GL and is tested on its own (tests/test_render_gpu.c), and the
+ * needs no GL and is tested on its own (tests/render/test_render.c), and the
  * probe upload the GPU parity tests share with the loader.
  *
  * Ownership: the asset owns every array below and every GL object named in

@@ -137,7 +137,7 @@ GLuint rt_probe_upload_cube(const bn_gl *gl, const bn_cube_chain *c, int levels,
      * Radiance: trilinear for the lookups that read a roughness's level.
      * Distance: bilinear within level 0 (the search reads level 0 only):
      * on planar walls the interpolated distance makes q(d) continuous, so
-     * the secant steps converge on the plane (tests/unit_reflect.c measures
+     * the secant steps converge on the plane (tests/unit/unit_reflect.c measures
      * bilinear distances); Umenhoffer et al. 2007 point-sample instead,
      * which avoids inventing a surface across a depth edge (one texel wide)
      * but leaves texel-sized steps on every wall. */

@@ -49,7 +49,7 @@ bn_result bn_rt_frames_create(bn_rt_context *ctx, const bn_rt_frames_desc *desc,
     const bn_gl *gl = r->gl;
     /* Seamless cube filtering: the probe layout is GL's, and linear
      * filtering near a face edge reads the neighbouring face
-     * (tests/test_cube_convention.c measures llvmpipe). */
+     * (tests/parity/test_cube_convention.c measures llvmpipe). */
     gl->Enable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
     gl->CreateVertexArrays(1, &r->vao_empty);
     bn_result res = rt_gl_check(gl, "renderer setup", err);

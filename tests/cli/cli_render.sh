@@ -3,12 +3,12 @@
 # render end to end: help, exit codes, errors naming the file, outputs (PNG,
 # EXR, atomic), --frames, the glossy and VPL options and --stats (on ROUGH, a
 # bake with a rough metal and VPLs); view in a window under Xvfb
-# (tests/xvfb_run.sh), keys scripted.
+# (tests/lib/xvfb_run.sh), keys scripted.
 #
 # LSan: the GPU tests' suppressions (libOSMesa's context allocations) come
 # from $LSAN_OPTIONS (ctest sets it). `view` under GLFW runs with leak
 # detection off: glfwTerminate unloads Mesa's DRI driver, whose globals then
-# look leaked from an unknown module (tests/gpu_test.h pins the driver in the
+# look leaked from an unknown module (tests/lib/gpu_test.h pins the driver in the
 # GPU tests; the CLI does not carry that workaround).
 set -u
 bin=$1

@@ -1,6 +1,6 @@
 #!/bin/sh
 # gltf_validate.sh WRITER OUT_DIR: write sample files with the glTF shim
-# (tests/gltf_write_samples.c) and run the Khronos glTF-Validator on them
+# (tests/cli/gltf_write_samples.c) and run the Khronos glTF-Validator on them
 # (tests/tools/gltf_validate.mjs). Exits 77 (skipped) without node, without
 # the installed gltf-validator package or without ../shared/data.
 set -u

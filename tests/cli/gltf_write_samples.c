@@ -1,5 +1,5 @@
 /* gltf_write_samples.c: writes a few files with the glTF shim for the
- * glTF-Validator test (tests/gltf_validate.sh): Box, CornellBox, WaterBottle
+ * glTF-Validator test (tests/cli/gltf_validate.sh): Box, CornellBox, WaterBottle
  * and MetalRoughSpheresNoTextures with a BURNISH_metals extension (root,
  * material, node) and new accessors, as .gltf and .glb, with and without
  * Draco. Prints the written

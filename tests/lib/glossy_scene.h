@@ -1,5 +1,5 @@
 /* glossy_scene.h: the analytic environment of the Thesis III tests
- * (unit_glossy.c, test_parity_glossy_gpu.c): the room of reflect_scene.h
+ * (unit_glossy.c, test_parity_glossy.c): the room of reflect_scene.h
  * ([-1, 1]^3, optionally with the inner block and the skylight) seen from the
  * probe position, as a complete radiance chain: level 0 holds the exact
  * distance and the radiance (hit + 1) / 2 of the point seen along each texel

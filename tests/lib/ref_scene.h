@@ -373,7 +373,7 @@ static inline int rs_write(const rs_builder *b, const char *path)
     FILE *f = fopen(path, "w");
     if (!f)
         return 0;
-    fprintf(f, "{\"asset\":{\"version\":\"2.0\",\"generator\":\"tests/ref_scene.h\"},\n");
+    fprintf(f, "{\"asset\":{\"version\":\"2.0\",\"generator\":\"tests/lib/ref_scene.h\"},\n");
     fprintf(f, "\"extensionsUsed\":[\"BURNISH_metals\",\"KHR_materials_emissive_strength\"%s],\n",
             b->light_count ? ",\"KHR_lights_punctual\"" : "");
     fprintf(f, "\"scene\":0,\"scenes\":[{\"nodes\":[");

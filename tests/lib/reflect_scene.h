@@ -1,5 +1,5 @@
 /* reflect_scene.h: the analytic scene of the Thesis II tests (unit_reflect.c,
- * test_parity_reflect_gpu.c): the box room [-1, 1]^3 with an optional inner
+ * test_parity_reflect.c): the box room [-1, 1]^3 with an optional inner
  * block and skylight, its exact distances, and the distance impostor built
  * from them. Include after bn_test.h. */
 #ifndef BN_TEST_REFLECT_SCENE_H

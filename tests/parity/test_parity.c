@@ -31,7 +31,7 @@
  * Each case also reports both sides' worst error against the double
  * reference where core has one, for scale.
  *
- * With --glfw: the same on a hidden GLFW window (tests/xvfb_run.sh provides
+ * With --glfw: the same on a hidden GLFW window (tests/lib/xvfb_run.sh provides
  * a display), for one case.
  */
 #include <float.h>

@@ -103,7 +103,7 @@ enum { FACE = 32, LEVELS = 6, NPIX = GRID_W * GRID_H, NSPECIAL = 64, NMAT = 6, D
 
 static const char *const FRAG =
     "#version 450 core\n"
-    "// test_glossy.frag: written by tests/test_parity_glossy_gpu.c; one case per pixel.\n"
+    "// test_glossy.frag: written by tests/parity/test_parity_glossy.c; one case per pixel.\n"
     "#include \"common_glossy.glsl\"\n"
     "layout(binding = 0) uniform sampler2D u_in0; // x, roughness\n"
     "layout(binding = 1) uniform sampler2D u_in1; // n, material index\n"

@@ -66,7 +66,7 @@ enum { NCASE = NCLASS * NPER + NSPECIAL, GRID_H = (NCASE + GRID_W - 1) / GRID_W 
 
 static const char *const FRAG =
     "#version 450 core\n"
-    "// test_reflect.frag: written by tests/test_parity_reflect_gpu.c; one lookup per pixel.\n"
+    "// test_reflect.frag: written by tests/parity/test_parity_reflect.c; one lookup per pixel.\n"
     "#include \"common_reflect.glsl\"\n"
     "layout(binding = 0) uniform sampler2D u_in0; // x\n"
     "layout(binding = 1) uniform sampler2D u_in1; // R\n"

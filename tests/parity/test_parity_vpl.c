@@ -100,7 +100,7 @@ enum { FACE = 64, NVPL = 256, NPIX = GRID_W * GRID_H, NSPECIAL = 64, NMAT = 7 };
 
 static const char *const FRAG =
     "#version 450 core\n"
-    "// test_vpl.frag: written by tests/test_parity_vpl_gpu.c; one shaded point per pixel.\n"
+    "// test_vpl.frag: written by tests/parity/test_parity_vpl.c; one shaded point per pixel.\n"
     "#include \"common_vpl.glsl\"\n"
     "layout(binding = 0) uniform sampler2D u_in0; // x\n"
     "layout(binding = 1) uniform sampler2D u_in1; // n, material index\n"

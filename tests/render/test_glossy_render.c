@@ -1,6 +1,6 @@
 /* test_glossy_render_gpu.c: the runtime's glossy paths (Thesis III) and VPL
  * term (Thesis IV) on variants of the sample level, baked by the ctest
- * fixtures bake_{glossy,wall,ato}_sample (tests/cornell_variant.cmake):
+ * fixtures bake_{glossy,wall,ato}_sample (tests/lib/cornell_variant.cmake):
  *   rough.gltf  the silver sphere with roughness 0.5 (clusters by the rule;
  *               a GGX chain and a VPL set are baked for it);
  *   wall.gltf   the same sphere moved 1.9 m into the back wall: its front

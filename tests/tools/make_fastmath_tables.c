@@ -15,7 +15,7 @@
  *         relative error over the range of z (the series of atanh: no table).
  * Prints, as comments, the minimax error of each polynomial in exact
  * arithmetic and with its coefficients rounded to float (measured on a dense
- * grid in long double); tests/unit_fresnel.c measures the float functions.
+ * grid in long double); tests/unit/unit_fresnel.c measures the float functions.
  */
 #include <math.h>
 #include <stdint.h>

@@ -222,7 +222,7 @@ static void check_fast_exp2(void)
 
 /* mu (1 - mu)^alpha as the Lazanyi float form computes it, against double,
  * alpha from 0.05 to 20. Bound 5e-7, from the use: Lazanyi's float-vs-double
- * bound is 1e-5 (tests/stress_fresnel.c) with |a| up to 5 there and up to 10
+ * bound is 1e-5 (tests/stress/stress_fresnel.c) with |a| up to 5 there and up to 10
  * in the GPU parity grid, whose absolute floor is 2e-6 (tests/
  * test_parity_gpu.c); 5e-7 keeps a times this error within those. The
  * expected size: the log2 error (3 ulp of 64 log2 x) times alpha ln 2 / 64,

@@ -5,7 +5,7 @@ One minimal failing asset per diagnostic id (<CODE>.gltf, or .glb), each a copy
 of the valid base asset (good_base.gltf) with one planted error, and the
 expected diagnostics of every fixture in expected.txt ("file code pointer",
 pointer "-" for the document). A developer tool: the fixtures are committed;
-tests/test_validator.c checks that the validator reports exactly the listed
+tests/unit/test_validator.c checks that the validator reports exactly the listed
 diagnostics for every file (and nothing for the good_*.gltf ones).
 
 The probe images (*.exr) are written by tests/tools/make_probe_fixtures

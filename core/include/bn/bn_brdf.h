@@ -128,7 +128,7 @@ double bn_ggx_pdf_vndf_l(bn_vec3d v, bn_vec3d h, double alpha);
  * bn_ggx_dfg_table against 2^18 samples: 2.8e-3 at 256 samples, 8.2e-4 at
  * 1024 (BN_GGX_DFG_SAMPLES), 3.1e-4 at 4096, 1.7e-4 at 8192; the worst
  * points are grazing (mu < 0.11) and smooth (roughness < 0.21), where the
- * horizon cuts the lobe. tests/unit_brdf.c checks <= 1e-3 on an 8 x 8 grid. */
+ * horizon cuts the lobe. tests/unit/unit_brdf.c checks <= 1e-3 on an 8 x 8 grid. */
 #define BN_GGX_DFG_SAMPLES 1024
 void bn_ggx_dfg(double mu, double roughness, int samples, double *e, double *scale, double *bias);
 

@@ -25,7 +25,7 @@
  *         (a table load after a store through a float pointer may not be
  *         reused; the RGB form shares it explicitly anyway).
  * Errors: the polynomials' minimax errors are in the generated comments;
- * tests/unit_fresnel.c checks the float functions over the domain the
+ * tests/unit/unit_fresnel.c checks the float functions over the domain the
  * Lazanyi form uses against bounds it derives from the roundings: log2 over
  * every float x in [2^-24, 1], 3 ulp; exp2 over y64 in [-8064, 0] (every
  * float with |y64| >= 2^-10, every 256th below), 2e-7 relative. The errors

@@ -9,7 +9,7 @@
  *                              Lagarde's "Memo on Fresnel equations"), with a
  *                              cancellation-free branch for k >> n
  *   bn_fresnel_conductor_complex_d   complex form (pbrt-v4 FrComplex); the two
- *                              agree within 1e-12 (tests/unit_fresnel.c checks it)
+ *                              agree within 1e-12 (tests/unit/unit_fresnel.c checks it)
  * Approximations, each fitted from the spectral truth (bn_fresnel_fit.h):
  *   schlick   F0 + (1-F0)(1-mu)^5                               (Schlick 1994)
  *   lazanyi   F0 + (1-F0)(1-mu)^5 - a mu (1-mu)^alpha           (Lazanyi & Szirmay-Kalos 2005)
@@ -183,7 +183,7 @@ static inline float bn_fresnel_lazanyi_f(float f0, float a, float alpha, float m
 
 /* All three channels at one mu: log2(1 - mu) is computed once and each channel
  * pays one exp2. F[c] is bit-identical to bn_fresnel_lazanyi_f(f0[c], a[c],
- * alpha[c], mu) (tests/unit_fresnel.c, tests/stress_fresnel.c). */
+ * alpha[c], mu) (tests/unit/unit_fresnel.c, tests/stress/stress_fresnel.c). */
 static inline void bn_fresnel_lazanyi_rgb_f(const float f0[3], const float a[3], const float alpha[3], float mu,
                                             float F[3])
 {

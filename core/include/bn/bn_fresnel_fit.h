@@ -128,7 +128,7 @@ void bn_fresnel_fit_budget(const bn_fresnel_truth *t, double budget, bn_fresnel_
 /* The edge tint assumed for a metal that only has a base colour: 0.8, the
  * median (to one decimal) of the Gulbrandsen edge tints of the effective n, k
  * of the 16 measured metals, 48 channels (`burnish metals --json`, edgeTint;
- * tests/unit_fresnel_fit.c recomputes the median and checks it). Chosen by
+ * tests/unit/unit_fresnel_fit.c recomputes the median and checks it). Chosen by
  * measurement: docs/BENCHMARKS.md#design-edge-tint. */
 #define BN_GULBRANDSEN_DEFAULT_EDGE_TINT 0.8
 

@@ -5,7 +5,7 @@
  * term that the project integrates for the material's own fitted Fresnel. The
  * float functions are the C twins of shaders/common_glossy.glsl
  * (bn_glossy_Xf <-> glossy_X, bn_glossy_resultf <-> glossy_result); parity:
- * tests/test_parity_glossy_gpu.c, accuracy and guards: tests/unit_glossy.c.
+ * tests/parity/test_parity_glossy.c, accuracy and guards: tests/unit/unit_glossy.c.
  *
  * Normative data: spec/BURNISH_metals/README.md#probe-images (layout),
  * #cube-faces-and-texel-addressing (texel directions, exact solid angles),
@@ -68,7 +68,7 @@
  *     x = o estimate: the baseline that shows what localization buys).
  * The disc form has what the far field lacks: the texel's orientation
  * toward o (c, which matters where x is far from o) and the saturation (near
- * the walls). The forms compared in the room of tests/unit_glossy.c:
+ * the walls). The forms compared in the room of tests/unit/unit_glossy.c:
  * docs/BENCHMARKS.md#design-glossy-localization.
  * Texels at infinity (the spec's "Distance": d >= far is the sky or an
  * escaping ray) are directions, not points: w = u, dw* = dw. So is a texel
@@ -118,7 +118,7 @@
  * bn_ggx_dfg (h VNDF-sampled, l = reflect(-v, h), weight F(v.h) G2 / G1(v)) on
  * the same Hammersley points, F in double (bn_fresnel_model_eval_d). F = 1
  * gives bn_ggx_dfg's directional albedo E; Schlick's F gives F0 scale + bias;
- * tests/unit_glossy.c checks both. The table is BN_GLOSSY_DFG_SIZE^2 entries
+ * tests/unit/unit_glossy.c checks both. The table is BN_GLOSSY_DFG_SIZE^2 entries
  * of RGB (the addressing of bn_ggx_dfg_table: mu = (m + 0.5) / N,
  * rho = (r + 0.5) / N, texel centres), read bilinearly, clamped to the edge
  * texels (bn_glossy_dfgf; GLSL texelFetch and the same lerps). The Karis

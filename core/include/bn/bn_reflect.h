@@ -3,7 +3,7 @@
  * baselines it is measured against, classical environment mapping and box
  * projection. The float functions are the C twins of shaders/common_reflect.glsl
  * (bn_reflect_X[f] <-> reflect_X, bn_reflect_hitf <-> reflect_hit); parity:
- * tests/test_parity_reflect_gpu.c, accuracy: tests/unit_reflect.c.
+ * tests/parity/test_parity_reflect.c, accuracy: tests/unit/unit_reflect.c.
  *
  * Normative data: spec/BURNISH_metals/README.md#probe-images (layout),
  * #distance (distance = Euclidean distance from the probe position o along the
@@ -38,7 +38,7 @@
  *     [0, 1], then bn_cube_texel_from_dir); a texel beyond two edges (the
  *     cube's corner) is the mean of the three texels that meet at that corner
  *     (the method GL 4.5 section 8.13.1 recommends and leaves free; llvmpipe
- *     averages the three, tests/test_cube_convention.c). Weights are
+ *     averages the three, tests/parity/test_cube_convention.c). Weights are
  *     float, as llvmpipe computes them for float textures; GPUs with 8-bit
  *     filter weights differ by up to 1/512 of a texel step.
  * Both read the radiance (R, G, B) and the distance channel; a level without
@@ -113,7 +113,7 @@
  *        Its one extra read, D_R, is the read 2007's fallback makes anyway,
  *        and it turns 2007's fallbacks (the hit beyond the last sample, most
  *        often for x near o) into hits; this, the classical estimate used as
- *        the search's last guess, is the default. tests/unit_reflect.c
+ *        the search's last guess, is the default. tests/unit/unit_reflect.c
  *        checks that it is never worse on average than 2007 in any setting
  *        of its table. Chosen by measurement:
  *        docs/BENCHMARKS.md#design-reflect-end-bracket.

@@ -3,7 +3,7 @@
  * split-sum assumption, KHR_lights_punctual attenuation, and the mip level a
  * roughness reads from a probe. The C twins of shaders/common_shading.glsl
  * (bn_shading_Xf <-> shading_X: same parameters in the same order, same
- * constants, same branches); parity: tests/test_parity_shading.c (table in
+ * constants, same branches); parity: tests/parity/test_parity_shading.c (table in
  * shaders/README.md).
  *
  * Normative: spec/BURNISH_metals/README.md#shading-a-metal:

@@ -14,7 +14,7 @@
  * white a perfect reflector would map to (1.00016, 0.99998, 0.99976); with the
  * tables' own white it maps to (1, 1, 1), which is what Hoffman's method asks
  * for. M agrees with the standard's 4-decimal matrix to within 1e-3 per
- * element (tests/unit_spectrum.c). Because the product is linear in R(l), it is
+ * element (tests/unit/unit_spectrum.c). Because the product is linear in R(l), it is
  * precomputed as three weight vectors: RGB_c = sum_l w_c(l) R(l).
  */
 #ifndef BN_SPECTRUM_H

@@ -5,7 +5,7 @@
  * shaders/common_vpl.glsl (bn_vpl_X[f] <-> vpl_X, bn_vpl_resultf <->
  * vpl_result; same parameters in the same order, same constants, clamps and
  * branches); double forms are the references. Parity:
- * tests/test_parity_vpl_gpu.c; accuracy and guards: tests/unit_vpl.c.
+ * tests/parity/test_parity_vpl.c; accuracy and guards: tests/unit/unit_vpl.c.
  *
  * Normative: spec/BURNISH_metals/README.md#virtual-point-lights (the
  * contribution, the clamp, "V however the runtime computes it"),
@@ -126,7 +126,7 @@
  * lights of segments that clip an edge of an occluder between two samples
  * of the search. So impostor visibility serves the points a probe is for,
  * dynamic objects near o, not the static walls far from o (they keep their
- * baked radiance). tests/unit_vpl.c (its table iii) counts the wrong decisions
+ * baked radiance). tests/unit/unit_vpl.c (its table iii) counts the wrong decisions
  * against exact ray-box visibility, by cause; the figures:
  * docs/BENCHMARKS.md#design-vpl-visibility.
  *
