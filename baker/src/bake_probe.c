@@ -147,9 +147,7 @@ bn_result bake_probe_render(const scn_scene *s, const double o[3], int size, int
         return bn_error_set(err, BN_ERR_INVALID_ARG, "probe rays per texel %d is outside 1..65536", spp);
     if (!(far_distance > 0.0) || !((float)far_distance < INFINITY))
         return bn_error_set(err, BN_ERR_INVALID_ARG, "probe far distance %g is not a positive float", far_distance);
-    int levels = 1;
-    while ((size >> (levels - 1)) > 1)
-        levels++;
+    int levels = bn_cube_mip_levels(size);
     bn_result r = bn_cube_chain_alloc(out, size, levels, 1, err);
     if (r != BN_OK)
         return r;

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "bn/bn_checked.h"
+#include "bn/bn_cubemap.h"
 #include "bn/bn_fresnel.h"
 #include "bn/bn_metals.h"
 
@@ -214,14 +215,6 @@ static const char *get_string(pctx *p, const bn_json *obj, const char *key, int 
 
 static int is_pow2(double x) { return x >= 1 && x <= 1e9 && ((unsigned long)x & ((unsigned long)x - 1)) == 0; }
 
-static int log2_int(int x)
-{
-    int l = 0;
-    while ((1 << (l + 1)) <= x)
-        l++;
-    return l;
-}
-
 static const char *const root_members[] = {"version", "generator", "resources", "probes", "virtualLights", "bake", NULL};
 static const char *const resource_members[] = {"uri", "bufferView", "mimeType", "name", NULL};
 static const char *const probe_members[] = {"position", "size", "radiance", "far", "specular", "influence", "name", NULL};
@@ -282,7 +275,7 @@ static void parse_probe(pctx *p, const bn_json *pr, size_t resource_count, bn_ex
             emit(p, BN_DIAG_PROBE_SIZE_NOT_POW2, bn_json_get(pr, "size"), "size %.0f is not a power of two", size);
         else {
             o->size = (int)size;
-            o->levels = log2_int(o->size) + 1;
+            o->levels = bn_cube_mip_levels(o->size);
         }
     }
     o->radiance = get_index(p, pr, "radiance", 1, resource_count, "resources");
@@ -326,7 +319,7 @@ static void parse_probe(pctx *p, const bn_json *pr, size_t resource_count, bn_ex
             }
             if (ok) {
                 o->specular.levels = (int)ro->count;
-                if (o->specular.size && o->specular.levels > log2_int(o->specular.size) + 1)
+                if (o->specular.size && o->specular.levels > bn_cube_mip_levels(o->specular.size))
                     emit(p, BN_DIAG_PROBE_IMAGE_SIZE, ro, "%d specular levels need a face size of at least %d, not %d",
                          o->specular.levels, 1 << (o->specular.levels - 1), o->specular.size);
             }
