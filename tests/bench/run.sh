@@ -86,6 +86,13 @@ echo "== bench render: the metal shading's frame time on llvmpipe (docs/BENCHMAR
 "$bin" bench render "$out/render_level/cornell_full.gltf" --frames "${BENCH_RENDER_FRAMES:-30}" \
     --csv "$out/render.csv" --markdown "$out/render.md" | tee "$out/render.txt"
 
+echo "== the design measurements docs/BENCHMARKS.md quotes from the unit tests: still what they print"
+mkdir -p "$out/design"
+for t in unit_vpl unit_reflect unit_glossy unit_fresnel unit_fresnel_fit; do
+    "$build/tests/$t" >"$out/design/$t.txt" 2>&1
+done
+python3 "$here/tests/bench/check_quotes.py" "$here/docs/BENCHMARKS.md" "$out"/design/*.txt
+
 echo "== docs/BENCHMARKS.md: the machine, and the tables above gathered"
 {
     echo "Machine of the last \`make bench\`: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'),"
