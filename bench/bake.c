@@ -217,7 +217,7 @@ static int bench_scene(const bench_ctx *b, scene_row *row, const char *name, con
 /* ---- 2. the priority study ---- */
 
 typedef struct prio_row {
-    const char *mode; /* "full", "rr", "ward" */
+    const char *mode; /* "full", "roulette", "ward" (bn_vpl_mode_name) */
     double tau;
     int seed;
     double traced, skipped, probe_seconds, rmse, reduction;
@@ -281,7 +281,7 @@ static int bench_priority(const bench_ctx *b, const char *cornell, const double 
     plan[n].mode = "full", plan[n].tau = 0, plan[n].seed = 2, n++;
     for (int m = 0; m < 2; m++)
         for (int t = 0; t < ntaus; t++)
-            plan[n].mode = m ? "ward" : "rr", plan[n].tau = taus[t], plan[n].seed = 1, n++;
+            plan[n].mode = m ? "ward" : "roulette", plan[n].tau = taus[t], plan[n].seed = 1, n++;
     int nprobes = 0;
     for (int i = 0; i < n; i++) {
         char tag[64], tau[32], seed[16];
@@ -434,7 +434,7 @@ static void print_targets(FILE *f, const scene_row *sc, int ns, const prio_row *
             fprintf(f, "  %s  %-40s %s\n", pass_fail[pass], t, v);
     }
     if (np > 0) {
-        const char *modes[2] = {"rr", "ward"};
+        const char *modes[2] = {"roulette", "ward"};
         for (int m = 0; m < 2; m++) {
             const prio_row *b = best_within(pr, np, modes[m], 0.01);
             char t[96], v[128];
@@ -462,7 +462,7 @@ static int write_plot(const bench_ctx *b, const char *png, const prio_row *rows,
         bn_error_set(err, BN_ERR_IO, "%s: %s", dat, strerror(errno));
         return -1;
     }
-    const char *modes[2] = {"rr", "ward"};
+    const char *modes[2] = {"roulette", "ward"};
     for (int m = 0; m < 2; m++) {
         fprintf(f, "# %s\n", modes[m]);
         for (int i = 0; i < n; i++)

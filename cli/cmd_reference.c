@@ -176,7 +176,7 @@ int bn_cmd_reference(int argc, char **argv)
         bn_cli_error(cmd, "--sky %s: cannot be read", sd.sky);
         return BN_EXIT_INPUT;
     }
-    fd.seed = (uint64_t)seed_d;
+    fd.seed = seed_d ? (uint64_t)seed_d : BN_REF_SEED_ZERO;
 
     int rc = BN_EXIT_INTERNAL;
     bn_error err = {0};

@@ -45,7 +45,6 @@ void bn_ref_frame_desc_defaults(bn_ref_frame_desc *d)
     memset(d, 0, sizeof *d);
     d->spp = 64;
     d->seed = 1;
-    d->max_depth = 0; /* 0: 8 metal vertices (16 path vertices in full mode) */
 }
 
 void bn_ref_cancel(void) { scn_cancel(); }
@@ -708,6 +707,11 @@ bn_result bn_ref_render(bn_ref_scene *s, const bn_ref_frame_desc *d, bn_ref_imag
     memset(out, 0, sizeof *out);
     if (!s || !d || !d->ray)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_ref_render: a scene, a desc and a ray function are required");
+    /* zero is every field's default (bn_reference.h) */
+    bn_ref_frame_desc rd = *d;
+    rd.spp = d->spp ? d->spp : 64;
+    rd.seed = d->seed == 0 ? 1 : (d->seed == BN_REF_SEED_ZERO ? 0 : d->seed);
+    d = &rd;
     if (d->width < 1 || d->height < 1 || d->width > 16384 || d->height > 16384 || d->spp < 1 || d->spp > (1 << 24) ||
         d->max_depth < 0 || d->max_depth > 1024 || !(d->znear >= 0) || !isfinite(d->znear))
         return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_ref_render: an option is out of range");

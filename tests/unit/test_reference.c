@@ -461,7 +461,7 @@ static void test_room(void)
     CHECK(bn_ref_render(s, &fd, &im, NULL, &err) == BN_ERR_INVALID_ARG); /* no ray */
     fd.ray = pinhole_ray;
     fd.ray_user = &cam;
-    fd.spp = 0;
+    fd.spp = -1;
     CHECK(bn_ref_render(s, &fd, &im, NULL, &err) == BN_ERR_INVALID_ARG);
     fd.spp = 1;
     fd.width = 0;

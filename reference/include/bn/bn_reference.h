@@ -72,7 +72,7 @@ typedef void (*bn_ref_ray_fn)(void *user, int w, int h, double px, double py, do
  * the frame; return 0 when unknown (the rest pose is used). */
 typedef int (*bn_ref_node_world_fn)(void *user, int node, double m[16]);
 
-/* Scene description; bn_ref_scene_desc_defaults then an input.
+/* Scene description: zero is every field's default ({0} plus an input).
  *   input        the level (a baked glTF: its "bake" settings rebuild the bake's
  *                VPLs and radiance; any other level: the baker's defaults)
  *   data_dir     measured metals and CIE tables (data/); NULL: no spectral truth
@@ -119,10 +119,11 @@ void bn_ref_scene_get_info(const bn_ref_scene *s, bn_ref_scene_info *info);
  * triangle; -1 when none. */
 int bn_ref_scene_first_metal_node(const bn_ref_scene *s);
 
-/* Frame description; bn_ref_frame_desc_defaults then a size and a ray.
+/* Frame description: zero is every field's default, so {0} plus a size and a
+ * ray is valid (bn_ref_frame_desc_defaults writes the defaults out).
  *   width, height   the frame (1 .. 16384)
- *   spp             samples per pixel (default 64, >= 1)
- *   seed            (default 1)
+ *   spp             samples per pixel (0: 64)
+ *   seed            0: 1; BN_REF_SEED_ZERO: the seed 0
  *   full            0: L_s from the bake's code (default); 1: path-trace the static scene
  *   max_depth       metal vertices per path (default 8); full: diffuse bounces too (default 16)
  *   metal_only      1: pixels whose primary hit is not a dynamic metal are not
@@ -151,6 +152,7 @@ typedef struct bn_ref_frame_desc {
     void *progress_user;
 } bn_ref_frame_desc;
 
+#define BN_REF_SEED_ZERO UINT64_MAX
 void bn_ref_frame_desc_defaults(bn_ref_frame_desc *d);
 
 /* The image: rgba = w * h * 4 floats (alpha 1 where a ray hit geometry, 0
