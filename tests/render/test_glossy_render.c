@@ -40,6 +40,7 @@
 
 #include "bn/bn_json.h"
 #include "bn/bn_math.h"
+#include "bn_test_io.h"
 #include "gpu_test.h"
 
 enum { W = 64, H = 64 };
@@ -304,27 +305,6 @@ static int copy_file(const char *from, const char *to)
     return ok;
 }
 
-static char *read_text(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *t = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    if (t && fread(t, 1, (size_t)n, f) != (size_t)n) {
-        free(t);
-        t = NULL;
-    }
-    fclose(f);
-    if (t) {
-        t[n] = '\0';
-        *len = (size_t)n;
-    }
-    return t;
-}
-
 /* The byte offset of accessor `acc`'s data in buffer 0 (the bake's .bin). */
 static long accessor_offset(const bn_json *doc, int acc)
 {
@@ -359,7 +339,7 @@ static int vpls_onto_surfaces(const char *dir, const char *stem, const char *out
     snprintf(gl, sizeof gl, "%s/%s.gltf", out, stem);
     snprintf(bin, sizeof bin, "%s/%s.bin", out, stem);
     size_t len = 0;
-    char *text = ok ? read_text(gl, &len) : NULL;
+    char *text = ok ? bn_test_read_file(gl, &len) : NULL;
     bn_json *doc = NULL;
     bn_error err = {0};
     ok = text && bn_json_parse(text, len, gl, &doc, &err) == BN_OK;

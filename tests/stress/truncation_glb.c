@@ -14,26 +14,9 @@
 
 #include "bn/bn_gltf.h"
 #include "bn_test.h"
+#include "bn_test_io.h"
 
 #define SCENES BN_SHARED_DATA_DIR "/scenes"
-
-static unsigned char *read_all(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    unsigned char *b = malloc((size_t)n);
-    if (b && fread(b, 1, (size_t)n, f) != (size_t)n) {
-        free(b);
-        b = NULL;
-    }
-    fclose(f);
-    *len = b ? (size_t)n : 0;
-    return b;
-}
 
 static uint32_t rd32(const unsigned char *p)
 {
@@ -105,7 +88,7 @@ int main(void)
     char path[1024];
     snprintf(path, sizeof path, "%s/Box/glTF-Binary/Box.glb", SCENES);
     size_t n = 0;
-    unsigned char *box = read_all(path, &n);
+    unsigned char *box = bn_test_read_file(path, &n);
     if (!box) {
         printf("truncation_glb: %s not found, skipped\n", path);
         return 77;
@@ -136,7 +119,7 @@ int main(void)
     snprintf(out, sizeof out, "%s/truncation_own.glb", BN_TEST_TMP_DIR);
     CHECK_MSG(bn_gltf_save(doc, &ed, out, &e) == BN_OK, "%s", e.msg);
     bn_gltf_free(doc);
-    unsigned char *own = read_all(out, &n);
+    unsigned char *own = bn_test_read_file(out, &n);
     CHECK(own != NULL);
     if (own) {
         prefixes("own.glb", own, n);

@@ -26,6 +26,7 @@
 
 #include "bn/bn_exr.h"
 #include "bn_test.h"
+#include "bn_test_io.h"
 
 #define HALF_TOL(v) (fabs((double)(v)) * 0x1p-11 + 0x1p-25)
 
@@ -52,24 +53,6 @@ static int count_temp_files(const char *dir)
             n++;
     closedir(d);
     return n;
-}
-
-static unsigned char *read_all(const char *p, size_t *size)
-{
-    FILE *f = fopen(p, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    unsigned char *b = malloc(n > 0 ? (size_t)n : 1);
-    if (b && n > 0 && fread(b, 1, (size_t)n, f) != (size_t)n) {
-        free(b);
-        b = NULL;
-    }
-    fclose(f);
-    *size = (size_t)(n > 0 ? n : 0);
-    return b;
 }
 
 /* Distinct values per texel and level. idx is the texel's element index
@@ -425,7 +408,7 @@ static void check_round_trip(int size, int levels, int with_distance, bn_exr_pix
 
     /* The memory reader gives the same result. */
     size_t n = 0;
-    unsigned char *buf = read_all(path, &n);
+    unsigned char *buf = bn_test_read_file(path, &n);
     CHECK(buf != NULL);
     if (buf) {
         r = bn_exr_read_cube_chain_mem(buf, n, file, &in, NULL, &err);
@@ -552,10 +535,10 @@ static void check_write_refusals(void)
     /* a failed write leaves an existing target untouched */
     CHECK(bn_exr_write_cube_chain(path, &c, NULL, &err) == BN_OK);
     size_t n0 = 0, n1 = 0;
-    unsigned char *before = read_all(path, &n0);
+    unsigned char *before = bn_test_read_file(path, &n0);
     c.level[0].rgb[0] = NAN;
     CHECK(bn_exr_write_cube_chain(path, &c, NULL, &err) == BN_ERR_INVALID);
-    unsigned char *after = read_all(path, &n1);
+    unsigned char *after = bn_test_read_file(path, &n1);
     CHECK(before && after && n0 == n1 && memcmp(before, after, n0) == 0);
     free(before);
     free(after);
@@ -698,7 +681,7 @@ static void check_truncations(void)
     CHECK(bn_exr_write_cube_chain(path, &c, NULL, &err) == BN_OK);
     bn_cube_chain_free(&c);
     size_t n = 0;
-    unsigned char *buf = read_all(path, &n);
+    unsigned char *buf = bn_test_read_file(path, &n);
     CHECK(buf && n > 100);
     if (!buf)
         return;
@@ -765,7 +748,7 @@ static void check_codec_corruptions(void)
         rc.smooth = 1;
         CHECK(write_raw_chain(path, &rc));
         size_t n = 0;
-        unsigned char *buf = read_all(path, &n);
+        unsigned char *buf = bn_test_read_file(path, &n);
         CHECK(buf != NULL && n > 64);
         if (!buf)
             continue;
@@ -827,7 +810,7 @@ static void check_huge_claims(void)
     CHECK(bn_exr_write_cube_chain(path, &c, NULL, &err) == BN_OK);
     bn_cube_chain_free(&c);
     size_t n = 0;
-    unsigned char *buf = read_all(path, &n);
+    unsigned char *buf = bn_test_read_file(path, &n);
     CHECK(buf != NULL);
     if (!buf)
         return;
@@ -851,7 +834,7 @@ static void check_huge_claims(void)
         CHECK(bn_exr_write_cube_chain(p1, &one, NULL, &err) == BN_OK);
         bn_cube_chain_free(&one);
         size_t n1 = 0;
-        unsigned char *b1 = read_all(p1, &n1);
+        unsigned char *b1 = bn_test_read_file(p1, &n1);
         if (b1 && n1 < 8192) {
             memcpy(big, b1, n1);
             CHECK(patch_data_window(big, 8192, 0, 1023, 6143));
@@ -887,7 +870,7 @@ static void check_fuzz_regressions(void)
         char path[2048];
         snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
         size_t n = 0;
-        unsigned char *buf = read_all(path, &n);
+        unsigned char *buf = bn_test_read_file(path, &n);
         if (!buf)
             continue;
         bn_cube_chain c;
