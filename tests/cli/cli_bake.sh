@@ -5,11 +5,8 @@
 # no partial output on failure or interruption, the input is never touched.
 set -u
 bin=$1
-here=$(cd "$(dirname "$0")/../.." && pwd)
+. "$(dirname "$0")/lib.sh"
 level="$here/samples/cornell/cornell_sphere.gltf"
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() { if [ "$2" != "$3" ]; then echo "FAIL: $1: exit $3, expected $2"; fail=1; else echo "ok: $1"; fi; }
 small=(--probe-size 16 --probe-spp 4 --vpl-paths 1000 --vpl-bake 256 --vpl-out 64 -q)
 sum_before=$(cat "$level" "$here/samples/cornell/cornell_sphere.bin" | md5sum)
 

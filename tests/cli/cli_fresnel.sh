@@ -3,13 +3,7 @@
 # commands: help, version, exit codes, data-dir errors, outputs.
 set -u
 bin=$1
-here=$(cd "$(dirname "$0")/../.." && pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() { # check "what" expected_rc actual_rc
-    if [ "$2" != "$3" ]; then echo "FAIL: $1: exit $3, expected $2"; fail=1; else echo "ok: $1"; fi
-}
+. "$(dirname "$0")/lib.sh"
 
 "$bin" --help >"$tmp/out" 2>&1; check "--help" 0 $?
 grep -q "exit codes" "$tmp/out" || { echo "FAIL: --help lacks the exit code table"; fail=1; }

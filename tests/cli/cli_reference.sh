@@ -6,12 +6,7 @@
 set -u
 bin=$1
 baked=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() { # check "what" expected_rc actual_rc
-    if [ "$2" != "$3" ]; then echo "FAIL: $1: exit $3, expected $2"; fail=1; else echo "ok: $1"; fi
-}
+. "$(dirname "$0")/lib.sh"
 
 "$bin" reference --help >"$tmp/out" 2>&1; check "reference --help" 0 $?
 grep -q "exit codes" "$tmp/out" || { echo "FAIL: reference --help lacks the exit codes"; fail=1; }

@@ -14,13 +14,7 @@ set -u
 bin=$1
 baked=$2
 rough=${3:-}
-here=$(cd "$(dirname "$0")/../.." && pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() { # check "what" expected_rc actual_rc
-    if [ "$2" != "$3" ]; then echo "FAIL: $1: exit $3, expected $2"; fail=1; else echo "ok: $1"; fi
-}
+. "$(dirname "$0")/lib.sh"
 examples="$here/spec/BURNISH_metals/examples"
 
 "$bin" render --help >"$tmp/out" 2>&1; check "render --help" 0 $?

@@ -4,9 +4,7 @@
 set -u
 bin=$1
 fx="$(cd "$(dirname "$0")/.." && pwd)/validator"
-fail=0
-check() { if [ "$2" != "$3" ]; then echo "FAIL: $1: exit $3, expected $2"; fail=1; else echo "ok: $1"; fi; }
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/lib.sh"
 
 "$bin" validate "$fx/good_base.gltf" >"$tmp/out"; check "valid file" 0 $?
 grep -q "0 errors" "$tmp/out" || { echo "FAIL: summary line"; fail=1; }

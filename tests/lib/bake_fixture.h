@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "bake.h"
+#include "test_box.h"
 
 typedef struct bake_fixture_desc {
     double size;            /* edge of the cubic room, centred at the origin */
@@ -54,13 +55,8 @@ static inline void bake_fixture__box(scn_scene *s, size_t *t, const float lo[3],
                                      const int mat[6], int skip_top)
 {
     float v[8][3];
-    for (int i = 0; i < 8; i++) {
-        v[i][0] = (i & 1) ? hi[0] : lo[0];
-        v[i][1] = (i & 2) ? hi[1] : lo[1];
-        v[i][2] = (i & 4) ? hi[2] : lo[2];
-    }
-    /* faces: -X, +X, -Y, +Y, -Z, +Z with vertices counter-clockwise seen from outside */
-    static const int f[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+    test_box_corners(lo, hi, v);
+    const int (*f)[4] = test_box_face;
     for (int k = 0; k < 6; k++) {
         if (skip_top && k == 3)
             continue;
@@ -72,7 +68,8 @@ static inline void bake_fixture__box(scn_scene *s, size_t *t, const float lo[3],
 }
 
 /* Fill s (zeroed first) with the room; returns 0 on out of memory. The
- * Embree scene is NOT built: call scn_trace_build(s, threads, err). */
+ * Embree scene is NOT built: call scn_trace_build(s, threads, err). Free it
+ * with scn_scene_free. */
 static inline int bake_fixture_room(scn_scene *s, const bake_fixture_desc *d)
 {
     memset(s, 0, sizeof *s);
@@ -127,22 +124,6 @@ static inline int bake_fixture_room(scn_scene *s, const bake_fixture_desc *d)
     }
     s->diagonal = d->size * 1.7320508075688772;
     return 1;
-}
-
-static inline void bake_fixture_free(scn_scene *s)
-{
-    scn_trace_free(s);
-    free(s->position);
-    free(s->normal);
-    free(s->uv0);
-    free(s->uv1);
-    free(s->material);
-    free(s->node);
-    free(s->materials);
-    free(s->emissive_tri);
-    free(s->emissive_cdf);
-    free(s->lights);
-    memset(s, 0, sizeof *s);
 }
 
 #endif

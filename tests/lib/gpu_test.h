@@ -177,4 +177,20 @@ static inline int gpu_test_draw_read(bn_rt_context *ctx, GLuint prog, GLuint fbo
     return r == BN_OK;
 }
 
+/* gpu_test_draw_read, then attachments 1 .. count - 1 of fbo into dst[1] ..
+ * dst[count - 1] (each w * h * 4 floats). */
+static inline void gpu_test_draw_read_n(bn_rt_context *ctx, GLuint prog, GLuint fbo, int w, int h, int count,
+                                        float *const *dst)
+{
+    const bn_gl *gl = bn_rt_gl(ctx);
+    gpu_test_draw_read(ctx, prog, fbo, w, h, 0, dst[0]);
+    gl->BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    for (int a = 1; a < count; a++) {
+        gl->ReadBuffer(GL_COLOR_ATTACHMENT0 + (GLenum)a);
+        bn_error e = {0};
+        CHECK_MSG(bn_rt_read_pixels_rgba32f(ctx, 0, 0, w, h, dst[a], &e) == BN_OK, "readback: %s", e.msg);
+    }
+    gl->BindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
 #endif

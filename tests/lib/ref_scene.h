@@ -14,6 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "test_box.h"
+
 enum { RS_MAX = 64, RS_BUF = 1 << 21 };
 #define RS_PI 3.14159265358979323846
 
@@ -183,12 +185,8 @@ static inline int rs_quad(rs_builder *b, const float a[3], const float bb[3], co
 static inline int rs_box(rs_builder *b, const float lo[3], const float hi[3], int inward, int skip, int material)
 {
     float v[8][3];
-    for (int i = 0; i < 8; i++) {
-        v[i][0] = (i & 1) ? hi[0] : lo[0];
-        v[i][1] = (i & 2) ? hi[1] : lo[1];
-        v[i][2] = (i & 4) ? hi[2] : lo[2];
-    }
-    static const int f[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+    test_box_corners(lo, hi, v);
+    const int (*f)[4] = test_box_face;
     static const float fn[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
     float p[24 * 3], n[24 * 3];
     uint32_t idx[36];

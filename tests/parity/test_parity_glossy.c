@@ -77,6 +77,7 @@
 #include "bn/bn_glossy.h"
 #include "bn/bn_shading.h"
 #include "gpu_test.h"
+#include "parity_inputs.h"
 #include "glossy_scene.h"
 #include "rt_asset.h"
 
@@ -263,7 +264,7 @@ static void make_inputs(const bn_cube_chain *rad, float *in0, float *in1, float 
         float co = (float)(2.2 * bn_test_uniform(&rng) - 1.1);
         put4(in3 + 4 * i, dw, d, rs, co);
     }
-    const float nan = NAN, inf = INFINITY;
+    const float nan = NAN;
     const bn_cube_level *L16 = &rad->level[1];
     for (int k = 0; k < NSPECIAL; k++) {
         int i = nreg + k;
@@ -297,18 +298,11 @@ static void make_inputs(const bn_cube_chain *rad, float *in0, float *in1, float 
                                           {0.02f, 1.0f, 3.0f, -0.5f},  {0.1f, 1.0f, 0.125f, 1.0f}};
             memcpy(s3, c[k - 32], sizeof s3);
         } else { /* non-finite and zero inputs: reported, not compared */
-            const bn_vec3f bad[8] = {{nan, 0, 0}, {inf, 0, 0}, {0, 0, 0}, {0, nan, 0},
-                                     {0, -inf, 0}, {nan, nan, nan}, {1e30f, 1e30f, 0}, {0, 0, 0}};
             int w = k - 40;
-            if (w < 8)
-                x = bad[w];
-            else if (w < 16)
-                n = bad[w - 8];
-            else
-                v = bad[w - 16];
+            parity_bad_input(w, &x, &n, &v);
             if (w == 7)
                 rough = nan;
-            s3[3] = w < 2 ? bad[w].x : s3[3];
+            s3[3] = w < 2 ? parity_bad_vec(w).x : s3[3];
         }
         put4(in0 + 4 * i, x.x, x.y, x.z, rough);
         put4(in1 + 4 * i, n.x, n.y, n.z, (float)(k % NMAT));
@@ -414,14 +408,7 @@ static void run_draw(bn_rt_context *ctx, GLuint prog, GLuint fbo, const draw *dw
     gl->Uniform1i(gl->GetUniformLocation(prog, "u_dfg_n"), DFG_N);
     gl->UseProgram(0);
     float *dst[3] = {out->o0, out->o1, out->o2};
-    gpu_test_draw_read(ctx, prog, fbo, GRID_W, GRID_H, 0, dst[0]);
-    gl->BindFramebuffer(GL_FRAMEBUFFER, fbo);
-    for (int a = 1; a < 3; a++) {
-        gl->ReadBuffer(GL_COLOR_ATTACHMENT0 + (GLenum)a);
-        bn_error e = {0};
-        CHECK_MSG(bn_rt_read_pixels_rgba32f(ctx, 0, 0, GRID_W, GRID_H, dst[a], &e) == BN_OK, "readback: %s", e.msg);
-    }
-    gl->BindFramebuffer(GL_FRAMEBUFFER, 0);
+    gpu_test_draw_read_n(ctx, prog, fbo, GRID_W, GRID_H, 3, dst);
 }
 
 /* ---- the C twin of one pixel ---- */

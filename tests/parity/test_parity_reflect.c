@@ -216,14 +216,7 @@ static void run_draw(bn_rt_context *ctx, GLuint prog, GLuint fbo, const draw *dw
     gl->Uniform3f(gl->GetUniformLocation(prog, "u_bmax"), 1.0f, 1.0f, 1.0f);
     gl->UseProgram(0);
     float *dst[4] = {out->hit, out->rad, out->dir, out->steps};
-    gpu_test_draw_read(ctx, prog, fbo, GRID_W, GRID_H, 0, dst[0]);
-    gl->BindFramebuffer(GL_FRAMEBUFFER, fbo);
-    for (int a = 1; a < 4; a++) {
-        gl->ReadBuffer(GL_COLOR_ATTACHMENT0 + (GLenum)a);
-        bn_error e = {0};
-        CHECK_MSG(bn_rt_read_pixels_rgba32f(ctx, 0, 0, GRID_W, GRID_H, dst[a], &e) == BN_OK, "readback: %s", e.msg);
-    }
-    gl->BindFramebuffer(GL_FRAMEBUFFER, 0);
+    gpu_test_draw_read_n(ctx, prog, fbo, GRID_W, GRID_H, 4, dst);
 }
 
 /* ---- comparing ---- */

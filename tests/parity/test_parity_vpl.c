@@ -64,6 +64,7 @@
 #include "bn/bn_reflect.h"
 #include "bn/bn_vpl.h"
 #include "gpu_test.h"
+#include "parity_inputs.h"
 
 /* The C constants the shader takes as defines must be numbers here: an
  * undefined one would be injected as its own name, and GLSL's #if then reads
@@ -261,7 +262,6 @@ static void make_points(float *in0, float *in1, float *in2)
         put3(in1 + 4 * i, bn_norm3f(bn_v3d_to_f(n)), (float)(i % NMAT));
         put3(in2 + 4 * i, bn_norm3f(bn_v3d_to_f(v)), 0);
     }
-    const float nan = NAN, inf = INFINITY;
     for (int k = 0; k < NSPECIAL; k++) {
         int i = nreg + k;
         bn_vec3f x = bn_v3d_to_f(PROBE), n = bn_norm3f(bn_v3d_to_f(rand_dir(&rng))), v = bn_v3f(0, 0, 1);
@@ -283,15 +283,8 @@ static void make_points(float *in0, float *in1, float *in2)
             n = bn_v3f(0, 1, 0);
             v = bn_norm3f(bn_v3f(0.2f, 1.0f, -0.1f));
         } else { /* non-finite and zero inputs: reported, not compared */
-            const bn_vec3f bad[8] = {{nan, 0, 0}, {inf, 0, 0}, {0, 0, 0}, {0, nan, 0},
-                                     {0, -inf, 0}, {nan, nan, nan}, {1e30f, 1e30f, 0}, {0, 0, 0}};
             int w = k - 40;
-            if (w < 8)
-                x = bad[w];
-            else if (w < 16)
-                n = bad[w - 8];
-            else
-                v = bad[w - 16];
+            parity_bad_input(w, &x, &n, &v);
         }
         put3(in0 + 4 * i, x, 0);
         put3(in1 + 4 * i, n, (float)(k % NMAT));
@@ -393,14 +386,7 @@ static void run_draw(bn_rt_context *ctx, GLuint prog, GLuint fbo, const draw *dw
     gl->Uniform1i(gl->GetUniformLocation(prog, "u_lobes"), dw->lobes);
     gl->UseProgram(0);
     float *dst[3] = {out->o0, out->o1, out->o2};
-    gpu_test_draw_read(ctx, prog, fbo, GRID_W, GRID_H, 0, dst[0]);
-    gl->BindFramebuffer(GL_FRAMEBUFFER, fbo);
-    for (int a = 1; a < 3; a++) {
-        gl->ReadBuffer(GL_COLOR_ATTACHMENT0 + (GLenum)a);
-        bn_error e = {0};
-        CHECK_MSG(bn_rt_read_pixels_rgba32f(ctx, 0, 0, GRID_W, GRID_H, dst[a], &e) == BN_OK, "readback: %s", e.msg);
-    }
-    gl->BindFramebuffer(GL_FRAMEBUFFER, 0);
+    gpu_test_draw_read_n(ctx, prog, fbo, GRID_W, GRID_H, 3, dst);
 }
 
 /* ---- the C twin of one pixel ---- */

@@ -145,7 +145,7 @@ static void check_distance_and_constant(void)
     CHECK(bake_probe_render(&s, o, 16, 4, 0.0, shade_albedo, NULL, 7, 1, &bad, NULL, &err) == BN_ERR_INVALID_ARG);
     CHECK(bake_probe_render(&s, o, 16, 4, 16.0, NULL, NULL, 7, 1, &bad, NULL, &err) == BN_ERR_INVALID_ARG);
     bn_cube_chain_free(&ch);
-    bake_fixture_free(&s);
+    scn_scene_free(&s);
 }
 
 /* the chain's rule, recomputed here, and the weighted mean of every level */
@@ -217,7 +217,7 @@ static void check_mips(void)
     int mixed = 0;
     check_chain_rule(&ch, 16.0, &mixed);
     bn_cube_chain_free(&ch);
-    bake_fixture_free(&s);
+    scn_scene_free(&s);
 
     /* open top, no sky: escaping rays are black at far; distance means skip them */
     CHECK(room(&s, 4.0, 1, 0));
@@ -265,7 +265,7 @@ static void check_mips(void)
      * a wall distance (< far) */
     CHECK(ch.level[ch.levels - 1].distance[BN_CUBE_POS_Y] < 16.0f);
     bn_cube_chain_free(&ch);
-    bake_fixture_free(&s);
+    scn_scene_free(&s);
 }
 
 /* a small emissive marker on each wall, off-centre in both directions */
@@ -363,7 +363,7 @@ static void check_orientation(void)
         CHECK_MSG(hits[m] > 20, "marker %d: only %d texel-centre hits", m, hits[m]);
     CHECK_MSG(wrong == 0, "%d marker texels at the wrong distance or face", wrong);
     bn_cube_chain_free(&ch);
-    bake_fixture_free(&s);
+    scn_scene_free(&s);
 }
 
 static int chains_equal(const bn_cube_chain *a, const bn_cube_chain *b)
@@ -404,7 +404,7 @@ static void check_determinism(void)
     bn_cube_chain_free(&c);
     bn_cube_chain_free(&pa);
     bn_cube_chain_free(&pb);
-    bake_fixture_free(&s);
+    scn_scene_free(&s);
 }
 
 /* an environment chain from a function of the direction (solid-angle means
@@ -516,7 +516,7 @@ static void check_prefilter(void)
     CHECK(bake_prefilter_ggx(&env, 48, zero, 1, 0, 1, &out, &err) == BN_ERR_INVALID_ARG);
     CHECK(bake_prefilter_ggx(&env, 32, zero, 0, 0, 1, &out, &err) == BN_ERR_INVALID_ARG);
     bn_cube_chain_free(&env);
-    bake_fixture_free(&s);
+    scn_scene_free(&s);
 
     /* a linear environment: the lobe is centred on R (orientation of the frames) */
     env_chain(&env, 64, env_linear);
@@ -651,7 +651,7 @@ static void check_bake_probes(void)
         free(c.probes[i].specular_roughness);
     }
     free(c.probes);
-    bake_fixture_free(&c.level.scene);
+    scn_scene_free(&c.level.scene);
 }
 
 int main(void)

@@ -126,7 +126,7 @@ static void tctx_free(tctx *t)
     free(t->c.level.scene.sky_cdf);
     t->c.level.scene.sky.rgb = NULL;
     t->c.level.scene.sky_cdf = NULL;
-    bake_fixture_free(&t->c.level.scene);
+    scn_scene_free(&t->c.level.scene);
 }
 
 /* Surfaces seen from o along m Fibonacci-sphere directions ("probe-like"). */
