@@ -16,6 +16,7 @@ add_library(bn_core STATIC
   src/bn_ext.c
   src/bn_probe_check.c
   src/bn_exr.c
+  src/bn_exr_chain.c
   src/bn_brdf.c
   src/bn_reflect.c
   src/bn_glossy.c

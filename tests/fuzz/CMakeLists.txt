@@ -15,6 +15,7 @@ set(BN_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=unde
 
 add_executable(fuzz_exr fuzz_exr.c
   ${PROJECT_SOURCE_DIR}/core/src/bn_exr.c
+  ${PROJECT_SOURCE_DIR}/core/src/bn_exr_chain.c
   ${PROJECT_SOURCE_DIR}/core/src/bn_atomic.c
   ${PROJECT_SOURCE_DIR}/core/src/bn_error.c)
 target_include_directories(fuzz_exr PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
