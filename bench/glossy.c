@@ -180,34 +180,12 @@ static bn_result run_level(gbench *b, glev *L, int li, bn_rt_context *ctx, bn_rt
         bn_rt_camera cam;
         bn_rt_camera_look_at(&cam, eye, c, NULL, 45.0 * 3.14159265358979323846 / 180.0);
         bn_rt_camera_frame_bounds(&cam, mn, mx, 1.2, 1.0);
-        bn_bench_ref_view cu = {&cam, a, t};
-        bn_ref_frame_desc fd;
-        bn_ref_frame_desc_defaults(&fd);
-        fd.width = fd.height = b->size;
-        fd.spp = b->spp;
-        fd.metal_only = 1;
-        fd.ray = bn_bench_ref_cam_ray;
-        fd.ray_user = &cu;
-        fd.node_world = bn_bench_ref_node_world;
-        fd.node_user = &cu;
-        fd.znear = cam.znear;
-        fd.forward = cam.forward;
         if (!b->quiet)
             fprintf(io->err, "%s %s: roughness %g, %g %%: reference (2 x %d spp)\n", io->prog, CMD, L->roughness,
                     case_disp[ci], b->spp);
-        bn_ref_image ra, rb;
-        fd.seed = 1;
-        if ((r = bn_ref_render(rs, &fd, &ra, NULL, err)) != BN_OK)
+        if ((r = bn_bench_ref_pair(rs, a, &cam, t, b->size, b->spp, mask, ref, &L->pixels, &L->noise[ci], NULL, err)) !=
+            BN_OK)
             break;
-        fd.seed = 2;
-        if ((r = bn_ref_render(rs, &fd, &rb, NULL, err)) != BN_OK) {
-            bn_ref_image_free(&ra);
-            break;
-        }
-        L->pixels = bn_bench_ref_metal_mask(&ra, mask);
-        L->noise[ci] = bn_bench_ref_mean(ra.rgba, rb.rgba, mask, n, ref);
-        bn_ref_image_free(&ra);
-        bn_ref_image_free(&rb);
         bn_rt_frame_desc rd;
         memset(&rd, 0, sizeof rd);
         rd.camera = &cam;
@@ -435,20 +413,15 @@ int bn_bench_glossy(const bn_bench_io *io, int argc, char **argv)
         case O_DISP: disp = optarg; break;
         case 'h': return bn_bench_help(io, help, 1);
         default:
-            if ((v = bn_bench_parse_opt(io, CMD, c, optarg, &o)) < 0)
-                return BN_BENCH_EXIT_USAGE;
-            if (v == 0)
-                return bn_bench_help(io, help, 0);
+            if ((v = bn_bench_other_opt(io, CMD, help, c, optarg, &o)) >= 0)
+                return v;
         }
     }
     b.size = o.size, b.frames = o.frames, b.threads = o.threads, b.quiet = o.quiet;
     b.spp = o.spp, b.probe_size = o.probe_size, b.probe_spp = o.probe_spp;
     const char *csv = o.csv, *md = o.md, *work = o.work, *data = o.data;
-    if (optind != argc || b.nlev == 0) {
-        bn_bench_error(io, CMD, optind != argc ? "unexpected argument \"%s\"" : "at least one --level R=LEVEL (see --help)",
-                     optind != argc ? argv[optind] : "");
+    if (!bn_bench_required(io, CMD, argc, argv, optind, b.nlev > 0, "at least one --level R=LEVEL (see --help)"))
         return BN_BENCH_EXIT_USAGE;
-    }
     const char *levels[NLEV_MAX];
     for (int li = 0; li < b.nlev; li++)
         levels[li] = b.lev[li].level;

@@ -81,6 +81,31 @@ int bn_bench_no_operands(const bn_bench_io *io, const char *cmd, int argc, char 
     return 1;
 }
 
+int bn_bench_other_opt(const bn_bench_io *io, const char *cmd, const char *help, int c, const char *arg,
+                       bn_bench_opts *o)
+{
+    int v = bn_bench_parse_opt(io, cmd, c, arg, o);
+    if (v < 0)
+        return BN_BENCH_EXIT_USAGE;
+    if (v == 0)
+        return bn_bench_help(io, help, 0);
+    return -1;
+}
+
+int bn_bench_required(const bn_bench_io *io, const char *cmd, int argc, char **argv, int optind, int have,
+                      const char *missing)
+{
+    if (optind != argc) {
+        bn_bench_error(io, cmd, "unexpected argument \"%s\"", argv[optind]);
+        return 0;
+    }
+    if (!have) {
+        bn_bench_error(io, cmd, "%s", missing);
+        return 0;
+    }
+    return 1;
+}
+
 int bn_bench_parse_double(const bn_bench_io *io, const char *cmd, const char *opt, const char *s, double lo, double hi,
                           double *out)
 {
@@ -590,4 +615,40 @@ int bn_bench_level_exit(bn_result r)
 {
     return r == BN_ERR_IO || r == BN_ERR_PARSE ? BN_BENCH_EXIT_INPUT
            : (r == BN_ERR_INVALID ? BN_BENCH_EXIT_INVALID : BN_BENCH_EXIT_INTERNAL);
+}
+
+bn_result bn_bench_ref_pair(bn_ref_scene *rs, const bn_rt_asset *a, const bn_rt_camera *cam, double t, int size,
+                            int spp, unsigned char *mask, float *ref, int *pixels, double *noise, double *seconds,
+                            bn_error *err)
+{
+    bn_bench_ref_view cu = {cam, a, t};
+    bn_ref_frame_desc fd;
+    bn_ref_frame_desc_defaults(&fd);
+    fd.width = fd.height = size;
+    fd.spp = spp;
+    fd.metal_only = 1;
+    fd.ray = bn_bench_ref_cam_ray;
+    fd.ray_user = &cu;
+    fd.node_world = bn_bench_ref_node_world;
+    fd.node_user = &cu;
+    fd.znear = cam->znear;
+    fd.forward = cam->forward;
+    bn_ref_image ra, rb;
+    bn_ref_stats sa, sb;
+    fd.seed = 1;
+    bn_result r = bn_ref_render(rs, &fd, &ra, &sa, err);
+    if (r != BN_OK)
+        return r;
+    fd.seed = 2;
+    if ((r = bn_ref_render(rs, &fd, &rb, &sb, err)) != BN_OK) {
+        bn_ref_image_free(&ra);
+        return r;
+    }
+    if (seconds)
+        *seconds = sa.seconds + sb.seconds;
+    *pixels = bn_bench_ref_metal_mask(&ra, mask);
+    *noise = bn_bench_ref_mean(ra.rgba, rb.rgba, mask, size * size, ref);
+    bn_ref_image_free(&ra);
+    bn_ref_image_free(&rb);
+    return BN_OK;
 }

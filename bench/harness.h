@@ -47,6 +47,15 @@ enum {
     {"probe-size", required_argument, 0, BN_BENCH_O_PSIZE}, {"probe-spp", required_argument, 0, BN_BENCH_O_PSPP},    \
         {"spp", required_argument, 0, BN_BENCH_O_SPP}
 int bn_bench_parse_opt(const bn_bench_io *io, const char *cmd, int c, const char *arg, bn_bench_opts *o);
+/* The default branch of a study's option loop: bn_bench_parse_opt, then a bad
+ * value is BN_BENCH_EXIT_USAGE and an unknown option the help to io->err
+ * (bn_bench_help). Returns -1 when c was parsed (go on), else the exit code. */
+int bn_bench_other_opt(const bn_bench_io *io, const char *cmd, const char *help, int c, const char *arg,
+                       bn_bench_opts *o);
+/* After the options: no operand left and the required ones given (have);
+ * else "unexpected argument" or `missing` printed and 0. */
+int bn_bench_required(const bn_bench_io *io, const char *cmd, int argc, char **argv, int optind, int have,
+                      const char *missing);
 
 /* The study's work folder into out: --work DIR (made when missing; its
  * failure BN_BENCH_EXIT_OUTPUT) or a new temporary folder (failure
@@ -61,12 +70,6 @@ int bn_bench_check_levels(const bn_bench_io *io, const char *cmd, const char *co
 /* The measured data's folder (--data-dir or the CLI's lookup) into *out:
  * BN_BENCH_EXIT_OK, else BN_BENCH_EXIT_INPUT with the reason printed. */
 int bn_bench_data_dir(const bn_bench_io *io, const char *cmd, const char *data, const char **out);
-/* A headless GL 4.5 context of w x h, and a frame renderer when fr is not
- * NULL; renderer (may be NULL) gets "RENDERER; VERSION". BN_BENCH_EXIT_OK,
- * else BN_BENCH_EXIT_INTERNAL with the reason printed (what was made is in
- * *ctx / *fr for the caller to destroy). */
-int bn_bench_open_gl(const bn_bench_io *io, const char *cmd, int w, int h, bn_rt_context **ctx, bn_rt_frames **fr,
-                     char *renderer, size_t cap);
 
 /* A baked level for a study: the runtime's asset (ctx), its first dynamic
  * metal node, and the reference renderer's scene (data_dir, threads). On
@@ -74,6 +77,15 @@ int bn_bench_open_gl(const bn_bench_io *io, const char *cmd, int w, int h, bn_rt
  * free. */
 bn_result bn_bench_open_level(bn_rt_context *ctx, const char *baked, const char *data_dir, int threads,
                               bn_rt_asset **a, int *node, bn_ref_scene **rs, bn_error *err);
+
+/* The reference of a study's view: two renders of rs (seeds 1 and 2, spp,
+ * metal only, size x size) through the runtime camera cam at time t (the
+ * animated nodes of a); the metal mask into mask (its count in *pixels),
+ * their mean into ref (RGBA), the mean's noise into *noise and the two
+ * renders' time into *seconds (NULL: not wanted). */
+bn_result bn_bench_ref_pair(bn_ref_scene *rs, const bn_rt_asset *a, const bn_rt_camera *cam, double t, int size,
+                            int spp, unsigned char *mask, float *ref, int *pixels, double *noise, double *seconds,
+                            bn_error *err);
 
 /* ---- timing ---- */
 
@@ -101,9 +113,6 @@ double bn_bench_rel_rmse_ldr(const float *x, const float *ref, const unsigned ch
  * (RGBA, n pixels) into mean; returns the mean's relative noise over mask,
  * sqrt(sum (a - b)^2 / 4 / sum mean^2) (NAN when black there). */
 double bn_bench_ref_mean(const float *a, const float *b, const unsigned char *mask, int n, float *mean);
-
-/* A linear value in [0, 1] (clamped) to an 8-bit sRGB code. */
-unsigned char bn_bench_srgb8(double x);
 
 /* ---- tables and plots ---- */
 

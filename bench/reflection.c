@@ -388,42 +388,18 @@ static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_fram
         if ((r = view_camera(b, a, node, t, &cam, err)) != BN_OK)
             break;
         /* the reference: two seeds */
-        bn_bench_ref_view cu = {&cam, a, t};
-        bn_ref_frame_desc fd;
-        bn_ref_frame_desc_defaults(&fd);
-        fd.width = fd.height = b->size;
-        fd.spp = b->spp;
-        fd.metal_only = 1;
-        fd.ray = bn_bench_ref_cam_ray;
-        fd.ray_user = &cu;
-        fd.node_world = bn_bench_ref_node_world;
-        fd.node_user = &cu;
-        fd.znear = cam.znear;
-        fd.forward = cam.forward;
-        bn_ref_image ra, rb;
-        bn_ref_stats sa, sb;
         if (!b->quiet)
             fprintf(io->err, "%s %s: %s %s: reference (2 x %d spp)\n", io->prog, CMD, o->name, case_name[ci], b->spp);
-        fd.seed = 1;
-        if ((r = bn_ref_render(rs, &fd, &ra, &sa, err)) != BN_OK)
-            break;
-        fd.seed = 2;
-        if ((r = bn_ref_render(rs, &fd, &rb, &sb, err)) != BN_OK) {
-            bn_ref_image_free(&ra);
-            break;
-        }
-        o->ref_s[ci] = sa.seconds + sb.seconds;
         float *ref = malloc((size_t)n * 4 * sizeof(float));
         if (!ref) {
-            bn_ref_image_free(&ra);
-            bn_ref_image_free(&rb);
             r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
             break;
         }
-        o->pixels[ci] = bn_bench_ref_metal_mask(&ra, mask);
-        o->noise[ci] = bn_bench_ref_mean(ra.rgba, rb.rgba, mask, n, ref);
-        bn_ref_image_free(&ra);
-        bn_ref_image_free(&rb);
+        if ((r = bn_bench_ref_pair(rs, a, &cam, t, b->size, b->spp, mask, ref, &o->pixels[ci], &o->noise[ci],
+                                   &o->ref_s[ci], err)) != BN_OK) {
+            free(ref);
+            break;
+        }
         /* the runtime */
         if (!b->quiet)
             fprintf(io->err, "%s %s: %s %s: runtime (%d variants, %d rounds)\n", io->prog, CMD, o->name,
@@ -774,20 +750,16 @@ int bn_bench_reflection(const bn_bench_io *io, int argc, char **argv)
         }
         case 'h': return bn_bench_help(io, help, 1);
         default:
-            if ((v = bn_bench_parse_opt(io, CMD, c, optarg, &o)) < 0)
-                return BN_BENCH_EXIT_USAGE;
-            if (v == 0)
-                return bn_bench_help(io, help, 0);
+            if ((v = bn_bench_other_opt(io, CMD, help, c, optarg, &o)) >= 0)
+                return v;
         }
     }
     b.size = o.size, b.frames = o.frames, b.threads = o.threads, b.quiet = o.quiet;
     b.spp = o.spp, b.probe_size = o.probe_size, b.probe_spp = o.probe_spp;
     const char *csv = o.csv, *md = o.md, *work = o.work, *data = o.data;
-    if (optind != argc || !b.obj[0].level || !b.obj[1].level) {
-        bn_bench_error(io, CMD, optind != argc ? "unexpected argument \"%s\"" : "--sphere and --cube are required (see --help)",
-                     optind != argc ? argv[optind] : "");
+    if (!bn_bench_required(io, CMD, argc, argv, optind, b.obj[0].level && b.obj[1].level,
+                           "--sphere and --cube are required (see --help)"))
         return BN_BENCH_EXIT_USAGE;
-    }
     const char *levels[NOBJ];
     for (int oi = 0; oi < NOBJ; oi++)
         levels[oi] = b.obj[oi].level;

@@ -327,15 +327,9 @@ int bn_bench_render(const bn_bench_io *io, int argc, char **argv)
     bn_rt_context *ctx = NULL;
     bn_rt_asset *asset = NULL;
     bn_rt_frames *fr = NULL;
-    bn_rt_context_desc cd;
-    memset(&cd, 0, sizeof cd);
-    cd.width = w;
-    cd.height = h;
-    bn_result r = bn_rt_context_create(&cd, &ctx, &err);
-    if (r != BN_OK) {
-        bn_bench_error(io, cmd, "no OpenGL 4.5 context: %s", err.msg);
+    bn_result r;
+    if ((rc = bn_bench_open_gl(io, cmd, w, h, &ctx, NULL, NULL, 0)) != BN_BENCH_EXIT_OK)
         goto done;
-    }
     bn_bench_warn_ctx wc = {cmd, quiet, 0, NULL};
     if ((rc = bn_bench_load_asset(io, cmd, ctx, file, 0, &wc, &asset)) != BN_BENCH_EXIT_OK)
         goto done;

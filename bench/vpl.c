@@ -404,19 +404,14 @@ int bn_bench_vpl(const bn_bench_io *io, int argc, char **argv)
         case O_PLOT: png = optarg; break;
         case 'h': return bn_bench_help(io, help, 1);
         default:
-            if ((v = bn_bench_parse_opt(io, CMD, c, optarg, &o)) < 0)
-                return BN_BENCH_EXIT_USAGE;
-            if (v == 0)
-                return bn_bench_help(io, help, 0);
+            if ((v = bn_bench_other_opt(io, CMD, help, c, optarg, &o)) >= 0)
+                return v;
         }
     }
     b.size = o.size, b.frames = o.frames, b.threads = o.threads, b.quiet = o.quiet;
     const char *csv = o.csv, *md = o.md, *work = o.work, *data = o.data;
-    if (optind != argc || !b.level) {
-        bn_bench_error(io, CMD, optind != argc ? "unexpected argument \"%s\"" : "--level is required (see --help)",
-                     optind != argc ? argv[optind] : "");
+    if (!bn_bench_required(io, CMD, argc, argv, optind, b.level != NULL, "--level is required (see --help)"))
         return BN_BENCH_EXIT_USAGE;
-    }
     int irc = bn_bench_check_levels(io, CMD, &b.level, 1);
     if (irc != BN_BENCH_EXIT_OK)
         return irc;

@@ -36,6 +36,10 @@ const char *bn_cli_data_dir(const char *explicit_dir);
 int bn_cli_parse_double(const char *cmd, const char *opt, const char *s, double lo, double hi, double *out);
 int bn_cli_parse_int(const char *cmd, const char *opt, const char *s, long lo, long hi, int *out);
 
+/* A progress bar on stderr, "\r<label, 9 wide> [#### ] NN%", ended by a
+ * newline when finished. */
+void bn_cli_progress_bar(const char *label, int pct, int finished);
+
 /* The streams and data lookup the studies (bn_bench) print through:
  * stdout, stderr, "burnish", bn_cli_data_dir. */
 const bn_bench_io *bn_cli_io(void);

@@ -23,6 +23,51 @@ int bn_cli_asset_exit_code(bn_result r)
     return bn_bench_asset_exit_code(r);
 }
 
+int bn_cli_parse_view_opt(const char *cmd, int c, const char *arg, int *w, int *h, bn_bench_camera_opts *cam,
+                          double *time)
+{
+    switch (c) {
+    case BN_CLI_O_SIZE: return bn_cli_parse_size(cmd, arg, w, h) ? 1 : -1;
+    case BN_BENCH_O_CAMERA:
+    case BN_BENCH_O_LOOK_AT:
+    case BN_BENCH_O_YFOV: return bn_bench_parse_camera_opt(bn_cli_io(), cmd, c, arg, cam) < 0 ? -1 : 1;
+    case BN_CLI_O_FRAME_METAL: cam->frame_metal = 1; return 1;
+    case BN_CLI_O_TIME: return bn_cli_parse_double(cmd, "--time", arg, -1e9, 1e9, time) ? 1 : -1;
+    default: return 0;
+    }
+}
+
+int bn_cli_parse_frame_opt(const char *cmd, int c, const char *arg, bn_rt_frame_desc *fd)
+{
+    int v;
+    switch (c) {
+    case BN_CLI_O_METHOD:
+        if ((v = bn_rt_method_from_name(arg)) < 0) {
+            bn_cli_error(cmd, "--method: expected none, classical, box, localized or reference, got \"%s\"", arg);
+            return -1;
+        }
+        fd->method = (bn_rt_method)v;
+        return 1;
+    case BN_CLI_O_FRESNEL:
+        if ((v = bn_rt_fresnel_from_name(arg)) < 0) {
+            bn_cli_error(cmd, "--fresnel: expected fitted, exact or schlick, got \"%s\"", arg);
+            return -1;
+        }
+        fd->fresnel = (bn_rt_fresnel)v;
+        return 1;
+    case BN_CLI_O_DEBUG:
+        if ((v = bn_rt_debug_from_name(arg)) < 0) {
+            bn_cli_error(cmd,
+                         "--debug: expected none, fresnel, reflection, iterations, distance, path or vpl, got \"%s\"",
+                         arg);
+            return -1;
+        }
+        fd->debug = (bn_rt_debug)v;
+        return 1;
+    default: return 0;
+    }
+}
+
 const char bn_cli_shading_help[] =
     "  --glossy G            the metals' probe term: auto (default: by roughness, spec\n"
     "                        #glossy-reflections), mirror, prefiltered, clusters, vpl\n"
@@ -168,4 +213,20 @@ int bn_cli_load_asset(const char *cmd, bn_rt_context *ctx, const char *file, int
                       bn_bench_warn_ctx *wc, bn_rt_asset **asset)
 {
     return bn_bench_load_asset(bn_cli_io(), cmd, ctx, file, allow_outside_uris, wc, asset);
+}
+
+int bn_cli_load_view(const char *cmd, bn_rt_context *ctx, const char *file, int allow_outside_uris,
+                     bn_bench_warn_ctx *wc, bn_rt_asset **asset, const bn_bench_camera_opts *cam_opts, double t,
+                     double aspect, bn_rt_camera *cam)
+{
+    int rc = bn_cli_load_asset(cmd, ctx, file, allow_outside_uris, wc, asset);
+    if (rc != BN_EXIT_OK)
+        return rc;
+    bn_error err = {0};
+    bn_result r = bn_bench_camera(*asset, cam_opts, t, aspect, cam, &err);
+    if (r != BN_OK) {
+        bn_cli_error(cmd, "%s: %s", file, err.msg);
+        return r == BN_ERR_INVALID_ARG ? BN_EXIT_USAGE : BN_EXIT_INVALID;
+    }
+    return BN_EXIT_OK;
 }

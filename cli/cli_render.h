@@ -18,6 +18,18 @@ int bn_cli_parse_size(const char *cmd, const char *s, int *w, int *h);
 /* "ex,ey,ez,tx,ty,tz[,ux,uy,uz]"; prints an error and returns 0 on failure. */
 int bn_cli_parse_look_at(const char *cmd, const char *s, bn_bench_camera_opts *o);
 
+/* The options of the view that render, view and reference share:
+ *   --size WxH, the camera options (BN_BENCH_CAMERA_OPTIONS), --frame-metal,
+ *   --time T (into *time);
+ * and those of the runtime frame that render and view share:
+ *   --method, --fresnel, --debug (into the frame desc).
+ * Each parser takes one getopt_long code c: 1 parsed, 0 not one of them, -1 a
+ * bad value (the error printed). */
+enum { BN_CLI_O_SIZE = 950, BN_CLI_O_FRAME_METAL, BN_CLI_O_TIME, BN_CLI_O_METHOD, BN_CLI_O_FRESNEL, BN_CLI_O_DEBUG };
+int bn_cli_parse_view_opt(const char *cmd, int c, const char *arg, int *w, int *h, bn_bench_camera_opts *cam,
+                          double *time);
+int bn_cli_parse_frame_opt(const char *cmd, int c, const char *arg, bn_rt_frame_desc *fd);
+
 /* The glossy and VPL options of render, view and bench render:
  *   --glossy auto|mirror|prefiltered|clusters|vpl, --cluster-face N,
  *   --cluster-mode auto|far|disc|unlocalized, --vpl MODE, --vpl-static MODE
@@ -57,5 +69,11 @@ const char *bn_cli_render_operands(const char *cmd, int argc, char **argv, int o
  * after printing the error. */
 int bn_cli_load_asset(const char *cmd, bn_rt_context *ctx, const char *file, int allow_outside_uris,
                       bn_bench_warn_ctx *wc, bn_rt_asset **asset);
+/* bn_cli_load_asset, then the camera the options ask for at time t
+ * (bn_bench_camera). Returns BN_EXIT_OK, or the exit code after printing the
+ * error (a bad camera option: usage; else the asset is invalid). */
+int bn_cli_load_view(const char *cmd, bn_rt_context *ctx, const char *file, int allow_outside_uris,
+                     bn_bench_warn_ctx *wc, bn_rt_asset **asset, const bn_bench_camera_opts *cam_opts, double t,
+                     double aspect, bn_rt_camera *cam);
 
 #endif

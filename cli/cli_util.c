@@ -79,3 +79,16 @@ int bn_cli_parse_int(const char *cmd, const char *opt, const char *s, long lo, l
 {
     return bn_bench_parse_int(bn_cli_io(), cmd, opt, s, lo, hi, out);
 }
+
+void bn_cli_progress_bar(const char *label, int pct, int finished)
+{
+    char bar[31];
+    int n = pct * 30 / 100;
+    for (int i = 0; i < 30; i++)
+        bar[i] = i < n ? '#' : ' ';
+    bar[30] = '\0';
+    fprintf(stderr, "\r%-9s [%s] %3d%%", label, bar, pct);
+    if (finished)
+        fputc('\n', stderr);
+    fflush(stderr);
+}

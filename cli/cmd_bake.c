@@ -78,15 +78,7 @@ static void on_progress(void *user, bn_bake_stage stage, double done, double tot
         return;
     u->last_stage = (int)stage;
     u->last_pct = pct;
-    char bar[31];
-    int n = pct * 30 / 100;
-    for (int i = 0; i < 30; i++)
-        bar[i] = i < n ? '#' : ' ';
-    bar[30] = '\0';
-    fprintf(stderr, "\r%-9s [%s] %3d%%", bn_bake_stage_name(stage), bar, pct);
-    if (done >= total)
-        fputc('\n', stderr);
-    fflush(stderr);
+    bn_cli_progress_bar(bn_bake_stage_name(stage), pct, done >= total);
 }
 
 static void on_log(void *user, int verbose, const char *line)

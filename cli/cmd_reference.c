@@ -58,7 +58,7 @@ static const char help[] =
     "4 the output cannot be written, 5 internal error or interrupted.\n";
 
 enum {
-    O_SIZE = 256, O_FRAME_METAL, O_TIME, O_SPP, O_SEED, O_FULL, O_DEPTH, O_METAL_ONLY,
+    O_SPP = 256, O_SEED, O_FULL, O_DEPTH, O_METAL_ONLY,
     O_JITTER, O_SKY, O_SKY_SCALE, O_EXPOSURE, O_THREADS, O_DATA, O_OUTSIDE
 };
 
@@ -75,15 +75,7 @@ static void on_progress(void *user, int done, int total)
     if (pct == u->last_pct)
         return;
     u->last_pct = pct;
-    char bar[31];
-    int n = pct * 30 / 100;
-    for (int i = 0; i < 30; i++)
-        bar[i] = i < n ? '#' : ' ';
-    bar[30] = '\0';
-    fprintf(stderr, "\rreference [%s] %3d%%", bar, pct);
-    if (done >= total)
-        fputc('\n', stderr);
-    fflush(stderr);
+    bn_cli_progress_bar("reference", pct, done >= total);
 }
 
 static void on_log(void *user, const char *line)
@@ -99,20 +91,13 @@ static void on_signal(int sig)
     bn_ref_cancel();
 }
 
-static unsigned char srgb8(double x)
-{
-    x = x > 0 ? (x < 1 ? x : 1) : 0; /* NaN -> 0 */
-    double c = x <= 0.0031308 ? 12.92 * x : 1.055 * pow(x, 1.0 / 2.4) - 0.055;
-    return (unsigned char)(c * 255.0 + 0.5);
-}
-
 int bn_cmd_reference(int argc, char **argv)
 {
     static const struct option opts[] = {
-        {"output", required_argument, 0, 'o'},     {"size", required_argument, 0, O_SIZE},
+        {"output", required_argument, 0, 'o'},     {"size", required_argument, 0, BN_CLI_O_SIZE},
         BN_BENCH_CAMERA_OPTIONS,
-        {"frame-metal", no_argument, 0, O_FRAME_METAL},
-        {"time", required_argument, 0, O_TIME},    {"spp", required_argument, 0, O_SPP},
+        {"frame-metal", no_argument, 0, BN_CLI_O_FRAME_METAL},
+        {"time", required_argument, 0, BN_CLI_O_TIME},    {"spp", required_argument, 0, O_SPP},
         {"seed", required_argument, 0, O_SEED},    {"full", no_argument, 0, O_FULL},
         {"max-depth", required_argument, 0, O_DEPTH}, {"metal-only", no_argument, 0, O_METAL_ONLY},
         {"jitter", no_argument, 0, O_JITTER},      {"sky", required_argument, 0, O_SKY},
@@ -132,20 +117,11 @@ int bn_cmd_reference(int argc, char **argv)
     bn_ref_frame_desc fd;
     bn_ref_frame_desc_defaults(&fd);
     ui u = {0, isatty(2), -1};
-    int c;
+    int c, v;
     optind = 1;
     while ((c = getopt_long(argc, argv, "o:qh", opts, NULL)) != -1) {
         switch (c) {
         case 'o': out = optarg; break;
-        case O_SIZE: if (!bn_cli_parse_size(cmd, optarg, &w, &h)) return BN_EXIT_USAGE; break;
-        case BN_BENCH_O_CAMERA:
-        case BN_BENCH_O_LOOK_AT:
-        case BN_BENCH_O_YFOV:
-            if (bn_bench_parse_camera_opt(bn_cli_io(), cmd, c, optarg, &cam_opts) < 0)
-                return BN_EXIT_USAGE;
-            break;
-        case O_FRAME_METAL: cam_opts.frame_metal = 1; break;
-        case O_TIME: if (!bn_cli_parse_double(cmd, "--time", optarg, -1e9, 1e9, &t)) return BN_EXIT_USAGE; break;
         case O_SPP: if (!bn_cli_parse_int(cmd, "--spp", optarg, 1, 1 << 20, &fd.spp)) return BN_EXIT_USAGE; break;
         case O_SEED: if (!bn_cli_parse_double(cmd, "--seed", optarg, 0, 9007199254740992.0, &seed_d) || seed_d != floor(seed_d)) {
                 if (seed_d != floor(seed_d))
@@ -165,7 +141,13 @@ int bn_cmd_reference(int argc, char **argv)
         case O_OUTSIDE: sd.allow_outside_uris = 1; break;
         case 'q': u.quiet = 1; break;
         case 'h': fputs(help, stdout); return BN_EXIT_OK;
-        default: fputs(help, stderr); return BN_EXIT_USAGE;
+        default:
+            v = bn_cli_parse_view_opt(cmd, c, optarg, &w, &h, &cam_opts, &t);
+            if (v > 0)
+                break;
+            if (v == 0)
+                fputs(help, stderr);
+            return BN_EXIT_USAGE;
         }
     }
     int exr = 0;
@@ -256,7 +238,7 @@ int bn_cmd_reference(int argc, char **argv)
         }
         for (size_t i = 0; i < n; i++) {
             for (int k = 0; k < 3; k++)
-                ldr[4 * i + k] = srgb8(exposure * im.rgba[4 * i + k]);
+                ldr[4 * i + k] = bn_bench_srgb8(exposure * im.rgba[4 * i + k]);
             ldr[4 * i + 3] = 255;
         }
         r = bn_rt_write_png_rgba8(out, w, h, ldr, &err);

@@ -63,18 +63,17 @@ static void print_help(FILE *f)
 }
 
 enum {
-    O_SIZE = 256, O_FRAME_METAL, O_TIME, O_METHOD, O_FRESNEL, O_DEBUG, O_LINEAR,
-    O_LINEAR_MIN, O_SECANT, O_NO_END, O_EXPOSURE, O_FRAMES, O_OUTSIDE, O_HEADLIGHT, O_STATS
+    O_LINEAR = 256, O_LINEAR_MIN, O_SECANT, O_NO_END, O_EXPOSURE, O_FRAMES, O_OUTSIDE, O_HEADLIGHT, O_STATS
 };
 
 int bn_cmd_render(int argc, char **argv)
 {
     static const struct option opts[] = {
-        {"output", required_argument, 0, 'o'},    {"size", required_argument, 0, O_SIZE},
+        {"output", required_argument, 0, 'o'},    {"size", required_argument, 0, BN_CLI_O_SIZE},
         BN_BENCH_CAMERA_OPTIONS,
-        {"frame-metal", no_argument, 0, O_FRAME_METAL},
-        {"time", required_argument, 0, O_TIME},   {"method", required_argument, 0, O_METHOD},
-        {"fresnel", required_argument, 0, O_FRESNEL}, {"debug", required_argument, 0, O_DEBUG},
+        {"frame-metal", no_argument, 0, BN_CLI_O_FRAME_METAL},
+        {"time", required_argument, 0, BN_CLI_O_TIME},   {"method", required_argument, 0, BN_CLI_O_METHOD},
+        {"fresnel", required_argument, 0, BN_CLI_O_FRESNEL}, {"debug", required_argument, 0, BN_CLI_O_DEBUG},
         {"linear", required_argument, 0, O_LINEAR}, {"linear-min", required_argument, 0, O_LINEAR_MIN},
         {"secant", required_argument, 0, O_SECANT}, {"no-end-bracket", no_argument, 0, O_NO_END},
         {"exposure", required_argument, 0, O_EXPOSURE}, {"frames", required_argument, 0, O_FRAMES},
@@ -95,37 +94,6 @@ int bn_cmd_render(int argc, char **argv)
     while ((c = getopt_long(argc, argv, "o:qh", opts, NULL)) != -1) {
         switch (c) {
         case 'o': out = optarg; break;
-        case O_SIZE: if (!bn_cli_parse_size(cmd, optarg, &w, &h)) return BN_EXIT_USAGE; break;
-        case BN_BENCH_O_CAMERA:
-        case BN_BENCH_O_LOOK_AT:
-        case BN_BENCH_O_YFOV:
-            if (bn_bench_parse_camera_opt(bn_cli_io(), cmd, c, optarg, &cam_opts) < 0)
-                return BN_EXIT_USAGE;
-            break;
-        case O_FRAME_METAL: cam_opts.frame_metal = 1; break;
-        case O_TIME: if (!bn_cli_parse_double(cmd, "--time", optarg, -1e9, 1e9, &fd.time)) return BN_EXIT_USAGE; break;
-        case O_METHOD:
-            if ((v = bn_rt_method_from_name(optarg)) < 0) {
-                bn_cli_error(cmd, "--method: expected none, classical, box, localized or reference, got \"%s\"", optarg);
-                return BN_EXIT_USAGE;
-            }
-            fd.method = (bn_rt_method)v;
-            break;
-        case O_FRESNEL:
-            if ((v = bn_rt_fresnel_from_name(optarg)) < 0) {
-                bn_cli_error(cmd, "--fresnel: expected fitted, exact or schlick, got \"%s\"", optarg);
-                return BN_EXIT_USAGE;
-            }
-            fd.fresnel = (bn_rt_fresnel)v;
-            break;
-        case O_DEBUG:
-            if ((v = bn_rt_debug_from_name(optarg)) < 0) {
-                bn_cli_error(cmd, "--debug: expected none, fresnel, reflection, iterations, distance, path or vpl, got \"%s\"",
-                             optarg);
-                return BN_EXIT_USAGE;
-            }
-            fd.debug = (bn_rt_debug)v;
-            break;
         case O_LINEAR: if (!bn_cli_parse_int(cmd, "--linear", optarg, 1, 1024, &fd.linear_steps)) return BN_EXIT_USAGE; break;
         case O_LINEAR_MIN: if (!bn_cli_parse_int(cmd, "--linear-min", optarg, 1, 1024, &fd.linear_min)) return BN_EXIT_USAGE; break;
         case O_SECANT:
@@ -142,7 +110,11 @@ int bn_cmd_render(int argc, char **argv)
         case O_STATS: stats = 1; break;
         case 'h': print_help(stdout); return BN_EXIT_OK;
         default:
-            v = bn_cli_parse_shading(cmd, c, optarg, &fd);
+            v = bn_cli_parse_view_opt(cmd, c, optarg, &w, &h, &cam_opts, &fd.time);
+            if (v == 0)
+                v = bn_cli_parse_frame_opt(cmd, c, optarg, &fd);
+            if (v == 0)
+                v = bn_cli_parse_shading(cmd, c, optarg, &fd);
             if (v > 0)
                 break;
             if (v == 0)
@@ -163,26 +135,15 @@ int bn_cmd_render(int argc, char **argv)
     float *hdr = NULL;
     unsigned char *ldr = NULL;
     double *times = NULL;
-    bn_rt_context_desc cd;
-    memset(&cd, 0, sizeof cd);
-    cd.width = w;
-    cd.height = h;
-    bn_result r = bn_rt_context_create(&cd, &ctx, &err);
-    if (r != BN_OK) {
-        bn_cli_error(cmd, "no OpenGL 4.5 context: %s", err.msg);
+    bn_result r;
+    if ((rc = bn_bench_open_gl(bn_cli_io(), cmd, w, h, &ctx, NULL, NULL, 0)) != BN_EXIT_OK)
         goto done;
-    }
     bn_bench_warn_ctx wc = {cmd, quiet, 0, NULL};
-    if ((rc = bn_cli_load_asset(cmd, ctx, file, outside, &wc, &asset)) != BN_EXIT_OK)
+    bn_rt_camera cam;
+    if ((rc = bn_cli_load_view(cmd, ctx, file, outside, &wc, &asset, &cam_opts, fd.time, (double)w / (double)h,
+                               &cam)) != BN_EXIT_OK)
         goto done;
     rc = BN_EXIT_INTERNAL;
-    bn_rt_camera cam;
-    r = bn_bench_camera(asset, &cam_opts, fd.time, (double)w / (double)h, &cam, &err);
-    if (r != BN_OK) {
-        bn_cli_error(cmd, "%s: %s", file, err.msg);
-        rc = r == BN_ERR_INVALID_ARG ? BN_EXIT_USAGE : BN_EXIT_INVALID;
-        goto done;
-    }
     r = bn_rt_frames_create(ctx, NULL, &fr, &err);
     bn_rt_frame_stats st;
     if (r == BN_OK) {

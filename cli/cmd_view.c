@@ -58,8 +58,7 @@ static const char help[] =
     "5 internal error (no display, no OpenGL 4.5 context, a shader).\n";
 
 enum {
-    O_SIZE = 256, O_FRAME_METAL, O_TIME, O_METHOD, O_FRESNEL, O_DEBUG, O_LINEAR,
-    O_SECANT, O_EXPOSURE, O_FRAMES, O_KEYS, O_PAUSED, O_OUTSIDE, O_HEADLIGHT
+    O_LINEAR = 256, O_SECANT, O_EXPOSURE, O_FRAMES, O_KEYS, O_PAUSED, O_OUTSIDE, O_HEADLIGHT
 };
 
 /* The key a --keys character stands for, or -1. */
@@ -137,10 +136,10 @@ static void apply_keys(view_state *s, const unsigned char *pressed, int fly, int
 int bn_cmd_view(int argc, char **argv)
 {
     static const struct option opts[] = {
-        {"size", required_argument, 0, O_SIZE}, BN_BENCH_CAMERA_OPTIONS,
-        {"frame-metal", no_argument, 0, O_FRAME_METAL}, {"time", required_argument, 0, O_TIME},
-        {"method", required_argument, 0, O_METHOD}, {"fresnel", required_argument, 0, O_FRESNEL},
-        {"debug", required_argument, 0, O_DEBUG}, {"linear", required_argument, 0, O_LINEAR},
+        {"size", required_argument, 0, BN_CLI_O_SIZE}, BN_BENCH_CAMERA_OPTIONS,
+        {"frame-metal", no_argument, 0, BN_CLI_O_FRAME_METAL}, {"time", required_argument, 0, BN_CLI_O_TIME},
+        {"method", required_argument, 0, BN_CLI_O_METHOD}, {"fresnel", required_argument, 0, BN_CLI_O_FRESNEL},
+        {"debug", required_argument, 0, BN_CLI_O_DEBUG}, {"linear", required_argument, 0, O_LINEAR},
         {"secant", required_argument, 0, O_SECANT}, {"exposure", required_argument, 0, O_EXPOSURE},
         {"frames", required_argument, 0, O_FRAMES}, {"keys", required_argument, 0, O_KEYS},
         {"paused", no_argument, 0, O_PAUSED},    {"headlight", required_argument, 0, O_HEADLIGHT},    {"allow-outside-uris", no_argument, 0, O_OUTSIDE},
@@ -167,37 +166,6 @@ int bn_cmd_view(int argc, char **argv)
     optind = 1;
     while ((c = getopt_long(argc, argv, "qh", opts, NULL)) != -1) {
         switch (c) {
-        case O_SIZE: if (!bn_cli_parse_size(cmd, optarg, &w, &h)) return BN_EXIT_USAGE; break;
-        case BN_BENCH_O_CAMERA:
-        case BN_BENCH_O_LOOK_AT:
-        case BN_BENCH_O_YFOV:
-            if (bn_bench_parse_camera_opt(bn_cli_io(), cmd, c, optarg, &cam_opts) < 0)
-                return BN_EXIT_USAGE;
-            break;
-        case O_FRAME_METAL: cam_opts.frame_metal = 1; break;
-        case O_TIME: if (!bn_cli_parse_double(cmd, "--time", optarg, -1e9, 1e9, &s.fd.time)) return BN_EXIT_USAGE; break;
-        case O_METHOD:
-            if ((v = bn_rt_method_from_name(optarg)) < 0) {
-                bn_cli_error(cmd, "--method: expected none, classical, box, localized or reference, got \"%s\"", optarg);
-                return BN_EXIT_USAGE;
-            }
-            s.fd.method = (bn_rt_method)v;
-            break;
-        case O_FRESNEL:
-            if ((v = bn_rt_fresnel_from_name(optarg)) < 0) {
-                bn_cli_error(cmd, "--fresnel: expected fitted, exact or schlick, got \"%s\"", optarg);
-                return BN_EXIT_USAGE;
-            }
-            s.fd.fresnel = (bn_rt_fresnel)v;
-            break;
-        case O_DEBUG:
-            if ((v = bn_rt_debug_from_name(optarg)) < 0) {
-                bn_cli_error(cmd, "--debug: expected none, fresnel, reflection, iterations, distance, path or vpl, got \"%s\"",
-                             optarg);
-                return BN_EXIT_USAGE;
-            }
-            s.fd.debug = (bn_rt_debug)v;
-            break;
         case O_LINEAR: if (!bn_cli_parse_int(cmd, "--linear", optarg, 1, 1024, &s.linear)) return BN_EXIT_USAGE; break;
         case O_SECANT: if (!bn_cli_parse_int(cmd, "--secant", optarg, 0, 64, &s.secant)) return BN_EXIT_USAGE; break;
         case O_EXPOSURE: if (!bn_cli_parse_double(cmd, "--exposure", optarg, 1e-9, 1e9, &s.exposure)) return BN_EXIT_USAGE; break;
@@ -216,7 +184,11 @@ int bn_cmd_view(int argc, char **argv)
         case 'q': quiet = 1; break;
         case 'h': fputs(help, stdout); return BN_EXIT_OK;
         default:
-            v = bn_cli_parse_shading(cmd, c, optarg, &s.fd);
+            v = bn_cli_parse_view_opt(cmd, c, optarg, &w, &h, &cam_opts, &s.fd.time);
+            if (v == 0)
+                v = bn_cli_parse_frame_opt(cmd, c, optarg, &s.fd);
+            if (v == 0)
+                v = bn_cli_parse_shading(cmd, c, optarg, &s.fd);
             if (v > 0)
                 break;
             if (v == 0)
@@ -249,18 +221,13 @@ int bn_cmd_view(int argc, char **argv)
         goto done;
     }
     bn_bench_warn_ctx wc = {cmd, quiet, 0, NULL};
-    if ((rc = bn_cli_load_asset(cmd, ctx, file, outside, &wc, &asset)) != BN_EXIT_OK)
+    bn_rt_camera cam, home;
+    if ((rc = bn_cli_load_view(cmd, ctx, file, outside, &wc, &asset, &cam_opts, s.fd.time, (double)w / (double)h,
+                               &cam)) != BN_EXIT_OK)
         goto done;
     rc = BN_EXIT_INTERNAL;
     bn_rt_asset_info info;
     bn_rt_asset_get_info(asset, &info);
-    bn_rt_camera cam, home;
-    r = bn_bench_camera(asset, &cam_opts, s.fd.time, (double)w / (double)h, &cam, &err);
-    if (r != BN_OK) {
-        bn_cli_error(cmd, "%s: %s", file, err.msg);
-        rc = r == BN_ERR_INVALID_ARG ? BN_EXIT_USAGE : BN_EXIT_INVALID;
-        goto done;
-    }
     home = cam;
     s.headlight = headlight > 0.0 ? headlight : 2.0;
     s.headlight_on = headlight >= 0.0 ? headlight : (info.lights == 0 ? 2.0 : 0.0);

@@ -100,6 +100,15 @@ int bn_bench_parse_look_at(const bn_bench_io *io, const char *cmd, const char *s
 bn_result bn_bench_camera(const bn_rt_asset *a, const bn_bench_camera_opts *o, double t, double aspect,
                           bn_rt_camera *cam, bn_error *err);
 
+/* ---- GL ---- */
+
+/* A headless GL 4.5 context of w x h, and a frame renderer when fr is not
+ * NULL; renderer (may be NULL) gets "RENDERER; VERSION". BN_BENCH_EXIT_OK,
+ * else BN_BENCH_EXIT_INTERNAL with the reason printed (what was made is in
+ * *ctx / *fr for the caller to destroy). */
+int bn_bench_open_gl(const bn_bench_io *io, const char *cmd, int w, int h, bn_rt_context **ctx, bn_rt_frames **fr,
+                     char *renderer, size_t cap);
+
 /* ---- assets ---- */
 
 /* Warning printer for bn_rt_asset_desc.warn: user is a bn_bench_warn_ctx;
@@ -121,6 +130,10 @@ int bn_bench_load_asset(const bn_bench_io *io, const char *cmd, bn_rt_context *c
 /* Why a VPL sum can be cut short on llvmpipe (bn_rt_draw_stats.vpl_cut): one
  * sentence for render --stats, bench render and bench vpl. */
 extern const char bn_bench_vpl_cut_why[];
+
+/* A linear value in [0, 1] (clamped; NaN: 0) to an 8-bit sRGB code: the
+ * reference's PNGs and the studies' images. */
+unsigned char bn_bench_srgb8(double x);
 
 /* ---- the reference renderer's view of the runtime's frame ---- */
 
