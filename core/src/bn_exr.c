@@ -171,6 +171,19 @@ void bn_exr_src_close(src *s)
     s->fd = -1;
 }
 
+bn_result bn_exr_read_start(src *s, const char *name, const exr_context_initializer_t *init, exr_context_t *ctx,
+                            bn_error *err)
+{
+    *ctx = NULL;
+    exr_result_t rv = EXR(exr_start_read(ctx, name, init));
+    if (rv != EXR_ERR_SUCCESS) {
+        bn_result code = bn_exr_read_fail(err, s, rv, name, "not a readable OpenEXR file");
+        bn_exr_finish(ctx);
+        return code;
+    }
+    return BN_OK;
+}
+
 bn_result bn_exr_read_file(const char *path, bn_exr_reader read, void *out, void *info, bn_error *err)
 {
     src s;
@@ -561,14 +574,11 @@ static bn_result read_rgb(src *s, const char *name, void *out_, void *info, bn_e
     bn_image_rgbf *out = out_;
     (void)info;
     exr_context_initializer_t init = bn_exr_read_init(s, RGB_MAX_DIM, RGB_MAX_DIM, RGB_MAX_TILE, 0);
-    exr_context_t ctx = NULL;
-    exr_result_t rv = EXR(exr_start_read(&ctx, name, &init));
-    if (rv != EXR_ERR_SUCCESS) {
-        bn_result code = bn_exr_read_fail(err, s, rv, name, "not a readable OpenEXR file");
-        bn_exr_finish(&ctx);
-        return code;
-    }
-    bn_result r = BN_OK;
+    exr_context_t ctx;
+    bn_result r = bn_exr_read_start(s, name, &init, &ctx, err);
+    if (r != BN_OK)
+        return r;
+    exr_result_t rv;
     exr_storage_t st = EXR_STORAGE_LAST_TYPE;
     exr_attr_box2i_t dw;
     exr_compression_t comp = EXR_COMPRESSION_LAST_TYPE;

@@ -300,14 +300,11 @@ static bn_result read_chain(src *s, const char *name, void *out_, void *info_, b
     bn_exr_read_info info;
     memset(&info, 0, sizeof info);
     exr_context_initializer_t init = bn_exr_read_init(s, BN_EXR_MAX_FACE, 6 * BN_EXR_MAX_FACE, 0, 1);
-    exr_context_t ctx = NULL;
-    exr_result_t rv = EXR(exr_start_read(&ctx, name, &init));
-    if (rv != EXR_ERR_SUCCESS) {
-        bn_result code = bn_exr_read_fail(err, s, rv, name, "not a readable OpenEXR file");
-        bn_exr_finish(&ctx);
-        return code;
-    }
-    bn_result r = BN_OK;
+    exr_context_t ctx;
+    bn_result r = bn_exr_read_start(s, name, &init, &ctx, err);
+    if (r != BN_OK)
+        return r;
+    exr_result_t rv;
     int n = 0;
     rv = EXR(exr_get_count(ctx, &n));
     if (rv != EXR_ERR_SUCCESS)

@@ -39,6 +39,10 @@ bn_result bn_exr_read_fail(bn_error *err, const src *s, exr_result_t rv, const c
 /* Open `path` as a pread source; bn_exr_src_close closes it. */
 bn_result bn_exr_src_open_file(src *s, const char *path, bn_error *err);
 void bn_exr_src_close(src *s);
+/* Start reading s with init into *ctx: BN_OK, else "name: not a readable
+ * OpenEXR file: reason" (*ctx NULL). */
+bn_result bn_exr_read_start(src *s, const char *name, const exr_context_initializer_t *init, exr_context_t *ctx,
+                            bn_error *err);
 /* Open path as a source, run read(s, path, out, info, err), close it. */
 typedef bn_result (*bn_exr_reader)(src *s, const char *name, void *out, void *info, bn_error *err);
 bn_result bn_exr_read_file(const char *path, bn_exr_reader read, void *out, void *info, bn_error *err);
