@@ -31,7 +31,8 @@ target_link_libraries(make_exr_seeds PRIVATE bn_core)
 # core source instrumented. Seeds: tests/validator/ and the spec's examples.
 get_target_property(BN_FUZZ_CORE_SOURCES bn_core SOURCES)
 list(TRANSFORM BN_FUZZ_CORE_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/core/")
-add_executable(fuzz_validate fuzz_validate.c ${PROJECT_SOURCE_DIR}/validator/src/bn_validate.c ${BN_FUZZ_CORE_SOURCES})
+add_executable(fuzz_validate fuzz_validate.c ${PROJECT_SOURCE_DIR}/validator/src/bn_validate.c
+  ${PROJECT_SOURCE_DIR}/validator/src/validate_core.c ${PROJECT_SOURCE_DIR}/validator/src/validate_ext.c ${BN_FUZZ_CORE_SOURCES})
 target_include_directories(fuzz_validate PRIVATE ${PROJECT_SOURCE_DIR}/core/include ${PROJECT_SOURCE_DIR}/validator/include)
 target_compile_definitions(fuzz_validate PRIVATE BN_VERSION_STRING="${PROJECT_VERSION}")
 target_compile_options(fuzz_validate PRIVATE ${BN_FUZZ_FLAGS})
