@@ -57,17 +57,7 @@ export function addSphere(gltf, app, { c, r, nu = 48, nv = 24, material, name })
         }
     const min = [0, 1, 2].map((k) => Math.min(...pos.filter((_, i) => i % 3 === k)));
     const max = [0, 1, 2].map((k) => Math.max(...pos.filter((_, i) => i % 3 === k)));
-    gltf.accessors = gltf.accessors || [];
-    const vp = app.view(Buffer.from(new Float32Array(pos).buffer), 34962);
-    const vn = app.view(Buffer.from(new Float32Array(nrm).buffer), 34962);
-    const vi = app.view(Buffer.from(new Uint16Array(idx).buffer), 34963);
-    gltf.accessors.push({ bufferView: vp, componentType: 5126, count: pos.length / 3, type: "VEC3", min, max });
-    gltf.accessors.push({ bufferView: vn, componentType: 5126, count: nrm.length / 3, type: "VEC3" });
-    gltf.accessors.push({ bufferView: vi, componentType: 5123, count: idx.length, type: "SCALAR" });
-    const A = gltf.accessors.length;
-    gltf.meshes = gltf.meshes || [];
-    gltf.meshes.push({ name, primitives: [{ attributes: { POSITION: A - 3, NORMAL: A - 2 }, indices: A - 1, material }] });
-    return gltf.meshes.length - 1;
+    return addMesh(gltf, app, name, material, pos, nrm, idx, min, max);
 }
 
 export function addMaterial(gltf, name, baseColor, metallic, roughness) {
@@ -133,4 +123,20 @@ export function mergeAsset(a, app, b, bBin, bDir, outDir, name, node) {
     const roots = b.scenes[b.scene || 0].nodes.map((i) => i + o.nodes);
     a.nodes.push({ name, children: roots, ...node });
     return a.nodes.length - 1;
+}
+
+// A mesh of one indexed triangle primitive (float positions and normals,
+// 16-bit indices) appended through `app`; its index.
+export function addMesh(gltf, app, name, material, pos, nrm, idx, min, max) {
+    gltf.accessors = gltf.accessors || [];
+    const vp = app.view(Buffer.from(new Float32Array(pos).buffer), 34962);
+    const vn = app.view(Buffer.from(new Float32Array(nrm).buffer), 34962);
+    const vi = app.view(Buffer.from(new Uint16Array(idx).buffer), 34963);
+    gltf.accessors.push({ bufferView: vp, componentType: 5126, count: pos.length / 3, type: "VEC3", min, max });
+    gltf.accessors.push({ bufferView: vn, componentType: 5126, count: nrm.length / 3, type: "VEC3" });
+    gltf.accessors.push({ bufferView: vi, componentType: 5123, count: idx.length, type: "SCALAR" });
+    const A = gltf.accessors.length;
+    gltf.meshes = gltf.meshes || [];
+    gltf.meshes.push({ name, primitives: [{ attributes: { POSITION: A - 3, NORMAL: A - 2 }, indices: A - 1, material }] });
+    return gltf.meshes.length - 1;
 }
