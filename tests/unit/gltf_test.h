@@ -465,4 +465,18 @@ static inline void tri_data_uri(char *out)
     b64(b, 44, out + strlen(out));
 }
 
+/* The start of each unit_gltf_* main: 0 when the shared scenes are there
+ * (the temp folder made), else the skip code 77 with the reason printed. */
+static inline int gltf_test_begin(const char *name)
+{
+    char probe[1024];
+    snprintf(probe, sizeof probe, "%s/Box/glTF/Box.gltf", SCENES);
+    if (!exists(probe)) {
+        printf("%s: %s not found, skipped\n", name, SCENES);
+        return 77;
+    }
+    mkdir_p(TMP);
+    return 0;
+}
+
 #endif

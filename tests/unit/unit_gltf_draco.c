@@ -238,13 +238,8 @@ static void test_locale(void)
 
 int main(void)
 {
-    char probe[1024];
-    snprintf(probe, sizeof probe, "%s/Box/glTF/Box.gltf", SCENES);
-    if (!exists(probe)) {
-        printf("unit_gltf_draco: %s not found, skipped\n", SCENES);
+    if (gltf_test_begin("unit_gltf_draco"))
         return 77;
-    }
-    mkdir_p(TMP);
     test_draco_errors();
     char p[1024];
     snprintf(p, sizeof p, "%s/Box/glTF/Box.gltf", SCENES);

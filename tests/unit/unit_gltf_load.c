@@ -504,13 +504,8 @@ static void test_accessor_reads(void)
 
 int main(void)
 {
-    char probe[1024];
-    snprintf(probe, sizeof probe, "%s/Box/glTF/Box.gltf", SCENES);
-    if (!exists(probe)) {
-        printf("unit_gltf_load: %s not found, skipped\n", SCENES);
+    if (gltf_test_begin("unit_gltf_load"))
         return 77;
-    }
-    mkdir_p(TMP);
     test_box_variants();
     test_waterbottle();
     test_other_scenes();

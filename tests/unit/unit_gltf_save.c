@@ -414,13 +414,8 @@ static void test_images(void)
 
 int main(void)
 {
-    char probe[1024];
-    snprintf(probe, sizeof probe, "%s/Box/glTF/Box.gltf", SCENES);
-    if (!exists(probe)) {
-        printf("unit_gltf_save: %s not found, skipped\n", SCENES);
+    if (gltf_test_begin("unit_gltf_save"))
         return 77;
-    }
-    mkdir_p(TMP);
     test_roundtrips();
     test_bad_edits();
     test_overwrite_and_io();
