@@ -22,6 +22,8 @@ bn_add_test(unit_bake_probe LABELS "unit;baker" LIBS bn_baker)
 target_include_directories(unit_bake_probe PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
 bn_add_test(unit_bake_radiance LABELS "unit;baker" LIBS bn_baker)
 target_include_directories(unit_bake_radiance PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
+bn_add_test(unit_bake_radiance_vis LABELS "unit;baker" LIBS bn_baker)
+target_include_directories(unit_bake_radiance_vis PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
 bn_add_test(unit_bake_stages LABELS "unit;baker" LIBS bn_baker)
 target_include_directories(unit_bake_stages PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
 # The reference renderer (burnish reference): white furnace, convergence, determinism, full mode.
