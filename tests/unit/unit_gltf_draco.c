@@ -132,7 +132,7 @@ static void test_draco_encode(const char *src, const char *label, int quiet, int
                     compare_twins(what, &A, &B, tol_pos, ENC_NORMAL_TOL, tol_uv);
                     if (pa->tangent >= 0) {
                         /* tangents are not quantized: each decoded one equals an input one */
-                        size_t na, nb, hit = 0;
+                        size_t na = 0, nb = 0, hit = 0;
                         float *ta = read_f(doc, pa->tangent, &na);
                         float *tb = read_f(d2, pb->tangent, &nb);
                         for (size_t i = 0; ta && tb && i < nb / 4; i++)
