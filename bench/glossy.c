@@ -143,7 +143,7 @@ static bn_result run_level(gbench *b, glev *L, int li, bn_rt_context *ctx, bn_rt
     bd.metal_count = 1;
     bd.probe_size = b->probe_size;
     bd.probe_spp = b->probe_spp;
-    bd.specular = 1;
+    bd.specular = BN_BAKE_SPECULAR_ALWAYS;
     bd.threads = b->threads;
     if (!b->quiet)
         fprintf(io->err, "%s %s: baking %s (roughness %g)\n", io->prog, CMD, L->level, L->roughness);

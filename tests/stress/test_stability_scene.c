@@ -133,7 +133,7 @@ static bn_result bake(const char *level, const char *out, const char *sky, const
     d.vpl_out = 128;
     d.static_gi = 1;
     if (all_vpls)
-        d.vpl_bake = d.vpl_out = 0; /* every VPL: no clustering */
+        d.vpl_bake = d.vpl_out = BN_BAKE_ALL; /* every VPL: no clustering */
     d.threads = 2;
     bn_error err = {0};
     bn_result r = bn_bake(&d, NULL, &err);
