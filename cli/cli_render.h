@@ -26,6 +26,10 @@ int bn_cli_parse_look_at(const char *cmd, const char *s, bn_bench_camera_opts *o
  * Each parser takes one getopt_long code c: 1 parsed, 0 not one of them, -1 a
  * bad value (the error printed). */
 enum { BN_CLI_O_SIZE = 950, BN_CLI_O_FRAME_METAL, BN_CLI_O_TIME, BN_CLI_O_METHOD, BN_CLI_O_FRESNEL, BN_CLI_O_DEBUG };
+/* The option-table entries of those view options, for render, view and reference. */
+#define BN_CLI_VIEW_OPTIONS                                                                                        \
+    {"size", required_argument, 0, BN_CLI_O_SIZE}, BN_BENCH_CAMERA_OPTIONS,                                        \
+        {"frame-metal", no_argument, 0, BN_CLI_O_FRAME_METAL}, {"time", required_argument, 0, BN_CLI_O_TIME}
 int bn_cli_parse_view_opt(const char *cmd, int c, const char *arg, int *w, int *h, bn_bench_camera_opts *cam,
                           double *time);
 int bn_cli_parse_frame_opt(const char *cmd, int c, const char *arg, bn_rt_frame_desc *fd);

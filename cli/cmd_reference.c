@@ -94,10 +94,7 @@ static void on_signal(int sig)
 int bn_cmd_reference(int argc, char **argv)
 {
     static const struct option opts[] = {
-        {"output", required_argument, 0, 'o'},     {"size", required_argument, 0, BN_CLI_O_SIZE},
-        BN_BENCH_CAMERA_OPTIONS,
-        {"frame-metal", no_argument, 0, BN_CLI_O_FRAME_METAL},
-        {"time", required_argument, 0, BN_CLI_O_TIME},    {"spp", required_argument, 0, O_SPP},
+        {"output", required_argument, 0, 'o'}, BN_CLI_VIEW_OPTIONS, {"spp", required_argument, 0, O_SPP},
         {"seed", required_argument, 0, O_SEED},    {"full", no_argument, 0, O_FULL},
         {"max-depth", required_argument, 0, O_DEPTH}, {"metal-only", no_argument, 0, O_METAL_ONLY},
         {"jitter", no_argument, 0, O_JITTER},      {"sky", required_argument, 0, O_SKY},

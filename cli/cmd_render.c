@@ -69,10 +69,7 @@ enum {
 int bn_cmd_render(int argc, char **argv)
 {
     static const struct option opts[] = {
-        {"output", required_argument, 0, 'o'},    {"size", required_argument, 0, BN_CLI_O_SIZE},
-        BN_BENCH_CAMERA_OPTIONS,
-        {"frame-metal", no_argument, 0, BN_CLI_O_FRAME_METAL},
-        {"time", required_argument, 0, BN_CLI_O_TIME},   {"method", required_argument, 0, BN_CLI_O_METHOD},
+        {"output", required_argument, 0, 'o'}, BN_CLI_VIEW_OPTIONS, {"method", required_argument, 0, BN_CLI_O_METHOD},
         {"fresnel", required_argument, 0, BN_CLI_O_FRESNEL}, {"debug", required_argument, 0, BN_CLI_O_DEBUG},
         {"linear", required_argument, 0, O_LINEAR}, {"linear-min", required_argument, 0, O_LINEAR_MIN},
         {"secant", required_argument, 0, O_SECANT}, {"no-end-bracket", no_argument, 0, O_NO_END},

@@ -136,8 +136,7 @@ static void apply_keys(view_state *s, const unsigned char *pressed, int fly, int
 int bn_cmd_view(int argc, char **argv)
 {
     static const struct option opts[] = {
-        {"size", required_argument, 0, BN_CLI_O_SIZE}, BN_BENCH_CAMERA_OPTIONS,
-        {"frame-metal", no_argument, 0, BN_CLI_O_FRAME_METAL}, {"time", required_argument, 0, BN_CLI_O_TIME},
+        BN_CLI_VIEW_OPTIONS,
         {"method", required_argument, 0, BN_CLI_O_METHOD}, {"fresnel", required_argument, 0, BN_CLI_O_FRESNEL},
         {"debug", required_argument, 0, BN_CLI_O_DEBUG}, {"linear", required_argument, 0, O_LINEAR},
         {"secant", required_argument, 0, O_SECANT}, {"exposure", required_argument, 0, O_EXPOSURE},
