@@ -155,34 +155,13 @@ static const char *const FRAG =
     "}\n";
 
 #include "reflect_scene.h"
+#include "vpl_materials.h"
 
 /* ---- materials (as unit_vpl.c) ---- */
 
 static bn_vpl_material MATS[NMAT];
 
-static bn_vpl_material mat(bn_vec3f base, float m, float r, int fr, bn_vec3f f0, bn_vec3f fa, bn_vec3f fb)
-{
-    bn_vpl_material a;
-    memset(&a, 0, sizeof a);
-    a.base_color = base, a.metallic = m, a.roughness = r, a.fresnel = fr, a.f0 = f0, a.fa = fa, a.fb = fb;
-    return a;
-}
-
-static void init_materials(void)
-{
-    bn_vec3f z = bn_v3f(0, 0, 0);
-    MATS[0] = mat(bn_v3f(1.0f, 0.728f, 0.365f), 1, 0.35f, BN_VPL_FRESNEL_RATIONAL, bn_v3f(1.0376f, 0.72835f, 0.36459f),
-                  bn_v3f(3.6122f, 4.4167f, 5.4305f), bn_v3f(0.25085f, 0.16803f, 0.03227f));
-    MATS[1] = mat(bn_v3f(0.93f, 0.62f, 0.52f), 1, 0.5f, BN_VPL_FRESNEL_F82TINT, bn_v3f(0.93171f, 0.62265f, 0.52231f),
-                  bn_v3f(0.98192f, 0.94692f, 0.94495f), z);
-    MATS[2] = mat(bn_v3f(0.91f, 0.92f, 0.92f), 1, 0.25f, BN_VPL_FRESNEL_LAZANYI, bn_v3f(0.90734f, 0.91586f, 0.92234f),
-                  bn_v3f(2.5065f, 1.6633f, 0.98123f), bn_v3f(6.881f, 6.1223f, 5.2618f));
-    MATS[3] = mat(bn_v3f(0.97f, 0.96f, 0.95f), 1, 0.6f, BN_VPL_FRESNEL_CONDUCTOR, bn_v3f(0.134f, 0.130f, 0.140f),
-                  bn_v3f(3.963f, 3.194f, 2.50f), z);
-    MATS[4] = mat(bn_v3f(0.95f, 0.64f, 0.54f), 1, 0.8f, BN_VPL_FRESNEL_CORE, z, z, z);
-    MATS[5] = mat(bn_v3f(0.8f, 0.8f, 0.7f), 0, 0.7f, BN_VPL_FRESNEL_CORE, z, z, z);
-    MATS[6] = mat(bn_v3f(0.5f, 0.6f, 0.9f), 0.5f, 0.4f, BN_VPL_FRESNEL_SCHLICK, bn_v3f(0.56f, 0.57f, 0.58f), z, z);
-}
+static void init_materials(void) { vpl_materials_init(MATS); }
 
 /* ---- scene: VPLs on the walls and the block, shaded points ---- */
 
