@@ -225,23 +225,34 @@ static inline bake_fixture_desc cornell_room(double size, int block)
 
 /* The unshadowed VPL luminance at y, straight from the spec's formula
  * (an independent implementation: double precision, no SoA). */
-static inline double unshadowed(const bake_ctx *c, const scn_surface *y)
+/* The unshadowed luminance c_j of bounce VPL j at y, or -1 where j is not a
+ * bounce VPL, sits at y, or the two do not face each other. */
+static inline double vpl_cj(const bake_ctx *c, const scn_surface *y, size_t j)
 {
     const scn_vpls *v = &c->vpls_all;
-    double C = 0, c2 = c->vpl_clamp * c->vpl_clamp;
-    for (size_t j = 0; j < v->count; j++) {
-        if (v->depth[j] < 1)
-            continue;
-        const float *p = v->position + 3 * j, *n = v->normal + 3 * j;
-        double w[3] = {y->p[0] - p[0], y->p[1] - p[1], y->p[2] - p[2]};
-        double d2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-        if (!(d2 > 0))
-            continue;
-        double d = sqrt(d2);
-        double cj = (n[0] * w[0] + n[1] * w[1] + n[2] * w[2]) / d;
-        double cx = -(y->ns[0] * w[0] + y->ns[1] * w[1] + y->ns[2] * w[2]) / d;
-        if (cj > 0 && cx > 0)
-            C += lum(v->flux + 3 * j) / BN_PI * cj * cx / fmax(d2, c2);
+    double c2 = c->vpl_clamp * c->vpl_clamp;
+    if (v->depth[j] < 1)
+        return -1;
+    const float *p = v->position + 3 * j, *n = v->normal + 3 * j;
+    double w[3] = {y->p[0] - p[0], y->p[1] - p[1], y->p[2] - p[2]};
+    double d2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    if (!(d2 > 0))
+        return -1;
+    double d = sqrt(d2);
+    double cj = (n[0] * w[0] + n[1] * w[1] + n[2] * w[2]) / d;
+    double cx = -(y->ns[0] * w[0] + y->ns[1] * w[1] + y->ns[2] * w[2]) / d;
+    if (!(cj > 0 && cx > 0))
+        return -1;
+    return lum(v->flux + 3 * j) / BN_PI * cj * cx / fmax(d2, c2);
+}
+
+static inline double unshadowed(const bake_ctx *c, const scn_surface *y)
+{
+    double C = 0;
+    for (size_t j = 0; j < c->vpls_all.count; j++) {
+        double cj = vpl_cj(c, y, j);
+        if (cj >= 0)
+            C += cj;
     }
     return C;
 }

@@ -16,22 +16,12 @@ static int cmp_desc_double(const void *a, const void *b)
  * the shortest prefix of the decreasing c_j with C - T < tau T. */
 static double exact_ward_rays(const bake_ctx *c, const scn_surface *y, double tau, double *buf)
 {
-    const scn_vpls *v = &c->vpls_all;
     size_t m = 0;
-    double C = 0, c2 = c->vpl_clamp * c->vpl_clamp;
-    for (size_t j = 0; j < v->count; j++) {
-        if (v->depth[j] < 1)
-            continue;
-        const float *p = v->position + 3 * j, *n = v->normal + 3 * j;
-        double w[3] = {y->p[0] - p[0], y->p[1] - p[1], y->p[2] - p[2]};
-        double d2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-        if (!(d2 > 0))
-            continue;
-        double d = sqrt(d2);
-        double cj = (n[0] * w[0] + n[1] * w[1] + n[2] * w[2]) / d;
-        double cx = -(y->ns[0] * w[0] + y->ns[1] * w[1] + y->ns[2] * w[2]) / d;
-        if (cj > 0 && cx > 0) {
-            buf[m] = lum(v->flux + 3 * j) / BN_PI * cj * cx / fmax(d2, c2);
+    double C = 0;
+    for (size_t j = 0; j < c->vpls_all.count; j++) {
+        double cj = vpl_cj(c, y, j);
+        if (cj >= 0) {
+            buf[m] = cj;
             C += buf[m++];
         }
     }
