@@ -120,6 +120,20 @@ static inline GLuint gpu_test_texture_rgba32f(const bn_gl *gl, int w, int h, con
 }
 
 /* A framebuffer with `count` RGBA32F colour attachments of w x h (tex[i]). */
+/* The bound cube map's sampling state: levels 0 .. max_level, the filters,
+ * clamp to edge on every axis; then unbinds it. */
+static inline void gpu_test_cube_state(const bn_gl *gl, int max_level, GLenum min_filter, GLenum mag_filter)
+{
+    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_BASE_LEVEL, 0);
+    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, max_level);
+    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, (GLint)min_filter);
+    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, (GLint)mag_filter);
+    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+    gl->BindTexture(GL_TEXTURE_CUBE_MAP, 0);
+}
+
 static inline GLuint gpu_test_target(const bn_gl *gl, int w, int h, int count, GLuint *tex)
 {
     GLuint fbo = 0;

@@ -43,14 +43,7 @@ static GLuint upload_chain(const bn_gl *gl, const bn_cube_chain *c, GLenum filte
             gl->TexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + (GLenum)f, l, GL_RGB32F, s, s, 0, GL_RGB, GL_FLOAT,
                            c->level[l].rgb + (size_t)f * s * s * 3);
     }
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_BASE_LEVEL, 0);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, c->levels - 1);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, (GLint)mip_filter);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, (GLint)filter);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
-    gl->BindTexture(GL_TEXTURE_CUBE_MAP, 0);
+    gpu_test_cube_state(gl, c->levels - 1, mip_filter, filter);
     return tex;
 }
 
