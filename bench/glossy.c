@@ -133,23 +133,10 @@ static bn_result run_level(gbench *b, glev *L, int li, bn_rt_context *ctx, bn_rt
     char dir[PATH_MAX + 32];
     snprintf(dir, sizeof dir, "%s/r%d", b->work, li);
     snprintf(L->baked, sizeof L->baked, "%s/level.gltf", dir);
-    bn_bake_desc bd;
-    bn_bake_desc_defaults(&bd);
-    bd.input = L->level;
-    bd.output = L->baked;
-    bd.data_dir = b->data_dir;
-    const char *metal[1] = {"copper=Cu"};
-    bd.metal = metal;
-    bd.metal_count = 1;
-    bd.probe_size = b->probe_size;
-    bd.probe_spp = b->probe_spp;
-    bd.specular = BN_BAKE_SPECULAR_ALWAYS;
-    bd.threads = b->threads;
     if (!b->quiet)
         fprintf(io->err, "%s %s: baking %s (roughness %g)\n", io->prog, CMD, L->level, L->roughness);
-    double t0 = bn_time_now();
-    bn_result r = bn_bake(&bd, NULL, err);
-    L->bake_s = bn_time_now() - t0;
+    bn_result r = bn_bench_bake_level(io, L->level, L->baked, b->data_dir, "copper=Cu", b->probe_size, b->probe_spp,
+                                BN_BAKE_SPECULAR_ALWAYS, b->threads, NULL, &L->bake_s, err);
     if (r != BN_OK)
         return r;
     int n = b->size * b->size;

@@ -652,3 +652,27 @@ bn_result bn_bench_ref_pair(bn_ref_scene *rs, const bn_rt_asset *a, const bn_rt_
     bn_ref_image_free(&rb);
     return BN_OK;
 }
+
+bn_result bn_bench_bake_level(const bn_bench_io *io, const char *level, const char *baked, const char *data_dir,
+                              const char *metal, int probe_size, int probe_spp, bn_bake_specular specular, int threads,
+                              void (*log)(void *user, int verbose, const char *line), double *seconds, bn_error *err)
+{
+    bn_bake_desc bd;
+    bn_bake_desc_defaults(&bd);
+    bd.input = level;
+    bd.output = baked;
+    bd.data_dir = data_dir;
+    const char *metals[1] = {metal};
+    bd.metal = metals;
+    bd.metal_count = 1;
+    bd.probe_size = probe_size;
+    bd.probe_spp = probe_spp;
+    bd.specular = specular;
+    bd.threads = threads;
+    bd.log = log;
+    bd.user = (void *)io;
+    double t0 = bn_time_now();
+    bn_result r = bn_bake(&bd, NULL, err);
+    *seconds = bn_time_now() - t0;
+    return r;
+}

@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "bn/bn_bake.h"
 #include "bn/bn_bench.h"
 #include "bn/bn_runtime.h"
 
@@ -61,6 +62,13 @@ int bn_bench_required(const bn_bench_io *io, const char *cmd, int argc, char **a
  * failure BN_BENCH_EXIT_OUTPUT) or a new temporary folder (failure
  * BN_BENCH_EXIT_INTERNAL); prints the error. BN_BENCH_EXIT_OK on success. */
 int bn_bench_work_dir(const bn_bench_io *io, const char *cmd, const char *work, char *out, size_t cap);
+/* A study's level baked in process: `level` -> `baked` with the one metal
+ * assignment `metal` ("MATERIAL=SYMBOL"), the study's probe face and rays per
+ * texel, the GGX chain as `specular` says, `threads`; log (may be NULL) gets
+ * the bake's lines (user: the io). The wall time goes to *seconds. */
+bn_result bn_bench_bake_level(const bn_bench_io *io, const char *level, const char *baked, const char *data_dir,
+                              const char *metal, int probe_size, int probe_spp, bn_bake_specular specular, int threads,
+                              void (*log)(void *user, int verbose, const char *line), double *seconds, bn_error *err);
 /* A study's exit code for a level that failed with r: 2 unreadable or
  * unparsable, 3 invalid, else 5 (internal). */
 int bn_bench_level_exit(bn_result r);

@@ -345,24 +345,10 @@ static bn_result run_object(bench *b, objdata *o, bn_rt_context *ctx, bn_rt_fram
     char out_dir[PATH_MAX + 32];
     snprintf(out_dir, sizeof out_dir, "%s/%s", b->work, o->name);
     snprintf(o->baked, sizeof o->baked, "%s/%s.gltf", out_dir, o->name);
-    bn_bake_desc bd;
-    bn_bake_desc_defaults(&bd);
-    bd.input = o->level;
-    bd.output = o->baked;
-    bd.data_dir = b->data_dir;
-    const char *metal[1] = {"silver=Ag"};
-    bd.metal = metal;
-    bd.metal_count = 1;
-    bd.probe_size = b->probe_size;
-    bd.probe_spp = b->probe_spp;
-    bd.threads = b->threads;
-    bd.log = bake_log;
-    bd.user = (void *)io;
     if (!b->quiet)
         fprintf(io->err, "%s %s: baking %s (probe %d, %d spp)\n", io->prog, CMD, o->level, b->probe_size, b->probe_spp);
-    double t0 = bn_time_now();
-    bn_result r = bn_bake(&bd, NULL, err);
-    o->bake_s = bn_time_now() - t0;
+    bn_result r = bn_bench_bake_level(io, o->level, o->baked, b->data_dir, "silver=Ag", b->probe_size, b->probe_spp,
+                                BN_BAKE_SPECULAR_AUTO, b->threads, bake_log, &o->bake_s, err);
     o->probe_size = b->probe_size;
     if (r != BN_OK)
         return r;
