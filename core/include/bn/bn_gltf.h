@@ -30,7 +30,7 @@
  *  - the write is atomic (temp file + rename); the input is never the output.
  * RESTRICTIONS
  *  - sparse accessors are read (bn_gltf_accessor_read_*) but written dense;
- *  - morph targets and skins are kept but not interpreted.
+ *  - morph targets and skins: read (bn_gltf_pose_primitive poses them).
  */
 #ifndef BN_GLTF_H
 #define BN_GLTF_H
@@ -88,24 +88,43 @@ typedef struct bn_gltf_accessor {
     const char *name;
 } bn_gltf_accessor;
 
+enum { BN_GLTF_MAX_TEXCOORD = 8 };
+
+/* One morph target of a primitive: accessor indices (-1 when absent). */
+typedef struct bn_gltf_morph_target {
+    int position, normal, tangent;
+} bn_gltf_morph_target;
+
 typedef struct bn_gltf_primitive {
     int mode;
     int indices;
     int position, normal, tangent, texcoord0, texcoord1, color0;
+    int texcoord[BN_GLTF_MAX_TEXCOORD]; /* TEXCOORD_n accessors (texcoord[0] = texcoord0, ...) */
+    int joints0, weights0;              /* JOINTS_0 / WEIGHTS_0 (skinning), -1 when absent */
+    const bn_gltf_morph_target *targets; /* morph targets (NULL when none) */
+    size_t target_count;
     int material;
     int was_draco;        /* 1 if decoded from KHR_draco_mesh_compression */
+    int was_meshopt;      /* 1 if any of its bufferViews came from EXT_meshopt_compression */
 } bn_gltf_primitive;
 
 typedef struct bn_gltf_mesh {
     const char *name;
     const bn_gltf_primitive *primitives;
     size_t primitive_count;
+    const double *weights;  /* default morph weights (mesh.weights), NULL when absent */
+    size_t weight_count;
 } bn_gltf_mesh;
 
 typedef struct bn_gltf_texture_ref {
     int texture;   /* index into textures, -1 when absent */
-    int texcoord;  /* TEXCOORD_n */
+    int texcoord;  /* TEXCOORD_n: KHR_texture_transform's texCoord override already applied */
     double scale;  /* normalTexture.scale or occlusionTexture.strength (1 default) */
+    /* KHR_texture_transform as a 2x3 affine map of the texture coordinate,
+     * row-major: u' = m[0] u + m[1] v + m[2], v' = m[3] u + m[4] v + m[5]
+     * (= T(offset) R(rotation) S(scale) of the extension; identity when absent). */
+    int has_transform;
+    double uv_transform[6];
 } bn_gltf_texture_ref;
 
 typedef struct bn_gltf_material {
@@ -130,8 +149,23 @@ typedef struct bn_gltf_node {
     int has_matrix;
     double matrix[16];             /* column-major, when has_matrix */
     double translation[3], rotation[4], scale[3]; /* TRS (defaults 0; 0,0,0,1; 1) */
+    const double *weights;         /* node.weights (overrides the mesh's), NULL when absent */
+    size_t weight_count;
+    /* EXT_mesh_gpu_instancing: instance_count > 0 when the node has it; the
+     * TRANSLATION/ROTATION/SCALE accessors (-1 when absent). Instance i's
+     * world matrix is world(node) * TRS_i (bn_gltf_instance_matrix). */
+    size_t instance_count;
+    int instance_translation, instance_rotation, instance_scale;
     const char *extensions_json;
 } bn_gltf_node;
+
+typedef struct bn_gltf_skin {
+    const char *name;
+    const int *joints;             /* node indices */
+    size_t joint_count;
+    int inverse_bind_matrices;     /* MAT4 accessor, -1: identities */
+    int skeleton;                  /* node, -1 when absent */
+} bn_gltf_skin;
 
 typedef struct bn_gltf_scene {
     const char *name;
@@ -167,7 +201,12 @@ typedef struct bn_gltf_sampler {
 } bn_gltf_sampler;
 
 typedef struct bn_gltf_texture {
-    int source, sampler;
+    int source, sampler;           /* source: the core image, -1 when the texture has none */
+    /* An image extension (KHR_texture_basisu, EXT_texture_webp, MSFT_texture_dds,
+     * ...) on the texture: its name and its image (-1 when none). burnish decodes
+     * none of them: `source` is the fallback core image when the asset has one. */
+    const char *image_extension;   /* "" when none */
+    int image_extension_source;
 } bn_gltf_texture;
 
 typedef struct bn_gltf_anim_channel {
@@ -204,6 +243,7 @@ typedef struct bn_gltf_view {
     const bn_gltf_sampler *samplers; size_t sampler_count;
     const bn_gltf_texture *textures; size_t texture_count;
     const bn_gltf_animation *animations; size_t animation_count;
+    const bn_gltf_skin *skins; size_t skin_count;
     int default_scene;                         /* "scene", or -1 */
     const char *const *extensions_used; size_t extensions_used_count;
     const char *const *extensions_required; size_t extensions_required_count;
@@ -220,12 +260,35 @@ typedef struct bn_gltf_load_options {
     int skip_images;          /* 1: do not decode image pixels */
     size_t max_file_bytes;    /* 0 = 2 GiB */
     size_t max_data_uri_bytes;/* 0 = BN_DATA_URI_MAX */
+    /* 1: load even when extensionsRequired names an extension burnish cannot
+     * honour (the validator reports it instead). 0: such a file is refused
+     * with BN_ERR_UNSUPPORTED naming it and its JSON pointer. */
+    int allow_unsupported_required;
     /* Warnings (images that did not decode, ...) are passed here, one line each. */
     void (*warn)(void *user, const char *message);
     void *warn_user;
 } bn_gltf_load_options;
 
-/* Load a .gltf or .glb file (NULL options = defaults). */
+/* What burnish does with a glTF extension, by name. */
+typedef enum bn_gltf_ext_support {
+    BN_GLTF_EXT_UNKNOWN = 0,   /* not known: kept in the output untouched; refused when required */
+    BN_GLTF_EXT_DECODED,       /* read and honoured (quantization, Draco, meshopt, texture transform,
+                                  instancing, lights, emissive strength, BURNISH_metals) */
+    BN_GLTF_EXT_APPROXIMATED,  /* known, not fully interpreted; kept untouched; the runtime and
+                                  baker use the core fallback (clearcoat, sheen, ...) */
+    BN_GLTF_EXT_FALLBACK_ONLY, /* image formats burnish cannot decode (KHR_texture_basisu, ...): the
+                                  texture's core `source` is used when present */
+} bn_gltf_ext_support;
+bn_gltf_ext_support bn_gltf_extension_support(const char *name);
+/* One line on how burnish treats the extension (for the runtime's and the
+ * baker's messages), e.g. "clearcoat layer not drawn: core metal/roughness". */
+const char *bn_gltf_extension_note(const char *name);
+
+/* Load a .gltf or .glb file (NULL options = defaults).
+ * Refused with BN_ERR_INVALID: an asset.version (or minVersion) whose major
+ * version is not 2. Refused with BN_ERR_UNSUPPORTED: an extensionsRequired
+ * entry that is not BN_GLTF_EXT_DECODED (or FALLBACK_ONLY with every texture
+ * having a fallback), unless allow_unsupported_required. */
 bn_result bn_gltf_load(const char *path, const bn_gltf_load_options *opt, bn_gltf_doc **out, bn_error *err);
 /* Load from memory; base_dir resolves external URIs ("" = none allowed). */
 bn_result bn_gltf_load_memory(const void *data, size_t size, const char *base_dir, const bn_gltf_load_options *opt,
@@ -245,6 +308,22 @@ bn_result bn_gltf_accessor_read_float(const bn_gltf_doc *doc, int accessor, floa
 bn_result bn_gltf_accessor_read_index(const bn_gltf_doc *doc, int accessor, uint32_t *out, size_t out_capacity,
                                       bn_error *err);
 
+/* Local transform of instance i of an EXT_mesh_gpu_instancing node
+ * (column-major TRS; identity parts for absent accessors). */
+bn_result bn_gltf_instance_matrix(const bn_gltf_doc *doc, int node, size_t instance, double out[16], bn_error *err);
+
+/* The vertex positions (and normals when nrm_out is not NULL) of one
+ * primitive of a node's mesh in WORLD space, posed: morph targets with the
+ * weights (weights NULL: node.weights, else mesh.weights, else 0), then for
+ * a node with a skin linear blend skinning with the joints' world matrices
+ * (glTF: the mesh node's own transform is then ignored), else the node's
+ * world matrix. world: 16 doubles (column-major) per node of the document,
+ * the caller's pose (rest pose or animated). Instances are not applied.
+ * pos_out/nrm_out receive count * 3 floats (count = the POSITION accessor's). */
+bn_result bn_gltf_pose_primitive(const bn_gltf_doc *doc, int node, int mesh_primitive, const double *world,
+                                 const double *weights, size_t weight_count, float *pos_out, float *nrm_out,
+                                 size_t out_capacity, bn_error *err);
+
 /* A new float accessor for bn_gltf_save: count * components floats. */
 typedef struct bn_gltf_new_accessor {
     const float *data;
@@ -252,6 +331,22 @@ typedef struct bn_gltf_new_accessor {
     int components;           /* 1, 2, 3 or 4 */
     const char *name;         /* may be NULL */
 } bn_gltf_new_accessor;
+
+/* Mesh compression of the output. KEEP: what the input used (Draco in, Draco
+ * out; EXT_meshopt_compression in, meshopt out; quantized accessors stay
+ * quantized); NONE: plain accessors (quantized ones stay quantized). */
+typedef enum bn_gltf_compression {
+    BN_GLTF_COMPRESS_KEEP = 0, BN_GLTF_COMPRESS_NONE, BN_GLTF_COMPRESS_DRACO, BN_GLTF_COMPRESS_MESHOPT
+} bn_gltf_compression;
+
+/* Bytes the save stores as a bufferView of the output's binary buffer (a
+ * probe EXR embedded in a .glb). The edit's JSON refers to blob i by the
+ * bufferView index bn_gltf_blob_view_index(doc, edit, i). */
+typedef struct bn_gltf_new_blob {
+    const void *data;
+    size_t size;
+    const char *name;         /* may be NULL */
+} bn_gltf_new_blob;
 
 typedef struct bn_gltf_edit {
     const char *root_extension_json;        /* BURNISH_metals root object (JSON text) or NULL */
@@ -262,10 +357,16 @@ typedef struct bn_gltf_edit {
     const bn_gltf_new_accessor *new_accessors; /* appended in order: their indices are
                                                bn_gltf_get_view(doc)->accessor_count + i */
     size_t new_accessor_count;
-    int draco;                              /* 1: Draco-encode every triangle mesh */
-    int draco_fallback;                     /* with draco: keep an uncompressed fallback */
+    int draco;                              /* 1: Draco-encode every triangle mesh (= compression DRACO) */
+    int draco_fallback;                     /* with Draco or meshopt: keep an uncompressed fallback */
+    bn_gltf_compression compression;        /* KEEP (0) by default */
+    const bn_gltf_new_blob *new_blobs;      /* appended as bufferViews, in order */
+    size_t new_blob_count;
     const char *generator;                  /* asset.generator, or NULL to keep */
 } bn_gltf_edit;
+
+/* The bufferView index new blob i will have in the output of bn_gltf_save(doc, edit, ...). */
+int bn_gltf_blob_view_index(const bn_gltf_doc *doc, const bn_gltf_edit *edit, size_t blob);
 
 /* Write the document with the edit to path (.gltf or .glb by extension).
  * Refuses to overwrite the file the document was loaded from. */
