@@ -47,6 +47,8 @@ static const char help[] =
     "                        the sample the rasterizer takes)\n"
     "  --sky FILE.exr        the lat-long sky the bake used (the baked file names it only)\n"
     "  --sky-scale S         its scale (default: the bake's)\n"
+    "  --background B        sky (default) or black: pixels whose primary rays all leave the\n"
+    "                        level are black, as `burnish render` draws them (it draws no sky)\n"
     "  --exposure E          multiply the radiance before the PNG encoding (default 1)\n"
     "  --threads N           worker threads (default: all cores)\n"
     "  --data-dir DIR        measured metals and CIE tables (spectral Fresnel truth)\n"
@@ -59,7 +61,7 @@ static const char help[] =
 
 enum {
     O_SPP = 256, O_SEED, O_FULL, O_DEPTH, O_METAL_ONLY,
-    O_JITTER, O_SKY, O_SKY_SCALE, O_EXPOSURE, O_THREADS, O_DATA, O_OUTSIDE
+    O_JITTER, O_SKY, O_SKY_SCALE, O_BACKGROUND, O_EXPOSURE, O_THREADS, O_DATA, O_OUTSIDE
 };
 
 typedef struct ui {
@@ -99,12 +101,13 @@ int bn_cmd_reference(int argc, char **argv)
         {"max-depth", required_argument, 0, O_DEPTH}, {"metal-only", no_argument, 0, O_METAL_ONLY},
         {"jitter", no_argument, 0, O_JITTER},      {"sky", required_argument, 0, O_SKY},
         {"sky-scale", required_argument, 0, O_SKY_SCALE}, {"exposure", required_argument, 0, O_EXPOSURE},
+        {"background", required_argument, 0, O_BACKGROUND},
         {"threads", required_argument, 0, O_THREADS}, {"data-dir", required_argument, 0, O_DATA},
         {"allow-outside-uris", no_argument, 0, O_OUTSIDE}, {"quiet", no_argument, 0, 'q'},
         {"help", no_argument, 0, 'h'},             {0, 0, 0, 0},
     };
     const char *cmd = "reference", *out = NULL, *data = NULL;
-    int w = 512, h = 512;
+    int w = 512, h = 512, black_background = 0;
     double t = 0.0, exposure = 1.0, seed_d = 1.0;
     bn_bench_camera_opts cam_opts;
     memset(&cam_opts, 0, sizeof cam_opts);
@@ -132,6 +135,13 @@ int bn_cmd_reference(int argc, char **argv)
         case O_JITTER: fd.jitter = 1; break;
         case O_SKY: sd.sky = optarg; break;
         case O_SKY_SCALE: if (!bn_cli_parse_double(cmd, "--sky-scale", optarg, 1e-12, 1e12, &sd.sky_scale)) return BN_EXIT_USAGE; break;
+        case O_BACKGROUND:
+            if (strcmp(optarg, "sky") != 0 && strcmp(optarg, "black") != 0) {
+                bn_cli_error(cmd, "--background: expected sky or black, got \"%s\"", optarg);
+                return BN_EXIT_USAGE;
+            }
+            black_background = strcmp(optarg, "black") == 0;
+            break;
         case O_EXPOSURE: if (!bn_cli_parse_double(cmd, "--exposure", optarg, 1e-9, 1e9, &exposure)) return BN_EXIT_USAGE; break;
         case O_THREADS: if (!bn_cli_parse_int(cmd, "--threads", optarg, 1, 256, &sd.threads)) return BN_EXIT_USAGE; break;
         case O_DATA: data = optarg; break;
@@ -224,6 +234,10 @@ int bn_cmd_reference(int argc, char **argv)
         rc = r == BN_ERR_INVALID_ARG ? BN_EXIT_USAGE : BN_EXIT_INTERNAL;
         goto done;
     }
+    if (black_background) /* alpha 0: every primary ray of the pixel escaped */
+        for (size_t i = 0; i < (size_t)w * (size_t)h; i++)
+            if (im.rgba[4 * i + 3] <= 0.0f)
+                im.rgba[4 * i] = im.rgba[4 * i + 1] = im.rgba[4 * i + 2] = 0.0f;
     if (exr) {
         r = bn_rt_write_exr_rgba32f(out, w, h, im.rgba, &err);
     } else {

@@ -16,6 +16,7 @@ grep -q "exit codes" "$tmp/out" || { echo "FAIL: reference --help lacks the exit
 "$bin" reference "$baked" -o "$tmp/x.jpg" >/dev/null 2>&1; check "reference: unknown output type" 1 $?
 "$bin" reference "$baked" -o "$tmp/x.exr" --spp 0 >/dev/null 2>&1; check "reference: bad --spp" 1 $?
 "$bin" reference "$baked" -o "$tmp/x.exr" --seed 1.5 >/dev/null 2>&1; check "reference: bad --seed" 1 $?
+"$bin" reference "$baked" -o "$tmp/x.exr" --background grey >/dev/null 2>&1; check "reference: bad --background" 1 $?
 "$bin" reference "$baked" -o "$tmp/x.exr" --camera 0 --look-at 0,0,0,1,1,1 >/dev/null 2>&1
 check "reference: --camera and --look-at" 1 $?
 "$bin" reference "$baked" -o "$tmp/x.exr" --sky "$tmp/none.exr" >/dev/null 2>&1; check "reference: missing sky" 2 $?
