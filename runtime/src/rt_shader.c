@@ -555,7 +555,14 @@ bn_result rt_program_create(bn_rt_context *ctx, const rt_program_desc *desc, GLu
             gl->DeleteProgram(prog);
             prog = 0;
         } else if (desc->label) {
-            gl->ObjectLabel(GL_PROGRAM, prog, -1, desc->label);
+            /* a label of GL_MAX_LABEL_LENGTH characters or more is GL_INVALID_VALUE
+             * (a draw with many defines has one): cut it to what GL takes */
+            GLint max_len = 0;
+            gl->GetIntegerv(GL_MAX_LABEL_LENGTH, &max_len);
+            size_t len = strlen(desc->label);
+            if (max_len > 0 && len >= (size_t)max_len)
+                len = (size_t)max_len - 1;
+            gl->ObjectLabel(GL_PROGRAM, prog, (GLsizei)len, desc->label);
         }
     }
     for (int i = 0; i < 2; i++)
