@@ -22,6 +22,8 @@ add_library(bn_gltf STATIC
   gltf_load_prepare.cpp
   gltf_load_check.cpp
   gltf_view.cpp
+  gltf_pose.cpp
+  gltf_ext.cpp
   gltf_save.cpp
   gltf_save_edit.cpp
   gltf_save_model.cpp

@@ -153,6 +153,13 @@ struct bn_gltf_doc {
     std::vector<std::string> image_path;          /* resolved external image file, "" when data:/bufferView */
     std::vector<char> image_missing;              /* external image that could not be read at load */
     std::vector<std::vector<char>> was_draco;
+    std::vector<char> view_meshopt; /* per bufferView: its bytes were decoded from EXT_meshopt_compression */
+    /* EXT_mesh_gpu_instancing of each node, decoded at load (empty when the node has none):
+     * 3 translation, 4 rotation (x, y, z, w), 3 scale floats per instance. */
+    struct Instances {
+        std::vector<float> t, r, s;
+    };
+    std::vector<Instances> instances;
     size_t json_buffer_views = 0; /* bufferViews in the file (tinygltf appends decoded ones) */
 
     /* The C views (pointers into model and the vectors below). */
@@ -172,6 +179,9 @@ struct bn_gltf_doc {
     std::vector<std::vector<bn_gltf_anim_channel>> v_channels;
     std::vector<std::vector<bn_gltf_anim_sampler>> v_asamplers;
     std::vector<bn_gltf_animation> v_animations;
+    std::vector<std::vector<std::vector<bn_gltf_morph_target>>> v_targets; /* mesh, primitive, target */
+    std::vector<bn_gltf_skin> v_skins;
+    std::vector<std::string> tex_image_ext; /* bn_gltf_texture.image_extension storage */
     std::vector<const char *> v_used, v_required;
     bn_gltf_view view{};
 
