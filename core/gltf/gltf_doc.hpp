@@ -65,6 +65,7 @@ namespace bn_gltf_internal {
 
 inline constexpr const char *kExtName = "BURNISH_metals";
 inline constexpr const char *kDraco = "KHR_draco_mesh_compression";
+inline constexpr const char *kMeshopt = "EXT_meshopt_compression";
 
 /* tinygltf takes the JSON length as unsigned int and image sizes as int, so
  * no single file or resource may exceed INT_MAX bytes (2 GiB - 1). */

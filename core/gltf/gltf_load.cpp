@@ -74,6 +74,7 @@ std::unique_ptr<bn_gltf_doc> load_impl(const uint8_t *data, size_t size, const s
     Prepared P = prepare(data, size, glb, doc.get(), base_dir_given, o.skip_images, &ctx, &doc->inputs,
                          &doc->image_path, &doc->image_missing);
     doc->json_buffer_views = P.n_views;
+    doc->view_meshopt = P.view_meshopt;
 
     tinygltf::TinyGLTF loader;
     loader.SetStoreOriginalJSONForExtrasAndExtensions(true);
@@ -108,9 +109,6 @@ std::unique_ptr<bn_gltf_doc> load_impl(const uint8_t *data, size_t size, const s
     }
     finish_draco(doc.get());
     check_references(doc.get());
-    for (const std::string &r : m.extensionsRequired)
-        if (r == "EXT_meshopt_compression" || r == "KHR_meshopt_compression")
-            doc->warning("required extension " + r + " is not decoded: accessor data is compressed");
     build_views(doc.get());
     return doc;
 }

@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "gltf_doc.hpp"
 
 namespace bn_gltf_internal {
@@ -47,6 +49,7 @@ struct Prepared {
     std::vector<std::string> buffer_uri, image_uri, image_mime, image_data_mime;
     bool glb_bin_buffer0 = false;
     size_t n_buffers = 0, n_views = 0, n_images = 0;
+    std::vector<char> view_meshopt; /* per bufferView: decoded from EXT_meshopt_compression */
 };
 
 /* Parse data (GLB when glb) and prepare its JSON: depth and integer range
@@ -55,6 +58,16 @@ struct Prepared {
 Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *doc, bool base_dir_given,
                  bool skip_images, LoadCtx *ctx, std::vector<FileId> *inputs, std::vector<std::string> *image_path,
                  std::vector<char> *image_missing);
+
+/* gltf_load_meshopt.cpp: EXT_meshopt_compression, before tinygltf. */
+
+/* Buffer i is an EXT_meshopt_compression fallback: its extension says
+ * "fallback": true, or every bufferView on it carries the extension. */
+bool is_meshopt_fallback_buffer(const nlohmann::json &root, size_t buffer);
+/* Decode every bufferView carrying the extension into the bytes of its own
+ * buffer (ctx's resources, by buf_token); view_meshopt[i] = 1 for each. */
+void decode_meshopt(const nlohmann::json &root, const std::vector<std::string> &buf_token, LoadCtx *ctx,
+                    const bn_gltf_doc *doc, std::vector<char> *view_meshopt);
 
 /* gltf_load_check.cpp: after tinygltf. */
 

@@ -299,7 +299,14 @@ Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *
             std::vector<unsigned char> bytes;
             if (uri.empty() && member(b, "uri"))
                 fail(BN_ERR_INVALID, where + ": empty uri");
-            if (uri.empty()) {
+            if (uri.empty() && !(glb && i == 0 && g.has_bin) && is_meshopt_fallback_buffer(root, i)) {
+                /* EXT_meshopt_compression fallback without data: the decoded
+                 * bufferViews are written into it (decode_meshopt) */
+                if (static_cast<unsigned long long>(bl) > doc->max_file_bytes)
+                    fail(BN_ERR_INVALID, where + ": byteLength " + num(bl) + " (meshopt fallback) over the limit of " +
+                                             num(doc->max_file_bytes));
+                bytes.assign(static_cast<size_t>(bl), 0);
+            } else if (uri.empty()) {
                 if (!(glb && i == 0 && g.has_bin))
                     fail(BN_ERR_INVALID, where + ": no uri" + (glb ? " and no GLB BIN chunk" : ""));
                 if (static_cast<unsigned long long>(bl) > g.bin_len)
@@ -359,6 +366,9 @@ Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *
         }
         P.n_views = views->size();
     }
+
+    /* EXT_meshopt_compression: decoded into the fallback buffers' bytes */
+    decode_meshopt(root, buf_token, ctx, doc, &P.view_meshopt);
 
     /* images */
     if (json *imgs = root.contains("images") ? &root["images"] : nullptr) {

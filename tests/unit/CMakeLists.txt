@@ -18,6 +18,9 @@ bn_add_test(unit_gltf_load LABELS "unit;gltf" LIBS bn_gltf)
 bn_add_test(unit_gltf_save LABELS "unit;gltf" LIBS bn_gltf)
 bn_add_test(unit_gltf_draco LABELS "unit;gltf" LIBS bn_gltf)
 bn_add_test(unit_gltf_views LABELS "unit;gltf" LIBS bn_gltf)
+# EXT_meshopt_compression: the test encodes its own files with libmeshoptimizer.
+find_package(meshoptimizer CONFIG REQUIRED)
+bn_add_test(unit_gltf_meshopt LABELS "unit;gltf" LIBS bn_gltf meshoptimizer::meshoptimizer)
 # The baker's stages (their internal headers in baker/src).
 bn_add_test(unit_bake_probe LABELS "unit;baker" LIBS bn_baker)
 target_include_directories(unit_bake_probe PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
