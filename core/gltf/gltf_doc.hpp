@@ -17,6 +17,9 @@
  *       to tinygltf through FsCallbacks under a neutral token URI, so
  *       tinygltf never touches the file system or decodes data: URIs itself;
  *       the GLB BIN chunk goes the same way;
+ *     - asset.version / minVersion: major version 2;
+ *     - EXT_meshopt_compression bufferViews decoded into their fallback
+ *       buffers (gltf_load_meshopt.cpp);
  *     - bufferViews are checked against their buffers (tinygltf reads image
  *       bytes from a bufferView without a bounds check);
  *     - each KHR_draco_mesh_compression primitive is checked and decoded once
@@ -29,7 +32,8 @@
  *  4. Afterwards: original URIs restored, every Draco primitive confirmed
  *     decoded, the decoded buffer views repaired (tinygltf swaps their
  *     targets and copies Draco's byte offset/stride), all indices checked,
- *     and the plain C views built.
+ *     and the plain C views built (gltf_view.cpp, with the extensions they
+ *     interpret); extensionsRequired checked against the extension table.
  * Save pipeline: a copy of the model gets the edit, then tinygltf serializes
  * it to JSON text; a post-pass (nlohmann) restores the raw extension/extras
  * JSON that tinygltf's Value lost, maintains extensionsUsed/Required,

@@ -26,7 +26,7 @@ std::vector<std::string> split_lines(const std::string &s)
 }
 
 struct Options {
-    bool allow_outside = false, skip_images = false;
+    bool allow_outside = false, skip_images = false, allow_unsupported_required = false;
     size_t max_file = kHardMaxBytes, max_data = BN_DATA_URI_MAX;
     void (*warn)(void *, const char *) = nullptr;
     void *warn_user = nullptr;
@@ -39,6 +39,7 @@ Options options_of(const bn_gltf_load_options *o)
         return r;
     r.allow_outside = o->allow_outside_uris != 0;
     r.skip_images = o->skip_images != 0;
+    r.allow_unsupported_required = o->allow_unsupported_required != 0;
     if (o->max_file_bytes)
         r.max_file = std::min(o->max_file_bytes, kHardMaxBytes);
     if (o->max_data_uri_bytes)
@@ -46,6 +47,28 @@ Options options_of(const bn_gltf_load_options *o)
     r.warn = o->warn;
     r.warn_user = o->warn_user;
     return r;
+}
+
+/* extensionsRequired: each entry must be DECODED, or FALLBACK_ONLY with a
+ * core source on every texture that uses it (bn_gltf_extension_support). */
+void check_required_extensions(const bn_gltf_doc *doc)
+{
+    const tinygltf::Model &m = doc->model;
+    for (size_t i = 0; i < m.extensionsRequired.size(); i++) {
+        const std::string &name = m.extensionsRequired[i];
+        const bn_gltf_ext_support s = bn_gltf_extension_support(name.c_str());
+        bool ok = s == BN_GLTF_EXT_DECODED;
+        if (s == BN_GLTF_EXT_FALLBACK_ONLY) {
+            ok = true;
+            for (const bn_gltf_texture &t : doc->v_textures)
+                if (name == t.image_extension && t.source < 0)
+                    ok = false;
+        }
+        if (!ok)
+            fail(BN_ERR_UNSUPPORTED, doc->name + ": extension " + name +
+                                         " is required by the asset and burnish cannot honour it (/extensionsRequired/" +
+                                         num(i) + ")");
+    }
 }
 
 std::unique_ptr<bn_gltf_doc> load_impl(const uint8_t *data, size_t size, const std::string &name,
@@ -110,6 +133,8 @@ std::unique_ptr<bn_gltf_doc> load_impl(const uint8_t *data, size_t size, const s
     finish_draco(doc.get());
     check_references(doc.get());
     build_views(doc.get());
+    if (!o.allow_unsupported_required)
+        check_required_extensions(doc.get());
     return doc;
 }
 

@@ -1,6 +1,5 @@
 /* gltf_load_meshopt.cpp: EXT_meshopt_compression decoded before tinygltf
- * sees the document (load step 2; docs/ecosystem.md, "EXT_meshopt_compression
- * with libmeshoptimizer 0.18"). Each bufferView carrying the extension is
+ * sees the document (load step 2; docs/ecosystem.md §6.1). Each bufferView carrying the extension is
  * decoded with libmeshoptimizer from its compressed source range into the
  * bytes of its own (fallback) buffer, which the rest of the load then reads
  * as plain data:

@@ -3,6 +3,7 @@
  * read and handed over under tokens, bufferViews within their buffers, Draco
  * primitives checked and decoded once. */
 #include <climits>
+#include <initializer_list>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -229,6 +230,33 @@ void check_draco(const json &root, const json &prim, size_t mi, size_t pi, const
     }
 }
 
+/* asset.version and asset.minVersion: "<major>.<minor>"; burnish reads
+ * major version 2 (a missing version is left to tinygltf's REQUIRE_VERSION). */
+void check_asset_version(const json &root, const std::string &pre)
+{
+    const json *asset = member(root, "asset");
+    if (!asset)
+        return;
+    if (!asset->is_object())
+        fail(BN_ERR_INVALID, pre + "/asset is not an object");
+    for (const char *k : {"version", "minVersion"}) {
+        const json *v = member(*asset, k);
+        if (!v)
+            continue;
+        if (!v->is_string())
+            fail(BN_ERR_INVALID, pre + "/asset/" + k + " is not a string");
+        const std::string s = v->get<std::string>();
+        const size_t dot = s.find('.');
+        const std::string major = s.substr(0, dot);
+        bool digits = !major.empty() && dot != std::string::npos && dot + 1 < s.size();
+        for (char c : major)
+            digits = digits && c >= '0' && c <= '9';
+        if (!digits || major.find_first_not_of('0') == std::string::npos ||
+            major.substr(major.find_first_not_of('0')) != "2")
+            fail(BN_ERR_INVALID, pre + "asset." + k + " " + s + ": burnish reads glTF 2.x (/asset/" + k + ")");
+    }
+}
+
 /* The file an external (not data:) URI names, resolved against the
  * document's folder with bn_uri_resolve. */
 std::string external_path(const bn_gltf_doc *doc, bool base_dir_given, const std::string &uri,
@@ -275,6 +303,7 @@ Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *
         fail(BN_ERR_PARSE, nm + ": the JSON root is not an object");
     walk_json(root, "", 0, false, "", false, false);
     const std::string pre = nm + ": ";
+    check_asset_version(root, pre);
 
     /* buffers */
     std::vector<std::string> buf_token;

@@ -1,7 +1,7 @@
 /* gltf_pose.cpp: instance transforms (EXT_mesh_gpu_instancing) and posed
  * primitives (morph targets, linear blend skinning) of bn_gltf.h:
  * bn_gltf_instance_matrix and bn_gltf_pose_primitive. The formulas are in
- * docs/conventions.md ("Posing a glTF primitive"). Matrices are 4x4,
+ * docs/ecosystem.md §6.3. Matrices are 4x4,
  * column-major (glTF's convention): m[col * 4 + row]. */
 #include <cmath>
 #include <cstring>
@@ -287,7 +287,7 @@ void pose_impl(const bn_gltf_doc *doc, int node, int mesh_primitive, const doubl
                         S[k] += w * M[k];
                 }
         } else {
-            /* no weight at all: the first joint slot alone (docs/conventions.md) */
+            /* no weight at all: the first joint slot alone (docs/ecosystem.md §6.3) */
             std::memcpy(S, &jm[size_t(sets[0].joints[4 * i]) * 16], sizeof S);
         }
         double o[3];

@@ -63,8 +63,8 @@ bool numbers(const json &o, const char *k, size_t n, double *out, const std::str
 }
 
 /* A texture reference with KHR_texture_transform applied: the 2x3 map
- * T(offset) R(rotation) S(scale) of the extension (docs/conventions.md,
- * "Texture transform"), and its texCoord override. where is the JSON pointer
+ * T(offset) R(rotation) S(scale) of the extension (docs/ecosystem.md
+ * §6.2), and its texCoord override. where is the JSON pointer
  * of the textureInfo object. */
 bn_gltf_texture_ref tex_ref(const bn_gltf_doc *doc, int index, int texcoord, double scale,
                             const std::string &extensions_json, const std::string &where)

@@ -18,6 +18,7 @@ bn_add_test(unit_gltf_load LABELS "unit;gltf" LIBS bn_gltf)
 bn_add_test(unit_gltf_save LABELS "unit;gltf" LIBS bn_gltf)
 bn_add_test(unit_gltf_draco LABELS "unit;gltf" LIBS bn_gltf)
 bn_add_test(unit_gltf_views LABELS "unit;gltf" LIBS bn_gltf)
+bn_add_test(unit_gltf_quant LABELS "unit;gltf" LIBS bn_gltf)
 # EXT_meshopt_compression: the test encodes its own files with libmeshoptimizer.
 find_package(meshoptimizer CONFIG REQUIRED)
 bn_add_test(unit_gltf_meshopt LABELS "unit;gltf" LIBS bn_gltf meshoptimizer::meshoptimizer)

@@ -564,7 +564,7 @@ static void test_instancing(void)
 }
 
 /* TextureTransformTest: the JSON values (materials 0..5) give the matrix
- * [c sx, s sy, ox; -s sx, c sy, oy] (docs/conventions.md); materials 6..8
+ * [c sx, s sy, ox; -s sx, c sy, oy] (docs/ecosystem.md §6.2); materials 6..8
  * have none. */
 static void test_texture_transform_corpus(void)
 {
