@@ -17,6 +17,9 @@
  *       to tinygltf through FsCallbacks under a neutral token URI, so
  *       tinygltf never touches the file system or decodes data: URIs itself;
  *       the GLB BIN chunk goes the same way;
+ *     - asset.version / minVersion: major version 2;
+ *     - EXT_meshopt_compression bufferViews decoded into their fallback
+ *       buffers (gltf_load_meshopt.cpp);
  *     - bufferViews are checked against their buffers (tinygltf reads image
  *       bytes from a bufferView without a bounds check);
  *     - each KHR_draco_mesh_compression primitive is checked and decoded once
@@ -29,7 +32,8 @@
  *  4. Afterwards: original URIs restored, every Draco primitive confirmed
  *     decoded, the decoded buffer views repaired (tinygltf swaps their
  *     targets and copies Draco's byte offset/stride), all indices checked,
- *     and the plain C views built.
+ *     and the plain C views built (gltf_view.cpp, with the extensions they
+ *     interpret); extensionsRequired checked against the extension table.
  * Save pipeline: a copy of the model gets the edit, then tinygltf serializes
  * it to JSON text; a post-pass (nlohmann) restores the raw extension/extras
  * JSON that tinygltf's Value lost, maintains extensionsUsed/Required,
@@ -65,6 +69,7 @@ namespace bn_gltf_internal {
 
 inline constexpr const char *kExtName = "BURNISH_metals";
 inline constexpr const char *kDraco = "KHR_draco_mesh_compression";
+inline constexpr const char *kMeshopt = "EXT_meshopt_compression";
 
 /* tinygltf takes the JSON length as unsigned int and image sizes as int, so
  * no single file or resource may exceed INT_MAX bytes (2 GiB - 1). */
@@ -153,6 +158,13 @@ struct bn_gltf_doc {
     std::vector<std::string> image_path;          /* resolved external image file, "" when data:/bufferView */
     std::vector<char> image_missing;              /* external image that could not be read at load */
     std::vector<std::vector<char>> was_draco;
+    std::vector<char> view_meshopt; /* per bufferView: its bytes were decoded from EXT_meshopt_compression */
+    /* EXT_mesh_gpu_instancing of each node, decoded at load (empty when the node has none):
+     * 3 translation, 4 rotation (x, y, z, w), 3 scale floats per instance. */
+    struct Instances {
+        std::vector<float> t, r, s;
+    };
+    std::vector<Instances> instances;
     size_t json_buffer_views = 0; /* bufferViews in the file (tinygltf appends decoded ones) */
 
     /* The C views (pointers into model and the vectors below). */
@@ -172,6 +184,9 @@ struct bn_gltf_doc {
     std::vector<std::vector<bn_gltf_anim_channel>> v_channels;
     std::vector<std::vector<bn_gltf_anim_sampler>> v_asamplers;
     std::vector<bn_gltf_animation> v_animations;
+    std::vector<std::vector<std::vector<bn_gltf_morph_target>>> v_targets; /* mesh, primitive, target */
+    std::vector<bn_gltf_skin> v_skins;
+    std::vector<std::string> tex_image_ext; /* bn_gltf_texture.image_extension storage */
     std::vector<const char *> v_used, v_required;
     bn_gltf_view view{};
 

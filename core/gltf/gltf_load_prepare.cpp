@@ -3,6 +3,7 @@
  * read and handed over under tokens, bufferViews within their buffers, Draco
  * primitives checked and decoded once. */
 #include <climits>
+#include <initializer_list>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -229,6 +230,33 @@ void check_draco(const json &root, const json &prim, size_t mi, size_t pi, const
     }
 }
 
+/* asset.version and asset.minVersion: "<major>.<minor>"; burnish reads
+ * major version 2 (a missing version is left to tinygltf's REQUIRE_VERSION). */
+void check_asset_version(const json &root, const std::string &pre)
+{
+    const json *asset = member(root, "asset");
+    if (!asset)
+        return;
+    if (!asset->is_object())
+        fail(BN_ERR_INVALID, pre + "/asset is not an object");
+    for (const char *k : {"version", "minVersion"}) {
+        const json *v = member(*asset, k);
+        if (!v)
+            continue;
+        if (!v->is_string())
+            fail(BN_ERR_INVALID, pre + "/asset/" + k + " is not a string");
+        const std::string s = v->get<std::string>();
+        const size_t dot = s.find('.');
+        const std::string major = s.substr(0, dot);
+        bool digits = !major.empty() && dot != std::string::npos && dot + 1 < s.size();
+        for (char c : major)
+            digits = digits && c >= '0' && c <= '9';
+        if (!digits || major.find_first_not_of('0') == std::string::npos ||
+            major.substr(major.find_first_not_of('0')) != "2")
+            fail(BN_ERR_INVALID, pre + "asset." + k + " " + s + ": burnish reads glTF 2.x (/asset/" + k + ")");
+    }
+}
+
 /* The file an external (not data:) URI names, resolved against the
  * document's folder with bn_uri_resolve. */
 std::string external_path(const bn_gltf_doc *doc, bool base_dir_given, const std::string &uri,
@@ -275,6 +303,7 @@ Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *
         fail(BN_ERR_PARSE, nm + ": the JSON root is not an object");
     walk_json(root, "", 0, false, "", false, false);
     const std::string pre = nm + ": ";
+    check_asset_version(root, pre);
 
     /* buffers */
     std::vector<std::string> buf_token;
@@ -299,7 +328,14 @@ Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *
             std::vector<unsigned char> bytes;
             if (uri.empty() && member(b, "uri"))
                 fail(BN_ERR_INVALID, where + ": empty uri");
-            if (uri.empty()) {
+            if (uri.empty() && !(glb && i == 0 && g.has_bin) && is_meshopt_fallback_buffer(root, i)) {
+                /* EXT_meshopt_compression fallback without data: the decoded
+                 * bufferViews are written into it (decode_meshopt) */
+                if (static_cast<unsigned long long>(bl) > doc->max_file_bytes)
+                    fail(BN_ERR_INVALID, where + ": byteLength " + num(bl) + " (meshopt fallback) over the limit of " +
+                                             num(doc->max_file_bytes));
+                bytes.assign(static_cast<size_t>(bl), 0);
+            } else if (uri.empty()) {
                 if (!(glb && i == 0 && g.has_bin))
                     fail(BN_ERR_INVALID, where + ": no uri" + (glb ? " and no GLB BIN chunk" : ""));
                 if (static_cast<unsigned long long>(bl) > g.bin_len)
@@ -359,6 +395,9 @@ Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *
         }
         P.n_views = views->size();
     }
+
+    /* EXT_meshopt_compression: decoded into the fallback buffers' bytes */
+    decode_meshopt(root, buf_token, ctx, doc, &P.view_meshopt);
 
     /* images */
     if (json *imgs = root.contains("images") ? &root["images"] : nullptr) {
