@@ -223,7 +223,7 @@ static const char *const influence_members[] = {"min", "max", NULL};
 static const char *const vpl_members[] = {"position", "normal", "flux", "clamp", "paths", "bakeCount", NULL};
 static const char *const material_members[] = {"ior", "extinction", "metal", "fresnel", NULL};
 static const char *const fresnel_members[] = {"model", "f0", "tint", "a", "alpha", "t", "lut", "maxError", NULL};
-static const char *const node_members[] = {"dynamic", "probe", NULL};
+static const char *const node_members[] = {"dynamic", "probe", "instanceProbes", NULL};
 
 static void parse_resources(pctx *p, const bn_json *arr, bn_ext_root *out)
 {
@@ -508,6 +508,22 @@ int bn_ext_parse_node(const bn_ext_parse_ctx *ctx, const bn_json *v, size_t prob
         out->dynamic = d->boolean;
     if (bn_json_get(v, "probe"))
         out->probe = get_index(&p, v, "probe", 0, probe_count, "the probes of the root BURNISH_metals");
+    const bn_json *ip = bn_json_get(v, "instanceProbes");
+    if (ip && ip->type != BN_JSON_ARRAY) {
+        emit(&p, BN_DIAG_TYPE_MISMATCH, ip, "\"instanceProbes\" must be an array of probe indices");
+    } else if (ip && ip->count == 0) {
+        emit(&p, BN_DIAG_ARRAY_LENGTH, ip, "\"instanceProbes\" must not be empty (omit it instead)");
+    } else if (ip) {
+        for (size_t i = 0; i < ip->count; i++) {
+            const bn_json *e = ip->items[i];
+            if (e->type != BN_JSON_NUMBER || !is_int_value(e) || e->number < 0)
+                emit(&p, e->type == BN_JSON_NUMBER && e->non_finite ? BN_DIAG_NON_FINITE_NUMBER : BN_DIAG_TYPE_MISMATCH, e,
+                     "instanceProbes[%zu] must be a probe index (an integer >= 0)", i);
+            else if (e->number >= (double)probe_count)
+                emit(&p, BN_DIAG_INDEX_OUT_OF_RANGE, e, "instanceProbes[%zu] = %.0f, but the root BURNISH_metals has %zu probes",
+                     i, e->number, probe_count);
+        }
+    }
     return p.errors;
 }
 

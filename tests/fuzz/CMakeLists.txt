@@ -32,9 +32,13 @@ target_link_libraries(make_exr_seeds PRIVATE bn_core)
 get_target_property(BN_FUZZ_CORE_SOURCES bn_core SOURCES)
 list(TRANSFORM BN_FUZZ_CORE_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/core/")
 add_executable(fuzz_validate fuzz_validate.c ${PROJECT_SOURCE_DIR}/validator/src/bn_validate.c
-  ${PROJECT_SOURCE_DIR}/validator/src/validate_core.c ${PROJECT_SOURCE_DIR}/validator/src/validate_ext.c ${BN_FUZZ_CORE_SOURCES})
+  ${PROJECT_SOURCE_DIR}/validator/src/validate_core.c ${PROJECT_SOURCE_DIR}/validator/src/validate_ext.c
+  ${PROJECT_SOURCE_DIR}/validator/src/validate_values.c ${PROJECT_SOURCE_DIR}/validator/src/validate_khr.c
+  ${PROJECT_SOURCE_DIR}/validator/src/validate_stripped.c ${PROJECT_SOURCE_DIR}/validator/src/validate_load.c
+  ${BN_FUZZ_CORE_SOURCES})
 target_include_directories(fuzz_validate PRIVATE ${PROJECT_SOURCE_DIR}/core/include ${PROJECT_SOURCE_DIR}/validator/include)
 target_compile_definitions(fuzz_validate PRIVATE BN_VERSION_STRING="${PROJECT_VERSION}")
 target_compile_options(fuzz_validate PRIVATE ${BN_FUZZ_FLAGS})
 target_link_options(fuzz_validate PRIVATE ${BN_FUZZ_FLAGS})
-target_link_libraries(fuzz_validate PRIVATE bn_openexr m)
+# bn_gltf (not instrumented): the decode rule loads the asset with bn_gltf_load_memory
+target_link_libraries(fuzz_validate PRIVATE bn_gltf bn_openexr m)

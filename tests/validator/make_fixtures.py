@@ -135,14 +135,22 @@ cases = []  # (code, mutate(d) -> None, [(code, pointer)])
 
 
 def case(code, expect):
+    """code: the fixture's file name without .gltf (the id it plants, or the
+    id and a suffix when an id has several fixtures)."""
     def deco(f):
         cases.append((code, f, expect))
         return f
     return deco
 
 
-@case("ASSET_VERSION", [("ASSET_VERSION", "/asset")])
+@case("ASSET_VERSION", [("ASSET_VERSION", "/asset/version")])
 def _(d): d["asset"]["version"] = "1.0"
+
+@case("ASSET_VERSION_major3", [("ASSET_VERSION", "/asset/version")])
+def _(d): d["asset"]["version"] = "3.0"
+
+@case("ASSET_VERSION_min", [("ASSET_VERSION", "/asset/minVersion")])
+def _(d): d["asset"]["minVersion"] = "2.1"
 
 @case("UNDECLARED_EXTENSION", [("UNDECLARED_EXTENSION", "-")])
 def _(d): del d["extensionsUsed"]
@@ -268,6 +276,251 @@ def _(d):
     d["scenes"][0]["nodes"].append(1)
 
 
+# ---- core glTF values, array lengths and the extension objects burnish reads ----
+
+def add_texture(d):
+    """A texture whose image the validator does not decode (core images are
+    not checked)."""
+    d["images"] = [{"uri": "probe.radiance.exr", "mimeType": "image/png"}]
+    d["textures"] = [{"source": 0}]
+
+
+def used(d, *names):
+    for n in names:
+        if n not in d["extensionsUsed"]:
+            d["extensionsUsed"].append(n)
+
+
+def add_buffer(d, raw):
+    d["buffers"].append({"byteLength": len(raw),
+                         "uri": "data:application/octet-stream;base64," + base64.b64encode(raw).decode()})
+    return len(d["buffers"]) - 1
+
+
+@case("CORE_MATERIAL_VALUES", [
+    ("VALUE_OUT_OF_RANGE", "/materials/0/emissiveFactor/0"),
+    ("VALUE_OUT_OF_RANGE", "/materials/0/pbrMetallicRoughness/roughnessFactor"),
+    ("VALUE_OUT_OF_RANGE", "/materials/0/alphaCutoff"),
+    ("ENUM_VALUE", "/materials/0/alphaMode"),
+    ("VALUE_OUT_OF_RANGE", "/materials/1/occlusionTexture/strength"),
+    ("ARRAY_LENGTH", "/materials/1/pbrMetallicRoughness/baseColorFactor"),
+    ("VALUE_OUT_OF_RANGE", "/materials/1/extensions/KHR_materials_emissive_strength/emissiveStrength"),
+    ("ARRAY_LENGTH", "/materials/1/normalTexture/extensions/KHR_texture_transform/offset"),
+    ("TYPE_MISMATCH", "/materials/1/normalTexture/extensions/KHR_texture_transform/rotation"),
+    ("TYPE_MISMATCH", "/materials/1/normalTexture/extensions/KHR_texture_transform/texCoord"),
+    ("REQUIRED_MISSING", "/materials/1/emissiveTexture"),
+])
+def _(d):
+    m = d["materials"][0]
+    m["emissiveFactor"] = [2, 0, 0]
+    m["pbrMetallicRoughness"]["roughnessFactor"] = 1.5
+    m["alphaCutoff"] = -1
+    m["alphaMode"] = "CUTOUT"
+    add_texture(d)
+    used(d, "KHR_materials_emissive_strength", "KHR_texture_transform")
+    d["materials"].append({"name": "unused",
+                           "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1]},
+                           "occlusionTexture": {"index": 0, "strength": 2},
+                           "normalTexture": {"index": 0, "extensions": {"KHR_texture_transform": {
+                               "offset": [0], "rotation": "x", "texCoord": -1}}},
+                           "emissiveTexture": {"texCoord": 0},
+                           "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": -1}}})
+
+@case("INDEX_OUT_OF_RANGE_texcoord", [("INDEX_OUT_OF_RANGE", "/meshes/0/primitives/0/material")])
+def _(d):
+    add_texture(d)
+    used(d, "KHR_texture_transform")
+    d["materials"][0]["emissiveTexture"] = {"index": 0, "extensions": {"KHR_texture_transform": {"texCoord": 1}}}
+    d["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 0  # set 0 exists, the transform reads set 1
+
+@case("CORE_NODE_VALUES", [
+    ("ARRAY_LENGTH", "/nodes/0/translation"),
+    ("TYPE_MISMATCH", "/nodes/0/scale/0"),
+    ("ARRAY_LENGTH", "/nodes/1/matrix"),
+    ("VALUE_OUT_OF_RANGE", "/nodes/2/rotation/0"),
+])
+def _(d):
+    d["nodes"][0]["translation"] = [0, 0]
+    d["nodes"][0]["scale"] = ["1", 1, 1]
+    d["nodes"].append({"name": "m", "matrix": [1] * 15})
+    d["nodes"].append({"name": "r", "rotation": [2, 0, 0, 1]})
+
+@case("NODE_TRANSFORM", [("NODE_TRANSFORM", "/nodes/0/rotation"), ("NODE_TRANSFORM", "/nodes/1/matrix")])
+def _(d):
+    d["nodes"][0]["rotation"] = [0, 0, 0, 0.5]
+    d["nodes"].append({"name": "both", "matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], "translation": [1, 0, 0]})
+
+@case("MORPH_WEIGHTS", [("MORPH_WEIGHTS", "/nodes/0/weights"), ("MORPH_WEIGHTS", "/meshes/0/weights")])
+def _(d):
+    d["nodes"][0]["weights"] = [0.5]
+    d["meshes"][0]["weights"] = [0.5, 0.5]
+
+LIGHTS = "/extensions/KHR_lights_punctual/lights"
+
+@case("LIGHT_SPOT_ANGLES", [("LIGHT_SPOT_ANGLES", LIGHTS + "/0/spot")])
+def _(d):
+    used(d, "KHR_lights_punctual")
+    d["extensions"]["KHR_lights_punctual"] = {"lights": [
+        {"type": "spot", "intensity": 10, "spot": {"innerConeAngle": 0.8, "outerConeAngle": 0.5}}]}
+    d["nodes"].append({"name": "lamp", "extensions": {"KHR_lights_punctual": {"light": 0}}})
+    d["scenes"][0]["nodes"].append(1)
+
+@case("CORE_LIGHT_VALUES", [
+    ("VALUE_OUT_OF_RANGE", LIGHTS + "/0/intensity"),
+    ("ARRAY_LENGTH", LIGHTS + "/0/color"),
+    ("ENUM_VALUE", LIGHTS + "/1/type"),
+    ("REQUIRED_MISSING", LIGHTS + "/2"),
+    ("VALUE_OUT_OF_RANGE", LIGHTS + "/3/spot/outerConeAngle"),
+    ("VALUE_OUT_OF_RANGE", LIGHTS + "/3/range"),
+])
+def _(d):
+    used(d, "KHR_lights_punctual")
+    d["extensions"]["KHR_lights_punctual"] = {"lights": [
+        {"type": "point", "intensity": -1, "color": [1, 1]},
+        {"type": "area"},
+        {"type": "spot"},
+        {"type": "spot", "range": 0, "spot": {"outerConeAngle": 2.0}}]}
+
+INST = "/nodes/0/extensions/EXT_mesh_gpu_instancing"
+
+@case("INSTANCING_INVALID", [("INSTANCING_INVALID", INST + "/attributes/ROTATION"),
+                             ("INSTANCING_INVALID", "/nodes/1/extensions/EXT_mesh_gpu_instancing")])
+def _(d):
+    used(d, "EXT_mesh_gpu_instancing")
+    d["nodes"][0]["extensions"]["EXT_mesh_gpu_instancing"] = {"attributes": {"TRANSLATION": 2, "ROTATION": 3}}
+    d["nodes"].append({"name": "no mesh", "extensions": {"EXT_mesh_gpu_instancing": {"attributes": {"TRANSLATION": 2}}}})
+
+@case("INDEX_OUT_OF_RANGE_ext", [
+    ("INDEX_OUT_OF_RANGE", INST + "/attributes/TRANSLATION"),
+    ("INDEX_OUT_OF_RANGE", "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression/bufferView"),
+    ("INDEX_OUT_OF_RANGE", "/bufferViews/5/extensions/EXT_meshopt_compression/buffer"),
+    ("INDEX_OUT_OF_RANGE", "/textures/0/extensions/KHR_texture_basisu/source"),
+    ("INDEX_OUT_OF_RANGE", "/nodes/1/extensions/KHR_lights_punctual/light"),
+])
+def _(d):
+    used(d, "EXT_mesh_gpu_instancing", "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_texture_basisu",
+         "KHR_lights_punctual")
+    d["nodes"][0]["extensions"]["EXT_mesh_gpu_instancing"] = {"attributes": {"TRANSLATION": 99}}
+    d["meshes"][0]["primitives"][0]["extensions"] = {"KHR_draco_mesh_compression": {
+        "bufferView": 9, "attributes": {"POSITION": 0}}}
+    d["bufferViews"][5]["extensions"] = {"EXT_meshopt_compression": {
+        "buffer": 5, "byteLength": 24, "byteStride": 12, "count": 2, "mode": "ATTRIBUTES"}}
+    add_texture(d)
+    d["textures"][0]["extensions"] = {"KHR_texture_basisu": {"source": 7}}
+    d["nodes"].append({"name": "lamp", "extensions": {"KHR_lights_punctual": {"light": 3}}})
+
+@case("COMPRESSION_PARAMS", [("COMPRESSION_PARAMS", "/bufferViews/0/extensions/EXT_meshopt_compression"),
+                             ("COMPRESSION_PARAMS", "/bufferViews/1/extensions/EXT_meshopt_compression")])
+def _(d):
+    used(d, "EXT_meshopt_compression")
+    d["bufferViews"][0]["extensions"] = {"EXT_meshopt_compression": {
+        "buffer": 0, "byteLength": 36, "byteStride": 12, "count": 3, "mode": "TRIANGLES"}}
+    d["bufferViews"][1]["extensions"] = {"EXT_meshopt_compression": {
+        "buffer": 0, "byteOffset": 36, "byteLength": 6, "byteStride": 2, "count": 4, "mode": "INDICES"}}
+
+@case("COMPRESSION_PARAMS_draco", [
+    ("COMPRESSION_PARAMS", "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression/attributes/NORMAL"),
+    ("COMPRESSION_PARAMS", "/meshes/0/primitives/0/mode")])
+def _(d):
+    used(d, "KHR_draco_mesh_compression")
+    d["meshes"][0]["primitives"][0]["mode"] = 1
+    d["meshes"][0]["primitives"][0]["extensions"] = {"KHR_draco_mesh_compression": {
+        "bufferView": 0, "attributes": {"POSITION": 0, "NORMAL": 1}}}
+
+@case("ACCESSOR_OUT_OF_BOUNDS_meshopt", [("ACCESSOR_OUT_OF_BOUNDS", "/bufferViews/0/extensions/EXT_meshopt_compression")])
+def _(d):
+    used(d, "EXT_meshopt_compression")
+    d["bufferViews"][0]["extensions"] = {"EXT_meshopt_compression": {
+        "buffer": 0, "byteOffset": 100, "byteLength": 4000, "byteStride": 12, "count": 3, "mode": "ATTRIBUTES"}}
+
+@case("INSTANCE_PROBES", [("INSTANCE_PROBES", N + "/instanceProbes"),
+                          ("INSTANCE_PROBES", "/nodes/1/extensions/BURNISH_metals/instanceProbes"),
+                          ("INDEX_OUT_OF_RANGE", "/nodes/1/extensions/BURNISH_metals/instanceProbes/1")])
+def _(d):
+    used(d, "EXT_mesh_gpu_instancing")
+    d["nodes"][0]["extensions"]["EXT_mesh_gpu_instancing"] = {"attributes": {"TRANSLATION": 2}}
+    node(d)["instanceProbes"] = [0]
+    d["nodes"].append({"name": "single", "mesh": 0,
+                       "extensions": {"BURNISH_metals": {"dynamic": True, "probe": 0, "instanceProbes": [0, 3]}}})
+    d["scenes"][0]["nodes"].append(1)
+
+@case("UNSUPPORTED_EXTENSION", [("UNSUPPORTED_EXTENSION", "/extensionsRequired/0")])
+def _(d):
+    used(d, "EXT_no_such_extension")
+    d["extensionsRequired"] = ["EXT_no_such_extension"]
+
+@case("EXTENSION_NOT_INTERPRETED", [("EXTENSION_NOT_INTERPRETED", "/extensionsUsed/1")])
+def _(d):
+    used(d, "KHR_materials_clearcoat")
+    d["materials"][0]["extensions"]["KHR_materials_clearcoat"] = {"clearcoatFactor": 1}
+
+@case("COMPRESSED_DATA_INVALID", [("COMPRESSED_DATA_INVALID", "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression")])
+def _(d):
+    used(d, "KHR_draco_mesh_compression")
+    b = add_buffer(d, b"this is not a Draco mesh, only text".ljust(48, b"."))
+    d["bufferViews"].append({"buffer": b, "byteLength": 48})
+    d["meshes"][0]["primitives"][0]["extensions"] = {"KHR_draco_mesh_compression": {
+        "bufferView": len(d["bufferViews"]) - 1, "attributes": {"POSITION": 0}}}
+    d["extensionsRequired"] = ["KHR_draco_mesh_compression"]
+
+@case("COMPRESSED_DATA_INVALID_meshopt", [("COMPRESSED_DATA_INVALID", "/bufferViews/0/extensions/EXT_meshopt_compression")])
+def _(d):
+    used(d, "EXT_meshopt_compression")
+    b = add_buffer(d, b"not meshopt: its 0xa0 header byte is missing".ljust(48, b"."))
+    d["bufferViews"][0]["extensions"] = {"EXT_meshopt_compression": {
+        "buffer": b, "byteLength": 48, "byteStride": 12, "count": 3, "mode": "ATTRIBUTES"}}
+
+@case("EXTENSION_STRIPPED_unnamed", [("EXTENSION_STRIPPED", "/accessors/2"), ("EXTENSION_STRIPPED", "/materials/0")])
+def _(d):
+    strip(d)
+
+
+def strip(d):
+    """Remove BURNISH_metals as gltf-transform copy does without the extension
+    registered: the name from extensionsUsed/Required, the root, material and
+    node objects; accessors are kept."""
+    for key in ("extensionsUsed", "extensionsRequired"):
+        if key in d:
+            d[key] = [e for e in d[key] if e != "BURNISH_metals"]
+            if not d[key]:
+                del d[key]
+    for obj in [d] + d.get("materials", []) + d.get("nodes", []):
+        ex = obj.get("extensions", {})
+        ex.pop("BURNISH_metals", None)
+        if "extensions" in obj and not ex:
+            del obj["extensions"]
+    d["asset"]["generator"] = "glTF-Transform v4.1.0"
+
+
+def stripped_bake():
+    """The baked sample level tests/golden/input/rough (a burnish bake with
+    probes, VPLs and a metal), stripped, its buffer embedded. Expected: one
+    EXTENSION_STRIPPED at the first accessor named like the baker's VPL
+    accessors, one per material whose metallicFactor (default 1) is 1."""
+    src = os.path.join(HERE, "..", "golden", "input", "rough")
+    d = json.load(open(os.path.join(src, "rough.gltf")))
+    assert "BURNISH_metals" in d["extensionsUsed"]
+    strip(d)
+    for b in d["buffers"]:
+        raw = open(os.path.join(src, b["uri"]), "rb").read()
+        b["uri"] = "data:application/octet-stream;base64," + base64.b64encode(raw).decode()
+    expect = []
+    first = min(i for i, a in enumerate(d["accessors"]) if a.get("name", "").startswith("BURNISH_metals VPL"))
+    expect.append(("EXTENSION_STRIPPED", "/accessors/%d" % first))
+    for i, m in enumerate(d["materials"]):
+        if m.get("pbrMetallicRoughness", {}).get("metallicFactor", 1.0) == 1.0:
+            expect.append(("EXTENSION_STRIPPED", "/materials/%d" % i))
+    return d, expect
+
+
+def good_instancing():
+    d = base()
+    used(d, "EXT_mesh_gpu_instancing")
+    d["nodes"][0]["extensions"]["EXT_mesh_gpu_instancing"] = {"attributes": {"TRANSLATION": 2}}
+    node(d)["instanceProbes"] = [0, 0]
+    return d
+
+
 def dump(d):
     return json.dumps(d, indent=2, allow_nan=False if not _has_nan(d) else True) + "\n"
 
@@ -297,6 +550,11 @@ def main():
     mat(g)["fresnel"] = {"model": "conductor"}
     write("good_conductor.gltf", dump(g))
     write("good_lut.gltf", dump(with_lut(base())))
+    write("good_instancing.gltf", dump(good_instancing()))
+    sd, sexp = stripped_bake()
+    write("EXTENSION_STRIPPED.gltf", json.dumps(sd, indent=1) + "\n")
+    for c, p in sexp:
+        expected.append(("EXTENSION_STRIPPED.gltf", c, p))
     open(os.path.join(HERE, "good_base.glb"), "wb").write(glb(base()))
     for code, mutate, expect in cases:
         d = base()

@@ -300,7 +300,16 @@ static void validate_bytes(vctx *v, const uint8_t *data, size_t size)
         free(parent);
     }
     vld_check_animations_skins(v);
+    vld_check_material_values(v);
+    vld_check_mesh_values(v);
+    vld_check_node_values(v);
+    vld_check_lights(v);
+    vld_check_compression(v);
+    vld_check_instancing(v);
+    vld_check_texture_sources(v);
     vld_check_extension(v);
+    vld_check_stripped(v);
+    vld_check_decode(v, data, size);
 }
 
 static void cleanup(vctx *v)

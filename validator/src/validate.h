@@ -61,6 +61,40 @@ void vld_check_meshes(vctx *v);
 void vld_check_nodes_core(vctx *v, int *parent);
 const uint8_t *vld_vec3f_data(vctx *v, int acc, const bn_json *at, size_t *count, size_t *stride);
 void vld_check_extension(vctx *v);
+
+/* validate_values.c: typed members. Return 0 absent, 1 valid (out set), -1
+ * reported (TYPE_MISMATCH, NON_FINITE_NUMBER, ARRAY_LENGTH, VALUE_OUT_OF_RANGE). */
+enum { VLD_LO_OPEN = 1, VLD_HI_OPEN = 2 };
+int vld_number(vctx *v, const bn_json *obj, const char *key, double lo, double hi, int flags, double *out);
+/* n = 0: any length (out unused). */
+int vld_numbers(vctx *v, const bn_json *obj, const char *key, size_t n, double lo, double hi, int flags, double *out);
+/* The index of the string in the NULL-ended list; -1 absent or reported. */
+int vld_enum(vctx *v, const bn_json *obj, const char *key, const char *const *allowed);
+const bn_json *vld_object(vctx *v, const bn_json *obj, const char *key);
+void vld_check_material_values(vctx *v);
+void vld_check_mesh_values(vctx *v);
+void vld_check_node_values(vctx *v);
+void vld_check_lights(vctx *v);
+
+/* validate_khr.c: the extension objects burnish reads (Draco, meshopt,
+ * instancing, image-format texture sources). */
+void vld_check_compression(vctx *v);
+void vld_check_instancing(vctx *v);
+void vld_check_texture_sources(vctx *v);
+/* The instance count of node i's EXT_mesh_gpu_instancing (its first
+ * attribute accessor's count); 0 when it has none or it is unreadable. */
+size_t vld_instance_count(vctx *v, size_t node);
+/* 1 when the buffer is an EXT_meshopt_compression fallback buffer (no data needed). */
+int vld_is_meshopt_fallback(const bn_json *buffer);
+
+/* validate_load.c: extensionsRequired/extensionsUsed against what burnish
+ * honours (bn_gltf_extension_support), and compressed payloads that do not
+ * decode (bn_gltf_load). */
+void vld_check_extension_support(vctx *v);
+void vld_check_decode(vctx *v, const void *data, size_t size);
+
+/* validate_stripped.c: signs that a tool removed BURNISH_metals. */
+void vld_check_stripped(vctx *v);
 /* The bn_diag_fn of the parsers: every diagnostic into the report (user: the vctx). */
 void vld_sink(void *user, const bn_diag *d);
 

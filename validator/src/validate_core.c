@@ -21,13 +21,40 @@
 
 /* ---- core glTF ---- */
 
+/* "MAJOR.MINOR" (digits only, as glTF's asset.version pattern); 1 when it is. */
+static int parse_version(const char *s, long *major, long *minor)
+{
+    char *end;
+    if (!s || s[0] < '0' || s[0] > '9')
+        return 0;
+    *major = strtol(s, &end, 10);
+    if (*end != '.' || end[1] < '0' || end[1] > '9')
+        return 0;
+    *minor = strtol(end + 1, &end, 10);
+    return *end == '\0';
+}
+
 void vld_check_asset(vctx *v)
 {
     const bn_json *asset = bn_json_get(v->doc, "asset");
-    const char *ver = bn_json_string(bn_json_get(asset, "version"));
-    if (!ver || ver[0] != '2' || ver[1] != '.')
-        vld_issue(v, BN_DIAG_ASSET_VERSION, asset ? asset : v->doc, "asset.version must be \"2.x\"%s%s%s",
-              ver ? " (is \"" : "", ver ? ver : "", ver ? "\")" : "");
+    const bn_json *vj = bn_json_get(asset, "version");
+    const char *ver = bn_json_string(vj);
+    long major = 0, minor = 0;
+    int ok = parse_version(ver, &major, &minor);
+    if (!ok || major != 2)
+        vld_issue(v, BN_DIAG_ASSET_VERSION, vj ? vj : (asset ? asset : v->doc), "asset.version must be \"2.x\"%s%.40s%s",
+                  ver ? " (is \"" : "", ver ? ver : "", ver ? "\"): a glTF 2.0 loader refuses other major versions" : "");
+    const bn_json *mj = bn_json_get(asset, "minVersion");
+    if (mj) {
+        const char *mv = bn_json_string(mj);
+        long mmaj = 0, mmin = 0;
+        if (!parse_version(mv, &mmaj, &mmin))
+            vld_issue(v, BN_DIAG_ASSET_VERSION, mj, "asset.minVersion must be \"MAJOR.MINOR\"");
+        else if (mmaj != 2)
+            vld_issue(v, BN_DIAG_ASSET_VERSION, mj, "asset.minVersion \"%.40s\" has major version %ld: not glTF 2", mv, mmaj);
+        else if (ok && major == 2 && mmin > minor)
+            vld_issue(v, BN_DIAG_ASSET_VERSION, mj, "asset.minVersion \"%.40s\" is greater than asset.version \"%.40s\"", mv, ver);
+    }
     const char *gen = bn_json_string(bn_json_get(asset, "generator"));
     if (gen)
         snprintf(v->rep->info.generator, sizeof v->rep->info.generator, "%s", gen);
@@ -59,6 +86,8 @@ void vld_check_buffers(vctx *v)
             vld_issue(v, BN_DIAG_TYPE_MISMATCH, uri, "\"uri\" must be a string");
             continue;
         }
+        if (!uri && vld_is_meshopt_fallback(b))
+            continue; /* EXT_meshopt_compression's fallback buffer: its views are decoded, never read */
         if (!uri) {
             if (i == 0 && v->has_glb_bin) {
                 vb->data = (uint8_t *)v->glb_bin;

@@ -94,6 +94,27 @@ static void check_vpls(vctx *v)
     }
 }
 
+/* Rule 55: instanceProbes has one probe per EXT_mesh_gpu_instancing instance
+ * (types and index ranges: bn_ext_parse_node). Marks the probes used. */
+static void check_instance_probes(vctx *v, size_t node, const bn_json *e)
+{
+    const bn_json *ip = bn_json_get(e, "instanceProbes");
+    if (!ip || ip->type != BN_JSON_ARRAY || ip->count == 0)
+        return;
+    for (size_t k = 0; k < ip->count; k++)
+        if (vld_is_index(ip->items[k]) && (size_t)ip->items[k]->number < v->root.probe_count)
+            v->probe_used[(size_t)ip->items[k]->number] = 1;
+    const bn_json *inst = bn_json_get(bn_json_get(vld_item(v->doc, "nodes", node), "extensions"), "EXT_mesh_gpu_instancing");
+    if (!inst) {
+        vld_issue(v, BN_DIAG_INSTANCE_PROBES, ip, "node %zu has instanceProbes but no EXT_mesh_gpu_instancing", node);
+        return;
+    }
+    size_t n = vld_instance_count(v, node);
+    if (n > 0 && ip->count != n)
+        vld_issue(v, BN_DIAG_INSTANCE_PROBES, ip, "instanceProbes has %zu items, but node %zu has %zu instances", ip->count, node,
+                  n);
+}
+
 /* Read a resource's chain; NULL-safe. 0 on success. */
 static int read_resource(vctx *v, size_t r, bn_cube_chain *chain, bn_exr_read_info *info)
 {
@@ -369,6 +390,7 @@ void vld_check_extension(vctx *v)
             used_anywhere = 1;
         if (v->nodes[i].probe >= 0)
             v->probe_used[v->nodes[i].probe] = 1;
+        check_instance_probes(v, i, e);
     }
     check_declaration(v, used_anywhere);
     check_dynamic_coverage(v);

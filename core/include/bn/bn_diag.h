@@ -64,7 +64,17 @@ typedef enum bn_severity {
     X(42, BASE_COLOR_FALLBACK, BN_SEV_WARNING, "the core baseColorFactor is not the fitted F0")              \
     X(43, METALLIC_NOT_ONE, BN_SEV_WARNING, "a material with the extension has metallicFactor != 1")         \
     X(44, NODE_PROBE_NO_MESH, BN_SEV_WARNING, "a node with a probe has no mesh in its subtree")              \
-    X(45, DYNAMIC_WITHOUT_PROBE, BN_SEV_INFO, "a dynamic node with a mesh has no probe")
+    X(45, DYNAMIC_WITHOUT_PROBE, BN_SEV_INFO, "a dynamic node with a mesh has no probe")                     \
+    X(46, UNSUPPORTED_EXTENSION, BN_SEV_ERROR, "extensionsRequired lists an extension burnish cannot honour") \
+    X(47, EXTENSION_NOT_INTERPRETED, BN_SEV_INFO, "extensionsUsed lists an extension burnish does not fully interpret") \
+    X(48, NODE_TRANSFORM, BN_SEV_ERROR, "a node has matrix and TRS, or a rotation that is not a unit quaternion") \
+    X(49, MORPH_WEIGHTS, BN_SEV_ERROR, "weights do not match the morph target count")                      \
+    X(50, LIGHT_SPOT_ANGLES, BN_SEV_ERROR, "a spot light's innerConeAngle is not below its outerConeAngle")  \
+    X(51, INSTANCING_INVALID, BN_SEV_ERROR, "EXT_mesh_gpu_instancing: no mesh, accessor types or counts")    \
+    X(52, COMPRESSION_PARAMS, BN_SEV_ERROR, "a Draco or meshopt extension object is inconsistent")          \
+    X(53, COMPRESSED_DATA_INVALID, BN_SEV_ERROR, "a Draco or meshopt payload does not decode")              \
+    X(54, EXTENSION_STRIPPED, BN_SEV_WARNING, "BURNISH_metals was probably removed by a tool")              \
+    X(55, INSTANCE_PROBES, BN_SEV_ERROR, "instanceProbes does not match the node's EXT_mesh_gpu_instancing")
 
 typedef enum bn_diag_id {
     BN_DIAG_NONE = 0,

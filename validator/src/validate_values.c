@@ -1,0 +1,333 @@
+/* validate_values.c: the core glTF value rules the Khronos glTF-Validator's
+ * schema checks catch, for the parts burnish reads: number ranges and array
+ * lengths of materials (factors, texture infos, KHR_texture_transform,
+ * KHR_materials_emissive_strength), nodes (matrix, TRS, weights), meshes
+ * (morph target counts), KHR_lights_punctual lights, and the TEXCOORD_n a
+ * material's textures read (spec/BURNISH_metals/README.md, rules 8 to 12,
+ * 16, 17, 48 to 50). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "bn/bn_json.h"
+#include "validate.h"
+
+/* ---- helpers ---- */
+
+static int in_range(double x, double lo, double hi, int flags)
+{
+    int lo_ok = (flags & VLD_LO_OPEN) ? x > lo : x >= lo;
+    int hi_ok = (flags & VLD_HI_OPEN) ? x < hi : x <= hi;
+    return lo_ok && hi_ok;
+}
+
+static void range_text(char *buf, size_t cap, double lo, double hi, int flags)
+{
+    if (isinf(hi))
+        snprintf(buf, cap, "%s %g", (flags & VLD_LO_OPEN) ? ">" : ">=", lo);
+    else
+        snprintf(buf, cap, "in %s%g, %g%s", (flags & VLD_LO_OPEN) ? "(" : "[", lo, hi, (flags & VLD_HI_OPEN) ? ")" : "]");
+}
+
+/* One number value (a member or an array item, named `what`). */
+static int check_number_value(vctx *v, const bn_json *j, const char *what, double lo, double hi, int flags, double *out)
+{
+    if (j->type != BN_JSON_NUMBER) {
+        vld_issue(v, BN_DIAG_TYPE_MISMATCH, j, "%s must be a number", what);
+        return -1;
+    }
+    if (j->non_finite) {
+        vld_issue(v, BN_DIAG_NON_FINITE_NUMBER, j, "%s overflows to infinity", what);
+        return -1;
+    }
+    if (!in_range(j->number, lo, hi, flags)) {
+        char r[64];
+        range_text(r, sizeof r, lo, hi, flags);
+        vld_issue(v, BN_DIAG_VALUE_OUT_OF_RANGE, j, "%s = %g must be %s", what, j->number, r);
+        return -1;
+    }
+    if (out)
+        *out = j->number;
+    return 1;
+}
+
+int vld_number(vctx *v, const bn_json *obj, const char *key, double lo, double hi, int flags, double *out)
+{
+    const bn_json *j = bn_json_get(obj, key);
+    if (!j)
+        return 0;
+    char what[80];
+    snprintf(what, sizeof what, "\"%s\"", key);
+    return check_number_value(v, j, what, lo, hi, flags, out);
+}
+
+int vld_numbers(vctx *v, const bn_json *obj, const char *key, size_t n, double lo, double hi, int flags, double *out)
+{
+    const bn_json *j = bn_json_get(obj, key);
+    if (!j)
+        return 0;
+    if (j->type != BN_JSON_ARRAY) {
+        vld_issue(v, BN_DIAG_TYPE_MISMATCH, j, "\"%s\" must be an array of numbers", key);
+        return -1;
+    }
+    if (n && j->count != n) {
+        vld_issue(v, BN_DIAG_ARRAY_LENGTH, j, "\"%s\" has %zu items, needs %zu", key, j->count, n);
+        return -1;
+    }
+    int ok = 1;
+    for (size_t i = 0; i < j->count; i++) {
+        char what[96];
+        snprintf(what, sizeof what, "\"%s\"[%zu]", key, i);
+        if (check_number_value(v, j->items[i], what, lo, hi, flags, (out && n) ? &out[i] : NULL) < 0)
+            ok = 0;
+    }
+    return ok ? 1 : -1;
+}
+
+int vld_enum(vctx *v, const bn_json *obj, const char *key, const char *const *allowed)
+{
+    const bn_json *j = bn_json_get(obj, key);
+    if (!j)
+        return -1;
+    if (j->type != BN_JSON_STRING) {
+        vld_issue(v, BN_DIAG_TYPE_MISMATCH, j, "\"%s\" must be a string", key);
+        return -1;
+    }
+    for (int i = 0; allowed[i]; i++)
+        if (strcmp(j->string, allowed[i]) == 0)
+            return i;
+    vld_issue(v, BN_DIAG_ENUM_VALUE, j, "\"%s\" = \"%.60s\" is not an allowed value", key, j->string);
+    return -1;
+}
+
+/* An optional object member: NULL when absent; TYPE_MISMATCH when not an object. */
+const bn_json *vld_object(vctx *v, const bn_json *obj, const char *key)
+{
+    const bn_json *j = bn_json_get(obj, key);
+    if (!j)
+        return NULL;
+    if (j->type != BN_JSON_OBJECT) {
+        vld_issue(v, BN_DIAG_TYPE_MISMATCH, j, "\"%s\" must be an object", key);
+        return NULL;
+    }
+    return j;
+}
+
+/* An optional index-valued member whose range is checked elsewhere (texCoord):
+ * TYPE_MISMATCH unless an integer >= 0; returns the value or `def`. */
+static int index_value(vctx *v, const bn_json *obj, const char *key, int def)
+{
+    const bn_json *j = bn_json_get(obj, key);
+    if (!j)
+        return def;
+    if (!vld_is_index(j)) {
+        vld_issue(v, j->type == BN_JSON_NUMBER && j->non_finite ? BN_DIAG_NON_FINITE_NUMBER : BN_DIAG_TYPE_MISMATCH, j,
+                  "\"%s\" must be an integer >= 0", key);
+        return -1;
+    }
+    return (int)j->number;
+}
+
+/* ---- materials ---- */
+
+/* The five texture infos of a core material, in this order. */
+static const char *const tex_names[5] = {"baseColorTexture", "metallicRoughnessTexture", "normalTexture",
+                                         "occlusionTexture", "emissiveTexture"};
+
+static const bn_json *texture_info(const bn_json *m, int k)
+{
+    const bn_json *owner = k < 2 ? bn_json_get(m, "pbrMetallicRoughness") : m;
+    const bn_json *t = bn_json_get(owner, tex_names[k]);
+    return (t && t->type == BN_JSON_OBJECT) ? t : NULL;
+}
+
+/* The TEXCOORD set a texture info reads: KHR_texture_transform's texCoord
+ * overrides the info's (docs/conventions.md, texture transform); -1 when
+ * unreadable (reported by check_texture_info). */
+static int texture_texcoord(const bn_json *ti)
+{
+    const bn_json *tt = bn_json_get(bn_json_get(ti, "extensions"), "KHR_texture_transform");
+    const bn_json *j = bn_json_get(tt, "texCoord");
+    if (!j)
+        j = bn_json_get(ti, "texCoord");
+    if (!j)
+        return 0;
+    return vld_is_index(j) ? (int)j->number : -1;
+}
+
+static void check_texture_info(vctx *v, const bn_json *owner, const char *key)
+{
+    const bn_json *ti = vld_object(v, owner, key);
+    if (!ti)
+        return;
+    if (!bn_json_get(ti, "index"))
+        vld_issue(v, BN_DIAG_REQUIRED_MISSING, ti, "\"index\" is required");
+    index_value(v, ti, "texCoord", 0);
+    if (strcmp(key, "occlusionTexture") == 0)
+        vld_number(v, ti, "strength", 0, 1, 0, NULL);
+    if (strcmp(key, "normalTexture") == 0)
+        vld_number(v, ti, "scale", -INFINITY, INFINITY, 0, NULL);
+    const bn_json *tt = vld_object(v, vld_object(v, ti, "extensions"), "KHR_texture_transform");
+    if (tt) {
+        vld_numbers(v, tt, "offset", 2, -INFINITY, INFINITY, 0, NULL);
+        vld_number(v, tt, "rotation", -INFINITY, INFINITY, 0, NULL);
+        vld_numbers(v, tt, "scale", 2, -INFINITY, INFINITY, 0, NULL);
+        index_value(v, tt, "texCoord", 0);
+    }
+}
+
+void vld_check_material_values(vctx *v)
+{
+    static const char *const alpha_modes[] = {"OPAQUE", "MASK", "BLEND", NULL};
+    for (size_t i = 0; i < v->n_materials; i++) {
+        const bn_json *m = vld_item(v->doc, "materials", i);
+        if (!m)
+            continue;
+        const bn_json *pbr = vld_object(v, m, "pbrMetallicRoughness");
+        vld_numbers(v, pbr, "baseColorFactor", 4, 0, 1, 0, NULL);
+        vld_number(v, pbr, "metallicFactor", 0, 1, 0, NULL);
+        vld_number(v, pbr, "roughnessFactor", 0, 1, 0, NULL);
+        check_texture_info(v, pbr, "baseColorTexture");
+        check_texture_info(v, pbr, "metallicRoughnessTexture");
+        check_texture_info(v, m, "normalTexture");
+        check_texture_info(v, m, "occlusionTexture");
+        check_texture_info(v, m, "emissiveTexture");
+        vld_numbers(v, m, "emissiveFactor", 3, 0, 1, 0, NULL);
+        vld_enum(v, m, "alphaMode", alpha_modes);
+        vld_number(v, m, "alphaCutoff", 0, INFINITY, 0, NULL);
+        const bn_json *ds = bn_json_get(m, "doubleSided");
+        if (ds && ds->type != BN_JSON_BOOL)
+            vld_issue(v, BN_DIAG_TYPE_MISMATCH, ds, "\"doubleSided\" must be a boolean");
+        const bn_json *es = vld_object(v, vld_object(v, m, "extensions"), "KHR_materials_emissive_strength");
+        vld_number(v, es, "emissiveStrength", 0, INFINITY, 0, NULL);
+    }
+}
+
+/* ---- meshes: morph targets, TEXCOORD sets ---- */
+
+/* The morph target count of mesh `mi` (its first primitive's); -1 unknown. */
+static long mesh_targets(vctx *v, int mi)
+{
+    const bn_json *prims = bn_json_get(vld_item(v->doc, "meshes", (size_t)mi), "primitives");
+    const bn_json *p0 = bn_json_at(prims, 0);
+    if (!p0 || p0->type != BN_JSON_OBJECT)
+        return -1;
+    const bn_json *t = bn_json_get(p0, "targets");
+    return t ? (t->type == BN_JSON_ARRAY ? (long)t->count : -1) : 0;
+}
+
+static int has_attribute(const bn_json *prim, const char *name)
+{
+    return bn_json_get(bn_json_get(prim, "attributes"), name) != NULL;
+}
+
+void vld_check_mesh_values(vctx *v)
+{
+    for (size_t i = 0; i < v->n_meshes; i++) {
+        const bn_json *me = vld_item(v->doc, "meshes", i);
+        const bn_json *prims = bn_json_get(me, "primitives");
+        if (!bn_json_is(prims, BN_JSON_ARRAY) || prims->count == 0)
+            continue;
+        long t0 = mesh_targets(v, (int)i);
+        for (size_t p = 0; p < prims->count; p++) {
+            const bn_json *pr = prims->items[p];
+            if (pr->type != BN_JSON_OBJECT)
+                continue;
+            const bn_json *t = bn_json_get(pr, "targets");
+            if (t && t->type != BN_JSON_ARRAY)
+                vld_issue(v, BN_DIAG_TYPE_MISMATCH, t, "\"targets\" must be an array");
+            long tn = t ? (t->type == BN_JSON_ARRAY ? (long)t->count : -1) : 0;
+            if (p > 0 && t0 >= 0 && tn >= 0 && tn != t0)
+                vld_issue(v, BN_DIAG_MORPH_WEIGHTS, t ? t : pr, "primitive %zu has %ld morph targets, primitive 0 has %ld", p, tn,
+                          t0);
+            /* the TEXCOORD_n each texture of its material reads */
+            int mi = vld_index_member(pr, "material");
+            const bn_json *m = (mi >= 0 && (size_t)mi < v->n_materials) ? vld_item(v->doc, "materials", (size_t)mi) : NULL;
+            for (int k = 0; m && k < 5; k++) {
+                const bn_json *ti = texture_info(m, k);
+                int tc = ti ? texture_texcoord(ti) : -1;
+                char name[32];
+                snprintf(name, sizeof name, "TEXCOORD_%d", tc);
+                if (tc >= 0 && !has_attribute(pr, name))
+                    vld_issue(v, BN_DIAG_INDEX_OUT_OF_RANGE, bn_json_get(pr, "material"),
+                              "material %d's %s reads %s, which the primitive does not have", mi, tex_names[k], name);
+            }
+        }
+        const bn_json *w = bn_json_get(me, "weights");
+        if (vld_numbers(v, me, "weights", 0, -INFINITY, INFINITY, 0, NULL) > 0 && t0 >= 0 && (long)w->count != t0)
+            vld_issue(v, BN_DIAG_MORPH_WEIGHTS, w, "%zu weights for %ld morph targets", w->count, t0);
+    }
+}
+
+/* ---- nodes ---- */
+
+/* |q| - 1 beyond this is not a unit quaternion: the Khronos glTF-Validator's
+ * unit-length threshold (docs/conventions.md, "validator tolerances"). */
+#define VLD_UNIT_TOLERANCE 0.00674
+
+void vld_check_node_values(vctx *v)
+{
+    for (size_t i = 0; i < v->n_nodes; i++) {
+        const bn_json *n = vld_item(v->doc, "nodes", i);
+        if (!n)
+            continue;
+        double q[4];
+        vld_numbers(v, n, "matrix", 16, -INFINITY, INFINITY, 0, NULL);
+        vld_numbers(v, n, "translation", 3, -INFINITY, INFINITY, 0, NULL);
+        vld_numbers(v, n, "scale", 3, -INFINITY, INFINITY, 0, NULL);
+        if (vld_numbers(v, n, "rotation", 4, -1, 1, 0, q) > 0) {
+            double len = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+            if (fabs(len - 1.0) > VLD_UNIT_TOLERANCE)
+                vld_issue(v, BN_DIAG_NODE_TRANSFORM, bn_json_get(n, "rotation"), "rotation is not a unit quaternion (|q| = %g)",
+                          len);
+        }
+        const bn_json *mx = bn_json_get(n, "matrix");
+        if (mx && (bn_json_get(n, "translation") || bn_json_get(n, "rotation") || bn_json_get(n, "scale")))
+            vld_issue(v, BN_DIAG_NODE_TRANSFORM, mx, "a node has either \"matrix\" or translation/rotation/scale, not both");
+        const bn_json *w = bn_json_get(n, "weights");
+        if (vld_numbers(v, n, "weights", 0, -INFINITY, INFINITY, 0, NULL) > 0) {
+            int mi = vld_index_member(n, "mesh");
+            long t = (mi >= 0 && (size_t)mi < v->n_meshes) ? mesh_targets(v, mi) : -1;
+            if (!bn_json_get(n, "mesh"))
+                vld_issue(v, BN_DIAG_MORPH_WEIGHTS, w, "a node without a mesh has weights");
+            else if (t >= 0 && (long)w->count != t)
+                vld_issue(v, BN_DIAG_MORPH_WEIGHTS, w, "%zu weights for mesh %d's %ld morph targets", w->count, mi, t);
+        }
+    }
+}
+
+/* ---- KHR_lights_punctual ---- */
+
+void vld_check_lights(vctx *v)
+{
+    static const char *const types[] = {"directional", "point", "spot", NULL};
+    const double half_pi = 1.5707963267948966;
+    const bn_json *lights = bn_json_get(bn_json_get(bn_json_get(v->doc, "extensions"), "KHR_lights_punctual"), "lights");
+    if (lights && lights->type != BN_JSON_ARRAY) {
+        vld_issue(v, BN_DIAG_TYPE_MISMATCH, lights, "\"lights\" must be an array");
+        return;
+    }
+    for (size_t i = 0; i < bn_json_count(lights); i++) {
+        const bn_json *l = lights->items[i];
+        if (l->type != BN_JSON_OBJECT) {
+            vld_issue(v, BN_DIAG_TYPE_MISMATCH, l, "a light must be an object");
+            continue;
+        }
+        if (!bn_json_get(l, "type"))
+            vld_issue(v, BN_DIAG_REQUIRED_MISSING, l, "\"type\" is required");
+        int type = vld_enum(v, l, "type", types);
+        vld_numbers(v, l, "color", 3, 0, 1, 0, NULL);
+        vld_number(v, l, "intensity", 0, INFINITY, 0, NULL);
+        vld_number(v, l, "range", 0, INFINITY, VLD_LO_OPEN, NULL);
+        const bn_json *spot = vld_object(v, l, "spot");
+        if (type == 2 && !spot && !bn_json_get(l, "spot"))
+            vld_issue(v, BN_DIAG_REQUIRED_MISSING, l, "a spot light needs \"spot\"");
+        if (!spot)
+            continue;
+        double inner = 0, outer = half_pi / 2;
+        int ok_i = vld_number(v, spot, "innerConeAngle", 0, half_pi, VLD_HI_OPEN, &inner);
+        int ok_o = vld_number(v, spot, "outerConeAngle", 0, half_pi, VLD_LO_OPEN, &outer);
+        if (ok_i >= 0 && ok_o >= 0 && !(inner < outer))
+            vld_issue(v, BN_DIAG_LIGHT_SPOT_ANGLES, spot, "innerConeAngle %g is not below outerConeAngle %g", inner, outer);
+    }
+}
