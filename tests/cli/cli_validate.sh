@@ -30,4 +30,14 @@ check "--json with several files is an array" 0 $?
 "$bin" validate --json --max-issues 1 "$fx/DYNAMIC_WITHOUT_PROBE.gltf" >"$tmp/t.json"
 node -e 'const r=JSON.parse(require("fs").readFileSync(process.argv[1])); if(r.issues.messages.length!==1) throw 1' "$tmp/t.json"
 check "--max-issues keeps N" 0 $?
+# core glTF rules and what a stripping tool leaves (spec rules 48 to 55)
+"$bin" validate "$fx/EXTENSION_STRIPPED.gltf" >"$tmp/out"; check "stripped extension: a warning" 0 $?
+grep -q "warning EXTENSION_STRIPPED" "$tmp/out" || { echo "FAIL: stripped extension not named"; fail=1; }
+grep -q "probably" "$tmp/out" || { echo "FAIL: stripped extension: what was lost"; fail=1; }
+"$bin" validate "$fx/COMPRESSED_DATA_INVALID.gltf" >"$tmp/out"; check "Draco payload that does not decode" 3 $?
+grep -q "COMPRESSED_DATA_INVALID  */meshes/0/primitives/0/extensions/KHR_draco_mesh_compression" "$tmp/out" ||
+  { echo "FAIL: decode failure pointer"; cat "$tmp/out"; fail=1; }
+"$bin" validate "$fx/ASSET_VERSION_major3.gltf" >"$tmp/out"; check "glTF 3.0 is an error" 3 $?
+"$bin" validate "$fx/good_instancing.gltf" >/dev/null; check "instanceProbes, one per instance" 0 $?
+"$bin" validate "$fx/INSTANCE_PROBES.gltf" >/dev/null; check "instanceProbes of the wrong length" 3 $?
 exit $fail

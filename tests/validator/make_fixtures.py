@@ -331,7 +331,14 @@ def _(d):
     add_texture(d)
     used(d, "KHR_texture_transform")
     d["materials"][0]["emissiveTexture"] = {"index": 0, "extensions": {"KHR_texture_transform": {"texCoord": 1}}}
-    d["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 0  # set 0 exists, the transform reads set 1
+    d["accessors"].append({"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC2"})
+    d["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 6  # set 0 exists, the transform reads set 1
+
+@case("ACCESSOR_TYPE_attributes", [("ACCESSOR_TYPE", "/meshes/0/primitives/0/attributes/NORMAL"),
+                                   ("ACCESSOR_TYPE", "/meshes/0/primitives/0/indices")])
+def _(d):
+    d["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = 1  # SCALAR UNSIGNED_SHORT
+    d["meshes"][0]["primitives"][0]["indices"] = 0               # VEC3 FLOAT
 
 @case("CORE_NODE_VALUES", [
     ("ARRAY_LENGTH", "/nodes/0/translation"),
@@ -357,7 +364,7 @@ def _(d):
 
 LIGHTS = "/extensions/KHR_lights_punctual/lights"
 
-@case("LIGHT_SPOT_ANGLES", [("LIGHT_SPOT_ANGLES", LIGHTS + "/0/spot")])
+@case("LIGHT_SPOT_ANGLES", [("LIGHT_SPOT_ANGLES", LIGHTS + "/0/spot/outerConeAngle")])
 def _(d):
     used(d, "KHR_lights_punctual")
     d["extensions"]["KHR_lights_punctual"] = {"lights": [

@@ -221,8 +221,81 @@ static int has_attribute(const bn_json *prim, const char *name)
     return bn_json_get(bn_json_get(prim, "attributes"), name) != NULL;
 }
 
+/* Whether an attribute accessor's format is one glTF 2.0 allows for its
+ * semantic (the spec's "Meshes" table), or KHR_mesh_quantization adds when
+ * `quant`. Semantics glTF does not define (custom "_NAME") take any format. */
+static int attribute_format_ok(const char *sem, const char *type, int ct, int norm, int quant)
+{
+    int f = ct == 5126 && !norm;
+    int un8_16 = norm && (ct == 5121 || ct == 5123);
+    int any_int = ct == 5120 || ct == 5121 || ct == 5122 || ct == 5123;
+    int sn8_16 = norm && (ct == 5120 || ct == 5122);
+    if (strcmp(sem, "POSITION") == 0)
+        return strcmp(type, "VEC3") == 0 && (f || (quant && any_int));
+    if (strcmp(sem, "NORMAL") == 0)
+        return strcmp(type, "VEC3") == 0 && (f || (quant && sn8_16));
+    if (strcmp(sem, "TANGENT") == 0)
+        return strcmp(type, "VEC4") == 0 && (f || (quant && sn8_16));
+    if (strncmp(sem, "TEXCOORD_", 9) == 0)
+        return strcmp(type, "VEC2") == 0 && (f || un8_16 || (quant && any_int));
+    if (strncmp(sem, "COLOR_", 6) == 0)
+        return (strcmp(type, "VEC3") == 0 || strcmp(type, "VEC4") == 0) && (f || un8_16);
+    if (strncmp(sem, "JOINTS_", 7) == 0)
+        return strcmp(type, "VEC4") == 0 && !norm && (ct == 5121 || ct == 5123);
+    if (strncmp(sem, "WEIGHTS_", 8) == 0)
+        return strcmp(type, "VEC4") == 0 && (f || un8_16);
+    return 1;
+}
+
+/* The format of accessor `acc` ("VEC3", componentType, normalized); 0 when
+ * unreadable (reported by the accessor checks). */
+static int accessor_format(vctx *v, int acc, const char **type, int *ct, int *norm)
+{
+    const bn_json *a = vld_item(v->doc, "accessors", (size_t)acc);
+    *type = bn_json_string(bn_json_get(a, "type"));
+    const bn_json *c = bn_json_get(a, "componentType"), *n = bn_json_get(a, "normalized");
+    if (!*type || !vld_is_index(c))
+        return 0;
+    *ct = (int)c->number;
+    *norm = n && n->type == BN_JSON_BOOL && n->boolean;
+    return 1;
+}
+
+static void check_primitive_formats(vctx *v, const bn_json *pr, int quant)
+{
+    const bn_json *attrs = bn_json_get(pr, "attributes");
+    for (size_t k = 0; attrs && attrs->type == BN_JSON_OBJECT && k < attrs->count; k++) {
+        const bn_json *j = attrs->items[k];
+        const char *type;
+        int ct, norm;
+        if (!vld_is_index(j) || (size_t)j->number >= v->n_accessors || !accessor_format(v, (int)j->number, &type, &ct, &norm))
+            continue;
+        if (!attribute_format_ok(attrs->keys[k], type, ct, norm, quant))
+            vld_issue(v, BN_DIAG_ACCESSOR_TYPE, j, "%.40s: accessor %.0f is %s of componentType %d%s, which glTF%s does not allow",
+                      attrs->keys[k], j->number, type, ct, norm ? " (normalized)" : "",
+                      quant ? " with KHR_mesh_quantization" : "");
+    }
+    const bn_json *ix = bn_json_get(pr, "indices");
+    const char *type;
+    int ct, norm;
+    if (vld_is_index(ix) && (size_t)ix->number < v->n_accessors && accessor_format(v, (int)ix->number, &type, &ct, &norm) &&
+        (strcmp(type, "SCALAR") != 0 || norm || !(ct == 5121 || ct == 5123 || ct == 5125)))
+        vld_issue(v, BN_DIAG_ACCESSOR_TYPE, ix, "indices: accessor %.0f must be SCALAR UNSIGNED_BYTE/SHORT/INT, not normalized",
+                  ix->number);
+}
+
+static int uses_quantization(vctx *v)
+{
+    const bn_json *used = bn_json_get(v->doc, "extensionsUsed");
+    for (size_t i = 0; i < bn_json_count(used); i++)
+        if (bn_json_string(used->items[i]) && strcmp(used->items[i]->string, "KHR_mesh_quantization") == 0)
+            return 1;
+    return 0;
+}
+
 void vld_check_mesh_values(vctx *v)
 {
+    int quant = uses_quantization(v);
     for (size_t i = 0; i < v->n_meshes; i++) {
         const bn_json *me = vld_item(v->doc, "meshes", i);
         const bn_json *prims = bn_json_get(me, "primitives");
@@ -233,6 +306,7 @@ void vld_check_mesh_values(vctx *v)
             const bn_json *pr = prims->items[p];
             if (pr->type != BN_JSON_OBJECT)
                 continue;
+            check_primitive_formats(v, pr, quant);
             const bn_json *t = bn_json_get(pr, "targets");
             if (t && t->type != BN_JSON_ARRAY)
                 vld_issue(v, BN_DIAG_TYPE_MISMATCH, t, "\"targets\" must be an array");
@@ -327,7 +401,12 @@ void vld_check_lights(vctx *v)
         double inner = 0, outer = half_pi / 2;
         int ok_i = vld_number(v, spot, "innerConeAngle", 0, half_pi, VLD_HI_OPEN, &inner);
         int ok_o = vld_number(v, spot, "outerConeAngle", 0, half_pi, VLD_LO_OPEN, &outer);
+        /* at outerConeAngle, as the Khronos validator points; the cone's object when both are defaults */
+        const bn_json *at = bn_json_get(spot, "outerConeAngle");
+        if (!at)
+            at = bn_json_get(spot, "innerConeAngle");
         if (ok_i >= 0 && ok_o >= 0 && !(inner < outer))
-            vld_issue(v, BN_DIAG_LIGHT_SPOT_ANGLES, spot, "innerConeAngle %g is not below outerConeAngle %g", inner, outer);
+            vld_issue(v, BN_DIAG_LIGHT_SPOT_ANGLES, at ? at : spot, "innerConeAngle %g is not below outerConeAngle %g", inner,
+                      outer);
     }
 }
