@@ -155,6 +155,13 @@ def _(d): d["asset"]["minVersion"] = "2.1"
 @case("UNDECLARED_EXTENSION", [("UNDECLARED_EXTENSION", "-")])
 def _(d): del d["extensionsUsed"]
 
+@case("UNDECLARED_EXTENSION_other", [("UNDECLARED_EXTENSION", "/nodes/0/extensions/KHR_materials_clearcoat"),
+                                     ("UNDECLARED_EXTENSION", "/extensionsRequired/0")])
+def _(d):
+    d["materials"][0]["extensions"]["KHR_materials_clearcoat"] = {"clearcoatFactor": 1}
+    d["nodes"][0]["extensions"]["KHR_materials_clearcoat"] = {}  # first in document order; the material's is not repeated
+    d["extensionsRequired"] = ["KHR_mesh_quantization"]
+
 @case("EXTENSION_REQUIRED", [("EXTENSION_REQUIRED", "/extensionsRequired/0")])
 def _(d): d["extensionsRequired"] = ["BURNISH_metals"]
 

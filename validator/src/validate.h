@@ -81,6 +81,8 @@ void vld_check_lights(vctx *v);
 void vld_check_compression(vctx *v);
 void vld_check_instancing(vctx *v);
 void vld_check_texture_sources(vctx *v);
+/* Rule 5 for every extension name other than BURNISH_metals. */
+void vld_check_undeclared(vctx *v);
 /* The instance count of node i's EXT_mesh_gpu_instancing (its first
  * attribute accessor's count); 0 when it has none or it is unreadable. */
 size_t vld_instance_count(vctx *v, size_t node);

@@ -3,7 +3,9 @@
  * EXT_meshopt_compression (buffer views; KHR_meshopt_compression alike),
  * EXT_mesh_gpu_instancing (nodes), and the image sources of
  * KHR_texture_basisu / EXT_texture_webp / EXT_texture_avif / MSFT_texture_dds
- * (spec/BURNISH_metals/README.md, rules 17, 18, 51, 52). */
+ * (spec/BURNISH_metals/README.md, rules 17, 18, 51, 52); and rule 5 for
+ * every extension: an extension object, or an extensionsRequired entry, whose
+ * name extensionsUsed does not list. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -252,5 +254,43 @@ void vld_check_texture_sources(vctx *v)
             else if (e)
                 vld_ref(v, e, "source", v->n_images, "images");
         }
+    }
+}
+
+/* Rule 5 beyond BURNISH_metals: each undeclared name once, at its first object
+ * (document order). The parser bounds the depth (BN_JSON_MAX_DEPTH). */
+static void walk_undeclared(vctx *v, const bn_json *j, const bn_json *used, const char **seen, size_t *nseen, size_t cap)
+{
+    if (j->type == BN_JSON_OBJECT) {
+        const bn_json *ex = bn_json_get(j, "extensions");
+        for (size_t k = 0; ex && ex->type == BN_JSON_OBJECT && k < ex->count; k++) {
+            const char *name = ex->keys[k];
+            if (strcmp(name, "BURNISH_metals") == 0 || list_has_name(used, name))
+                continue;
+            int dup = 0;
+            for (size_t s = 0; s < *nseen && !dup; s++)
+                dup = strcmp(seen[s], name) == 0;
+            if (dup)
+                continue;
+            if (*nseen < cap)
+                seen[(*nseen)++] = name;
+            vld_issue(v, BN_DIAG_UNDECLARED_EXTENSION, ex->items[k], "%.80s is used but not listed in extensionsUsed", name);
+        }
+    }
+    if (j->type == BN_JSON_OBJECT || j->type == BN_JSON_ARRAY)
+        for (size_t k = 0; k < j->count; k++)
+            walk_undeclared(v, j->items[k], used, seen, nseen, cap);
+}
+
+void vld_check_undeclared(vctx *v)
+{
+    const bn_json *used = bn_json_get(v->doc, "extensionsUsed"), *req = bn_json_get(v->doc, "extensionsRequired");
+    const char *seen[64];
+    size_t nseen = 0;
+    walk_undeclared(v, v->doc, used, seen, &nseen, sizeof seen / sizeof seen[0]);
+    for (size_t i = 0; i < bn_json_count(req); i++) {
+        const char *name = bn_json_string(req->items[i]);
+        if (name && !list_has_name(used, name))
+            vld_issue(v, BN_DIAG_UNDECLARED_EXTENSION, req->items[i], "%.80s is required but not listed in extensionsUsed", name);
     }
 }

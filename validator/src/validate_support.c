@@ -74,3 +74,4 @@ void vld_check_extension_support(vctx *v)
     }
 }
 
+
