@@ -410,6 +410,7 @@ def _(d):
     ("INDEX_OUT_OF_RANGE", "/bufferViews/5/extensions/EXT_meshopt_compression/buffer"),
     ("INDEX_OUT_OF_RANGE", "/textures/0/extensions/KHR_texture_basisu/source"),
     ("INDEX_OUT_OF_RANGE", "/nodes/1/extensions/KHR_lights_punctual/light"),
+    ("EXTENSION_NOT_INTERPRETED", "/extensionsUsed/4"),  # KHR_texture_basisu: core source fallback
 ])
 def _(d):
     used(d, "EXT_mesh_gpu_instancing", "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_texture_basisu",

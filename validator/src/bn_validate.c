@@ -308,6 +308,7 @@ static void validate_bytes(vctx *v, const uint8_t *data, size_t size)
     vld_check_instancing(v);
     vld_check_texture_sources(v);
     vld_check_undeclared(v);
+    vld_check_extension_support(v);
     vld_check_extension(v);
     vld_check_stripped(v);
     vld_check_decode(v, data, size);

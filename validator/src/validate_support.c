@@ -18,16 +18,18 @@ static int in_list(const bn_json *list, const char *name)
     return 0;
 }
 
-/* A FALLBACK_ONLY image extension is honoured when every texture that uses it
- * also has a core `source` (the loader's rule, bn_gltf.h). */
-static int every_texture_has_fallback(vctx *v, const char *name)
+/* The textures that use image extension `name` without a core `source`
+ * fallback. A FALLBACK_ONLY extension is honoured when there are none (the
+ * loader's rule, bn_gltf.h). */
+static size_t textures_without_fallback(vctx *v, const char *name)
 {
+    size_t n = 0;
     for (size_t i = 0; i < v->n_textures; i++) {
         const bn_json *t = vld_item(v->doc, "textures", i);
         if (bn_json_get(bn_json_get(t, "extensions"), name) && !vld_is_index(bn_json_get(t, "source")))
-            return 0;
+            n++;
     }
-    return 1;
+    return n;
 }
 
 static const bn_json *string_list(vctx *v, const char *key)
@@ -53,7 +55,7 @@ void vld_check_extension_support(vctx *v)
         if (!name || strcmp(name, "BURNISH_metals") == 0) /* rule 6 */
             continue;
         bn_gltf_ext_support s = bn_gltf_extension_support(name);
-        if (s == BN_GLTF_EXT_DECODED || (s == BN_GLTF_EXT_FALLBACK_ONLY && every_texture_has_fallback(v, name)))
+        if (s == BN_GLTF_EXT_DECODED || (s == BN_GLTF_EXT_FALLBACK_ONLY && textures_without_fallback(v, name) == 0))
             continue;
         const char *note = bn_gltf_extension_note(name);
         vld_issue(v, BN_DIAG_UNSUPPORTED_EXTENSION, req->items[i],
@@ -68,9 +70,15 @@ void vld_check_extension_support(vctx *v)
         if (s == BN_GLTF_EXT_DECODED)
             continue;
         const char *note = bn_gltf_extension_note(name);
-        vld_issue(v, BN_DIAG_EXTENSION_NOT_INTERPRETED, used->items[i], "%.80s: %.200s; kept untouched in baked output", name,
+        size_t bare = s == BN_GLTF_EXT_FALLBACK_ONLY ? textures_without_fallback(v, name) : 0;
+        char extra[96] = "";
+        if (bare)
+            snprintf(extra, sizeof extra, "; %zu texture%s no core source: the material factors are used", bare,
+                     bare == 1 ? " has" : "s have");
+        vld_issue(v, BN_DIAG_EXTENSION_NOT_INTERPRETED, used->items[i], "%.80s: %.160s%s; kept untouched in baked output", name,
                   note && note[0] ? note
-                                  : (s == BN_GLTF_EXT_UNKNOWN ? "unknown to burnish, ignored" : "approximated by core glTF"));
+                                  : (s == BN_GLTF_EXT_UNKNOWN ? "unknown to burnish, ignored" : "approximated by core glTF"),
+                  extra);
     }
 }
 
