@@ -40,4 +40,10 @@ grep -q "COMPRESSED_DATA_INVALID  */meshes/0/primitives/0/extensions/KHR_draco_m
 "$bin" validate "$fx/ASSET_VERSION_major3.gltf" >"$tmp/out"; check "glTF 3.0 is an error" 3 $?
 "$bin" validate "$fx/good_instancing.gltf" >/dev/null; check "instanceProbes, one per instance" 0 $?
 "$bin" validate "$fx/INSTANCE_PROBES.gltf" >/dev/null; check "instanceProbes of the wrong length" 3 $?
+"$bin" validate "$fx/UNSUPPORTED_EXTENSION.gltf" >"$tmp/out"; check "a required extension burnish cannot honour" 3 $?
+grep -q "UNSUPPORTED_EXTENSION  */extensionsRequired/0 *EXT_no_such_extension" "$tmp/out" ||
+  { echo "FAIL: unsupported extension not named"; cat "$tmp/out"; fail=1; }
+"$bin" validate "$fx/EXTENSION_NOT_INTERPRETED.gltf" >"$tmp/out"; check "a used extension burnish approximates" 0 $?
+grep -q "info    EXTENSION_NOT_INTERPRETED */extensionsUsed/1 *KHR_materials_clearcoat" "$tmp/out" ||
+  { echo "FAIL: how the extension is treated"; cat "$tmp/out"; fail=1; }
 exit $fail

@@ -490,6 +490,12 @@ def _(d):
     strip(d)
 
 
+@case("EXTENSION_STRIPPED_generator", [("EXTENSION_STRIPPED", "/asset/generator"), ("EXTENSION_STRIPPED", "/materials/0")])
+def _(d):
+    strip(d)
+    d["asset"]["generator"] = "burnish 0.1.0"  # a tool that kept the generator
+
+
 def strip(d):
     """Remove BURNISH_metals as gltf-transform copy does without the extension
     registered: the name from extensionsUsed/Required, the root, material and
