@@ -347,6 +347,35 @@ def _(d):
     d["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = 1  # SCALAR UNSIGNED_SHORT
     d["meshes"][0]["primitives"][0]["indices"] = 0               # VEC3 FLOAT
 
+@case("CORE_ACCESSOR_VALUES", [
+    ("ARRAY_LENGTH", "/accessors/0/max"),
+    ("VALUE_OUT_OF_RANGE", "/accessors/9/normalized"),
+    ("ENUM_VALUE", "/accessors/2/sparse/indices/componentType"),
+    ("ACCESSOR_OUT_OF_BOUNDS", "/accessors/3/sparse/values"),
+    ("REQUIRED_MISSING", "/accessors/4/sparse"),
+    ("ENUM_VALUE", "/samplers/0/wrapS"),
+    ("ENUM_VALUE", "/meshes/0/primitives/0/mode"),
+    ("REQUIRED_MISSING", "/meshes/1/primitives/0/attributes/POSITION"),
+])
+def _(d):
+    a = d["accessors"]
+    a[0]["max"] = [1, 1]
+    a[5]["normalized"] = False
+    # sparse VPL-like accessors (the VPL rules read accessors 2..4 without sparse: use copies)
+    for k in (2, 3, 4):
+        a.append(dict(a[k]))
+    a[2] = dict(a[6], sparse={"count": 1, "indices": {"bufferView": 1, "componentType": 5126},
+                              "values": {"bufferView": 2}})
+    a[3] = dict(a[7], sparse={"count": 2, "indices": {"bufferView": 1, "componentType": 5123},
+                              "values": {"bufferView": 2, "byteOffset": 20}})
+    a[4] = dict(a[8], sparse={"count": 1, "indices": {"bufferView": 1, "componentType": 5123}})
+    ext(d)["virtualLights"].update({"position": 6, "normal": 7, "flux": 8})
+    a.append({"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "normalized": True})
+    d["samplers"] = [{"wrapS": 1234}]
+    a.append({"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"})  # no min/max
+    d["meshes"].append({"primitives": [{"attributes": {"POSITION": len(a) - 1}}]})
+    d["meshes"][0]["primitives"][0]["mode"] = 9
+
 @case("CORE_NODE_VALUES", [
     ("ARRAY_LENGTH", "/nodes/0/translation"),
     ("TYPE_MISMATCH", "/nodes/0/scale/0"),

@@ -304,6 +304,8 @@ static void validate_bytes(vctx *v, const uint8_t *data, size_t size)
     vld_check_mesh_values(v);
     vld_check_node_values(v);
     vld_check_lights(v);
+    vld_check_accessor_values(v);
+    vld_check_samplers_modes(v);
     vld_check_compression(v);
     vld_check_instancing(v);
     vld_check_texture_sources(v);

@@ -75,6 +75,8 @@ void vld_check_material_values(vctx *v);
 void vld_check_mesh_values(vctx *v);
 void vld_check_node_values(vctx *v);
 void vld_check_lights(vctx *v);
+void vld_check_accessor_values(vctx *v);
+void vld_check_samplers_modes(vctx *v);
 
 /* validate_khr.c: the extension objects burnish reads (Draco, meshopt,
  * instancing, image-format texture sources). */

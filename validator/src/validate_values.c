@@ -3,12 +3,14 @@
  * lengths of materials (factors, texture infos, KHR_texture_transform,
  * KHR_materials_emissive_strength), nodes (matrix, TRS, weights), meshes
  * (morph target counts), KHR_lights_punctual lights, and the TEXCOORD_n a
- * material's textures read (spec/BURNISH_metals/README.md, rules 8 to 12,
- * 16, 17, 48 to 50). */
+ * material's textures read, accessor bounds and sparse storage, sampler and
+ * primitive enums (spec/BURNISH_metals/README.md, rules 8 to 12, 16 to 18,
+ * 48 to 50). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "bn/bn_checked.h"
 #include "bn/bn_json.h"
 #include "validate.h"
 
@@ -270,6 +272,9 @@ static void check_primitive_formats(vctx *v, const bn_json *pr, int quant)
         int ct, norm;
         if (!vld_is_index(j) || (size_t)j->number >= v->n_accessors || !accessor_format(v, (int)j->number, &type, &ct, &norm))
             continue;
+        const bn_json *a = vld_item(v->doc, "accessors", (size_t)j->number);
+        if (strcmp(attrs->keys[k], "POSITION") == 0 && (!bn_json_get(a, "min") || !bn_json_get(a, "max")))
+            vld_issue(v, BN_DIAG_REQUIRED_MISSING, j, "POSITION: accessor %.0f needs \"min\" and \"max\" (glTF 2.0)", j->number);
         if (!attribute_format_ok(attrs->keys[k], type, ct, norm, quant))
             vld_issue(v, BN_DIAG_ACCESSOR_TYPE, j, "%.40s: accessor %.0f is %s of componentType %d%s, which glTF%s does not allow",
                       attrs->keys[k], j->number, type, ct, norm ? " (normalized)" : "",
@@ -408,5 +413,119 @@ void vld_check_lights(vctx *v)
         if (ok_i >= 0 && ok_o >= 0 && !(inner < outer))
             vld_issue(v, BN_DIAG_LIGHT_SPOT_ANGLES, at ? at : spot, "innerConeAngle %g is not below outerConeAngle %g", inner,
                       outer);
+    }
+}
+
+/* ---- accessors: min/max, sparse storage; samplers; primitive modes ---- */
+
+static int type_components(const char *t)
+{
+    static const struct { const char *n; int c; } types[] = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4},
+                                                              {"MAT2", 4},   {"MAT3", 9}, {"MAT4", 16}};
+    for (size_t i = 0; t && i < sizeof types / sizeof types[0]; i++)
+        if (strcmp(t, types[i].n) == 0)
+            return types[i].c;
+    return 0;
+}
+
+/* sparse.indices or sparse.values: a bufferView and the byte range it must hold. */
+static void check_sparse_part(vctx *v, const bn_json *sparse, const bn_json *part, const char *what, size_t count,
+                              size_t elem)
+{
+    if (!part) {
+        if (!bn_json_get(sparse, what)) /* (a non-object was reported by vld_object) */
+            vld_issue(v, BN_DIAG_REQUIRED_MISSING, sparse, "sparse \"%s\" is required", what);
+        return;
+    }
+    if (!bn_json_get(part, "bufferView"))
+        vld_issue(v, BN_DIAG_REQUIRED_MISSING, part, "\"bufferView\" is required");
+    int bvi = vld_ref(v, part, "bufferView", v->n_views, "bufferViews");
+    size_t off = 0, need = 0;
+    const bn_json *oj = bn_json_get(part, "byteOffset");
+    if (vld_size_member(part, "byteOffset", 0, &off) != 0) {
+        vld_issue(v, BN_DIAG_VALUE_OUT_OF_RANGE, oj, "\"byteOffset\" must be an integer >= 0");
+        return;
+    }
+    if (bvi < 0 || elem == 0)
+        return;
+    double vlen = vld_num_or(vld_item(v->doc, "bufferViews", (size_t)bvi), "byteLength", 0);
+    if (!bn_size_mul_add(count, elem, off, &need) || (double)need > vlen)
+        vld_issue(v, BN_DIAG_ACCESSOR_OUT_OF_BOUNDS, part, "sparse %s need %zu x %zu bytes from offset %zu of bufferView %d (%.0f bytes)",
+                  what, count, elem, off, bvi, vlen);
+}
+
+static size_t component_bytes(double ct)
+{
+    return (ct == 5120 || ct == 5121) ? 1 : (ct == 5122 || ct == 5123) ? 2 : (ct == 5125 || ct == 5126) ? 4 : 0;
+}
+
+void vld_check_accessor_values(vctx *v)
+{
+    for (size_t i = 0; i < v->n_accessors; i++) {
+        const bn_json *a = vld_item(v->doc, "accessors", i);
+        int comps = type_components(bn_json_string(bn_json_get(a, "type")));
+        if (!a || !comps)
+            continue; /* reported by vld_check_accessors */
+        vld_numbers(v, a, "min", (size_t)comps, -INFINITY, INFINITY, 0, NULL);
+        vld_numbers(v, a, "max", (size_t)comps, -INFINITY, INFINITY, 0, NULL);
+        const bn_json *nj = bn_json_get(a, "normalized");
+        if (nj && nj->type != BN_JSON_BOOL)
+            vld_issue(v, BN_DIAG_TYPE_MISMATCH, nj, "\"normalized\" must be a boolean");
+        else if (nj && nj->boolean && (vld_num_or(a, "componentType", 0) == 5126 || vld_num_or(a, "componentType", 0) == 5125))
+            vld_issue(v, BN_DIAG_VALUE_OUT_OF_RANGE, nj, "a FLOAT or UNSIGNED_INT accessor cannot be normalized");
+        const bn_json *sp = vld_object(v, a, "sparse");
+        if (!sp)
+            continue;
+        double n = vld_num_or(a, "count", 0);
+        double sc = 0;
+        if (!bn_json_get(sp, "count"))
+            vld_issue(v, BN_DIAG_REQUIRED_MISSING, sp, "\"count\" is required");
+        if (vld_number(v, sp, "count", 1, n > 1 ? n : 1, 0, &sc) <= 0 || sc != floor(sc))
+            continue;
+        const bn_json *ix = vld_object(v, sp, "indices"), *vals = vld_object(v, sp, "values");
+        size_t ics = 0;
+        if (ix) {
+            const bn_json *ct = bn_json_get(ix, "componentType");
+            double c = vld_num_or(ix, "componentType", 0);
+            if (!ct)
+                vld_issue(v, BN_DIAG_REQUIRED_MISSING, ix, "\"componentType\" is required");
+            else if (c != 5121 && c != 5123 && c != 5125)
+                vld_issue(v, BN_DIAG_ENUM_VALUE, ct, "sparse indices are UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+            else
+                ics = component_bytes(c);
+        }
+        check_sparse_part(v, sp, ix, "indices", (size_t)sc, ics);
+        size_t elem = component_bytes(vld_num_or(a, "componentType", 0)) * (size_t)comps;
+        check_sparse_part(v, sp, vals, "values", (size_t)sc, elem);
+    }
+}
+
+void vld_check_samplers_modes(vctx *v)
+{
+    for (size_t i = 0; i < v->n_samplers; i++) {
+        const bn_json *s = vld_item(v->doc, "samplers", i);
+        static const struct { const char *key; int vals[6]; } enums[] = {
+            {"magFilter", {9728, 9729}}, {"minFilter", {9728, 9729, 9984, 9985, 9986, 9987}},
+            {"wrapS", {33071, 33648, 10497}}, {"wrapT", {33071, 33648, 10497}}};
+        for (int k = 0; k < 4; k++) {
+            const bn_json *j = bn_json_get(s, enums[k].key);
+            if (!j)
+                continue;
+            int ok = 0;
+            for (int e = 0; e < 6 && enums[k].vals[e]; e++)
+                ok |= j->type == BN_JSON_NUMBER && j->number == enums[k].vals[e];
+            if (!ok)
+                vld_issue(v, j->type == BN_JSON_NUMBER ? BN_DIAG_ENUM_VALUE : BN_DIAG_TYPE_MISMATCH, j,
+                          "\"%s\" is not one of glTF's values", enums[k].key);
+        }
+    }
+    for (size_t i = 0; i < v->n_meshes; i++) {
+        const bn_json *prims = bn_json_get(vld_item(v->doc, "meshes", i), "primitives");
+        for (size_t p = 0; p < bn_json_count(prims); p++) {
+            const bn_json *m = bn_json_get(prims->items[p], "mode");
+            if (m && !(vld_is_index(m) && m->number <= 6))
+                vld_issue(v, m->type == BN_JSON_NUMBER ? BN_DIAG_ENUM_VALUE : BN_DIAG_TYPE_MISMATCH, m,
+                          "\"mode\" must be 0 to 6 (POINTS .. TRIANGLE_FAN)");
+        }
     }
 }
