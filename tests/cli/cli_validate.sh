@@ -46,4 +46,22 @@ grep -q "UNSUPPORTED_EXTENSION  */extensionsRequired/0 *EXT_no_such_extension" "
 "$bin" validate "$fx/EXTENSION_NOT_INTERPRETED.gltf" >"$tmp/out"; check "a used extension burnish approximates" 0 $?
 grep -q "info    EXTENSION_NOT_INTERPRETED */extensionsUsed/1 *KHR_materials_clearcoat" "$tmp/out" ||
   { echo "FAIL: how the extension is treated"; cat "$tmp/out"; fail=1; }
+# a real meshopt file (gltfpack -c, ../shared/data/corpus), and a copy whose first compressed
+# bufferView lost its header byte: the decode rule (53) names that bufferView
+helmet="$here/../shared/data/corpus/DamagedHelmet/glTF-Meshopt/DamagedHelmet.glb"
+if [ -f "$helmet" ]; then
+    "$bin" validate "$helmet" >"$tmp/out"; check "meshopt corpus file" 0 $?
+    node -e 'const fs=require("fs"); const b=fs.readFileSync(process.argv[1]);
+      const jl=b.readUInt32LE(12), j=JSON.parse(b.subarray(20,20+jl).toString());
+      const bin=20+jl+8, i=j.bufferViews.findIndex(v=>v.extensions&&v.extensions.EXT_meshopt_compression);
+      const m=j.bufferViews[i].extensions.EXT_meshopt_compression;
+      if (m.buffer!==0) throw new Error("compressed data not in the BIN chunk");
+      b[bin+(m.byteOffset||0)]=0; fs.writeFileSync(process.argv[2], b); console.log(i);' \
+      "$helmet" "$tmp/broken.glb" >"$tmp/view"
+    "$bin" validate "$tmp/broken.glb" >"$tmp/out"; check "meshopt payload that does not decode" 3 $?
+    grep -q "COMPRESSED_DATA_INVALID  */bufferViews/$(cat "$tmp/view")/extensions/EXT_meshopt_compression" "$tmp/out" ||
+      { echo "FAIL: meshopt decode failure pointer"; cat "$tmp/out"; fail=1; }
+else
+    echo "skip: $helmet not present"
+fi
 exit $fail
