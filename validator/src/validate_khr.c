@@ -53,7 +53,8 @@ static void check_draco(vctx *v, const bn_json *prim, const bn_json *d)
             }
             if (!bn_json_get(bn_json_get(prim, "attributes"), name))
                 vld_issue(v, BN_DIAG_COMPRESSION_PARAMS, id, "%.60s is not one of the primitive's attributes", name);
-            for (size_t e = 0; e < k; e++)
+            /* pairs compared only for a plausible attribute count (bounded work on hostile input) */
+            for (size_t e = 0; e < k && attrs->count <= 256; e++)
                 if (vld_is_index(attrs->items[e]) && attrs->items[e]->number == id->number) {
                     vld_issue(v, BN_DIAG_COMPRESSION_PARAMS, id, "%.60s and %.60s name the same Draco attribute %.0f", attrs->keys[e],
                               name, id->number);
