@@ -6,7 +6,8 @@
  * baker/src/bake_write.c), referenced by nothing, a generator naming burnish,
  * and materials whose core fallback is the baker's metal fallback
  * (metallicFactor 1, spec "Fallback rules"). A file showing these with no
- * BURNISH_metals anywhere gets a warning naming what was probably lost. */
+ * BURNISH_metals anywhere gets a warning naming what was probably lost
+ * (the evidence and its order: docs/conventions.md §4). */
 #include <ctype.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -144,7 +144,7 @@ static const bn_json *texture_info(const bn_json *m, int k)
 }
 
 /* The TEXCOORD set a texture info reads: KHR_texture_transform's texCoord
- * overrides the info's (docs/conventions.md, texture transform); -1 when
+ * overrides the info's (docs/conventions.md §4); -1 when
  * unreadable (reported by check_texture_info). */
 static int texture_texcoord(const bn_json *ti)
 {
@@ -341,7 +341,7 @@ void vld_check_mesh_values(vctx *v)
 /* ---- nodes ---- */
 
 /* |q| - 1 beyond this is not a unit quaternion: the Khronos glTF-Validator's
- * unit-length threshold (docs/conventions.md, "validator tolerances"). */
+ * unit-length threshold (docs/conventions.md §4). */
 #define VLD_UNIT_TOLERANCE 0.00674
 
 void vld_check_node_values(vctx *v)
