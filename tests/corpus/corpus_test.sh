@@ -17,22 +17,26 @@
 # table of docs/CORPUS.md. Exit 1 if any FAIL. FILTER (a grep -E pattern on
 # the model's path) runs a subset.
 #
-# Tolerances (frame against reference, over the pixels either covers):
-#   REL_RMSE_MAX 0.35: the relative RMSE of the runtime's frame against the
-#     reference's. docs/BENCHMARKS.md measures the four methods' worst
-#     relative RMSE over metal pixels on the sample levels at 0.16 plus a
-#     reference noise of up to 0.17 at 64 spp (rough glossy); here the
-#     reference runs REF_SPP = 64 spp and the probes are baked small
-#     (PROBE_SIZE 32, 1 ray per texel) so that 40 bakes fit in the test
-#     budget: 0.35 = 0.16 + 0.17 rounded up, the sum of the two measured
-#     terms, not a measured pass margin of this test.
-#   RATIO within [0.7, 1.43]: the mean luminance of the runtime frame over
-#     the reference's; the same budget as a mean bias (1 - 0.3, 1 / 0.7).
-#   "lit": at least one pixel with luminance > 1e-4: not black.
+# Tolerances (frame against reference, over the pixels either covers, in
+# what a user sees: the PNG encoding of `burnish render`, clamp to [0, 1] and
+# the sRGB transfer function; corpus_compare.c):
+#   SRGB_RMSE_MAX 0.15 (15 % of the display range). The sample level itself,
+#     the Cornell box with its metal sphere and box and no corpus model, baked
+#     and compared with these same settings, measures 0.05 (the BASELINE line
+#     this script prints first): the error of the runtime's methods plus the
+#     reference's noise at REF_SPP = 64 with the small probes used here
+#     (PROBE_SIZE 32, 1 ray per texel, so that 40 bakes fit in the test's
+#     time). A model may add twice that much again: 3 x 0.05.
+#   SRGB_RATIO within [0.8, 1.25]: the mean display luminance of the runtime
+#     frame over the reference's; a bias of 20 % either way (1 / 0.8 = 1.25),
+#     four times the baseline's (measured 1.05).
+#   "lit": at least one pixel of the runtime frame with luminance > 1e-4.
+# A frame's relative RMSE in linear radiance (docs/BENCHMARKS.md's measure) is
+# printed too; it is not a criterion here: a visible emitter dominates it.
 set -u
 burnish=$1 compare=$2 corpus=$3 sky=$4 out=$5 filter=${6:-.}
 here=$(cd "$(dirname "$0")/../.." && pwd)
-REL_RMSE_MAX=0.35 RATIO_MIN=0.7 RATIO_MAX=1.43
+SRGB_RMSE_MAX=0.15 RATIO_MIN=0.8 RATIO_MAX=1.25
 PROBE_SIZE=32 SIZE=96x96 REF_SPP=64
 [ -d "$corpus" ] || { echo "corpus_test: $corpus not found, skipped"; exit 77; }
 command -v node >/dev/null 2>&1 || { echo "corpus_test: node not found, skipped"; exit 77; }
@@ -77,16 +81,22 @@ run() {
     local m
     m=$("$compare" "$dir/rt.exr" "$dir/ref.exr") || { result="FAIL: compare: $m"; return; }
     echo "$m" >"$dir/compare.txt"
-    local lit ratio rmse
-    lit=$(echo "$m" | sed 's/.*lit=\([^ ]*\).*/\1/') ratio=$(echo "$m" | sed 's/.*ratio=\([^ ]*\).*/\1/')
-    rmse=$(echo "$m" | sed 's/.*rel_rmse=\([^ ]*\).*/\1/')
+    local lit ratio rmse rel
+    lit=$(echo "$m" | sed 's/.*lit=\([^ ]*\).*/\1/') ratio=$(echo "$m" | sed 's/.*srgb_ratio=\([^ ]*\).*/\1/')
+    rmse=$(echo "$m" | sed 's/.*srgb_rmse=\([^ ]*\).*/\1/') rel=$(echo "$m" | sed 's/.*rel_rmse=\([^ ]*\).*/\1/')
     awk -v l="$lit" 'BEGIN { exit !(l > 0) }' || { result="FAIL: black frame ($m)"; return; }
     awk -v r="$ratio" -v a=$RATIO_MIN -v b=$RATIO_MAX 'BEGIN { exit !(r >= a && r <= b) }' ||
-        { result="FAIL: mean off the reference: ratio $ratio outside [$RATIO_MIN, $RATIO_MAX] (rel RMSE $rmse)"; return; }
-    awk -v r="$rmse" -v t=$REL_RMSE_MAX 'BEGIN { exit !(r <= t) }' ||
-        { result="FAIL: rel RMSE $rmse > $REL_RMSE_MAX (ratio $ratio)"; return; }
-    result="ok: rel RMSE $rmse, ratio $ratio, lit $lit"
+        { result="FAIL: mean off the reference: sRGB ratio $ratio outside [$RATIO_MIN, $RATIO_MAX] (sRGB RMSE $rmse)"; return; }
+    awk -v r="$rmse" -v t=$SRGB_RMSE_MAX 'BEGIN { exit !(r <= t) }' ||
+        { result="FAIL: sRGB RMSE $rmse > $SRGB_RMSE_MAX (ratio $ratio)"; return; }
+    result="ok: sRGB RMSE $rmse, ratio $ratio (linear rel RMSE $rel), lit $lit"
 }
+
+# the baseline: the sample level alone, the same settings
+mkdir -p "$out/baseline"
+run cornell "$here/samples/cornell/cornell_sphere.gltf" gltf "$out/baseline"
+printf '%-60s %-8s %s\n' "BASELINE samples/cornell/cornell_sphere.gltf" cornell "$result"
+case $result in ok*) ;; *) n_fail=$((n_fail + 1)) ;; esac
 
 while IFS= read -r model; do
     rel=${model#"$corpus"/}
