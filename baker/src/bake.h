@@ -34,12 +34,30 @@
 #include "bn/bn_math.h"
 #include "scn/scn.h"
 
+/* A texel is metal where m = metallicFactor x metallicRoughnessTexture.b
+ * reaches this (the spec's mix weight m: at least half conductor). */
+#define BAKE_METAL_MIN_METALLIC 0.5f
+
+/* What the metallicRoughness texels a primitive covers say (bake_material.c). */
+typedef struct bake_texels {
+    int metal;               /* some covered texel has m >= BAKE_METAL_MIN_METALLIC */
+    int dielectric;          /* some covered texel has m below it */
+    float min_roughness, max_roughness; /* roughnessFactor x texel.g over the metal texels (1, 0: none) */
+    float max_metallic;      /* the largest m seen */
+    size_t samples, metal_samples;
+    int textured;            /* 1: texels were read; 0: the factors alone */
+} bake_texels;
+
 typedef struct bake_dynamic {
     int node;                /* root node of the dynamic subtree */
+    int instance;            /* EXT_mesh_gpu_instancing: the instance of `node` this object is, -1 */
     char name[64];
-    double bounds_min[3], bounds_max[3]; /* world bounds at time 0 */
-    int metal_materials;     /* distinct metal materials in the subtree */
-    float min_roughness, max_roughness;  /* over its metal materials */
+    double bounds_min[3], bounds_max[3]; /* world bounds at time 0 (skins posed at rest) */
+    int metal_materials;     /* distinct conductor materials whose metal texels it covers */
+    float min_roughness, max_roughness;  /* over those metal texels */
+    int diffuse_surfaces;    /* primitives with dielectric texels and no emission */
+    int skinned;             /* a skinned mesh in the subtree */
+    int skeleton_root;       /* of the first skinned mesh: the node its probe follows, -1 */
     /* filled by the analysis */
     int need_probe;
     double probe_position[3];
@@ -77,6 +95,14 @@ typedef struct bake_ctx {
     size_t dynamic_count;
     bake_metal *metals;
     size_t metal_count;
+    /* per mesh primitive of the document (prim_first[mesh] + primitive): what
+     * its metallicRoughness texels say; valid where prim_done[mesh] */
+    bake_texels *prim_texels;
+    size_t *prim_first;
+    char *prim_done;
+    char *material_metal;    /* material_count + 1 (the default last): a conductor */
+    bake_texels *material_texels; /* material_count + 1: merged over the scene's primitives */
+    int *material_mark;      /* material_count + 1: scratch of the load stage */
     int need_vpl_output;
     scn_vpls vpls_all;       /* used by the radiance stage */
     scn_vpls vpls_out;       /* clustered, written */
@@ -85,6 +111,8 @@ typedef struct bake_ctx {
     double vpl_clamp;        /* resolved clamp distance */
     char **skipped;          /* analysis notes for the report */
     size_t skipped_count;
+    char **warnings;         /* warnings (also notes): textures the baker could not read, ... */
+    size_t warning_count;
     char **outputs;          /* files written (for the summary and cleanup) */
     size_t output_count;
 } bake_ctx;
@@ -94,6 +122,17 @@ typedef struct bake_ctx {
 
 bn_result bake_load(bake_ctx *c, bn_error *err);             /* bake_load.c */
 bn_result bake_analyse(bake_ctx *c, bn_error *err);          /* bake_analyse.c */
+
+/* bake_material.c: the metallicRoughness texels a primitive's triangles cover
+ * (force_metal: every texel counts as metal); a material's whole image. */
+void bake_texels_init(bake_texels *t);
+void bake_texels_merge(bake_texels *into, const bake_texels *t);
+bn_result bake_primitive_texels(const scn_level *lv, const bn_gltf_primitive *pr, int force_metal, bake_texels *out,
+                                bn_error *err);
+void bake_image_texels(const scn_level *lv, int material, bake_texels *out);
+const bn_gltf_image *bake_mr_image(const bn_gltf_view *v, const bn_gltf_material *g, int *wrap_s, int *wrap_t);
+/* --metal 'MATERIAL=Au' for material mi (name or index): the symbol, or NULL. */
+const char *bake_assigned_metal(const bake_ctx *c, int mi);
 bn_result bake_vpl(bake_ctx *c, bn_error *err);              /* bake_vpl.c */
 
 /* Render the level-0 cube of a probe at o (bake_probe.c): per texel, `spp`

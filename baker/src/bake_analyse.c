@@ -1,24 +1,30 @@
 /* bake_analyse.c: stage 2. What each dynamic object and material needs, and
  * what is skipped (docs/design.md §1). Every decision is noted for the report.
  *
- * Metals: every material whose metallicFactor is 1 becomes a conductor. Its
- * n, k come, in this order, from --metal 'MATERIAL=Au' (a measured metal:
+ * Metals: a material is a conductor when its metallicFactor is 1 (or --metal
+ * names it) and, where it has a metallicRoughness texture, the texels its
+ * primitives cover include metal ones (m = metallicFactor x texel.b >= 0.5;
+ * bake_material.c, docs/methods.md "Metal decision per texel"). Its n, k
+ * come, in this order, from --metal 'MATERIAL=Au' (a measured metal:
  * spectral truth), from an input BURNISH_metals block (its ior/extinction:
  * per-channel truth), or from its baseColor through Gulbrandsen's mapping with
  * the edge tint BN_GULBRANDSEN_DEFAULT_EDGE_TINT. The Fresnel written is the
  * cheapest model within --fresnel-error (bn_fresnel_fit_budget).
  *
- * Probes: a dynamic object with at least one metal gets a probe at its bounds'
- * centre (or --probe-at). Face size (unless --probe-size): the texel's angular
- * size (pi/2)/N should not exceed the GGX lobe of its smoothest metal, whose
- * width is about alpha = roughness^2 radians: N = next power of two of
- * (pi/2) / max(alpha, 0.006), clamped to [16, 256] (0.006 rad: 256 texels per
- * face for mirrors). The GGX chain is written when the runtime's rule
- * (bn_glossy_choose_path with a chain) gives its roughest metal a path other
- * than the mirror lookup (roughness >= BN_GLOSSY_PREFILTERED_MIN_ROUGHNESS),
- * or --specular 1. The VPL set is written when a dynamic metal is rough
- * (roughness >= BAKE_VPL_MIN_ROUGHNESS: its VPL shading is visible) or
- * --static-gi asks for static indirect light.
+ * Probes: a dynamic object gets a probe at its bounds' centre (or
+ * --probe-at) when it covers conductor texels or has a non-emissive
+ * dielectric surface (the runtime shades dynamic dielectrics with the
+ * probe's diffuse irradiance). Face size (unless --probe-size): with metal,
+ * the texel's angular size (pi/2)/N should not exceed the GGX lobe of its
+ * smoothest metal texel, whose width is about alpha = roughness^2 radians:
+ * N = next power of two of (pi/2) / max(alpha, 0.006), clamped to [16, 256]
+ * (0.006 rad: 256 texels per face for mirrors). Without metal, the diffuse
+ * lobe only: BAKE_DIFFUSE_PROBE_SIZE. The GGX chain is written when the
+ * runtime's rule (bn_glossy_choose_path with a chain) gives its roughest metal
+ * texel a path other than the mirror lookup (roughness >=
+ * BN_GLOSSY_PREFILTERED_MIN_ROUGHNESS), or --specular 1. The VPL set is
+ * written when a dynamic metal is rough (roughness >= BAKE_VPL_MIN_ROUGHNESS:
+ * its VPL shading is visible) or --static-gi asks for static indirect light.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -38,6 +44,14 @@
 /* The roughness from which a dynamic metal's VPL shading is visible, so that
  * the bake writes the VPL set (a baker choice: no runtime rule depends on it). */
 #define BAKE_VPL_MIN_ROUGHNESS 0.3f
+
+/* Level 0 of a probe whose object has no metal: the runtime reads the
+ * diffuse irradiance from a level whose texels are no wider than half the
+ * cosine lobe's half-width at half maximum (pi/3): (pi/2)/M <= pi/6, M >= 3,
+ * so M = 4 (the clusters' level rule of docs/methods.md applied to the
+ * cosine lobe). Level 0 is one level finer, so that the level read is a box
+ * average of 2 x 2 rendered texels rather than the point-sampled one. */
+#define BAKE_DIFFUSE_PROBE_SIZE 8
 
 __attribute__((format(printf, 2, 3))) static void note(bake_ctx *c, const char *fmt, ...)
 {
@@ -59,8 +73,56 @@ __attribute__((format(printf, 2, 3))) static void note(bake_ctx *c, const char *
     bake_log(c, 1, "analyse: %s", buf);
 }
 
+/* A warning: a log line (shown without -v) and the report's "warnings" and "notes". */
+__attribute__((format(printf, 2, 3))) static void warn(bake_ctx *c, const char *fmt, ...)
+{
+    char buf[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    char **n = bn_realloc_array(c->warnings, c->warning_count + 1, sizeof *n);
+    if (n) {
+        c->warnings = n;
+        size_t l = strlen(buf);
+        if ((c->warnings[c->warning_count] = malloc(l + 1))) {
+            memcpy(c->warnings[c->warning_count], buf, l + 1);
+            c->warning_count++;
+        }
+    }
+    bake_log(c, 0, "warning: %s", buf);
+    note(c, "warning: %s", buf);
+}
+
+/* Textures whose image is in a format burnish does not decode (an image
+ * extension: KHR_texture_basisu, EXT_texture_webp, ...) and that have no
+ * core fallback image: the baker reads the factor instead, per material. */
+static void image_fallbacks(bake_ctx *c)
+{
+    const bn_gltf_view *v = c->level.view;
+    for (size_t mi = 0; mi < v->material_count; mi++) {
+        const bn_gltf_material *g = &v->materials[mi];
+        const struct {
+            const bn_gltf_texture_ref *ref;
+            const char *slot, *factor;
+        } slots[3] = {{&g->base_color_texture, "baseColorTexture", "baseColorFactor"},
+                      {&g->metallic_roughness_texture, "metallicRoughnessTexture", "metallicFactor and roughnessFactor"},
+                      {&g->emissive_texture, "emissiveTexture", "emissiveFactor"}};
+        for (int k = 0; k < 3; k++) {
+            int ti = slots[k].ref->texture;
+            if (ti < 0 || (size_t)ti >= v->texture_count)
+                continue;
+            const bn_gltf_texture *t = &v->textures[ti];
+            if (t->source >= 0 || !t->image_extension || !t->image_extension[0])
+                continue;
+            warn(c, "material %zu \"%s\": its %s (texture %d) is %s with no fallback image: the bake uses the %s",
+                 mi, g->name, slots[k].slot, ti, t->image_extension, slots[k].factor);
+        }
+    }
+}
+
 /* --metal 'MATERIAL=Au': MATERIAL is a material name or index. */
-static const char *assigned_metal(const bake_ctx *c, int mi)
+const char *bake_assigned_metal(const bake_ctx *c, int mi)
 {
     const char *name = c->level.view->materials[mi].name;
     for (size_t i = 0; i < c->desc->metal_count; i++) {
@@ -100,9 +162,15 @@ static bn_result analyse_metals(bake_ctx *c, bn_error *err)
     int have_data = 0;
     for (size_t mi = 0; mi < v->material_count; mi++) {
         const bn_gltf_material *g = &v->materials[mi];
-        const char *sym = assigned_metal(c, (int)mi);
-        if (g->metallic != 1.0 && !sym)
+        const char *sym = bake_assigned_metal(c, (int)mi);
+        const bake_texels *tx = &c->material_texels[mi];
+        if (!c->material_metal[mi]) {
+            if (g->metallic == 1.0 && tx->textured)
+                note(c, "material %zu \"%s\": not a conductor: metallicFactor 1, but every metallicRoughnessTexture texel %s has m < %.1f (largest %.2f)",
+                     mi, g->name, tx->samples ? "its primitives cover" : "of its image", BAKE_METAL_MIN_METALLIC,
+                     tx->max_metallic);
             continue;
+        }
         bake_metal *nm = bn_realloc_array(c->metals, c->metal_count + 1, sizeof *nm);
         if (!nm)
             return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
@@ -163,9 +231,13 @@ static bn_result analyse_metals(bake_ctx *c, bn_error *err)
         for (int ch = 0; ch < 3; ch++)
             m->fallback_f0[ch] = truth.f0[ch] < 0 ? 0 : (truth.f0[ch] > 1 ? 1 : truth.f0[ch]);
         static const char *src[3] = {"--metal", "its BURNISH_metals ior/extinction", "its baseColor (Gulbrandsen, edge tint 0.8)"};
-        note(c, "material %zu \"%s\": conductor from %s%s%s; Fresnel %s, max error %.4f%s", mi, g->name, src[m->source],
+        char texels[160] = "";
+        if (tx->textured && !sym && tx->samples)
+            snprintf(texels, sizeof texels, "; metal in %.0f%% of the metallicRoughnessTexture samples its primitives cover, roughness %.2f..%.2f",
+                     100.0 * (double)tx->metal_samples / (double)tx->samples, tx->min_roughness, tx->max_roughness);
+        note(c, "material %zu \"%s\": conductor from %s%s%s; Fresnel %s, max error %.4f%s%s", mi, g->name, src[m->source],
              sym ? " " : "", sym ? sym : "", bn_fresnel_kind_name(m->ext.fresnel.kind), fe.max_all,
-             met ? "" : " (over the --fresnel-error budget: the most accurate model is kept)");
+             met ? "" : " (over the --fresnel-error budget: the most accurate model is kept)", texels);
         bn_fresnel_truth_free(&truth);
         c->metal_count++;
         continue;
@@ -217,6 +289,7 @@ static int probe_at(const bake_ctx *c, const bake_dynamic *d, double p[3])
 
 bn_result bake_analyse(bake_ctx *c, bn_error *err)
 {
+    image_fallbacks(c);
     bn_result r = analyse_metals(c, err);
     if (r != BN_OK)
         return r;
@@ -225,9 +298,9 @@ bn_result bake_analyse(bake_ctx *c, bn_error *err)
     int rough_receivers = 0;
     for (size_t i = 0; i < c->dynamic_count; i++) {
         bake_dynamic *d = &c->dynamic[i];
-        if (d->metal_materials == 0) {
+        if (d->metal_materials == 0 && d->diffuse_surfaces == 0) {
             d->need_probe = 0;
-            snprintf(d->reason, sizeof d->reason, "no metal material: no probe (core PBR only)");
+            snprintf(d->reason, sizeof d->reason, "no metal and no non-emissive surface: no probe");
             note(c, "dynamic object \"%s\" (node %d): %s", d->name, d->node, d->reason);
             continue;
         }
@@ -240,12 +313,25 @@ bn_result bake_analyse(bake_ctx *c, bn_error *err)
         if (!probe_at(c, d, d->probe_position))
             for (int k = 0; k < 3; k++)
                 d->probe_position[k] = 0.5 * (d->bounds_min[k] + d->bounds_max[k]);
-        double alpha = (double)d->min_roughness * d->min_roughness;
-        int size = next_pow2((BN_PI / 2.0) / fmax(alpha, 0.006));
-        size = size < 16 ? 16 : (size > 256 ? 256 : size);
+        int size;
+        if (d->metal_materials > 0) {
+            double alpha = (double)d->min_roughness * d->min_roughness;
+            size = next_pow2((BN_PI / 2.0) / fmax(alpha, 0.006));
+            size = size < 16 ? 16 : (size > 256 ? 256 : size);
+        } else {
+            size = BAKE_DIFFUSE_PROBE_SIZE;
+        }
         if (c->desc->probe_size > 0)
             size = c->desc->probe_size;
         d->probe_size = size;
+        if (d->metal_materials == 0) {
+            d->need_specular = c->desc->specular == BN_BAKE_SPECULAR_ALWAYS;
+            snprintf(d->reason, sizeof d->reason, "probe 6x%d^2 at (%.4g, %.4g, %.4g)%s; no metal: diffuse irradiance only%s",
+                     size, d->probe_position[0], d->probe_position[1], d->probe_position[2],
+                     c->desc->probe_size > 0 ? " (--probe-size)" : "", d->need_specular ? ", GGX chain (--specular 1)" : "");
+            note(c, "dynamic object \"%s\" (node %d): %s", d->name, d->node, d->reason);
+            continue;
+        }
         d->need_specular = c->desc->specular == BN_BAKE_SPECULAR_ALWAYS ||
                            (c->desc->specular == BN_BAKE_SPECULAR_AUTO &&
                             bn_glossy_choose_path(d->max_roughness, 1) != BN_GLOSSY_PATH_MIRROR);

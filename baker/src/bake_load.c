@@ -1,8 +1,10 @@
 /* bake_load.c: stage 1. The level through the scene layer (scn_level_load:
  * the static/dynamic split, the flattened static scene, materials, lights,
- * emitters, sky), then what the analysis needs of each dynamic object (its
- * root node, world bounds, metal materials and their roughness range), and
- * the Embree BVH. */
+ * emitters, sky), what the metallicRoughness texels of every primitive say
+ * and which materials are conductors (bake_material.c), then what the
+ * analysis needs of each dynamic object (its root node, world bounds, the
+ * conductor texels it covers and their roughness range, its diffuse
+ * surfaces), and the Embree BVH. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +19,155 @@ static void load_log(void *user, int verbose, const char *line)
     const bake_ctx *c = user;
     if (c->desc->log)
         c->desc->log(c->desc->user, verbose, line);
+}
+
+/* A new dynamic object rooted at node (instance -1: the whole subtree). */
+static bake_dynamic *add_dynamic(bake_ctx *c, int node, int instance)
+{
+    const bn_gltf_view *v = c->level.view;
+    bake_dynamic *nd = bn_realloc_array(c->dynamic, c->dynamic_count + 1, sizeof *nd);
+    if (!nd)
+        return NULL;
+    c->dynamic = nd;
+    bake_dynamic *d = &c->dynamic[c->dynamic_count++];
+    memset(d, 0, sizeof *d);
+    d->node = node;
+    d->instance = instance;
+    d->probe_index = -1;
+    d->skeleton_root = -1;
+    const char *name = v->nodes[node].name[0] ? v->nodes[node].name : "(unnamed)";
+    if (instance >= 0)
+        snprintf(d->name, sizeof d->name, "%.48s[%d]", name, instance);
+    else
+        snprintf(d->name, sizeof d->name, "%s", name);
+    for (int k = 0; k < 3; k++) {
+        d->bounds_min[k] = INFINITY;
+        d->bounds_max[k] = -INFINITY;
+    }
+    d->min_roughness = 1.0f;
+    d->max_roughness = 0.0f;
+    return d;
+}
+
+/* The texels every primitive of the scene's meshes covers, and which
+ * materials are conductors: metallicFactor 1 (or --metal), and, with a
+ * readable metallicRoughness texture, metal texels (m >= 0.5) over at least
+ * one primitive of the scene that uses it (over the whole image when none
+ * does). The default material is a conductor when its metallic is 1. */
+static bn_result material_texels(bake_ctx *c, bn_error *err)
+{
+    const scn_level *lv = &c->level;
+    const bn_gltf_view *v = lv->view;
+    size_t total = 0;
+    c->prim_first = bn_calloc_array(v->mesh_count + 1, sizeof *c->prim_first);
+    c->prim_done = bn_calloc_array(v->mesh_count + 1, 1);
+    c->material_metal = bn_calloc_array(v->material_count + 1, 1);
+    c->material_texels = bn_calloc_array(v->material_count + 1, sizeof *c->material_texels);
+    c->material_mark = bn_calloc_array(v->material_count + 1, sizeof *c->material_mark);
+    if (!c->prim_first || !c->prim_done || !c->material_metal || !c->material_texels || !c->material_mark)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    for (size_t m = 0; m < v->mesh_count; m++) {
+        c->prim_first[m] = total;
+        if (!bn_size_add(total, v->meshes[m].primitive_count, &total))
+            return bn_error_set(err, BN_ERR_OVERFLOW, "%s: too many primitives", lv->input);
+    }
+    c->prim_first[v->mesh_count] = total;
+    c->prim_texels = bn_calloc_array(total ? total : 1, sizeof *c->prim_texels);
+    if (!c->prim_texels)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    char *used = bn_calloc_array(v->material_count + 1, 1);
+    if (!used)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    for (size_t m = 0; m <= v->material_count; m++)
+        bake_texels_init(&c->material_texels[m]);
+    bn_result r = BN_OK;
+    for (size_t i = 0; i < v->node_count && r == BN_OK; i++) {
+        int mi = v->nodes[i].mesh;
+        if (!lv->in_scene[i] || mi < 0 || (size_t)mi >= v->mesh_count || c->prim_done[mi])
+            continue;
+        c->prim_done[mi] = 1;
+        const bn_gltf_mesh *mesh = &v->meshes[mi];
+        for (size_t p = 0; p < mesh->primitive_count && r == BN_OK; p++) {
+            const bn_gltf_primitive *pr = &mesh->primitives[p];
+            int mat = (pr->material >= 0 && (size_t)pr->material < v->material_count) ? pr->material : (int)v->material_count;
+            int force = mat < (int)v->material_count && bake_assigned_metal(c, mat) != NULL;
+            bake_texels *t = &c->prim_texels[c->prim_first[mi] + p];
+            if ((r = bake_primitive_texels(lv, pr, force, t, err)) != BN_OK)
+                break;
+            bake_texels_merge(&c->material_texels[mat], t);
+            used[mat] = 1;
+        }
+    }
+    for (size_t m = 0; m < v->material_count && r == BN_OK; m++) {
+        const bn_gltf_material *g = &v->materials[m];
+        int ws, wt;
+        int textured = bake_mr_image(v, g, &ws, &wt) != NULL;
+        if (bake_assigned_metal(c, (int)m)) {
+            c->material_metal[m] = 1;
+            continue;
+        }
+        if (g->metallic != 1.0)
+            continue;
+        if (textured && !used[m])
+            bake_image_texels(lv, (int)m, &c->material_texels[m]);
+        c->material_metal[m] = !textured || c->material_texels[m].metal;
+    }
+    c->material_metal[v->material_count] = lv->scene.materials[v->material_count].metallic >= 1.0f;
+    free(used);
+    return r;
+}
+
+/* What primitive p of mesh mi adds to object d's metals and surfaces. */
+static void add_primitive_surface(bake_ctx *c, bake_dynamic *d, int mi, size_t p)
+{
+    const bn_gltf_view *v = c->level.view;
+    const bn_gltf_primitive *pr = &v->meshes[mi].primitives[p];
+    const bake_texels *t = &c->prim_texels[c->prim_first[mi] + p];
+    int mat = (pr->material >= 0 && (size_t)pr->material < v->material_count) ? pr->material : (int)v->material_count;
+    int conductor = c->material_metal[mat] && t->metal;
+    if (conductor) {
+        /* a material counts once per object: mark[mat] holds the last object that counted it, + 1 */
+        int id = (int)(d - c->dynamic) + 1;
+        if (c->material_mark[mat] != id) {
+            c->material_mark[mat] = id;
+            d->metal_materials++;
+        }
+        d->min_roughness = fminf(d->min_roughness, t->min_roughness);
+        d->max_roughness = fmaxf(d->max_roughness, t->max_roughness);
+    }
+    const scn_material *sm = &c->level.scene.materials[mat];
+    int emissive = sm->emission[0] > 0 || sm->emission[1] > 0 || sm->emission[2] > 0;
+    if ((!conductor || t->dielectric) && !emissive)
+        d->diffuse_surfaces++;
+}
+
+/* Add the meshes of node i (inside object d) to d: world bounds, the
+ * conductor texels (roughness range), the diffuse surfaces. */
+static bn_result add_mesh_node(bake_ctx *c, bake_dynamic *d, int i, bn_error *err)
+{
+    const scn_level *lv = &c->level;
+    const bn_gltf_view *v = lv->view;
+    const bn_gltf_mesh *mesh = &v->meshes[v->nodes[i].mesh];
+    for (size_t p = 0; p < mesh->primitive_count; p++) {
+        const bn_gltf_primitive *pr = &mesh->primitives[p];
+        if (pr->position < 0)
+            continue;
+        size_t cnt;
+        float *pos = scn_read_floats(lv, pr->position, 3, &cnt, err);
+        if (!pos)
+            return err ? err->code : BN_ERR_INVALID;
+        for (size_t q = 0; q < cnt; q++) {
+            bn_vec3d wp = bn_mat4_pointd(lv->world[i], bn_v3d(pos[3 * q], pos[3 * q + 1], pos[3 * q + 2]));
+            double xyz[3] = {wp.x, wp.y, wp.z};
+            for (int k = 0; k < 3; k++) {
+                d->bounds_min[k] = fmin(d->bounds_min[k], xyz[k]);
+                d->bounds_max[k] = fmax(d->bounds_max[k], xyz[k]);
+            }
+        }
+        free(pos);
+        add_primitive_surface(c, d, v->nodes[i].mesh, p);
+    }
+    return BN_OK;
 }
 
 bn_result bake_load(bake_ctx *c, bn_error *err)
@@ -42,63 +193,26 @@ bn_result bake_load(bake_ctx *c, bn_error *err)
         return r;
     const bn_gltf_view *v = lv->view;
     size_t nn = v->node_count;
+    if ((r = material_texels(c, err)) != BN_OK)
+        return r;
     /* dynamic roots: dynamic nodes in the scene whose parent is static */
     for (size_t i = 0; i < nn; i++) {
         if (!lv->in_scene[i] || !lv->node_is_dynamic[i] || (lv->parent[i] >= 0 && lv->node_is_dynamic[lv->parent[i]]))
             continue;
-        bake_dynamic *nd = bn_realloc_array(c->dynamic, c->dynamic_count + 1, sizeof *nd);
-        if (!nd)
+        bake_dynamic *d = add_dynamic(c, (int)i, -1);
+        if (!d)
             return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
-        c->dynamic = nd;
-        bake_dynamic *d = &c->dynamic[c->dynamic_count++];
-        memset(d, 0, sizeof *d);
-        d->node = (int)i;
-        d->probe_index = -1;
-        snprintf(d->name, sizeof d->name, "%s", v->nodes[i].name[0] ? v->nodes[i].name : "(unnamed)");
-        for (int k = 0; k < 3; k++) {
-            d->bounds_min[k] = INFINITY;
-            d->bounds_max[k] = -INFINITY;
-        }
-        d->min_roughness = 1.0f;
-        d->max_roughness = 0.0f;
     }
-    /* bounds and metals of each dynamic object: walk its subtree's meshes */
+    /* bounds, metals and surfaces of each dynamic object: walk its subtree's meshes */
     for (size_t di = 0; di < c->dynamic_count && r == BN_OK; di++) {
         bake_dynamic *d = &c->dynamic[di];
-        for (size_t i = 0; i < nn; i++) {
+        for (size_t i = 0; i < nn && r == BN_OK; i++) {
             int root = (int)i;
             while (root >= 0 && root != d->node)
                 root = lv->parent[root];
             if (root != d->node || v->nodes[i].mesh < 0 || (size_t)v->nodes[i].mesh >= v->mesh_count)
                 continue;
-            const bn_gltf_mesh *mesh = &v->meshes[v->nodes[i].mesh];
-            for (size_t p = 0; p < mesh->primitive_count; p++) {
-                const bn_gltf_primitive *pr = &mesh->primitives[p];
-                if (pr->position < 0)
-                    continue;
-                size_t cnt;
-                float *pos = scn_read_floats(lv, pr->position, 3, &cnt, err);
-                if (!pos) {
-                    r = err ? err->code : BN_ERR_INVALID;
-                    break;
-                }
-                for (size_t q = 0; q < cnt; q++) {
-                    bn_vec3d wp = bn_mat4_pointd(lv->world[i], bn_v3d(pos[3 * q], pos[3 * q + 1], pos[3 * q + 2]));
-                    double xyz[3] = {wp.x, wp.y, wp.z};
-                    for (int k = 0; k < 3; k++) {
-                        d->bounds_min[k] = fmin(d->bounds_min[k], xyz[k]);
-                        d->bounds_max[k] = fmax(d->bounds_max[k], xyz[k]);
-                    }
-                }
-                free(pos);
-                int mat = pr->material;
-                const scn_material *bm = &lv->scene.materials[(mat >= 0 && (size_t)mat < v->material_count) ? mat : (int)v->material_count];
-                if (bm->metallic >= 1.0f) {
-                    d->metal_materials++;
-                    d->min_roughness = fminf(d->min_roughness, bm->roughness);
-                    d->max_roughness = fmaxf(d->max_roughness, bm->roughness);
-                }
-            }
+            r = add_mesh_node(c, d, (int)i, err);
         }
     }
     if (r != BN_OK)

@@ -27,6 +27,15 @@ void bake_ctx_free(bake_ctx *c)
     scn_level_free(&c->level);
     free(c->dynamic);
     free(c->metals);
+    free(c->prim_texels);
+    free(c->prim_first);
+    free(c->prim_done);
+    free(c->material_metal);
+    free(c->material_texels);
+    free(c->material_mark);
+    for (size_t i = 0; i < c->warning_count; i++)
+        free(c->warnings[i]);
+    free(c->warnings);
     scn_vpls_free(&c->vpls_all);
     scn_vpls_free(&c->vpls_out);
     for (size_t i = 0; i < c->probe_count; i++) {

@@ -86,11 +86,20 @@ bn_json *bake_report_json(const bake_ctx *c, int full)
             bn_json *e = bn_json_new(BN_JSON_OBJECT);
             STR(e, "name", dd->name);
             NUM(e, "node", dd->node);
+            if (dd->instance >= 0)
+                NUM(e, "instance", dd->instance);
             ok &= bn_json_set(e, "probe", bn_json_new_bool(dd->need_probe));
             if (dd->need_probe) {
                 NUM(e, "probeSize", dd->probe_size);
                 ok &= bn_json_set(e, "specular", bn_json_new_bool(dd->need_specular));
             }
+            ok &= bn_json_set(e, "metal", bn_json_new_bool(dd->metal_materials > 0));
+            if (dd->metal_materials > 0) {
+                double rr[2] = {dd->min_roughness, dd->max_roughness};
+                ok &= bn_json_set(e, "roughness", bn_json_new_numbers(rr, 2));
+            }
+            if (dd->skinned)
+                NUM(e, "skeletonRoot", dd->skeleton_root);
             STR(e, "reason", dd->reason);
             ok &= bn_json_push(dyn, e);
         }
@@ -113,6 +122,10 @@ bn_json *bake_report_json(const bake_ctx *c, int full)
         for (size_t i = 0; i < c->skipped_count; i++)
             ok &= bn_json_push(notes, bn_json_new_string(c->skipped[i]));
         ok &= bn_json_set(o, "notes", notes);
+        bn_json *warns = bn_json_new(BN_JSON_ARRAY);
+        for (size_t i = 0; i < c->warning_count; i++)
+            ok &= bn_json_push(warns, bn_json_new_string(c->warnings[i]));
+        ok &= bn_json_set(o, "warnings", warns);
         bn_json *outs = bn_json_new(BN_JSON_ARRAY);
         for (size_t i = 0; i < c->output_count; i++) {
             bn_json *e = bn_json_new(BN_JSON_OBJECT);
