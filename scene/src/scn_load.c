@@ -55,24 +55,115 @@ static void walk_nodes(scn_level *lv, int node, bn_mat4d parent_world, int depth
     }
 }
 
-static int glob_match(const scn_load_desc *d, const char *name)
+/* A selector's node index after "#" or "/nodes/": decimal digits only, in range. */
+static int parse_node_index(const bn_gltf_view *v, const char *sel, const char *digits, bn_error *err)
 {
-    for (size_t i = 0; i < d->dynamic_count; i++)
-        if (name && name[0] && fnmatch(d->dynamic[i], name, 0) == 0)
+    long n = 0;
+    int ok = digits[0] != '\0';
+    for (const char *p = digits; *p && ok; p++) {
+        ok = *p >= '0' && *p <= '9';
+        if (ok)
+            n = n * 10 + (*p - '0');
+        ok = ok && n <= 0x7fffffffL;
+    }
+    if (!ok) {
+        bn_error_set(err, BN_ERR_INVALID_ARG, "dynamic selector '%s': expected a node index (decimal digits)", sel);
+        return -1;
+    }
+    if ((size_t)n >= v->node_count) {
+        bn_error_set(err, BN_ERR_INVALID_ARG, "dynamic selector '%s': node %ld is out of range (the file has %zu nodes)",
+                     sel, n, v->node_count);
+        return -1;
+    }
+    return (int)n;
+}
+
+int scn_selector_match(const bn_gltf_view *v, const char *sel, int node, bn_error *err)
+{
+    if (!sel || !sel[0]) {
+        bn_error_set(err, BN_ERR_INVALID_ARG, "an empty dynamic selector");
+        return -1;
+    }
+    int in_range = node >= 0 && (size_t)node < v->node_count;
+    if (sel[0] == '#') {
+        int k = parse_node_index(v, sel, sel + 1, err);
+        return k < 0 ? -1 : k == node;
+    }
+    if (sel[0] == '/') {
+        static const char prefix[] = "/nodes/";
+        if (strncmp(sel, prefix, sizeof prefix - 1) != 0) {
+            bn_error_set(err, BN_ERR_INVALID_ARG, "dynamic selector '%s': a JSON pointer must name a node (/nodes/N)", sel);
+            return -1;
+        }
+        int k = parse_node_index(v, sel, sel + sizeof prefix - 1, err);
+        return k < 0 ? -1 : k == node;
+    }
+    if (strncmp(sel, "mesh:", 5) == 0) {
+        const char *g = sel + 5;
+        if (!g[0]) {
+            bn_error_set(err, BN_ERR_INVALID_ARG, "dynamic selector '%s': no mesh name glob after 'mesh:'", sel);
+            return -1;
+        }
+        if (!in_range || v->nodes[node].mesh < 0 || (size_t)v->nodes[node].mesh >= v->mesh_count)
+            return 0;
+        const char *mn = v->meshes[v->nodes[node].mesh].name;
+        if (strcmp(g, "*") == 0)
             return 1;
-    return 0;
+        return mn && mn[0] && fnmatch(g, mn, 0) == 0;
+    }
+    if (!in_range)
+        return 0;
+    if (strcmp(sel, "*") == 0)
+        return 1; /* every node, named or not */
+    const char *name = v->nodes[node].name;
+    return name && name[0] && fnmatch(sel, name, 0) == 0;
+}
+
+/* Mark the nodes the selectors name; count the default scene's nodes each matched. */
+static bn_result apply_selectors(const scn_load_desc *d, scn_level *lv, bn_error *err)
+{
+    const bn_gltf_view *v = lv->view;
+    lv->selector_count = d->dynamic_count;
+    if (!d->dynamic_count)
+        return BN_OK;
+    lv->selector_matches = bn_calloc_array(d->dynamic_count, sizeof(size_t));
+    if (!lv->selector_matches)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    for (size_t k = 0; k < d->dynamic_count; k++) {
+        /* a malformed selector is an error even on a file without nodes */
+        if (scn_selector_match(v, d->dynamic[k], -1, err) < 0)
+            return err ? err->code : BN_ERR_INVALID_ARG;
+        for (size_t i = 0; i < v->node_count; i++) {
+            int m = scn_selector_match(v, d->dynamic[k], (int)i, err);
+            if (m < 0)
+                return err ? err->code : BN_ERR_INVALID_ARG;
+            if (m) {
+                lv->node_is_dynamic[i] = 1;
+                lv->selector_matches[k] += lv->in_scene[i] != 0;
+            }
+        }
+    }
+    return BN_OK;
 }
 
 /* ---- materials and textures ---- */
 
-static int add_texture(const loader *c, const bn_gltf_texture_ref *ref, int srgb)
+/* The texture of a material's slot (`slot`, `factor`: names for the message
+ * when an image extension has no core fallback). */
+static int add_texture(const loader *c, int material, const char *slot, const char *factor,
+                       const bn_gltf_texture_ref *ref, int srgb)
 {
     const bn_gltf_view *v = c->lv->view;
     if (ref->texture < 0 || (size_t)ref->texture >= v->texture_count)
         return -1;
     const bn_gltf_texture *t = &v->textures[ref->texture];
-    if (t->source < 0 || (size_t)t->source >= v->image_count)
+    if (t->source < 0 || (size_t)t->source >= v->image_count) {
+        if (t->image_extension && t->image_extension[0])
+            scn_log(c->d->log, c->d->user, 0,
+                    "material %d \"%s\": %s is %s with no fallback image: %s used", material,
+                    v->materials[material].name, slot, t->image_extension, factor);
         return -1;
+    }
     const bn_gltf_image *img = &v->images[t->source];
     if (!img->rgba8 || img->width <= 0 || img->height <= 0) {
         scn_log(c->d->log, c->d->user, 0, "warning: image %d (%s) has no decoded pixels: the texture is ignored (factor only)", t->source,
@@ -114,6 +205,35 @@ static int add_texture(const loader *c, const bn_gltf_texture_ref *ref, int srgb
     return (int)s->texture_count++;
 }
 
+/* A slot's TEXCOORD set (KHR_texture_transform's texCoord override applied
+ * by the loader); one outside 0 .. BN_GLTF_MAX_TEXCOORD - 1 reads set 0. */
+static int uv_set(const loader *c, int material, const bn_gltf_texture_ref *ref)
+{
+    if (ref->texture < 0)
+        return 0;
+    if (ref->texcoord < 0 || ref->texcoord >= BN_GLTF_MAX_TEXCOORD) {
+        scn_log(c->d->log, c->d->user, 0, "warning: material %d: TEXCOORD_%d is beyond the %d sets read: TEXCOORD_0 used",
+                material, ref->texcoord, BN_GLTF_MAX_TEXCOORD);
+        return 0;
+    }
+    return ref->texcoord;
+}
+
+static void set_xf(scn_uv_xf *xf, const bn_gltf_texture_ref *ref)
+{
+    memset(xf, 0, sizeof *xf);
+    if (ref->texture < 0 || !ref->has_transform)
+        return;
+    int finite = 1;
+    for (int k = 0; k < 6; k++)
+        finite &= isfinite(ref->uv_transform[k]);
+    if (!finite)
+        return;
+    xf->on = 1;
+    for (int k = 0; k < 6; k++)
+        xf->x[k] = (float)ref->uv_transform[k];
+}
+
 static void material_from_gltf(const loader *c, int index, scn_material *m)
 {
     memset(m, 0, sizeof *m);
@@ -134,15 +254,19 @@ static void material_from_gltf(const loader *c, int index, scn_material *m)
         m->base_color[k] = (float)g->base_color[k];
     m->metallic = (float)g->metallic;
     m->roughness = (float)g->roughness;
-    m->base_tex = add_texture(c, &g->base_color_texture, 1);
-    m->base_uv = g->base_color_texture.texcoord;
-    m->mr_tex = add_texture(c, &g->metallic_roughness_texture, 0);
-    m->mr_uv = g->metallic_roughness_texture.texcoord;
+    m->base_tex = add_texture(c, index, "baseColorTexture", "baseColorFactor", &g->base_color_texture, 1);
+    m->base_uv = uv_set(c, index, &g->base_color_texture);
+    set_xf(&m->base_xf, &g->base_color_texture);
+    m->mr_tex = add_texture(c, index, "metallicRoughnessTexture", "metallicFactor and roughnessFactor",
+                            &g->metallic_roughness_texture, 0);
+    m->mr_uv = uv_set(c, index, &g->metallic_roughness_texture);
+    set_xf(&m->mr_xf, &g->metallic_roughness_texture);
     for (int k = 0; k < 3; k++)
         m->emission[k] = (float)(g->emissive[k] * g->emissive_strength);
     if (m->emission[0] > 0 || m->emission[1] > 0 || m->emission[2] > 0)
-        m->emissive_tex = add_texture(c, &g->emissive_texture, 1);
-    m->emissive_uv = g->emissive_texture.texcoord;
+        m->emissive_tex = add_texture(c, index, "emissiveTexture", "emissiveFactor", &g->emissive_texture, 1);
+    m->emissive_uv = uv_set(c, index, &g->emissive_texture);
+    set_xf(&m->emissive_xf, &g->emissive_texture);
     m->double_sided = g->double_sided;
 }
 
@@ -150,17 +274,38 @@ static void material_from_gltf(const loader *c, int index, scn_material *m)
 
 typedef struct tri_buf {
     size_t count, cap;
-    float *pos, *nrm, *uv0, *uv1;
+    float *pos, *nrm;
+    float *uv[BN_GLTF_MAX_TEXCOORD]; /* uv[0] always; uv[n] when bit n of uv_mask */
+    unsigned uv_mask;
     int32_t *mat, *node;
 } tri_buf;
 
 static int tri_reserve(tri_buf *b, size_t more)
 {
-    void **const arrays[] = {(void **)&b->pos, (void **)&b->nrm, (void **)&b->uv0, (void **)&b->uv1,
-                             (void **)&b->mat, (void **)&b->node};
-    const size_t size[] = {9 * sizeof(float), 9 * sizeof(float), 6 * sizeof(float), 6 * sizeof(float),
-                           sizeof(int32_t), sizeof(int32_t)};
-    return scn_grow_arrays(b->count, more, &b->cap, 1024, arrays, size, 6);
+    void **arrays[4 + BN_GLTF_MAX_TEXCOORD];
+    size_t size[4 + BN_GLTF_MAX_TEXCOORD];
+    int n = 0;
+    arrays[n] = (void **)&b->pos, size[n++] = 9 * sizeof(float);
+    arrays[n] = (void **)&b->nrm, size[n++] = 9 * sizeof(float);
+    arrays[n] = (void **)&b->mat, size[n++] = sizeof(int32_t);
+    arrays[n] = (void **)&b->node, size[n++] = sizeof(int32_t);
+    for (int k = 0; k < BN_GLTF_MAX_TEXCOORD; k++)
+        if (k == 0 || (b->uv_mask & (1u << k)))
+            arrays[n] = (void **)&b->uv[k], size[n++] = 6 * sizeof(float);
+    return scn_grow_arrays(b->count, more, &b->cap, 1024, (void **const *)arrays, size, n);
+}
+
+static void tri_buf_free(tri_buf *b)
+{
+    free(b->pos), free(b->nrm), free(b->mat), free(b->node);
+    for (int k = 0; k < BN_GLTF_MAX_TEXCOORD; k++)
+        free(b->uv[k]);
+    memset(b, 0, sizeof *b);
+}
+
+int scn_mode_has_area(int mode)
+{
+    return mode == BN_GLTF_MODE_TRIANGLES || mode == BN_GLTF_MODE_TRIANGLE_STRIP || mode == BN_GLTF_MODE_TRIANGLE_FAN;
 }
 
 void scn_tri_corners(int mode, size_t t, size_t k[3])
@@ -201,32 +346,70 @@ float *scn_read_floats(const scn_level *lv, int acc, int comps, size_t *count, b
     return out;
 }
 
-static bn_result add_primitive(const loader *c, tri_buf *b, const bn_gltf_primitive *pr, int node, bn_mat4d world,
+/* The TEXCOORD_n accessor of a primitive (-1 when absent). */
+static int prim_texcoord(const bn_gltf_primitive *pr, int n)
+{
+    int a = pr->texcoord[n];
+    if (a < 0 && n == 0)
+        a = pr->texcoord0;
+    if (a < 0 && n == 1)
+        a = pr->texcoord1;
+    return a;
+}
+
+/* 1 if the primitive is posed through bn_gltf_pose_primitive (a skin or morph targets). */
+static int prim_posed(const bn_gltf_node *n, const bn_gltf_primitive *pr)
+{
+    return n->skin >= 0 || (pr->targets && pr->target_count > 0);
+}
+
+/* Append a primitive's triangles in world space: `world` for a plain one;
+ * a skinned or morphed one (prim_posed) through bn_gltf_pose_primitive with
+ * the node matrices `pose` (node_count x 16) and the default weights. */
+static bn_result add_primitive(const loader *c, tri_buf *b, int node, int prim, bn_mat4d world, const double *pose,
                                int material, bn_error *err)
 {
-    if (pr->position < 0)
+    const bn_gltf_view *v = c->lv->view;
+    const bn_gltf_primitive *pr = &v->meshes[v->nodes[node].mesh].primitives[prim];
+    if (pr->position < 0 || !scn_mode_has_area(pr->mode))
         return BN_OK;
-    if (pr->mode != BN_GLTF_MODE_TRIANGLES && pr->mode != BN_GLTF_MODE_TRIANGLE_STRIP &&
-        pr->mode != BN_GLTF_MODE_TRIANGLE_FAN) {
-        scn_log(c->d->log, c->d->user, 1, "node %d: a primitive of mode %d (points/lines) does not take part in the bake", node, pr->mode);
-        return BN_OK;
-    }
-    size_t nv = 0, nn = 0, nt0 = 0, nt1 = 0;
+    size_t nv = 0, nn = 0, nt[BN_GLTF_MAX_TEXCOORD] = {0};
+    float *t[BN_GLTF_MAX_TEXCOORD] = {0};
     float *pos = scn_read_floats(c->lv, pr->position, 3, &nv, err);
     if (!pos)
         return err ? err->code : BN_ERR_INVALID;
     float *nrm = pr->normal >= 0 ? scn_read_floats(c->lv, pr->normal, 3, &nn, err) : NULL;
-    float *t0 = pr->texcoord0 >= 0 ? scn_read_floats(c->lv, pr->texcoord0, 2, &nt0, err) : NULL;
-    float *t1 = pr->texcoord1 >= 0 ? scn_read_floats(c->lv, pr->texcoord1, 2, &nt1, err) : NULL;
     uint32_t *idx = NULL;
     size_t ni = nv;
     bn_result r = BN_OK;
-    if ((pr->normal >= 0 && !nrm) || (pr->texcoord0 >= 0 && !t0) || (pr->texcoord1 >= 0 && !t1)) {
+    if (pr->normal >= 0 && !nrm) {
         r = err ? err->code : BN_ERR_INVALID;
         goto done;
     }
+    for (int k = 0; k < BN_GLTF_MAX_TEXCOORD; k++) {
+        int acc = prim_texcoord(pr, k);
+        if ((k == 0 || (b->uv_mask & (1u << k))) && acc >= 0 && !(t[k] = scn_read_floats(c->lv, acc, 2, &nt[k], err))) {
+            r = err ? err->code : BN_ERR_INVALID;
+            goto done;
+        }
+    }
+    if (prim_posed(&v->nodes[node], pr)) {
+        /* world-space posed positions (and normals) replace the accessor's */
+        size_t cap3;
+        if (!bn_size_mul(nv, 3, &cap3)) {
+            r = bn_error_set(err, BN_ERR_OVERFLOW, "%s: node %d: too many vertices", c->lv->input, node);
+            goto done;
+        }
+        if (nrm && nn != nv) { /* normals that do not match the positions: flat ones */
+            free(nrm);
+            nrm = NULL;
+        }
+        if ((r = bn_gltf_pose_primitive(c->lv->doc, node, prim, pose, NULL, 0, pos, nrm, cap3, err)) != BN_OK)
+            goto done;
+        world = bn_mat4_identityd();
+    }
     if (pr->indices >= 0) {
-        ni = c->lv->view->accessors[pr->indices].count;
+        ni = v->accessors[pr->indices].count;
         idx = bn_calloc_array(ni ? ni : 1, sizeof(uint32_t));
         if (!idx) {
             r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
@@ -243,9 +426,9 @@ static bn_result add_primitive(const loader *c, tri_buf *b, const bn_gltf_primit
     bn_mat4d nm; /* normals: inverse transpose of the upper 3x3 */
     if (!bn_mat4_inverse_d(world, &nm))
         nm = bn_mat4_identityd();
-    for (size_t t = 0; t < ntri; t++) {
+    for (size_t tr = 0; tr < ntri; tr++) {
         size_t k[3];
-        scn_tri_corners(pr->mode, t, k);
+        scn_tri_corners(pr->mode, tr, k);
         uint32_t vi[3];
         int bad = 0;
         for (int j = 0; j < 3; j++) {
@@ -257,7 +440,7 @@ static bn_result add_primitive(const loader *c, tri_buf *b, const bn_gltf_primit
             goto done;
         }
         size_t o = b->count;
-        float *P = b->pos + 9 * o, *N = b->nrm + 9 * o, *U0 = b->uv0 + 6 * o, *U1 = b->uv1 + 6 * o;
+        float *P = b->pos + 9 * o, *N = b->nrm + 9 * o;
         for (int j = 0; j < 3; j++) {
             const float *p = pos + 3 * (size_t)vi[j];
             bn_vec3d w = bn_mat4_pointd(world, bn_v3d(p[0], p[1], p[2]));
@@ -273,9 +456,12 @@ static bn_result add_primitive(const loader *c, tri_buf *b, const bn_gltf_primit
             } else {
                 N[3 * j] = N[3 * j + 1] = N[3 * j + 2] = 0.0f; /* filled below */
             }
-            for (int q = 0; q < 2; q++) {
-                U0[2 * j + q] = t0 && vi[j] < nt0 ? t0[2 * (size_t)vi[j] + q] : 0.0f;
-                U1[2 * j + q] = t1 && vi[j] < nt1 ? t1[2 * (size_t)vi[j] + q] : 0.0f;
+            for (int set = 0; set < BN_GLTF_MAX_TEXCOORD; set++) {
+                if (!b->uv[set] || (set > 0 && !(b->uv_mask & (1u << set))))
+                    continue;
+                float *U = b->uv[set] + 6 * o;
+                for (int q = 0; q < 2; q++)
+                    U[2 * j + q] = t[set] && vi[j] < nt[set] ? t[set][2 * (size_t)vi[j] + q] : 0.0f;
             }
         }
         if (!nrm) {
@@ -298,8 +484,8 @@ static bn_result add_primitive(const loader *c, tri_buf *b, const bn_gltf_primit
 done:
     free(pos);
     free(nrm);
-    free(t0);
-    free(t1);
+    for (int k = 0; k < BN_GLTF_MAX_TEXCOORD; k++)
+        free(t[k]);
     free(idx);
     return r;
 }
@@ -405,6 +591,62 @@ static bn_result load_sky(const scn_load_desc *d, scn_scene *s, bn_error *err)
     return BN_OK;
 }
 
+/* The instances of every node and their rest-pose world matrices. */
+static bn_result build_instances(scn_level *lv, bn_error *err)
+{
+    const bn_gltf_view *v = lv->view;
+    size_t nn = v->node_count, total = 0;
+    lv->instance_count = bn_calloc_array(nn ? nn : 1, sizeof(size_t));
+    lv->instance_first = bn_calloc_array(nn ? nn : 1, sizeof(size_t));
+    if (!lv->instance_count || !lv->instance_first)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    for (size_t i = 0; i < nn; i++) {
+        size_t k = v->nodes[i].instance_count ? v->nodes[i].instance_count : 1;
+        lv->instance_count[i] = k;
+        lv->instance_first[i] = total;
+        if (!bn_size_add(total, k, &total))
+            return bn_error_set(err, BN_ERR_OVERFLOW, "%s: too many instances", lv->input);
+    }
+    lv->instance_world = bn_calloc_array(total ? total : 1, sizeof(bn_mat4d));
+    if (!lv->instance_world)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory for %zu instances", total);
+    for (size_t i = 0; i < nn; i++) {
+        bn_mat4d *w = lv->instance_world + lv->instance_first[i];
+        if (!v->nodes[i].instance_count) {
+            w[0] = lv->world[i];
+            continue;
+        }
+        for (size_t q = 0; q < lv->instance_count[i]; q++) {
+            double m[16];
+            bn_result r = bn_gltf_instance_matrix(lv->doc, (int)i, q, m, err);
+            if (r != BN_OK)
+                return r;
+            bn_mat4d M;
+            for (int c = 0; c < 4; c++)
+                for (int rr = 0; rr < 4; rr++)
+                    M.m[c][rr] = m[c * 4 + rr];
+            w[q] = bn_mat4_muld(lv->world[i], M);
+        }
+    }
+    return BN_OK;
+}
+
+double *scn_level_pose(const scn_level *lv)
+{
+    size_t nn = lv->view->node_count;
+    double *p = bn_calloc_array(nn ? nn * 16 : 1, sizeof(double));
+    if (!p)
+        return NULL;
+    for (size_t i = 0; i < nn; i++) {
+        /* a node outside the default scene: its own local matrix */
+        bn_mat4d m = lv->in_scene[i] ? lv->world[i] : scn_node_local(&lv->view->nodes[i]);
+        for (int c = 0; c < 4; c++)
+            for (int r = 0; r < 4; r++)
+                p[i * 16 + (size_t)c * 4 + r] = m.m[c][r];
+    }
+    return p;
+}
+
 bn_result scn_level_load(const scn_load_desc *d, scn_level *lv, bn_error *err)
 {
     memset(lv, 0, sizeof *lv);
@@ -435,10 +677,12 @@ bn_result scn_level_load(const scn_load_desc *d, scn_level *lv, bn_error *err)
     if (scene >= 0)
         for (size_t k = 0; k < v->scenes[scene].node_count; k++)
             walk_nodes(lv, v->scenes[scene].nodes[k], bn_mat4_identityd(), 0);
-    /* dynamic marks: extension flag, animation targets, --dynamic names */
+    /* dynamic marks: extension flag, animation targets, the selectors */
     for (size_t i = 0; i < nn; i++)
-        if (lv->ext->nodes[i].dynamic || glob_match(d, v->nodes[i].name))
+        if (lv->ext->nodes[i].dynamic)
             lv->node_is_dynamic[i] = 1;
+    if ((r = apply_selectors(d, lv, err)) != BN_OK)
+        return r;
     for (size_t a = 0; a < v->animation_count; a++)
         for (size_t k = 0; k < v->animations[a].channel_count; k++) {
             int tn = v->animations[a].channels[k].node;
@@ -465,9 +709,18 @@ bn_result scn_level_load(const scn_load_desc *d, scn_level *lv, bn_error *err)
     for (size_t m = 0; m < v->material_count; m++)
         material_from_gltf(&c, (int)m, &s->materials[m]);
     material_from_gltf(&c, -1, &s->materials[v->material_count]);
-    /* flatten the static scene */
+    if ((r = build_instances(lv, err)) != BN_OK)
+        return r;
+    /* flatten the static scene: every instance of every static mesh node */
     tri_buf b;
     memset(&b, 0, sizeof b);
+    for (size_t m = 0; m < s->material_count; m++) {
+        const scn_material *sm = &s->materials[m];
+        b.uv_mask |= (sm->base_tex >= 0 ? 1u << sm->base_uv : 0u) | (sm->mr_tex >= 0 ? 1u << sm->mr_uv : 0u) |
+                     (sm->emissive_tex >= 0 ? 1u << sm->emissive_uv : 0u);
+    }
+    b.uv_mask &= ~1u;
+    double *pose = NULL;
     for (size_t i = 0; i < nn && r == BN_OK; i++) {
         if (!lv->in_scene[i])
             continue;
@@ -476,27 +729,55 @@ bn_result scn_level_load(const scn_load_desc *d, scn_level *lv, bn_error *err)
             add_light(lv, (int)i, &lv->world[i]);
         if (n->mesh < 0 || (size_t)n->mesh >= v->mesh_count)
             continue;
+        if (lv->node_is_dynamic[i] && n->light >= 0)
+            add_light(lv, (int)i, &lv->world[i]); /* as before: a dynamic mesh node's light stays in the scene */
         const bn_gltf_mesh *mesh = &v->meshes[n->mesh];
-        if (lv->node_is_dynamic[i]) {
-            if (lv->node_is_dynamic[i] && n->light >= 0)
-                add_light(lv, (int)i, &lv->world[i]);
-            continue;
+        for (size_t p = 0; p < mesh->primitive_count; p++) {
+            int mode = mesh->primitives[p].mode;
+            lv->skipped_points += mode == BN_GLTF_MODE_POINTS;
+            lv->skipped_lines += mode >= 1 && mode <= 3;
         }
-        for (size_t p = 0; p < mesh->primitive_count && r == BN_OK; p++) {
-            int mat = mesh->primitives[p].material;
-            int bm = (mat >= 0 && (size_t)mat < v->material_count) ? mat : (int)v->material_count;
-            r = add_primitive(&c, &b, &mesh->primitives[p], (int)i, lv->world[i], bm, err);
+        if (lv->node_is_dynamic[i])
+            continue;
+        for (size_t q = 0; q < lv->instance_count[i] && r == BN_OK; q++) {
+            const bn_mat4d *iw = &lv->instance_world[lv->instance_first[i] + q];
+            for (size_t p = 0; p < mesh->primitive_count && r == BN_OK; p++) {
+                int mat = mesh->primitives[p].material;
+                int bm = (mat >= 0 && (size_t)mat < v->material_count) ? mat : (int)v->material_count;
+                if (prim_posed(n, &mesh->primitives[p]) && !pose && !(pose = scn_level_pose(lv))) {
+                    r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+                    break;
+                }
+                double saved[16];
+                if (pose) { /* the instance's matrix stands in for the node's */
+                    memcpy(saved, pose + 16 * i, sizeof saved);
+                    for (int cc = 0; cc < 4; cc++)
+                        for (int rr = 0; rr < 4; rr++)
+                            pose[16 * i + (size_t)cc * 4 + rr] = iw->m[cc][rr];
+                }
+                r = add_primitive(&c, &b, (int)i, (int)p, *iw, pose, bm, err);
+                if (pose)
+                    memcpy(pose + 16 * i, saved, sizeof saved);
+            }
         }
     }
+    free(pose);
     if (r != BN_OK) {
-        free(b.pos), free(b.nrm), free(b.uv0), free(b.uv1), free(b.mat), free(b.node);
+        tri_buf_free(&b);
         return r;
     }
+    if (lv->skipped_points)
+        scn_log(d->log, d->user, 0, "note: %zu POINTS primitive%s carry no area: not in the static scene", lv->skipped_points,
+                lv->skipped_points == 1 ? "" : "s");
+    if (lv->skipped_lines)
+        scn_log(d->log, d->user, 0, "note: %zu LINES/LINE_LOOP/LINE_STRIP primitive%s carry no area: not in the static scene",
+                lv->skipped_lines, lv->skipped_lines == 1 ? "" : "s");
     s->tri_count = b.count;
     s->position = b.pos;
     s->normal = b.nrm;
-    s->uv0 = b.uv0;
-    s->uv1 = b.uv1;
+    s->uv0 = b.uv[0];
+    for (int k = 1; k < BN_GLTF_MAX_TEXCOORD; k++)
+        s->uvn[k] = b.uv[k];
     s->material = b.mat;
     s->node = b.node;
     for (int k = 0; k < 3; k++) {
@@ -525,7 +806,8 @@ void scn_scene_free(scn_scene *s)
     free(s->position);
     free(s->normal);
     free(s->uv0);
-    free(s->uv1);
+    for (int k = 0; k < BN_GLTF_MAX_TEXCOORD; k++)
+        free(s->uvn[k]);
     free(s->material);
     free(s->node);
     free(s->materials);
@@ -545,6 +827,10 @@ void scn_level_free(scn_level *lv)
     free(lv->in_scene);
     free(lv->parent);
     free(lv->world);
+    free(lv->instance_count);
+    free(lv->instance_first);
+    free(lv->instance_world);
+    free(lv->selector_matches);
     bn_ext_doc_free(lv->ext);
     bn_gltf_free(lv->doc);
     memset(lv, 0, sizeof *lv);

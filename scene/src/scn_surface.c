@@ -83,6 +83,47 @@ void scn_texture_init(void)
         srgb_init();
 }
 
+void scn_uv_apply(const scn_uv_xf *xf, const float uv[2], float out[2])
+{
+    if (!xf || !xf->on) {
+        out[0] = uv[0], out[1] = uv[1];
+        return;
+    }
+    float u = uv[0], v = uv[1];
+    out[0] = xf->x[0] * u + xf->x[1] * v + xf->x[2];
+    out[1] = xf->x[3] * u + xf->x[4] * v + xf->x[5];
+}
+
+const float *scn_tri_uv(const scn_scene *s, int set)
+{
+    if (set > 0 && set < BN_GLTF_MAX_TEXCOORD && s->uvn[set])
+        return s->uvn[set];
+    return s->uv0;
+}
+
+/* The texture coordinate of set `set` at barycentrics (w, u, v) of triangle t. */
+static void tri_uv_at(const scn_scene *s, int set, size_t t, float w, float u, float v, float out[2])
+{
+    const float *a = scn_tri_uv(s, set);
+    if (!a) {
+        out[0] = out[1] = 0.0f;
+        return;
+    }
+    a += 6 * t;
+    out[0] = w * a[0] + u * a[2] + v * a[4];
+    out[1] = w * a[1] + u * a[3] + v * a[5];
+}
+
+/* A material slot's texel at the point: its TEXCOORD set, its transform. */
+static void slot_sample(const scn_scene *s, int tex, int set, const scn_uv_xf *xf, size_t t, float w, float u, float v,
+                        float out[4])
+{
+    float uv[2], tuv[2];
+    tri_uv_at(s, set, t, w, u, v, uv);
+    scn_uv_apply(xf, uv, tuv);
+    scn_texture_sample(&s->textures[tex], tuv[0], tuv[1], out);
+}
+
 void scn_surface_at(const scn_scene *s, const scn_hit *h, const float dir[3], scn_surface *o)
 {
     memset(o, 0, sizeof *o);
@@ -108,32 +149,30 @@ void scn_surface_at(const scn_scene *s, const scn_hit *h, const float dir[3], sc
     int mi = s->material[t];
     o->material = mi;
     const scn_material *m = &s->materials[mi];
-    const float *uvs = s->uv0 + 6 * t;
-    o->uv[0] = w * uvs[0] + h->u * uvs[2] + h->v * uvs[4];
-    o->uv[1] = w * uvs[1] + h->u * uvs[3] + h->v * uvs[5];
-    const float *uv1s = s->uv1 ? s->uv1 + 6 * t : uvs;
-    float uv1[2] = {w * uv1s[0] + h->u * uv1s[2] + h->v * uv1s[4], w * uv1s[1] + h->u * uv1s[3] + h->v * uv1s[5]};
+    tri_uv_at(s, 0, t, w, h->u, h->v, o->uv);
     float tex[4] = {1, 1, 1, 1};
-    const float *uvb = m->base_uv == 1 ? uv1 : o->uv;
     if (m->base_tex >= 0)
-        scn_texture_sample(&s->textures[m->base_tex], uvb[0], uvb[1], tex);
-    float metallic = m->metallic;
+        slot_sample(s, m->base_tex, m->base_uv, &m->base_xf, t, w, h->u, h->v, tex);
+    /* per texel: metallic = factor x B, roughness = factor x G (glTF 2.0 metallicRoughnessTexture) */
+    float metallic = m->metallic, roughness = m->roughness;
     if (m->mr_tex >= 0) {
         float mr[4];
-        const float *uvm = m->mr_uv == 1 ? uv1 : o->uv;
-        scn_texture_sample(&s->textures[m->mr_tex], uvm[0], uvm[1], mr);
+        slot_sample(s, m->mr_tex, m->mr_uv, &m->mr_xf, t, w, h->u, h->v, mr);
         metallic *= mr[2];
+        roughness *= mr[1];
     }
-    for (int c = 0; c < 3; c++)
-        o->albedo[c] = m->base_color[c] * tex[c] * (1.0f - metallic);
+    o->metallic = metallic;
+    o->roughness = roughness;
+    for (int c = 0; c < 3; c++) {
+        o->base[c] = m->base_color[c] * tex[c];
+        o->albedo[c] = o->base[c] * (1.0f - metallic);
+    }
     /* emission is one-sided (the side the geometric normal faces) unless double-sided */
     int front = bn_dot3f(bn_norm3f(bn_cross3f(e1, e2)), d) < 0.0f;
     if (front || m->double_sided) {
         float et[4] = {1, 1, 1, 1};
-        if (m->emissive_tex >= 0) {
-            const float *uve = m->emissive_uv == 1 ? uv1 : o->uv;
-            scn_texture_sample(&s->textures[m->emissive_tex], uve[0], uve[1], et);
-        }
+        if (m->emissive_tex >= 0)
+            slot_sample(s, m->emissive_tex, m->emissive_uv, &m->emissive_xf, t, w, h->u, h->v, et);
         for (int c = 0; c < 3; c++)
             o->emission[c] = m->emission[c] * et[c];
     }

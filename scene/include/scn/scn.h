@@ -89,15 +89,24 @@ typedef struct scn_texture {
     float mean[4];        /* linear mean over the texture (emissive power estimates) */
 } scn_texture;
 
+/* KHR_texture_transform of one texture slot: uv' = (x[0] u + x[1] v + x[2],
+ * x[3] u + x[4] v + x[5]) (bn_gltf_texture_ref.uv_transform); on = 0: identity
+ * (so a zeroed material has none). docs/conventions.md "Texture coordinates". */
+typedef struct scn_uv_xf {
+    int on;
+    float x[6];
+} scn_uv_xf;
+
 typedef struct scn_material {
     int gltf_index;       /* the glTF material, -1 for the default material */
     float base_color[4];  /* linear baseColorFactor */
-    int base_tex, base_uv;/* scn_texture index (-1) and TEXCOORD set */
+    int base_tex, base_uv;/* scn_texture index (-1) and TEXCOORD set (0 .. BN_GLTF_MAX_TEXCOORD - 1) */
     float metallic, roughness;
     int mr_tex, mr_uv;    /* metallicRoughnessTexture: G roughness, B metallic */
     float emission[3];    /* emissiveFactor x KHR_materials_emissive_strength */
     int emissive_tex, emissive_uv;
     int double_sided;
+    scn_uv_xf base_xf, mr_xf, emissive_xf; /* KHR_texture_transform per slot */
 } scn_material;
 
 typedef enum scn_light_type { SCN_LIGHT_POINT = 1, SCN_LIGHT_SPOT, SCN_LIGHT_DIRECTIONAL } scn_light_type;
@@ -116,7 +125,11 @@ typedef struct scn_scene {
     size_t tri_count;
     float *position;         /* tri_count x 9 */
     float *normal;           /* tri_count x 9, unit vertex normals (geometric when absent) */
-    float *uv0, *uv1;        /* tri_count x 6 each (0 when absent) */
+    float *uv0;              /* tri_count x 6: TEXCOORD_0 (0 when absent) */
+    /* TEXCOORD_n for n >= 1, tri_count x 6 each, stored only for the sets a
+     * material's texture reads (NULL otherwise: such a lookup reads TEXCOORD_0);
+     * uvn[0] is unused (NULL). scn_tri_uv picks the array of a set. */
+    float *uvn[BN_GLTF_MAX_TEXCOORD];
     int32_t *material;       /* tri_count: index into materials */
     int32_t *node;           /* tri_count: the glTF node the triangle came from */
     scn_material *materials;
@@ -157,7 +170,15 @@ enum { SCN_DEFAULT_VPL_PATHS = 20000, SCN_DEFAULT_VPL_DEPTH = 4, SCN_DEFAULT_VPL
 typedef struct scn_load_desc {
     const char *input;                 /* .gltf or .glb */
     int allow_outside_uris;
-    const char *const *dynamic;        /* node-name globs that make a node dynamic */
+    /* Selectors that make nodes dynamic (docs/conventions.md "Dynamic selectors"):
+     *   GLOB        fnmatch glob on the node's name; "*" matches every node,
+     *               named or not (other globs match named nodes only)
+     *   #N          the node of index N
+     *   mesh:GLOB   the nodes whose mesh's name matches GLOB
+     *   /nodes/N    a JSON pointer to a node
+     * A malformed or out-of-range "#N" or "/nodes/N" is an error naming it.
+     * How many nodes each one matched: scn_level.selector_matches. */
+    const char *const *dynamic;
     size_t dynamic_count;
     int default_material;              /* 1: primitives without a material get the values below */
     double default_base_color[3], default_metallic, default_roughness;
@@ -181,6 +202,21 @@ typedef struct scn_level {
     char *in_scene;          /* node_count: reached from the default scene */
     int *parent;             /* node_count: the parent node, -1 */
     bn_mat4d *world;         /* node_count: world matrices of the rest pose (in_scene nodes) */
+    /* Per node: its instances (EXT_mesh_gpu_instancing; a node without it has
+     * one) and their world matrices world(node) x TRS_i of the rest pose:
+     * instance i of node n is instance_world[instance_first[n] + i]. Instances
+     * apply to the node's own mesh only, not to its children. A dynamic
+     * instanced node is one dynamic object per instance. */
+    size_t *instance_count;  /* node_count (1 unless instanced) */
+    size_t *instance_first;  /* node_count */
+    bn_mat4d *instance_world;
+    /* selector_matches[i]: how many nodes scn_load_desc.dynamic[i] matched
+     * (nodes of the default scene or not; 0: it matched nothing). */
+    size_t *selector_matches;
+    size_t selector_count;
+    /* Primitives the static scene skipped because they carry no area:
+     * POINTS (mode 0) and LINES / LINE_LOOP / LINE_STRIP (modes 1-3). */
+    size_t skipped_points, skipped_lines;
 } scn_level;
 
 /* Load the glTF, classify the nodes, flatten the static scene, gather the
@@ -199,6 +235,18 @@ bn_mat4d scn_node_local(const bn_gltf_node *n);
 float *scn_read_floats(const scn_level *lv, int acc, int comps, size_t *count, bn_error *err);
 /* Index k[0..2] of triangle t of a primitive of `mode` (triangles, strip, fan). */
 void scn_tri_corners(int mode, size_t t, size_t k[3]);
+/* 1 if the primitive mode has triangles (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN). */
+int scn_mode_has_area(int mode);
+/* Does selector `sel` (scn_load_desc.dynamic syntax) name node `node`?
+ * 1 yes, 0 no, -1 the selector is malformed (err names it). */
+int scn_selector_match(const bn_gltf_view *v, const char *sel, int node, bn_error *err);
+/* The default pose of every node (node_count x 16 doubles, column-major, the
+ * layout bn_gltf_pose_primitive takes) from lv->world. malloc'd; NULL on out of memory. */
+double *scn_level_pose(const scn_level *lv);
+/* A texture coordinate through a slot's transform (KHR_texture_transform). */
+void scn_uv_apply(const scn_uv_xf *xf, const float uv[2], float out[2]);
+/* The TEXCOORD_n array of a scene (TEXCOORD_0 when set n is not stored). */
+const float *scn_tri_uv(const scn_scene *s, int set);
 
 /* ---- ray queries (scn_trace.c) ---- */
 
@@ -231,7 +279,9 @@ typedef struct scn_surface {
     float ns[3];             /* unit shading normal, same hemisphere as ng */
     float uv[2];
     int material;
-    float albedo[3];         /* Lambertian reflectance: baseColor x texture x (1 - metallic) */
+    float base[3];           /* baseColorFactor x baseColorTexture (linear) */
+    float metallic, roughness; /* factor x metallicRoughnessTexture .b / .g at the point */
+    float albedo[3];         /* Lambertian reflectance: base x (1 - metallic) */
     float emission[3];       /* emitted radiance (one-sided unless double-sided) */
 } scn_surface;
 
