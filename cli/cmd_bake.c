@@ -16,15 +16,23 @@
 static const char help[] =
     "usage: burnish bake LEVEL.gltf|.glb -o OUT.gltf|.glb [options]\n"
     "\n"
-    "Bakes, for a glTF 2.0 level's static scene, a probe per dynamic metal object\n"
-    "(radiance + distance cube map, its box mip chain, optionally a GGX chain),\n"
+    "Bakes, for a glTF 2.0 level's static scene, a probe per dynamic object (radiance\n"
+    "+ distance cube map, its box mip chain, optionally a GGX chain; one per instance\n"
+    "of an instanced node; a small diffuse-only one for an object without metal),\n"
     "the virtual point lights of its light, and fitted Fresnel for every metal,\n"
     "into the glTF under the BURNISH_metals extension. The input is never modified.\n"
     "\n"
     "  -o, --output FILE        the baked .gltf or .glb (probe EXRs are written next to it)\n"
     "  -r, --report FILE        a JSON report: settings, per-stage timing, what was baked or skipped\n"
-    "  --dynamic NAME           nodes whose name matches the glob are dynamic (repeatable); nodes\n"
-    "                           with BURNISH_metals {\"dynamic\": true} and animated nodes are anyway\n"
+    "  --dynamic SELECTOR       make nodes dynamic (repeatable); SELECTOR is one of\n"
+    "                             GLOB        node names matching the glob ('*': every node, named or not)\n"
+    "                             #N          the node of index N\n"
+    "                             mesh:GLOB   the nodes whose mesh's name matches the glob\n"
+    "                             /nodes/N    a JSON pointer to a node\n"
+    "                           a node's subtree moves with it. A selector that matches no node of the\n"
+    "                           default scene is an error (exit 1) unless the level marks dynamic nodes\n"
+    "                           itself; nodes with BURNISH_metals {\"dynamic\": true} and animated nodes\n"
+    "                           are dynamic anyway. The summary and -r report list what each matched\n"
     "  --metal MATERIAL=SYMBOL  use a measured metal (Ag Al Au Co Cr Cu Fe Mo Ni Pb Pd Pt Ti V W Zn)\n"
     "                           for a material (name or index; repeatable)\n"
     "  --default-material SPEC  material of primitives without one: \"grey\" or r,g,b[,metallic[,roughness]]\n"
@@ -57,11 +65,46 @@ static const char help[] =
     "exit codes: 0 done, 1 usage, 2 the level cannot be read, 3 the level is invalid,\n"
     "4 an output cannot be written, 5 internal error or interrupted.\n";
 
+/* What the --dynamic selectors matched: one line per selector, for the summary. */
+typedef struct match_lines {
+    char **text;             /* per selector */
+    size_t *nodes;           /* nodes listed in text */
+    size_t *count;           /* nodes matched */
+    const char *const *sel;
+    size_t n;
+} match_lines;
+
 typedef struct ui {
     int quiet, verbose, tty;
     int last_stage;
     int last_pct;
+    match_lines m;
 } ui;
+
+enum { MATCH_LIST_MAX = 8 }; /* nodes named per selector in the summary; the report lists all */
+
+static void on_match(void *user, const char *selector, int node, const char *name)
+{
+    match_lines *m = &((ui *)user)->m;
+    for (size_t k = 0; k < m->n; k++) {
+        if (m->sel[k] != selector)
+            continue;
+        m->count[k]++;
+        if (m->nodes[k] >= MATCH_LIST_MAX)
+            return;
+        char item[128];
+        snprintf(item, sizeof item, "%s#%d%s%.64s%s", m->nodes[k] ? ", " : "", node, name[0] ? " \"" : " (unnamed)",
+                 name, name[0] ? "\"" : "");
+        size_t old = m->text[k] ? strlen(m->text[k]) : 0, add = strlen(item);
+        char *t = realloc(m->text[k], old + add + 1);
+        if (!t)
+            return;
+        memcpy(t + old, item, add + 1);
+        m->text[k] = t;
+        m->nodes[k]++;
+        return;
+    }
+}
 
 static void on_progress(void *user, bn_bake_stage stage, double done, double total)
 {
@@ -159,7 +202,7 @@ int bn_cmd_bake(int argc, char **argv)
     bn_bake_desc_defaults(&d);
     const char **dyn = NULL, **met = NULL, **pat = NULL;
     const char *data = NULL;
-    ui u = {0, 0, isatty(2), -1, -1};
+    ui u = {0, 0, isatty(2), -1, -1, {0}};
     int c, ival, rc = BN_EXIT_USAGE;
     double dval;
     optind = 1;
@@ -270,6 +313,14 @@ int bn_cmd_bake(int argc, char **argv)
         goto out;
     }
     d.dynamic = dyn;
+    u.m.sel = dyn;
+    u.m.n = d.dynamic_count;
+    u.m.text = calloc(d.dynamic_count ? d.dynamic_count : 1, sizeof *u.m.text);
+    u.m.nodes = calloc(d.dynamic_count ? d.dynamic_count : 1, sizeof *u.m.nodes);
+    u.m.count = calloc(d.dynamic_count ? d.dynamic_count : 1, sizeof *u.m.count);
+    if (!u.m.text || !u.m.nodes || !u.m.count)
+        goto oom;
+    d.dynamic_match = on_match;
     d.metal = met;
     d.probe_at = pat;
     d.data_dir = bn_cli_data_dir(data);
@@ -304,6 +355,10 @@ int bn_cmd_bake(int argc, char **argv)
         }
         printf("baked %s -> %s in %.2f s: %zu static triangles, %zu dynamic objects, %zu probes, %zu metal materials\n",
                d.input, d.output, total, st.static_triangles, st.dynamic_objects, st.probes, st.metal_materials);
+        for (size_t k = 0; k < u.m.n; k++)
+            printf("  --dynamic '%s': %zu node%s%s%s%s\n", u.m.sel[k], u.m.count[k], u.m.count[k] == 1 ? "" : "s",
+                   u.m.count[k] ? ": " : " (the level marks its own dynamic nodes)", u.m.text[k] ? u.m.text[k] : "",
+                   u.m.count[k] > u.m.nodes[k] ? ", ..." : "");
         printf("  VPLs: %zu baked, %zu written; VPL shadow rays %.0f traced, %.0f skipped by the priority scheme\n",
                st.vpls_baked, st.vpls_written, st.shadow_rays_traced, st.shadow_rays_skipped);
         for (int s = 0; s < BN_STAGE_COUNT; s++) {
@@ -323,6 +378,11 @@ oom:
     bn_cli_error("bake", "out of memory");
     rc = BN_EXIT_INTERNAL;
 out:
+    for (size_t k = 0; k < u.m.n && u.m.text; k++)
+        free(u.m.text[k]);
+    free(u.m.text);
+    free(u.m.nodes);
+    free(u.m.count);
     free((void *)dyn);
     free((void *)met);
     free((void *)pat);

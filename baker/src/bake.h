@@ -51,6 +51,7 @@ typedef struct bake_texels {
 typedef struct bake_dynamic {
     int node;                /* root node of the dynamic subtree */
     int instance;            /* EXT_mesh_gpu_instancing: the instance of `node` this object is, -1 */
+    int children_only;       /* of an instanced node: its children's meshes (its own are the instances) */
     char name[64];
     double bounds_min[3], bounds_max[3]; /* world bounds at time 0 (skins posed at rest) */
     int metal_materials;     /* distinct conductor materials whose metal texels it covers */
@@ -85,6 +86,13 @@ typedef struct bake_probe_result {
     double influence_min[3], influence_max[3];
 } bake_probe_result;
 
+/* What one --dynamic selector matched: nodes of the default scene. */
+typedef struct bake_selector {
+    const char *text;        /* the desc's string */
+    int *nodes;
+    size_t count;
+} bake_selector;
+
 /* Everything the pipeline carries between stages. */
 typedef struct bake_ctx {
     const bn_bake_desc *desc;
@@ -93,6 +101,9 @@ typedef struct bake_ctx {
     scn_level level;         /* the document, its static scene, the dynamic nodes */
     bake_dynamic *dynamic;
     size_t dynamic_count;
+    bake_selector *selectors; /* desc->dynamic_count */
+    size_t selector_count;
+    double *pose;            /* the rest pose (scn_level_pose), for skinned and morphed bounds; NULL */
     bake_metal *metals;
     size_t metal_count;
     /* per mesh primitive of the document (prim_first[mesh] + primitive): what

@@ -21,6 +21,22 @@ static void load_log(void *user, int verbose, const char *line)
         c->desc->log(c->desc->user, verbose, line);
 }
 
+/* 1 if a descendant of node (not the node itself) has a mesh. */
+static int subtree_has_mesh(const scn_level *lv, int node)
+{
+    const bn_gltf_view *v = lv->view;
+    for (size_t i = 0; i < v->node_count; i++) {
+        if ((int)i == node || v->nodes[i].mesh < 0)
+            continue;
+        int p = lv->parent[i];
+        for (int guard = 0; p >= 0 && p != node && guard < 100000; guard++)
+            p = lv->parent[p];
+        if (p == node)
+            return 1;
+    }
+    return 0;
+}
+
 /* A new dynamic object rooted at node (instance -1: the whole subtree). */
 static bake_dynamic *add_dynamic(bake_ctx *c, int node, int instance)
 {
@@ -117,6 +133,73 @@ static bn_result material_texels(bake_ctx *c, bn_error *err)
     return r;
 }
 
+/* What each --dynamic selector matched (the default scene's nodes), reported
+ * through desc->dynamic_match; a selector that matches nothing is an error
+ * unless the asset marks dynamic nodes itself (BURNISH_metals "dynamic"),
+ * then a warning. */
+static bn_result selectors(bake_ctx *c, bn_error *err)
+{
+    const scn_level *lv = &c->level;
+    const bn_gltf_view *v = lv->view;
+    const bn_bake_desc *bd = c->desc;
+    if (!bd->dynamic_count)
+        return BN_OK;
+    c->selectors = bn_calloc_array(bd->dynamic_count, sizeof *c->selectors);
+    if (!c->selectors)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    c->selector_count = bd->dynamic_count;
+    int marked = 0;
+    for (size_t i = 0; i < v->node_count; i++)
+        marked |= lv->ext && lv->ext->nodes[i].dynamic;
+    for (size_t k = 0; k < bd->dynamic_count; k++) {
+        bake_selector *s = &c->selectors[k];
+        s->text = bd->dynamic[k];
+        s->nodes = bn_calloc_array(v->node_count ? v->node_count : 1, sizeof *s->nodes);
+        if (!s->nodes)
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        for (size_t i = 0; i < v->node_count; i++) {
+            int m = scn_selector_match(v, s->text, (int)i, err);
+            if (m < 0)
+                return err ? err->code : BN_ERR_INVALID_ARG;
+            if (m && lv->in_scene[i]) {
+                s->nodes[s->count++] = (int)i;
+                if (bd->dynamic_match)
+                    bd->dynamic_match(bd->user, s->text, (int)i, v->nodes[i].name);
+            }
+        }
+        if (s->count == 0) {
+            if (!marked)
+                return bn_error_set(err, BN_ERR_INVALID_ARG, "--dynamic '%s' matches no node of %s", s->text, lv->input);
+            bake_log(c, 0, "warning: --dynamic '%s' matches no node (the nodes %s marks dynamic stay dynamic)", s->text,
+                     lv->input);
+        }
+    }
+    return BN_OK;
+}
+
+/* The skeleton root of a skin: skin.skeleton, else the first joint whose
+ * parent is not a joint of the skin; -1 when none. */
+static int skeleton_root(const scn_level *lv, int skin)
+{
+    const bn_gltf_view *v = lv->view;
+    if (skin < 0 || (size_t)skin >= v->skin_count)
+        return -1;
+    const bn_gltf_skin *sk = &v->skins[skin];
+    if (sk->skeleton >= 0 && (size_t)sk->skeleton < v->node_count)
+        return sk->skeleton;
+    for (size_t j = 0; j < sk->joint_count; j++) {
+        int n = sk->joints[j];
+        if (n < 0 || (size_t)n >= v->node_count)
+            continue;
+        int p = lv->parent[n], inside = 0;
+        for (size_t q = 0; q < sk->joint_count && p >= 0 && !inside; q++)
+            inside = sk->joints[q] == p;
+        if (!inside)
+            return n;
+    }
+    return -1;
+}
+
 /* What primitive p of mesh mi adds to object d's metals and surfaces. */
 static void add_primitive_surface(bake_ctx *c, bake_dynamic *d, int mi, size_t p)
 {
@@ -141,13 +224,32 @@ static void add_primitive_surface(bake_ctx *c, bake_dynamic *d, int mi, size_t p
         d->diffuse_surfaces++;
 }
 
-/* Add the meshes of node i (inside object d) to d: world bounds, the
- * conductor texels (roughness range), the diffuse surfaces. */
+static void grow_bounds(bake_dynamic *d, const double xyz[3])
+{
+    for (int k = 0; k < 3; k++) {
+        d->bounds_min[k] = fmin(d->bounds_min[k], xyz[k]);
+        d->bounds_max[k] = fmax(d->bounds_max[k], xyz[k]);
+    }
+}
+
+/* Add the mesh of node i (inside object d) to d: world bounds, the conductor
+ * texels (roughness range), the diffuse surfaces. The mesh of an instanced
+ * node counts with the instance's matrix (d->instance; for the object of
+ * the whole subtree, every instance); a skinned or morphed primitive with
+ * its rest pose (bn_gltf_pose_primitive). */
 static bn_result add_mesh_node(bake_ctx *c, bake_dynamic *d, int i, bn_error *err)
 {
-    const scn_level *lv = &c->level;
+    scn_level *lv = &c->level;
     const bn_gltf_view *v = lv->view;
-    const bn_gltf_mesh *mesh = &v->meshes[v->nodes[i].mesh];
+    const bn_gltf_node *n = &v->nodes[i];
+    const bn_gltf_mesh *mesh = &v->meshes[n->mesh];
+    size_t q0 = 0, q1 = lv->instance_count[i];
+    if (d->instance >= 0 && i == d->node)
+        q0 = (size_t)d->instance, q1 = q0 + 1;
+    if (n->skin >= 0 && !d->skinned) {
+        d->skinned = 1;
+        d->skeleton_root = skeleton_root(lv, n->skin);
+    }
     for (size_t p = 0; p < mesh->primitive_count; p++) {
         const bn_gltf_primitive *pr = &mesh->primitives[p];
         if (pr->position < 0)
@@ -156,16 +258,36 @@ static bn_result add_mesh_node(bake_ctx *c, bake_dynamic *d, int i, bn_error *er
         float *pos = scn_read_floats(lv, pr->position, 3, &cnt, err);
         if (!pos)
             return err ? err->code : BN_ERR_INVALID;
+        int posed = n->skin >= 0 || (pr->targets && pr->target_count > 0);
+        if (posed) {
+            size_t cap;
+            bn_result r = BN_OK;
+            if (!c->pose && !(c->pose = scn_level_pose(lv)))
+                r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+            else if (!bn_size_mul(cnt, 3, &cap))
+                r = bn_error_set(err, BN_ERR_OVERFLOW, "%s: node %d: too many vertices", lv->input, i);
+            else
+                r = bn_gltf_pose_primitive(lv->doc, i, (int)p, c->pose, NULL, 0, pos, NULL, cap, err);
+            if (r != BN_OK) {
+                free(pos);
+                return r;
+            }
+        }
         for (size_t q = 0; q < cnt; q++) {
-            bn_vec3d wp = bn_mat4_pointd(lv->world[i], bn_v3d(pos[3 * q], pos[3 * q + 1], pos[3 * q + 2]));
-            double xyz[3] = {wp.x, wp.y, wp.z};
-            for (int k = 0; k < 3; k++) {
-                d->bounds_min[k] = fmin(d->bounds_min[k], xyz[k]);
-                d->bounds_max[k] = fmax(d->bounds_max[k], xyz[k]);
+            bn_vec3d lp = bn_v3d(pos[3 * q], pos[3 * q + 1], pos[3 * q + 2]);
+            if (posed) { /* world space already; instances are not applied to posed meshes */
+                double xyz[3] = {lp.x, lp.y, lp.z};
+                grow_bounds(d, xyz);
+                continue;
+            }
+            for (size_t k = q0; k < q1; k++) {
+                bn_vec3d wp = bn_mat4_pointd(lv->instance_world[lv->instance_first[i] + k], lp);
+                double xyz[3] = {wp.x, wp.y, wp.z};
+                grow_bounds(d, xyz);
             }
         }
         free(pos);
-        add_primitive_surface(c, d, v->nodes[i].mesh, p);
+        add_primitive_surface(c, d, n->mesh, p);
     }
     return BN_OK;
 }
@@ -193,15 +315,27 @@ bn_result bake_load(bake_ctx *c, bn_error *err)
         return r;
     const bn_gltf_view *v = lv->view;
     size_t nn = v->node_count;
-    if ((r = material_texels(c, err)) != BN_OK)
+    if ((r = selectors(c, err)) != BN_OK || (r = material_texels(c, err)) != BN_OK)
         return r;
     /* dynamic roots: dynamic nodes in the scene whose parent is static */
     for (size_t i = 0; i < nn; i++) {
         if (!lv->in_scene[i] || !lv->node_is_dynamic[i] || (lv->parent[i] >= 0 && lv->node_is_dynamic[lv->parent[i]]))
             continue;
+        /* an instanced root (EXT_mesh_gpu_instancing): one object per
+         * instance of its mesh, and one for its children's meshes if any */
+        size_t ni = v->nodes[i].instance_count;
+        for (size_t q = 0; q < ni; q++)
+            if (!add_dynamic(c, (int)i, (int)q))
+                return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        if (ni && !subtree_has_mesh(lv, (int)i))
+            continue;
         bake_dynamic *d = add_dynamic(c, (int)i, -1);
         if (!d)
             return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        if (ni) {
+            d->children_only = 1;
+            snprintf(d->name, sizeof d->name, "%.48s/children", v->nodes[i].name[0] ? v->nodes[i].name : "(unnamed)");
+        }
     }
     /* bounds, metals and surfaces of each dynamic object: walk its subtree's meshes */
     for (size_t di = 0; di < c->dynamic_count && r == BN_OK; di++) {
@@ -212,6 +346,8 @@ bn_result bake_load(bake_ctx *c, bn_error *err)
                 root = lv->parent[root];
             if (root != d->node || v->nodes[i].mesh < 0 || (size_t)v->nodes[i].mesh >= v->mesh_count)
                 continue;
+            if ((d->instance >= 0 && (int)i != d->node) || (d->children_only && (int)i == d->node))
+                continue; /* an instance is its node's mesh alone; the children object is the rest */
             r = add_mesh_node(c, d, (int)i, err);
         }
     }

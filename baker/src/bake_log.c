@@ -28,6 +28,10 @@ void bake_ctx_free(bake_ctx *c)
     free(c->dynamic);
     free(c->metals);
     free(c->prim_texels);
+    for (size_t i = 0; i < c->selector_count; i++)
+        free(c->selectors[i].nodes);
+    free(c->selectors);
+    free(c->pose);
     free(c->prim_first);
     free(c->prim_done);
     free(c->material_metal);

@@ -104,6 +104,21 @@ bn_json *bake_report_json(const bake_ctx *c, int full)
             ok &= bn_json_push(dyn, e);
         }
         ok &= bn_json_set(o, "dynamicObjects", dyn);
+        bn_json *sels = bn_json_new(BN_JSON_ARRAY);
+        for (size_t i = 0; i < c->selector_count; i++) {
+            const bake_selector *bs = &c->selectors[i];
+            bn_json *e = bn_json_new(BN_JSON_OBJECT), *nodes = bn_json_new(BN_JSON_ARRAY);
+            STR(e, "selector", bs->text);
+            for (size_t k = 0; k < bs->count; k++) {
+                bn_json *n = bn_json_new(BN_JSON_OBJECT);
+                NUM(n, "node", bs->nodes[k]);
+                STR(n, "name", c->level.view->nodes[bs->nodes[k]].name);
+                ok &= bn_json_push(nodes, n);
+            }
+            ok &= bn_json_set(e, "nodes", nodes);
+            ok &= bn_json_push(sels, e);
+        }
+        ok &= bn_json_set(o, "selectors", sels);
         bn_json *mats = bn_json_new(BN_JSON_ARRAY);
         for (size_t i = 0; i < c->metal_count; i++) {
             const bake_metal *m = &c->metals[i];

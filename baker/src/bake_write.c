@@ -1,6 +1,7 @@
 /* bake_write.c: stage 6. Probe EXRs next to the output, then the glTF: the
  * original scene, the metal fallbacks (core baseColorFactor = F0), the
- * extension blocks on root, materials and nodes, and the VPL accessors.
+ * extension blocks on root, materials and nodes (an instanced dynamic node's
+ * instanceProbes), and the VPL accessors.
  * Files written by a bake that then fails are removed again. */
 #include <math.h>
 #include <stdio.h>
@@ -199,11 +200,36 @@ bn_result bake_write(bake_ctx *c, bn_error *err)
         /* with a base colour texture the factor multiplies it: keep the author's */
         base_set[bm->gltf_index] = g->base_color_texture.texture < 0;
     }
-    /* nodes: each dynamic root says dynamic, and its probe */
-    for (size_t i = 0; i < c->dynamic_count; i++) {
-        bn_ext_node n = {1, 1, c->dynamic[i].probe_index};
-        node_json[c->dynamic[i].node] = json_text(bn_ext_build_node(&n), err);
-        if (!node_json[c->dynamic[i].node]) {
+    /* nodes: each dynamic root says dynamic, and its probe; an instanced one
+     * the probe of each instance (instanceProbes) */
+    for (size_t i = 0; i < c->dynamic_count && r == BN_OK; i++) {
+        int node = c->dynamic[i].node;
+        if (node_json[node])
+            continue; /* the node's objects are written together */
+        bn_ext_node n = {1, 1, -1};
+        size_t inst = 0, probed = 0;
+        for (size_t k = i; k < c->dynamic_count && c->dynamic[k].node == node; k++) {
+            if (c->dynamic[k].instance < 0)
+                n.probe = c->dynamic[k].probe_index;
+            else
+                inst++, probed += c->dynamic[k].probe_index >= 0;
+        }
+        bn_json *nj = bn_ext_build_node(&n);
+        if (nj && inst && probed == inst) {
+            bn_json *ip = bn_json_new(BN_JSON_ARRAY);
+            int ok = ip != NULL;
+            for (size_t k = i; k < c->dynamic_count && c->dynamic[k].node == node; k++)
+                if (c->dynamic[k].instance >= 0)
+                    ok &= bn_json_push(ip, bn_json_new_number(c->dynamic[k].probe_index));
+            if (!ok)
+                bn_json_free(ip);
+            if (!ok || !bn_json_set(nj, "instanceProbes", ip)) {
+                bn_json_free(nj);
+                nj = NULL;
+            }
+        }
+        node_json[node] = json_text(nj, err);
+        if (!node_json[node]) {
             r = err->code ? err->code : BN_ERR_INTERNAL;
             goto done;
         }

@@ -55,7 +55,12 @@ typedef struct bn_bake_desc {
     const char *report;                /* -r report.json, or NULL */
     const char *sky;                   /* --sky lat-long EXR for rays that leave the level, or NULL */
     double sky_scale;                  /* multiplies the sky's values (0: 1) */
-    const char *const *dynamic;        /* --dynamic NAME globs (node names) */
+    /* --dynamic selectors (scn_load_desc's syntax): a node-name glob ("*" also
+     * matches unnamed nodes), "#N" (node index), "mesh:GLOB" (mesh name),
+     * "/nodes/N" (JSON pointer). One that matches no node of the default
+     * scene is an error (BN_ERR_INVALID_ARG) unless the asset marks dynamic
+     * nodes itself (BURNISH_metals "dynamic"): then a warning. */
+    const char *const *dynamic;
     size_t dynamic_count;
     const char *const *metal;          /* --metal 'MATERIAL=Au' (material name or index, metal symbol) */
     size_t metal_count;
@@ -82,6 +87,9 @@ typedef struct bn_bake_desc {
     int allow_outside_uris;
     /* progress: called from the baking thread with done <= total per stage */
     void (*progress)(void *user, bn_bake_stage stage, double done, double total);
+    /* dynamic_match: called in the load stage once per node a --dynamic
+     * selector matched (name "" when unnamed); may be NULL */
+    void (*dynamic_match)(void *user, const char *selector, int node, const char *name);
     /* log: one line per call (the -v stage lines, warnings) */
     void (*log)(void *user, int verbose, const char *line);
     void *user;
