@@ -4,7 +4,7 @@
  * Metals: a material is a conductor when its metallicFactor is 1 (or --metal
  * names it) and, where it has a metallicRoughness texture, the texels its
  * primitives cover include metal ones (m = metallicFactor x texel.b >= 0.5;
- * bake_material.c, docs/methods.md "Metal decision per texel"). Its n, k
+ * bake_material.c, docs/methods.md §3.3.1). Its n, k
  * come, in this order, from --metal 'MATERIAL=Au' (a measured metal:
  * spectral truth), from an input BURNISH_metals block (its ior/extinction:
  * per-channel truth), or from its baseColor through Gulbrandsen's mapping with

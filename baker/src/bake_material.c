@@ -1,5 +1,5 @@
 /* bake_material.c: what the metallicRoughness texels a primitive's triangles
- * cover say (docs/methods.md "Metal decision per texel"), for the load and
+ * cover say (docs/methods.md §3.3.1), for the load and
  * analyse stages: whether the primitive is a conductor somewhere (a texel
  * with m = metallicFactor x texel.b >= BAKE_METAL_MIN_METALLIC), dielectric
  * somewhere, and the roughness range (roughnessFactor x texel.g) over its

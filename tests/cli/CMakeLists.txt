@@ -8,6 +8,10 @@ set_tests_properties(cli_validate PROPERTIES TIMEOUT 300)
 add_test(NAME cli_bake COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bake.sh $<TARGET_FILE:burnish>)
 bn_test_properties(cli_bake "cli;baker")
 set_tests_properties(cli_bake PROPERTIES TIMEOUT 900)
+# The baker's metal decisions on corpus models (skipped, 77, without ../shared/data/corpus).
+add_test(NAME cli_bake_corpus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bake_corpus.sh $<TARGET_FILE:burnish>)
+bn_test_properties(cli_bake_corpus "cli;baker")
+set_tests_properties(cli_bake_corpus PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 add_test(NAME cli_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_render.sh $<TARGET_FILE:burnish>
   ${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf ${BN_GLOSSY_SAMPLE_DIR}/rough.gltf)
 bn_test_properties(cli_render "cli;render;gpu")

@@ -16,8 +16,9 @@ ls "$tmp/a" | grep -q "out.probe0.radiance.exr" || { echo "FAIL: no probe image"
 grep -q "0 errors, 0 warnings" "$tmp/v.txt" || { echo "FAIL: validator: $(head -3 "$tmp/v.txt")"; fail=1; }
 node -e 'const r=JSON.parse(require("fs").readFileSync(process.argv[1]));
   if(!r.stages||r.stages.length!==6||!r.dynamicObjects||r.dynamicObjects.length!==2) throw new Error("report shape");
-  const tall=r.dynamicObjects.find(d=>d.name==="tall_box"); if(!tall||tall.probe) throw new Error("tall box must be skipped");' "$tmp/a/report.json"
-check "report: stages, the skipped tall box" 0 $?
+  const tall=r.dynamicObjects.find(d=>d.name==="tall_box");
+  if(!tall||!tall.probe||tall.metal||tall.specular) throw new Error("the tall box (a dielectric) must get a diffuse-only probe");' "$tmp/a/report.json"
+check "report: stages, the tall box dielectric with a diffuse-only probe" 0 $?
 "$bin" bake "$level" -o "$tmp/b/out.gltf" --metal silver=Ag --threads 2 "${small[@]}"; check "bake, 2 threads" 0 $?
 for f in out.gltf out.bin out.probe0.radiance.exr; do
     cmp -s "$tmp/a/$f" "$tmp/b/$f" || { echo "FAIL: $f differs between 1 and 2 threads"; fail=1; }
@@ -42,6 +43,56 @@ if [ $rc -ne 0 ]; then
 else
     echo "ok: the bake finished before the signal (nothing to check)"
 fi
+# --dynamic selectors: what each matched in the summary; one that matches
+# nothing is an error (exit 1) on a level that marks no dynamic node itself
+# and a warning on one that does (the sample marks its own)
+tri_b64=$(printf '\0\0\0\0\0\0\0\0\0\0\0\0\0\0\200\077\0\0\0\0\0\0\0\0\0\0\0\0\0\0\200\077\0\0\0\0' | base64 -w0)
+write_tri() { # write_tri FILE EXTRA_ROOT_MEMBERS VERSION
+    cat >"$1" <<EOF
+{"asset":{"version":"$3"},$2
+ "buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,$tri_b64"}],
+ "bufferViews":[{"buffer":0,"byteLength":36}],
+ "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],
+ "materials":[{"name":"grey","pbrMetallicRoughness":{"metallicFactor":0}}],
+ "meshes":[{"name":"trimesh","primitives":[{"attributes":{"POSITION":0},"material":0}]}],
+ "nodes":[{"name":"tri","mesh":0},{"mesh":0,"translation":[2,0,0]},{"name":"floor","mesh":0,"scale":[5,5,5],"translation":[0,-1,0]}],
+ "scenes":[{"nodes":[0,1,2]}],"scene":0}
+EOF
+}
+mkdir -p "$tmp/sel"
+write_tri "$tmp/sel/tri.gltf" "" "2.0"
+"$bin" bake "$tmp/sel/tri.gltf" -o "$tmp/sel/out.gltf" --dynamic nope --probe-size 8 --vpl-paths 100 2>"$tmp/sel.err" >/dev/null
+check "--dynamic matching nothing" 1 $?
+grep -q -- "--dynamic 'nope' matches no node" "$tmp/sel.err" || { echo "FAIL: no-match message: $(cat "$tmp/sel.err")"; fail=1; }
+"$bin" bake "$tmp/sel/tri.gltf" -o "$tmp/sel/out.gltf" --dynamic '#1' --dynamic 'mesh:tri*' --dynamic '/nodes/0' \
+    --dynamic 'tri' -r "$tmp/sel/report.json" --probe-size 8 --vpl-paths 100 >"$tmp/sel.out" 2>"$tmp/sel.err"
+check "--dynamic #N, mesh:GLOB, /nodes/N, a name" 0 $?
+for want in "--dynamic '#1': 1 node: #1 (unnamed)" "--dynamic 'mesh:tri\*': 3 nodes: #0 \"tri\", #1 (unnamed), #2 \"floor\"" \
+            "--dynamic '/nodes/0': 1 node: #0 \"tri\"" "--dynamic 'tri': 1 node: #0 \"tri\""; do
+    grep -q -- "$want" "$tmp/sel.out" || { echo "FAIL: summary lacks: $want"; cat "$tmp/sel.out"; fail=1; }
+done
+node -e 'const r=JSON.parse(require("fs").readFileSync(process.argv[1]));
+  const s=r.selectors; if(!s||s.length!==4) throw new Error("selectors");
+  if(s[0].selector!=="#1"||s[0].nodes.length!==1||s[0].nodes[0].node!==1||s[0].nodes[0].name!=="") throw new Error("#1");
+  if(s[1].nodes.map(n=>n.node).join()!=="0,1,2") throw new Error("mesh:");
+  if(r.dynamicObjects.length!==3) throw new Error("3 dynamic objects");' "$tmp/sel/report.json"
+check "report: what each selector matched" 0 $?
+"$bin" bake "$tmp/sel/tri.gltf" -o "$tmp/sel/out2.gltf" --dynamic '*' --probe-size 8 --vpl-paths 100 >"$tmp/sel.out" 2>/dev/null
+check "--dynamic '*' on unnamed nodes" 0 $?
+grep -q -- "--dynamic '\*': 3 nodes" "$tmp/sel.out" || { echo "FAIL: '*' must match the unnamed node too: $(cat "$tmp/sel.out")"; fail=1; }
+"$bin" bake "$level" -o "$tmp/sel/out3.gltf" --dynamic nope "${small[@]}" 2>"$tmp/sel.err"
+check "--dynamic matching nothing on a level that marks its dynamic nodes" 0 $?
+grep -q "warning: --dynamic 'nope' matches no node" "$tmp/sel.err" || { echo "FAIL: no warning: $(cat "$tmp/sel.err")"; fail=1; }
+# extensionsRequired that burnish cannot honour, and an unknown major version: exit 3, named
+write_tri "$tmp/sel/fancy.gltf" '"extensionsUsed":["KHR_materials_fancy"],"extensionsRequired":["KHR_materials_fancy"],' "2.0"
+"$bin" bake "$tmp/sel/fancy.gltf" -o "$tmp/sel/out4.gltf" -q 2>"$tmp/sel.err"
+check "extensionsRequired KHR_materials_fancy" 3 $?
+{ grep -q "KHR_materials_fancy" "$tmp/sel.err" && grep -q "/extensionsRequired/0" "$tmp/sel.err"; } ||
+    { echo "FAIL: the message must name the extension and /extensionsRequired/0: $(cat "$tmp/sel.err")"; fail=1; }
+write_tri "$tmp/sel/v3.gltf" "" "3.0"
+"$bin" bake "$tmp/sel/v3.gltf" -o "$tmp/sel/out5.gltf" -q 2>"$tmp/sel.err"
+check "asset.version 3.0" 3 $?
+[ ! -e "$tmp/sel/out4.gltf" ] && [ ! -e "$tmp/sel/out5.gltf" ] || { echo "FAIL: a refused level left output"; fail=1; }
 # every shared scene bakes without a crash (no dynamic objects: no probes) and
 # its output validates; the shared data sits next to the checkout
 # (../shared/data), absent scenes are skipped

@@ -26,5 +26,9 @@ bn_add_test(unit_bake_radiance_vis LABELS "unit;baker" LIBS bn_baker)
 target_include_directories(unit_bake_radiance_vis PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
 bn_add_test(unit_bake_stages LABELS "unit;baker" LIBS bn_baker)
 target_include_directories(unit_bake_stages PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
+# The baker's decisions on textured, instanced levels and the --dynamic selectors (a PNG written with libstb).
+bn_add_test(unit_bake_texels LABELS "unit;baker" LIBS bn_baker ${BN_STB_LIBRARY})
+target_include_directories(unit_bake_texels PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
+target_include_directories(unit_bake_texels SYSTEM PRIVATE ${BN_STB_INCLUDE_DIR})
 # The reference renderer (burnish reference): white furnace, convergence, determinism, full mode.
 bn_add_test(test_reference LABELS "unit;baker;reference" LIBS bn_baker bn_reference)

@@ -1,7 +1,7 @@
 /* unit_bake_stages.c: direct tests of the baker's analyse and write stages on
  * a small level (ref_scene.h: a Cornell room with dynamic objects):
  *   - analyse: which dynamic object gets a probe and why not, the probe's face
- *     size from its smoothest metal, the GGX chain and the VPL set decisions
+ *     size from its smoothest metal (a dielectric's: diffuse only), the GGX chain and the VPL set decisions
  *     (--specular, --probe-size, --static-gi), the notes for the report;
  *   - the GGX-chain rule is the runtime's (bn_glossy_choose_path with a
  *     chain): the same decision as roughness >= 0.2 at every roughness;
@@ -116,8 +116,9 @@ static void test_analyse(const char *level)
             CHECK(strstr(sm->reason, "no GGX chain") != NULL);
             /* rough metal: alpha 0.25 -> 6.3 -> 8, clamped to 16; GGX chain */
             CHECK(ro->need_probe && ro->probe_size == 16 && ro->need_specular);
-            /* no metal: skipped, and why */
-            CHECK(!gr->need_probe && strstr(gr->reason, "no metal material") != NULL);
+            /* no metal: a diffuse-only probe of BAKE_DIFFUSE_PROBE_SIZE (8), no GGX chain */
+            CHECK(gr->need_probe && gr->probe_size == 8 && !gr->need_specular && gr->metal_materials == 0);
+            CHECK(strstr(gr->reason, "diffuse irradiance only") != NULL);
             CHECK(has_note(&c, "dynamic object \"grey\""));
         }
         CHECK(c.metal_count == 2 && st.metal_materials == 2);
@@ -180,7 +181,7 @@ static void test_write(const char *level)
     CHECK_MSG(r == BN_OK, "%s", err.msg);
     if (r != BN_OK)
         return;
-    CHECK(st.probes == 2 && st.files_written >= 4); /* glTF, 2 radiance EXRs, 1 specular EXR (+ .bin) */
+    CHECK(st.probes == 3 && st.files_written >= 5); /* glTF, 3 radiance EXRs, 1 specular EXR (+ .bin) */
     snprintf(exr, sizeof exr, "%s/level.probe0.radiance.exr", out_dir);
     CHECK(exists(exr));
     snprintf(exr, sizeof exr, "%s/level.probe1.radiance.exr", out_dir);
@@ -198,7 +199,7 @@ static void test_write(const char *level)
         CHECK(bn_ext_read(v, NULL, &x, &err) == BN_OK);
         if (x) {
             CHECK(x->errors == 0);
-            CHECK(x->root.present && x->root.probe_count == 2);
+            CHECK(x->root.present && x->root.probe_count == 3);
             CHECK(x->root.vpls.present); /* a rough dynamic metal */
             CHECK(x->root.bake != NULL);
             int probed = 0, dynamic = 0;
@@ -206,10 +207,11 @@ static void test_write(const char *level)
                 probed += x->nodes[i].probe >= 0;
                 dynamic += x->nodes[i].dynamic;
             }
-            CHECK(probed == 2 && dynamic >= 3);
-            if (x->root.probe_count == 2) {
+            CHECK(probed == 3 && dynamic >= 3);
+            if (x->root.probe_count == 3) {
                 CHECK(x->root.probes[0].size == 16 && !x->root.probes[0].has_specular);
                 CHECK(x->root.probes[1].has_specular);
+                CHECK(!x->root.probes[2].has_specular); /* the grey dielectric: diffuse only */
             }
             int metals = 0;
             for (size_t i = 0; i < x->material_count; i++)
