@@ -631,6 +631,7 @@ bn_result bn_bench_ref_pair(bn_ref_scene *rs, const bn_rt_asset *a, const bn_rt_
     fd.ray_user = &cu;
     fd.node_world = bn_bench_ref_node_world;
     fd.node_user = &cu;
+    fd.time = t;
     fd.znear = cam->znear;
     fd.forward = cam->forward;
     bn_ref_image ra, rb;

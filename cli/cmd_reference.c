@@ -211,6 +211,7 @@ int bn_cmd_reference(int argc, char **argv)
     fd.ray_user = &cu;
     fd.node_world = bn_bench_ref_node_world;
     fd.node_user = &cu;
+    fd.time = t; /* the morph weights of posed meshes, at the time of the node matrices */
     fd.znear = cam.znear > 0 ? cam.znear : 0.0;
     fd.forward = cam.forward;
     fd.progress = on_progress;

@@ -139,31 +139,65 @@ static bn_result read_settings(const char *path, ref_settings *bd, int *found, c
 
 static int dyn_reserve(ref_dynamic *d, size_t *cap, size_t more)
 {
-    void **const arrays[] = {(void **)&d->position, (void **)&d->normal, (void **)&d->uv, (void **)&d->material,
-                             (void **)&d->node, (void **)&d->flat};
-    const size_t size[] = {9 * sizeof(float), 9 * sizeof(float), 6 * sizeof(float), sizeof(int32_t), sizeof(int32_t), 1};
-    return scn_grow_arrays(d->tri_count, more, cap, 256, arrays, size, 6);
+    void **arrays[7 + BN_GLTF_MAX_TEXCOORD];
+    size_t size[7 + BN_GLTF_MAX_TEXCOORD];
+    int n = 0;
+    arrays[n] = (void **)&d->position, size[n++] = 9 * sizeof(float);
+    arrays[n] = (void **)&d->normal, size[n++] = 9 * sizeof(float);
+    arrays[n] = (void **)&d->material, size[n++] = sizeof(int32_t);
+    arrays[n] = (void **)&d->node, size[n++] = sizeof(int32_t);
+    arrays[n] = (void **)&d->instance, size[n++] = sizeof(int32_t);
+    arrays[n] = (void **)&d->posed, size[n++] = sizeof(int32_t);
+    arrays[n] = (void **)&d->flat, size[n++] = 1;
+    for (int k = 0; k < BN_GLTF_MAX_TEXCOORD; k++)
+        if (k == 0 || (d->uv_mask & (1u << k)))
+            arrays[n] = (void **)&d->uv[k], size[n++] = 6 * sizeof(float);
+    return scn_grow_arrays(d->tri_count, more, cap, 256, arrays, size, n);
 }
 
-static bn_result add_dynamic_primitive(bn_ref_scene *s, size_t *cap, const bn_gltf_primitive *pr, int node,
-                                       bn_error *err)
+/* The TEXCOORD_n accessor of a primitive (-1 when absent). */
+static int prim_texcoord(const bn_gltf_primitive *pr, int n)
+{
+    int a = pr->texcoord[n];
+    if (a < 0 && n == 0)
+        a = pr->texcoord0;
+    if (a < 0 && n == 1)
+        a = pr->texcoord1;
+    return a;
+}
+
+/* One primitive of instance `inst` of dynamic node `node`: its triangles
+ * (local positions and normals; a skinned or morphed one is posed per frame
+ * and keeps its vertex indices). */
+static bn_result add_dynamic_primitive(bn_ref_scene *s, size_t *cap, int node, int prim, size_t inst, bn_error *err)
 {
     const bn_gltf_view *v = s->level.view;
-    if (pr->position < 0 || (pr->mode != BN_GLTF_MODE_TRIANGLES && pr->mode != BN_GLTF_MODE_TRIANGLE_STRIP &&
-                             pr->mode != BN_GLTF_MODE_TRIANGLE_FAN))
+    const bn_gltf_node *gn = &v->nodes[node];
+    const bn_gltf_primitive *pr = &v->meshes[gn->mesh].primitives[prim];
+    if (pr->position < 0 || !scn_mode_has_area(pr->mode))
         return BN_OK;
-    size_t nv = 0, nn = 0, nt = 0;
+    int posed = gn->skin >= 0 || (pr->targets && pr->target_count > 0);
+    size_t nv = 0, nn = 0, nt[BN_GLTF_MAX_TEXCOORD] = {0};
+    float *tc[BN_GLTF_MAX_TEXCOORD] = {0};
     float *pos = scn_read_floats(&s->level, pr->position, 3, &nv, err);
     if (!pos)
         return err ? err->code : BN_ERR_INVALID;
     float *nrm = pr->normal >= 0 ? scn_read_floats(&s->level, pr->normal, 3, &nn, err) : NULL;
-    float *tc = pr->texcoord0 >= 0 ? scn_read_floats(&s->level, pr->texcoord0, 2, &nt, err) : NULL;
     uint32_t *idx = NULL;
     size_t ni = nv;
     bn_result r = BN_OK;
-    if ((pr->normal >= 0 && !nrm) || (pr->texcoord0 >= 0 && !tc)) {
+    ref_posed *P0 = NULL;
+    if (pr->normal >= 0 && !nrm) {
         r = err ? err->code : BN_ERR_INVALID;
         goto done;
+    }
+    for (int k = 0; k < BN_GLTF_MAX_TEXCOORD; k++) {
+        int acc = prim_texcoord(pr, k);
+        if ((k == 0 || (s->dyn.uv_mask & (1u << k))) && acc >= 0 &&
+            !(tc[k] = scn_read_floats(&s->level, acc, 2, &nt[k], err))) {
+            r = err ? err->code : BN_ERR_INVALID;
+            goto done;
+        }
     }
     if (pr->indices >= 0) {
         ni = v->accessors[pr->indices].count;
@@ -180,6 +214,26 @@ static bn_result add_dynamic_primitive(bn_ref_scene *s, size_t *cap, const bn_gl
         r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory for %zu dynamic triangles", ntri);
         goto done;
     }
+    if (posed) {
+        ref_posed *pl = bn_realloc_array(s->dyn.posed_list, s->dyn.posed_count + 1, sizeof *pl);
+        if (!pl) {
+            r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+            goto done;
+        }
+        s->dyn.posed_list = pl;
+        P0 = &pl[s->dyn.posed_count];
+        memset(P0, 0, sizeof *P0);
+        P0->node = node, P0->prim = prim, P0->instance = inst;
+        P0->first = s->dyn.tri_count;
+        P0->vertices = nv;
+        P0->normals = nrm && nn == nv;
+        P0->corner = bn_calloc_array(ntri ? ntri * 3 : 1, sizeof(uint32_t));
+        if (!P0->corner) {
+            r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+            goto done;
+        }
+        s->dyn.posed_count++;
+    }
     int mat = pr->material >= 0 && (size_t)pr->material < v->material_count ? pr->material : (int)v->material_count;
     for (size_t t = 0; t < ntri; t++) {
         size_t k[3];
@@ -194,7 +248,7 @@ static bn_result add_dynamic_primitive(bn_ref_scene *s, size_t *cap, const bn_gl
             }
         }
         size_t o = s->dyn.tri_count;
-        float *P = s->dyn.position + 9 * o, *N = s->dyn.normal + 9 * o, *U = s->dyn.uv + 6 * o;
+        float *P = s->dyn.position + 9 * o, *N = s->dyn.normal + 9 * o;
         int finite = 1;
         for (int j = 0; j < 3; j++) {
             for (int q = 0; q < 3; q++) {
@@ -202,25 +256,110 @@ static bn_result add_dynamic_primitive(bn_ref_scene *s, size_t *cap, const bn_gl
                 N[3 * j + q] = nrm && vi[j] < nn ? nrm[3 * (size_t)vi[j] + q] : 0.0f;
                 finite &= isfinite(P[3 * j + q]) && isfinite(N[3 * j + q]);
             }
-            for (int q = 0; q < 2; q++)
-                U[2 * j + q] = tc && vi[j] < nt ? tc[2 * (size_t)vi[j] + q] : 0.0f;
+            for (int set = 0; set < BN_GLTF_MAX_TEXCOORD; set++) {
+                if (set > 0 && !(s->dyn.uv_mask & (1u << set)))
+                    continue;
+                float *U = s->dyn.uv[set] + 6 * o;
+                for (int q = 0; q < 2; q++)
+                    U[2 * j + q] = tc[set] && vi[j] < nt[set] ? tc[set][2 * (size_t)vi[j] + q] : 0.0f;
+            }
+            if (P0)
+                P0->corner[3 * P0->count + (size_t)j] = vi[j];
         }
         if (!finite) {
             r = bn_error_set(err, BN_ERR_INVALID, "%s: node %d: a vertex position or normal is not finite",
                              s->level.input, node);
             goto done;
         }
-        s->dyn.flat[o] = nrm == NULL;
+        s->dyn.flat[o] = P0 ? !P0->normals : nrm == NULL;
         s->dyn.material[o] = mat;
         s->dyn.node[o] = node;
+        s->dyn.instance[o] = (int32_t)inst;
+        s->dyn.posed[o] = P0 ? (int32_t)(s->dyn.posed_count - 1) : -1;
         s->dyn.tri_count++;
+        if (P0)
+            P0->count++;
     }
 done:
     free(pos);
     free(nrm);
-    free(tc);
+    for (int k = 0; k < BN_GLTF_MAX_TEXCOORD; k++)
+        free(tc[k]);
     free(idx);
     return r;
+}
+
+/* ---- morph weights at a time (animation channels of path "weights") ---- */
+
+/* The weights of node `node` at time t: 1 with out[0 .. n-1] set when an
+ * animation targets them, else 0 (the node's or mesh's defaults apply).
+ * Sampling as the runtime samples TRS (rt_anim_sample): clamped to the first
+ * and last keys, LINEAR / STEP / CUBICSPLINE (glTF 2.0 Appendix C). */
+static int sample_weights(const bn_gltf_doc *doc, const bn_gltf_view *v, int node, double t, double *out, size_t n,
+                          bn_error *err)
+{
+    int found = 0;
+    for (size_t ai = 0; ai < v->animation_count; ai++) {
+        const bn_gltf_animation *an = &v->animations[ai];
+        for (size_t ci = 0; ci < an->channel_count; ci++) {
+            const bn_gltf_anim_channel *ch = &an->channels[ci];
+            if (ch->node != node || ch->path != BN_ANIM_WEIGHTS || ch->sampler < 0 ||
+                (size_t)ch->sampler >= an->sampler_count)
+                continue;
+            const bn_gltf_anim_sampler *sm = &an->samplers[ch->sampler];
+            if (sm->input < 0 || (size_t)sm->input >= v->accessor_count || sm->output < 0 ||
+                (size_t)sm->output >= v->accessor_count)
+                continue;
+            size_t keys = v->accessors[sm->input].count, outs = v->accessors[sm->output].count;
+            int cubic = sm->interpolation == BN_INTERP_CUBICSPLINE;
+            size_t per = cubic ? 3 * n : n, need;
+            if (!keys || !n || v->accessors[sm->input].components != 1 || v->accessors[sm->output].components != 1 ||
+                !bn_size_mul(keys, per, &need) || outs < need)
+                continue;
+            float *times = bn_calloc_array(keys, sizeof(float)), *vals = bn_calloc_array(outs, sizeof(float));
+            if (!times || !vals || bn_gltf_accessor_read_float(doc, sm->input, times, keys, err) != BN_OK ||
+                bn_gltf_accessor_read_float(doc, sm->output, vals, outs, err) != BN_OK) {
+                free(times);
+                free(vals);
+                bn_error_clear(err);
+                continue;
+            }
+            size_t voff = cubic ? n : 0;
+            if (!(t > times[0]) || keys == 1) {
+                for (size_t i = 0; i < n; i++)
+                    out[i] = vals[voff + i];
+            } else if (t >= times[keys - 1]) {
+                for (size_t i = 0; i < n; i++)
+                    out[i] = vals[(keys - 1) * per + voff + i];
+            } else {
+                size_t lo = 0, hi = keys - 1;
+                while (hi - lo > 1) {
+                    size_t mid = lo + (hi - lo) / 2;
+                    if (times[mid] <= t)
+                        lo = mid;
+                    else
+                        hi = mid;
+                }
+                double t0 = times[lo], td = (double)times[lo + 1] - t0, u = td > 0 ? (t - t0) / td : 0.0;
+                const float *k0 = vals + lo * per, *k1 = k0 + per;
+                for (size_t i = 0; i < n; i++) {
+                    if (sm->interpolation == BN_INTERP_STEP) {
+                        out[i] = k0[i];
+                    } else if (!cubic) {
+                        out[i] = (1.0 - u) * k0[i] + u * k1[i];
+                    } else {
+                        double u2 = u * u, u3 = u2 * u;
+                        double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+                        out[i] = h00 * k0[n + i] + h10 * td * k0[2 * n + i] + h01 * k1[n + i] + h11 * td * k1[i];
+                    }
+                }
+            }
+            free(times);
+            free(vals);
+            found = 1;
+        }
+    }
+    return found;
 }
 
 /* ---- metals ---- */
@@ -239,8 +378,8 @@ static bn_result build_materials(bn_ref_scene *s, const bn_ref_scene_desc *d, bn
     for (size_t mi = 0; mi < s->mat_count && r == BN_OK; mi++) {
         const scn_material *bm = &s->level.scene.materials[mi];
         ref_material *m = &s->mat[mi];
-        if (!(bm->metallic >= 1.0f))
-            continue;
+        if (!(bm->metallic > 0.0f))
+            continue; /* a dielectric everywhere: no texel of it is a metal */
         m->kind = REF_METAL;
         s->metal_materials++;
         if (d->fresnel_one) {
@@ -417,10 +556,17 @@ void bn_ref_scene_close(bn_ref_scene *s)
     scn_level_free(&s->level);
     free(s->dyn.position);
     free(s->dyn.normal);
-    free(s->dyn.uv);
+    for (int k = 0; k < BN_GLTF_MAX_TEXCOORD; k++)
+        free(s->dyn.uv[k]);
     free(s->dyn.material);
     free(s->dyn.node);
+    free(s->dyn.instance);
+    free(s->dyn.posed);
     free(s->dyn.flat);
+    for (size_t i = 0; i < s->dyn.posed_count; i++)
+        free(s->dyn.posed_list[i].corner);
+    free(s->dyn.posed_list);
+    free(s->inst_local);
     for (size_t i = 0; s->mat && i < s->mat_count; i++)
         for (int c = 0; c < 3; c++)
             free(s->mat[i].F[c]);
@@ -500,6 +646,32 @@ bn_result bn_ref_scene_open(const bn_ref_scene_desc *d, bn_ref_scene **out, bn_e
         for (int c = 0; s->level.in_scene[i] && c < 4; c++)
             for (int q = 0; q < 4; q++)
                 s->world_rest[i * 16 + (size_t)c * 4 + q] = s->level.world[i].m[c][q];
+    /* the instances' own matrices TRS_i (identity for a plain node) */
+    size_t ninst = nn ? s->level.instance_first[nn - 1] + s->level.instance_count[nn - 1] : 0;
+    s->inst_local = bn_calloc_array(ninst ? ninst : 1, sizeof *s->inst_local);
+    if (!s->inst_local) {
+        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        goto fail;
+    }
+    for (size_t i = 0; i < nn && r == BN_OK; i++)
+        for (size_t q = 0; q < s->level.instance_count[i] && r == BN_OK; q++) {
+            bn_mat4d *M = &s->inst_local[s->level.instance_first[i] + q];
+            *M = bn_mat4_identityd();
+            double m[16];
+            if (v->nodes[i].instance_count && (r = bn_gltf_instance_matrix(s->level.doc, (int)i, q, m, err)) == BN_OK)
+                for (int c = 0; c < 4; c++)
+                    for (int rr = 0; rr < 4; rr++)
+                        M->m[c][rr] = m[c * 4 + rr];
+        }
+    if (r != BN_OK)
+        goto fail;
+    /* the TEXCOORD sets the materials read */
+    for (size_t m = 0; m < s->level.scene.material_count; m++) {
+        const scn_material *sm = &s->level.scene.materials[m];
+        s->dyn.uv_mask |= (sm->base_tex >= 0 ? 1u << sm->base_uv : 0u) | (sm->mr_tex >= 0 ? 1u << sm->mr_uv : 0u) |
+                          (sm->emissive_tex >= 0 ? 1u << sm->emissive_uv : 0u);
+    }
+    s->dyn.uv_mask &= ~1u;
     size_t cap = 0;
     for (size_t i = 0; i < nn && r == BN_OK; i++) {
         if (!s->level.in_scene[i] || !s->level.node_is_dynamic[i])
@@ -508,8 +680,9 @@ bn_result bn_ref_scene_open(const bn_ref_scene_desc *d, bn_ref_scene **out, bn_e
         if (n->mesh < 0 || (size_t)n->mesh >= v->mesh_count)
             continue;
         const bn_gltf_mesh *mesh = &v->meshes[n->mesh];
-        for (size_t p = 0; p < mesh->primitive_count && r == BN_OK; p++)
-            r = add_dynamic_primitive(s, &cap, &mesh->primitives[p], (int)i, err);
+        for (size_t q = 0; q < s->level.instance_count[i] && r == BN_OK; q++)
+            for (size_t p = 0; p < mesh->primitive_count && r == BN_OK; p++)
+                r = add_dynamic_primitive(s, &cap, (int)i, (int)p, q, err);
     }
     if (r != BN_OK)
         goto fail;
@@ -574,8 +747,96 @@ static void frame_free(ref_frame *f)
     memset(f, 0, sizeof *f);
 }
 
+/* World matrix of node `node` in the frame (node_world, else the rest pose). */
+static void frame_node_world(const bn_ref_scene *s, const bn_ref_frame_desc *d, int node, double m[16])
+{
+    int ok = d->node_world && d->node_world(d->node_user, node, m);
+    for (int k = 0; k < 16 && ok; k++)
+        ok = isfinite(m[k]);
+    if (!ok)
+        memcpy(m, s->world_rest + (size_t)node * 16, 16 * sizeof(double));
+}
+
+static bn_mat4d mat_from(const double *m)
+{
+    bn_mat4d M;
+    for (int c = 0; c < 4; c++)
+        for (int r = 0; r < 4; r++)
+            M.m[c][r] = m[c * 4 + r];
+    return M;
+}
+
+/* Pose the skinned and morphed primitives of the frame: every node's frame
+ * matrix, the animated morph weights at d->time, bn_gltf_pose_primitive per
+ * (primitive, instance). Fills their triangles of f->position / f->normal. */
+static bn_result frame_pose(const bn_ref_scene *s, const bn_ref_frame_desc *d, ref_frame *f, bn_error *err)
+{
+    const bn_gltf_view *v = s->level.view;
+    size_t nn = v->node_count, maxv = 0, maxw = 1;
+    for (size_t i = 0; i < s->dyn.posed_count; i++)
+        maxv = s->dyn.posed_list[i].vertices > maxv ? s->dyn.posed_list[i].vertices : maxv;
+    for (size_t i = 0; i < s->dyn.posed_count; i++) {
+        const bn_gltf_primitive *pr = &v->meshes[v->nodes[s->dyn.posed_list[i].node].mesh].primitives[s->dyn.posed_list[i].prim];
+        maxw = pr->target_count > maxw ? pr->target_count : maxw;
+    }
+    size_t n3;
+    if (!bn_size_mul(maxv ? maxv : 1, 3, &n3))
+        return bn_error_set(err, BN_ERR_OVERFLOW, "a posed primitive is too large");
+    double *world = bn_calloc_array(nn ? nn * 16 : 1, sizeof(double));
+    double *wts = bn_calloc_array(maxw, sizeof(double));
+    float *pos = bn_calloc_array(n3, sizeof(float)), *nrm = bn_calloc_array(n3, sizeof(float));
+    bn_result r = BN_OK;
+    if (!world || !wts || !pos || !nrm) {
+        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
+    }
+    for (size_t i = 0; i < nn; i++)
+        frame_node_world(s, d, (int)i, world + i * 16);
+    double t = isfinite(d->time) ? d->time : 0.0;
+    for (size_t i = 0; i < s->dyn.posed_count && r == BN_OK; i++) {
+        const ref_posed *P = &s->dyn.posed_list[i];
+        const bn_gltf_primitive *pr = &v->meshes[v->nodes[P->node].mesh].primitives[P->prim];
+        size_t nw = pr->target_count;
+        int animated = nw && sample_weights(s->level.doc, v, P->node, t, wts, nw, err);
+        /* the instance's matrix world(node) x TRS_i stands in for the node's */
+        double saved[16], *wn = world + (size_t)P->node * 16;
+        memcpy(saved, wn, sizeof saved);
+        bn_mat4d W = bn_mat4_muld(mat_from(saved), s->inst_local[s->level.instance_first[P->node] + P->instance]);
+        for (int c = 0; c < 4; c++)
+            for (int q = 0; q < 4; q++)
+                wn[c * 4 + q] = W.m[c][q];
+        r = bn_gltf_pose_primitive(s->level.doc, P->node, P->prim, world, animated ? wts : NULL, animated ? nw : 0, pos,
+                                   P->normals ? nrm : NULL, n3, err);
+        memcpy(wn, saved, sizeof saved);
+        for (size_t k = 0; k < P->count && r == BN_OK; k++) {
+            float *WP = f->position + 9 * (P->first + k), *WN = f->normal + 9 * (P->first + k);
+            for (int j = 0; j < 3; j++) {
+                size_t vi = P->corner[3 * k + (size_t)j];
+                double nv[3] = {0, 0, 0};
+                if (P->normals) {
+                    nv[0] = nrm[3 * vi], nv[1] = nrm[3 * vi + 1], nv[2] = nrm[3 * vi + 2];
+                    double l = sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
+                    for (int q = 0; q < 3; q++)
+                        nv[q] = l > 0 && isfinite(l) ? nv[q] / l : 0.0;
+                }
+                for (int q = 0; q < 3; q++) {
+                    WP[3 * j + q] = pos[3 * vi + (size_t)q];
+                    WN[3 * j + q] = (float)nv[q];
+                }
+            }
+        }
+    }
+done:
+    free(world);
+    free(wts);
+    free(pos);
+    free(nrm);
+    return r;
+}
+
 /* Place the dynamic triangles and build the Embree scene (geometry 0: the
- * static triangles, 1: the dynamic ones). */
+ * static triangles, 1: the dynamic ones). A rigid triangle of instance i of
+ * node n is placed by world(n) x TRS_i; a posed one by frame_pose. */
 static bn_result frame_build(const bn_ref_scene *s, const bn_ref_frame_desc *d, ref_frame *f, bn_error *err)
 {
     memset(f, 0, sizeof *f);
@@ -593,20 +854,17 @@ static bn_result frame_build(const bn_ref_scene *s, const bn_ref_frame_desc *d, 
     }
     double extent = sc->diagonal > 0 && isfinite(sc->diagonal) ? sc->diagonal : 0.0, maxc = 0.0;
     for (size_t t = 0; t < nt; t++) {
+        if (s->dyn.posed[t] >= 0)
+            continue;
         int node = s->dyn.node[t];
         double *m = world + (size_t)node * 16;
         if (!have[node]) {
             have[node] = 1;
-            int ok = d->node_world && d->node_world(d->node_user, node, m);
-            for (int k = 0; k < 16 && ok; k++)
-                ok = isfinite(m[k]);
-            if (!ok)
-                memcpy(m, s->world_rest + (size_t)node * 16, 16 * sizeof(double));
+            frame_node_world(s, d, node, m);
         }
-        bn_mat4d M, IM;
-        for (int c = 0; c < 4; c++)
-            for (int r = 0; r < 4; r++)
-                M.m[c][r] = m[c * 4 + r];
+        bn_mat4d M = mat_from(m), IM;
+        if (s->level.view->nodes[node].instance_count)
+            M = bn_mat4_muld(M, s->inst_local[s->level.instance_first[node] + (size_t)s->dyn.instance[t]]);
         if (!bn_mat4_inverse_d(M, &IM))
             IM = bn_mat4_identityd();
         const float *P = s->dyn.position + 9 * t, *N = s->dyn.normal + 9 * t;
@@ -630,6 +888,16 @@ static bn_result frame_build(const bn_ref_scene *s, const bn_ref_frame_desc *d, 
     }
     free(world);
     free(have);
+    if (s->dyn.posed_count) {
+        bn_result r = frame_pose(s, d, f, err);
+        if (r != BN_OK) {
+            frame_free(f);
+            return r;
+        }
+    }
+    for (size_t t = 0; t < nt; t++)
+        for (int q = 0; q < 9 && s->dyn.posed[t] >= 0; q++)
+            maxc = fmax(maxc, fabs(f->position[9 * t + (size_t)q]));
     for (size_t q = 0; q < nt * 9; q++)
         if (!isfinite(f->position[q])) {
             frame_free(f);

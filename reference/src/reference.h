@@ -19,7 +19,7 @@ typedef enum ref_kind { REF_DIFFUSE = 0, REF_METAL = 1 } ref_kind;
 typedef enum ref_fresnel { REF_F_TABLE = 0, REF_F_ONE, REF_F_SCHLICK } ref_fresnel;
 
 typedef struct ref_material {
-    ref_kind kind;
+    ref_kind kind;           /* REF_METAL: metallicFactor > 0 (per texel: metal with probability m) */
     ref_fresnel fresnel;
     int spectral;            /* the table is the spectral truth of a measured metal */
     int samples;             /* REF_F_TABLE: F[c][i] at mu = i / (samples - 1) */
@@ -27,16 +27,33 @@ typedef struct ref_material {
     double f0[3];            /* REF_F_SCHLICK */
 } ref_material;
 
-/* The dynamic meshes as a triangle soup in their nodes' local frames. */
+/* A skinned or morphed primitive of one instance of a dynamic node: posed
+ * per frame (bn_gltf_pose_primitive with the frame's node matrices and morph
+ * weights); its triangles first .. first + count - 1 of the soup. */
+typedef struct ref_posed {
+    int node, prim;
+    size_t instance;         /* the instance of the node (0 .. instance_count - 1) */
+    size_t first, count;
+    uint32_t *corner;        /* count x 3 vertex indices */
+    size_t vertices;         /* the POSITION accessor's count */
+    int normals;             /* 1: the primitive has normals matching its positions */
+} ref_posed;
+
+/* The dynamic meshes as a triangle soup in their nodes' local frames (one
+ * copy per instance of an instanced node). */
 typedef struct ref_dynamic {
     size_t tri_count;
-    float *position;         /* tri_count x 9, local */
+    float *position;         /* tri_count x 9, local (posed triangles: unused) */
     float *normal;           /* tri_count x 9, local (0: none, flat normals) */
-    float *uv;               /* tri_count x 6 (TEXCOORD_0) */
+    float *uv[BN_GLTF_MAX_TEXCOORD]; /* TEXCOORD_n, tri_count x 6 (uv[0] always, uv[n] when a material reads set n) */
+    unsigned uv_mask;
     int32_t *material;       /* tri_count: scene material index (scene.materials) */
     int32_t *node;           /* tri_count: the glTF node */
-    int has_normals;         /* per triangle flag array below */
+    int32_t *instance;       /* tri_count: the node's instance */
+    int32_t *posed;          /* tri_count: index into posed_list, -1 for a rigid triangle */
     uint8_t *flat;           /* tri_count: 1 when the primitive had no normals */
+    ref_posed *posed_list;
+    size_t posed_count;
 } ref_dynamic;
 
 /* One frame's world-space dynamic triangles and the Embree scene of static + dynamic. */
@@ -71,6 +88,9 @@ struct bn_ref_scene {
     size_t mat_count;
     int metal_materials, spectral_metals;
     double *world_rest;      /* node_count x 16, the rest pose (column-major) */
+    /* per instance (level.instance_first[node] + i): TRS_i of EXT_mesh_gpu_instancing
+     * (identity for a node without it); the frame's instance world = world(node) x TRS_i */
+    bn_mat4d *inst_local;
     /* emitters: p_t of every static triangle (0: not an emitter) and its area */
     double *emit_pdf;
     /* sky sampling: an equal-area table (phi x y) of luminance, mixed with uniform */

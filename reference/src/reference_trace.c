@@ -47,6 +47,8 @@ typedef struct surf {
     int dynamic;
     uint32_t tri;
     double albedo[3], emission[3];
+    double base[3];           /* base colour x texture (the dielectric lobe of a mixed point) */
+    double metallic;          /* at the point (factor x texture B) */
     double alpha;             /* metals */
     scn_surface bs;          /* the baker's view of the point */
 } surf;
@@ -121,14 +123,15 @@ static void resolve(tctx *c, const hitrec *h, const double d[3], surf *o)
             o->ng[k] = o->bs.ng[k];
             o->ns[k] = o->bs.ns[k];
             o->albedo[k] = o->bs.albedo[k];
+            o->base[k] = o->bs.base[k];
             o->emission[k] = o->bs.emission[k] > 0 && isfinite(o->bs.emission[k]) ? o->bs.emission[k] : 0.0;
         }
+        o->metallic = o->bs.metallic;
         o->material = o->bs.material;
         o->node = sc->node[h->tri];
         return;
     }
     const float *P = c->j->fr.position + 9 * (size_t)h->tri, *N = c->j->fr.normal + 9 * (size_t)h->tri;
-    const float *U = s->dyn.uv + 6 * (size_t)h->tri;
     double w = 1.0 - h->u - h->v;
     double e1[3], e2[3];
     for (int k = 0; k < 3; k++) {
@@ -153,20 +156,15 @@ static void resolve(tctx *c, const hitrec *h, const double d[3], surf *o)
     memcpy(o->ns, ns, sizeof ns);
     o->material = s->dyn.material[h->tri];
     o->node = s->dyn.node[h->tri];
-    const scn_material *m = &sc->materials[o->material];
-    float uv[2] = {(float)(w * U[0] + h->u * U[2] + h->v * U[4]), (float)(w * U[1] + h->u * U[3] + h->v * U[5])};
-    float tex[4] = {1, 1, 1, 1}, mr[4] = {1, 1, 1, 1};
-    if (m->base_tex >= 0 && m->base_uv == 0)
-        scn_texture_sample(&sc->textures[m->base_tex], uv[0], uv[1], tex);
-    if (m->mr_tex >= 0 && m->mr_uv == 0)
-        scn_texture_sample(&sc->textures[m->mr_tex], uv[0], uv[1], mr);
-    double metallic = m->metallic * mr[2];
-    for (int k = 0; k < 3; k++)
-        o->albedo[k] = m->base_color[k] * tex[k] * (1.0 - metallic);
-    if (front || m->double_sided)
-        for (int k = 0; k < 3; k++)
-            o->emission[k] = m->emission[k] > 0 && isfinite(m->emission[k]) ? m->emission[k] : 0.0;
-    o->alpha = bn_ggx_alpha(m->roughness * mr[1]);
+    /* the material at the point: every texture through its TEXCOORD set and transform */
+    scn_shade_material(sc, o->material, (const float *const *)s->dyn.uv, h->tri, (float)w, h->u, h->v, front, &o->bs);
+    for (int k = 0; k < 3; k++) {
+        o->albedo[k] = o->bs.albedo[k];
+        o->base[k] = o->bs.base[k];
+        o->emission[k] = o->bs.emission[k] > 0 && isfinite(o->bs.emission[k]) ? o->bs.emission[k] : 0.0;
+    }
+    o->metallic = o->bs.metallic;
+    o->alpha = bn_ggx_alpha(o->bs.roughness);
     /* the baker's view, for scn_radiance_eval at dynamic non-metals */
     for (int k = 0; k < 3; k++) {
         o->bs.p[k] = (float)o->p[k];
@@ -175,13 +173,29 @@ static void resolve(tctx *c, const hitrec *h, const double d[3], surf *o)
         o->bs.albedo[k] = (float)o->albedo[k];
         o->bs.emission[k] = (float)o->emission[k];
     }
-    o->bs.uv[0] = uv[0], o->bs.uv[1] = uv[1];
     o->bs.material = o->material;
 }
 
+/* The image's metal mask: a dynamic point whose metallic is at least 0.5. */
 static int is_metal(const bn_ref_scene *s, const surf *y)
 {
-    return y->dynamic && s->mat[y->material].kind == REF_METAL;
+    return y->dynamic && s->mat[y->material].kind == REF_METAL && y->metallic >= 0.5;
+}
+
+/* The lobe of mix(dielectric, metal, m) a path takes at y: the metal with
+ * probability m (no random number when m is 0 or 1); the dielectric lobe
+ * then has the weight (1 - m) / (1 - m) = 1 on the base colour. */
+static int take_metal(tctx *c, surf *y)
+{
+    if (!y->dynamic || c->s->mat[y->material].kind != REF_METAL || !(y->metallic > 0))
+        return 0;
+    if (y->metallic >= 1 || scn_rng_double(c->rng) < y->metallic)
+        return 1;
+    for (int k = 0; k < 3; k++) {
+        y->albedo[k] = y->base[k];
+        y->bs.albedo[k] = (float)y->base[k];
+    }
+    return 0;
 }
 
 /* ---- the metal BRDF ---- */
@@ -504,7 +518,7 @@ static void path(tctx *c, const double org[3], const double dir[3], double tmin0
             for (int k = 0; k < 3; k++)
                 L[k] += beta[k] * y.emission[k] * wm;
         }
-        int metal = is_metal(s, &y);
+        int metal = take_metal(c, &y);
         if (!metal && !full) {
             double Lr[3];
             static_reflected(c, &y, wo, Lr);

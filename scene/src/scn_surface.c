@@ -102,9 +102,10 @@ const float *scn_tri_uv(const scn_scene *s, int set)
 }
 
 /* The texture coordinate of set `set` at barycentrics (w, u, v) of triangle t. */
-static void tri_uv_at(const scn_scene *s, int set, size_t t, float w, float u, float v, float out[2])
+static void tri_uv_at(const float *const uv[BN_GLTF_MAX_TEXCOORD], int set, size_t t, float w, float u, float v,
+                      float out[2])
 {
-    const float *a = scn_tri_uv(s, set);
+    const float *a = set > 0 && set < BN_GLTF_MAX_TEXCOORD && uv[set] ? uv[set] : uv[0];
     if (!a) {
         out[0] = out[1] = 0.0f;
         return;
@@ -115,13 +116,47 @@ static void tri_uv_at(const scn_scene *s, int set, size_t t, float w, float u, f
 }
 
 /* A material slot's texel at the point: its TEXCOORD set, its transform. */
-static void slot_sample(const scn_scene *s, int tex, int set, const scn_uv_xf *xf, size_t t, float w, float u, float v,
-                        float out[4])
+static void slot_sample(const scn_scene *s, const float *const uv[BN_GLTF_MAX_TEXCOORD], int tex, int set,
+                        const scn_uv_xf *xf, size_t t, float w, float u, float v, float out[4])
 {
-    float uv[2], tuv[2];
-    tri_uv_at(s, set, t, w, u, v, uv);
-    scn_uv_apply(xf, uv, tuv);
-    scn_texture_sample(&s->textures[tex], tuv[0], tuv[1], out);
+    float c[2], tc[2];
+    tri_uv_at(uv, set, t, w, u, v, c);
+    scn_uv_apply(xf, c, tc);
+    scn_texture_sample(&s->textures[tex], tc[0], tc[1], out);
+}
+
+void scn_shade_material(const scn_scene *s, int mi, const float *const uv[BN_GLTF_MAX_TEXCOORD], size_t t, float w,
+                        float u, float v, int front, scn_surface *o)
+{
+    o->material = mi;
+    const scn_material *m = &s->materials[mi];
+    tri_uv_at(uv, 0, t, w, u, v, o->uv);
+    float tex[4] = {1, 1, 1, 1};
+    if (m->base_tex >= 0)
+        slot_sample(s, uv, m->base_tex, m->base_uv, &m->base_xf, t, w, u, v, tex);
+    /* per texel: metallic = factor x B, roughness = factor x G (glTF 2.0 metallicRoughnessTexture) */
+    float metallic = m->metallic, roughness = m->roughness;
+    if (m->mr_tex >= 0) {
+        float mr[4];
+        slot_sample(s, uv, m->mr_tex, m->mr_uv, &m->mr_xf, t, w, u, v, mr);
+        metallic *= mr[2];
+        roughness *= mr[1];
+    }
+    o->metallic = metallic;
+    o->roughness = roughness;
+    for (int c = 0; c < 3; c++) {
+        o->base[c] = m->base_color[c] * tex[c];
+        o->albedo[c] = o->base[c] * (1.0f - metallic);
+        o->emission[c] = 0.0f;
+    }
+    /* emission is one-sided (the side the geometric normal faces) unless double-sided */
+    if (front || m->double_sided) {
+        float et[4] = {1, 1, 1, 1};
+        if (m->emissive_tex >= 0)
+            slot_sample(s, uv, m->emissive_tex, m->emissive_uv, &m->emissive_xf, t, w, u, v, et);
+        for (int c = 0; c < 3; c++)
+            o->emission[c] = m->emission[c] * et[c];
+    }
 }
 
 void scn_surface_at(const scn_scene *s, const scn_hit *h, const float dir[3], scn_surface *o)
@@ -146,36 +181,12 @@ void scn_surface_at(const scn_scene *s, const scn_hit *h, const float dir[3], sc
         ns = bn_neg3f(ns);
     o->ng[0] = ng.x, o->ng[1] = ng.y, o->ng[2] = ng.z;
     o->ns[0] = ns.x, o->ns[1] = ns.y, o->ns[2] = ns.z;
-    int mi = s->material[t];
-    o->material = mi;
-    const scn_material *m = &s->materials[mi];
-    tri_uv_at(s, 0, t, w, h->u, h->v, o->uv);
-    float tex[4] = {1, 1, 1, 1};
-    if (m->base_tex >= 0)
-        slot_sample(s, m->base_tex, m->base_uv, &m->base_xf, t, w, h->u, h->v, tex);
-    /* per texel: metallic = factor x B, roughness = factor x G (glTF 2.0 metallicRoughnessTexture) */
-    float metallic = m->metallic, roughness = m->roughness;
-    if (m->mr_tex >= 0) {
-        float mr[4];
-        slot_sample(s, m->mr_tex, m->mr_uv, &m->mr_xf, t, w, h->u, h->v, mr);
-        metallic *= mr[2];
-        roughness *= mr[1];
-    }
-    o->metallic = metallic;
-    o->roughness = roughness;
-    for (int c = 0; c < 3; c++) {
-        o->base[c] = m->base_color[c] * tex[c];
-        o->albedo[c] = o->base[c] * (1.0f - metallic);
-    }
-    /* emission is one-sided (the side the geometric normal faces) unless double-sided */
+    const float *uv[BN_GLTF_MAX_TEXCOORD];
+    uv[0] = s->uv0;
+    for (int k = 1; k < BN_GLTF_MAX_TEXCOORD; k++)
+        uv[k] = s->uvn[k];
     int front = bn_dot3f(bn_norm3f(bn_cross3f(e1, e2)), d) < 0.0f;
-    if (front || m->double_sided) {
-        float et[4] = {1, 1, 1, 1};
-        if (m->emissive_tex >= 0)
-            slot_sample(s, m->emissive_tex, m->emissive_uv, &m->emissive_xf, t, w, h->u, h->v, et);
-        for (int c = 0; c < 3; c++)
-            o->emission[c] = m->emission[c] * et[c];
-    }
+    scn_shade_material(s, s->material[t], uv, t, w, h->u, h->v, front, o);
 }
 
 /* The sky follows OpenEXR's latitude-longitude convention (ImfEnvmap

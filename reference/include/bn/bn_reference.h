@@ -20,8 +20,18 @@
  *     set the baker's stages rebuild from the file's "bake" settings and
  *     seed), so the static radiance a metal reflects is the bake's own;
  *   - dynamic meshes are placed by node_world (the frame's animation) and
- *     traced with the static scene (Embree, one scene per frame);
- *   - a dynamic metal (metallicFactor 1) is GGX (bn_brdf.h: D, height-
+ *     traced with the static scene (Embree, one scene per frame); every
+ *     instance of an EXT_mesh_gpu_instancing node is its own object at
+ *     world(node) x TRS_i; a skinned or morphed mesh is posed per frame
+ *     (bn_gltf_pose_primitive: the joints' node_world matrices, the morph
+ *     weights animated at fd.time);
+ *   - materials are read per texel: every texture through its TEXCOORD set and
+ *     KHR_texture_transform; metallic m = metallicFactor x texture B and
+ *     roughness = roughnessFactor x texture G; a point with metallic m is the
+ *     spec's mix(dielectric, metal, m), sampled as the metal with probability
+ *     m and as the Lambertian dielectric (base colour) otherwise (m = 1: the
+ *     metal, m = 0: the dielectric, no random number drawn);
+ *   - a dynamic metal (metallic 1 at the point) is GGX (bn_brdf.h: D, height-
  *     correlated Smith G2, VNDF sampling) with the exact conductor Fresnel at
  *     v.h: the spectral RGB truth of its measured metal (bn_fresnel_fit.h,
  *     from the BURNISH_metals block's "metal" and the data directory), else
@@ -34,9 +44,11 @@
  *     static scene takes L_s there (its emission MIS-weighted, the reflected
  *     part in full); one that hits a metal continues (up to max_depth metal
  *     vertices);
- *   - dynamic non-metals are Lambertian (base colour x (1 - metallic)) with
- *     L_s evaluated at their points by the baker's code (they do not appear
- *     in the bake, so their light is the static scene's).
+ *   - dynamic non-metals are Lambertian (base colour) with L_s evaluated at
+ *     their points by the baker's code (they do not appear in the bake, so
+ *     their light is the static scene's).
+ * The metal mask of the image (bn_ref_image.metal) marks primary hits with
+ * metallic >= 0.5 at the point.
  * `full`: the static scene is path traced too (true global illumination with
  * the dynamic objects in it, Lambertian surfaces as the baker models them,
  * next-event estimation with MIS at every diffuse vertex, Russian roulette
@@ -133,6 +145,9 @@ int bn_ref_scene_first_metal_node(const bn_ref_scene *s);
  *   forward         the camera's unit forward axis (for znear); NULL: along each ray
  *   ray, ray_user   required
  *   node_world, node_user   NULL: every node at its rest pose
+ *   time            seconds: the animated morph weights of skinned/morphed
+ *                   dynamic meshes are sampled at it (the node matrices come
+ *                   from node_world, which should be sampled at the same time)
  *   progress        called with rows done (from the calling thread) */
 typedef struct bn_ref_frame_desc {
     int width, height;
@@ -148,6 +163,7 @@ typedef struct bn_ref_frame_desc {
     void *ray_user;
     bn_ref_node_world_fn node_world;
     void *node_user;
+    double time;
     void (*progress)(void *user, int rows_done, int rows);
     void *progress_user;
 } bn_ref_frame_desc;

@@ -285,6 +285,13 @@ typedef struct scn_surface {
     float emission[3];       /* emitted radiance (one-sided unless double-sided) */
 } scn_surface;
 
+/* The material part of a surface at barycentrics (w, u, v) of triangle t:
+ * uv, base, metallic, roughness, albedo, emission (front: the side the
+ * geometric normal faces; a one-sided material emits there only). uv[k]:
+ * TEXCOORD_k per triangle (6 floats each; NULL: TEXCOORD_0; uv[0] NULL: 0).
+ * Every texture lookup goes through its slot's TEXCOORD set and transform. */
+void scn_shade_material(const scn_scene *s, int material, const float *const uv[BN_GLTF_MAX_TEXCOORD], size_t t,
+                        float w, float u, float v, int front, scn_surface *o);
 /* Resolve a hit of a ray with direction dir into a surface. */
 void scn_surface_at(const scn_scene *s, const scn_hit *h, const float dir[3], scn_surface *out);
 /* Bilinear texture lookup with the texture's wrap modes (linear RGBA). */
