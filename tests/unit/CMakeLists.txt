@@ -28,3 +28,6 @@ bn_add_test(unit_bake_stages LABELS "unit;baker" LIBS bn_baker)
 target_include_directories(unit_bake_stages PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
 # The reference renderer (burnish reference): white furnace, convergence, determinism, full mode.
 bn_add_test(test_reference LABELS "unit;baker;reference" LIBS bn_baker bn_reference)
+# The scene layer's flattening of instances, skins, morphs, texture transforms, selectors; the reference's
+# dynamic meshes; a corpus check (skipped parts without ../shared/data/corpus).
+bn_add_test(unit_scene LABELS "unit;scene;reference" LIBS bn_reference)
