@@ -2,7 +2,8 @@
 # cli_reference.sh BURNISH BAKED.gltf: burnish reference end to end: help,
 # exit codes, errors naming the file, outputs (EXR, PNG, atomic: an output
 # that cannot be written leaves nothing), the same bytes for the same seed,
-# --metal-only, --full; and the bench studies' --help and usage errors.
+# --metal-only, --full; corpus models with instances, skins and texture
+# transforms; and the bench studies' --help and usage errors.
 set -u
 bin=$1
 baked=$2
@@ -38,6 +39,22 @@ grep -q "wrote" "$tmp/out" || { echo "FAIL: no summary line"; fail=1; }
 "$bin" reference "$baked" -o "$tmp/nodir/x.exr" --size 8x8 --spp 1 -q 2>/dev/null; check "reference: unwritable output" 4 $?
 ls "$tmp/nodir" >/dev/null 2>&1 && { echo "FAIL: a folder appeared for the failed output"; fail=1; }
 ls "$tmp" | grep -q "tmp-" && { echo "FAIL: a temporary file was left: $(ls "$tmp")"; fail=1; }
+
+# Real assets (../shared/data/corpus, when present): instancing, a skin, Draco + skin, texture transforms
+# render (the texture-transform markers themselves are checked through scn_surface in unit_scene).
+corpus="$(dirname "$0")/../../../shared/data/corpus"
+sky="$(dirname "$0")/../../../shared/data/env/KernerEnvLatLong.exr"
+if [ -d "$corpus" ] && [ -f "$sky" ]; then
+    for m in SimpleInstancing/glTF-Binary/SimpleInstancing.glb SimpleSkin/glTF/SimpleSkin.gltf \
+             RiggedFigure/glTF-Draco/RiggedFigure.gltf TextureTransformTest/glTF/TextureTransformTest.gltf; do
+        "$bin" reference "$corpus/$m" -o "$tmp/corpus.exr" --size 24x24 --spp 1 --time 0.5 --sky "$sky" -q
+        check "reference: corpus $m" 0 $?
+        [ -s "$tmp/corpus.exr" ] || { echo "FAIL: no image for $m"; fail=1; }
+        rm -f "$tmp/corpus.exr"
+    done
+else
+    echo "note: ../shared/data/corpus or the sky is absent: the corpus renders are skipped"
+fi
 
 for s in reflection vpl glossy; do
     "$bin" bench "$s" --help >/dev/null 2>&1; check "bench $s --help" 0 $?

@@ -468,7 +468,7 @@ static void ortho_ray(void *user, int w, int h, double px, double py, double o[3
 /* The pixel whose centre is nearest (x, y). */
 static size_t pixel_at(double x, double y)
 {
-    int px = (int)floor((x - R_X0) / R_STEP), py = (int)floor((y - R_Y0) / R_STEP);
+    int px = (int)lround((x - R_X0) / R_STEP), py = (int)lround((y - R_Y0) / R_STEP);
     return (size_t)py * RW + (size_t)px;
 }
 
@@ -633,12 +633,15 @@ static void test_corpus(int *skipped)
     }
     /* TextureTransformTest: the asset's own markers decide. Offsets: the quads
      * cover UV 0..0.5 of UV.png, whose quadrant [0, 0.5)^2 is yellow (192,192,0)
-     * and whose other quadrants have no red: with the offset applied, red is 0.
+     * and whose other quadrants have no red: with the offset applied, red is 0
+ * at quad UVs (0.1, 0.1) and (0.25, 0.05) (points clear of the image's
+ * white grid lines and labels, read off UV.png).
      * Rotation: the arrow of Arrow.png lies on the diagonal from the UV origin;
      * rotated, it must point at the "Correct" marker: 0.4 of the way from the
      * origin to the marker (in the quad's UV) is on the black shaft, and the
      * same along the "Not Supported" (no rotation) and "Error" (the opposite
-     * rotation) markers is the white background. */
+     * rotation) markers is off the shaft (the white background or, past the
+ * image's edge under the clamping sampler, its grey border: luminance > 0.5). */
     r = load(tt, NULL, 0, &lv, &err);
     CHECK_MSG(r == BN_OK, "%s: %s", tt, err.msg);
     if (r == BN_OK) {
@@ -646,7 +649,7 @@ static void test_corpus(int *skipped)
         for (int k = 0; k < 3; k++) {
             int n = node_named(lv.view, offs[k]);
             float a[3] = {-1, -1, -1}, b[3] = {-1, -1, -1};
-            int ok = n >= 0 && albedo_at_uv(&lv.scene, n, 0.1, 0.1, a) && albedo_at_uv(&lv.scene, n, 0.4, 0.4, b);
+            int ok = n >= 0 && albedo_at_uv(&lv.scene, n, 0.1, 0.1, a) && albedo_at_uv(&lv.scene, n, 0.25, 0.05, b);
             CHECK_MSG(ok && a[0] < 0.05f && b[0] < 0.05f && a[1] + a[2] > 0.3f,
                       "%s: albedo (%g %g %g), (%g %g %g): yellow means the offset was not applied", offs[k], a[0], a[1],
                       a[2], b[0], b[1], b[2]);
@@ -664,7 +667,7 @@ static void test_corpus(int *skipped)
             float a[3] = {-1, -1, -1};
             int ok = albedo_at_uv(&lv.scene, rot, 0.4 * u, 0.4 * v, a);
             float lum = (a[0] + a[1] + a[2]) / 3;
-            CHECK_MSG(ok && (k == 0 ? lum < 0.1f : lum > 0.9f), "%s: albedo (%g %g %g) 0.4 of the way to it", markers[k],
+            CHECK_MSG(ok && (k == 0 ? lum < 0.1f : lum > 0.5f), "%s: albedo (%g %g %g) 0.4 of the way to it", markers[k],
                       a[0], a[1], a[2]);
         }
     }
