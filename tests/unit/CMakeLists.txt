@@ -33,3 +33,6 @@ target_include_directories(unit_bake_texels PRIVATE ${PROJECT_SOURCE_DIR}/baker/
 target_include_directories(unit_bake_texels SYSTEM PRIVATE ${BN_STB_INCLUDE_DIR})
 # The reference renderer (burnish reference): white furnace, convergence, determinism, full mode.
 bn_add_test(test_reference LABELS "unit;baker;reference" LIBS bn_baker bn_reference)
+# The scene layer's flattening of instances, skins, morphs, texture transforms, selectors; the reference's
+# dynamic meshes; a corpus check (skipped parts without ../shared/data/corpus).
+bn_add_test(unit_scene LABELS "unit;scene;reference" LIBS bn_reference)
