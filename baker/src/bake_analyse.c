@@ -298,14 +298,14 @@ bn_result bake_analyse(bake_ctx *c, bn_error *err)
     int rough_receivers = 0;
     for (size_t i = 0; i < c->dynamic_count; i++) {
         bake_dynamic *d = &c->dynamic[i];
-        if (d->metal_materials == 0 && d->diffuse_surfaces == 0) {
-            d->need_probe = 0;
-            snprintf(d->reason, sizeof d->reason, "no metal and no non-emissive surface: no probe");
+        if (!isfinite(d->bounds_min[0]) || !isfinite(d->bounds_max[0])) {
+            snprintf(d->reason, sizeof d->reason, "no geometry: no probe");
             note(c, "dynamic object \"%s\" (node %d): %s", d->name, d->node, d->reason);
             continue;
         }
-        if (!isfinite(d->bounds_min[0]) || !isfinite(d->bounds_max[0])) {
-            snprintf(d->reason, sizeof d->reason, "no geometry: no probe");
+        if (d->metal_materials == 0 && d->diffuse_surfaces == 0) {
+            d->need_probe = 0;
+            snprintf(d->reason, sizeof d->reason, "no metal and no non-emissive surface: no probe");
             note(c, "dynamic object \"%s\" (node %d): %s", d->name, d->node, d->reason);
             continue;
         }
