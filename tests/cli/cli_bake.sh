@@ -37,7 +37,12 @@ mkdir -p "$tmp/ro" && touch "$tmp/ro/blocker"
 [ -z "$(find "$tmp/ro" -name '*.tmp-*' -o -name '*.exr')" ] || { echo "FAIL: partial output left"; fail=1; }
 # interrupted: SIGINT while baking (a bigger probe to leave time) leaves no output
 "$bin" bake "$level" -o "$tmp/i/out.gltf" --metal silver=Ag --probe-size 128 --probe-spp 16 -q &
-pid=$!; sleep 1; kill -INT $pid; wait $pid; rc=$?
+# (a background job of a script starts with SIGINT ignored until the bake
+# installs its handler: a signal sent before that is lost, so send it again
+# each second until the bake has exited)
+pid=$!; sleep 1
+for _ in $(seq 120); do kill -INT $pid 2>/dev/null || break; sleep 1; done
+wait $pid; rc=$?
 if [ $rc -ne 0 ]; then
     [ -z "$(ls -A "$tmp/i" 2>/dev/null)" ] && echo "ok: interrupted bake left nothing (exit $rc)" || { echo "FAIL: interrupted bake left $(ls "$tmp/i")"; fail=1; }
 else
