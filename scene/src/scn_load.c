@@ -3,8 +3,10 @@
  * materials, textures, lights, the emitter table and the sky.
  *
  * Dynamic: a node whose BURNISH_metals object says {"dynamic": true}, a node
- * an animation targets, a node a `dynamic` glob names, and all their
- * descendants. Transforms are the nodes' own (time 0 of the rest pose).
+ * an animation targets, a node a `dynamic` selector names, all their
+ * descendants, and a skinned node one of whose joints is dynamic.
+ * Transforms are the nodes' own (the rest pose); skinned and morphed static
+ * meshes are posed there with their default weights.
  */
 #include <fnmatch.h>
 #include <math.h>
@@ -690,14 +692,26 @@ bn_result scn_level_load(const scn_load_desc *d, scn_level *lv, bn_error *err)
                 lv->node_is_dynamic[tn] = 1;
         }
     /* propagate to descendants (parents precede children in no particular
-     * order, so iterate to a fixed point; the hierarchy is a forest) */
+     * order, so iterate to a fixed point; the hierarchy is a forest), and to
+     * a skinned node from its skin's joints: a mesh a dynamic joint deforms
+     * moves with it */
     for (int changed = 1, guard = 0; changed && guard < 1000; guard++) {
         changed = 0;
-        for (size_t i = 0; i < nn; i++)
-            if (!lv->node_is_dynamic[i] && lv->parent[i] >= 0 && lv->node_is_dynamic[lv->parent[i]]) {
+        for (size_t i = 0; i < nn; i++) {
+            if (lv->node_is_dynamic[i])
+                continue;
+            int dyn = lv->parent[i] >= 0 && lv->node_is_dynamic[lv->parent[i]];
+            int sk = v->nodes[i].skin;
+            if (!dyn && sk >= 0 && (size_t)sk < v->skin_count)
+                for (size_t j = 0; j < v->skins[sk].joint_count && !dyn; j++) {
+                    int jn = v->skins[sk].joints[j];
+                    dyn = jn >= 0 && (size_t)jn < nn && lv->node_is_dynamic[jn];
+                }
+            if (dyn) {
                 lv->node_is_dynamic[i] = 1;
                 changed = 1;
             }
+        }
     }
     /* materials: one scene material per glTF material, plus the default (last) */
     loader c = {d, lv};

@@ -269,6 +269,14 @@ static void test_posed(const char *path)
             CHECK(isfinite(s->bounds_min[q]) && isfinite(s->bounds_max[q]));
     }
     scn_level_free(&lv);
+    /* a dynamic joint makes the mesh it deforms dynamic */
+    const char *sel[1] = {"jB"};
+    r = load(path, sel, 1, &lv, &err);
+    CHECK_MSG(r == BN_OK, "%s", err.msg);
+    if (r == BN_OK)
+        CHECK_MSG(lv.node_is_dynamic[0] && lv.scene.tri_count == 3, "body dynamic %d, %zu static triangles",
+                  lv.node_is_dynamic[0], lv.scene.tri_count);
+    scn_level_free(&lv);
 }
 
 /* ---- fixture 3: texture transform, texture coordinates, per-texel metallic ---- */
@@ -616,18 +624,52 @@ static void test_corpus(int *skipped)
         printf("unit_scene: SimpleInstancing: %zu instances, %zu static triangles\n", instanced, lv.scene.tri_count);
     }
     scn_level_free(&lv);
+    /* skins: the load succeeds with finite bounds; a skinned mesh whose joints
+     * are animated is dynamic; every skinned primitive poses at the rest pose
+     * (the flattening's pose) to finite positions */
     for (int k = 0; k < 2; k++) {
         r = load(skins[k], NULL, 0, &lv, &err);
         CHECK_MSG(r == BN_OK, "%s: %s", skins[k], err.msg);
         if (r == BN_OK) {
+            const bn_gltf_view *v = lv.view;
             int finite = 1;
             for (int q = 0; q < 3; q++)
                 finite &= isfinite(lv.scene.bounds_min[q]) && isfinite(lv.scene.bounds_max[q]);
-            CHECK_MSG(finite && lv.scene.tri_count > 0, "%s: %zu triangles, bounds finite %d", skins[k],
-                      lv.scene.tri_count, finite);
-            printf("unit_scene: %s: %zu static triangles, bounds (%g %g %g)..(%g %g %g)\n", skins[k], lv.scene.tri_count,
-                   lv.scene.bounds_min[0], lv.scene.bounds_min[1], lv.scene.bounds_min[2], lv.scene.bounds_max[0],
-                   lv.scene.bounds_max[1], lv.scene.bounds_max[2]);
+            CHECK_MSG(finite, "%s: bounds not finite", skins[k]);
+            double *pose = scn_level_pose(&lv);
+            CHECK(pose != NULL);
+            size_t skinned = 0, verts = 0;
+            double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+            for (size_t i = 0; pose && i < v->node_count; i++) {
+                const bn_gltf_node *n = &v->nodes[i];
+                if (!lv.in_scene[i] || n->skin < 0 || n->mesh < 0)
+                    continue;
+                skinned++;
+                int joint_dyn = 0;
+                for (size_t j = 0; j < v->skins[n->skin].joint_count; j++)
+                    joint_dyn |= lv.node_is_dynamic[v->skins[n->skin].joints[j]] != 0;
+                CHECK_MSG(!joint_dyn || lv.node_is_dynamic[i], "%s: node %zu: a dynamic joint, a static mesh", skins[k], i);
+                for (size_t p = 0; p < v->meshes[n->mesh].primitive_count; p++) {
+                    const bn_gltf_primitive *pr = &v->meshes[n->mesh].primitives[p];
+                    size_t nv = v->accessors[pr->position].count;
+                    float *pp = malloc((nv ? nv : 1) * 3 * sizeof(float));
+                    bn_result pr_r = pp ? bn_gltf_pose_primitive(lv.doc, (int)i, (int)p, pose, NULL, 0, pp, NULL, nv * 3, &err)
+                                        : BN_ERR_OUT_OF_MEMORY;
+                    CHECK_MSG(pr_r == BN_OK, "%s: node %zu primitive %zu: %s", skins[k], i, p, err.msg);
+                    for (size_t q = 0; pr_r == BN_OK && q < nv * 3; q++) {
+                        finite &= isfinite(pp[q]) != 0;
+                        lo[q % 3] = fmin(lo[q % 3], pp[q]);
+                        hi[q % 3] = fmax(hi[q % 3], pp[q]);
+                    }
+                    verts += nv;
+                    free(pp);
+                }
+            }
+            free(pose);
+            CHECK_MSG(skinned > 0 && verts > 0 && finite, "%s: %zu skinned nodes, %zu vertices, finite %d", skins[k], skinned,
+                      verts, finite);
+            printf("unit_scene: %s: %zu static triangles; %zu skinned nodes at rest, %zu vertices in (%g %g %g)..(%g %g %g)\n",
+                   skins[k], lv.scene.tri_count, skinned, verts, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
         }
         scn_level_free(&lv);
     }

@@ -190,8 +190,11 @@ typedef struct scn_load_desc {
 
 /* A loaded level: the document and its static scene.
  * Dynamic: a node whose BURNISH_metals object says {"dynamic": true}, a node
- * an animation targets, a node a `dynamic` glob names, and all their
- * descendants. Transforms are the nodes' own (the rest pose). */
+ * an animation targets, a node a `dynamic` selector names, all their
+ * descendants, and a skinned node one of whose joints is dynamic (its mesh
+ * moves with the skeleton). Transforms are the nodes' own (the rest pose);
+ * skinned and morphed static meshes are posed there (bn_gltf_pose_primitive,
+ * default weights). docs/conventions.md §4. */
 typedef struct scn_level {
     const char *input;       /* the desc's (for messages) */
     bn_gltf_doc *doc;
