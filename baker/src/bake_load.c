@@ -37,32 +37,6 @@ static int subtree_has_mesh(const scn_level *lv, int node)
     return 0;
 }
 
-/* extensionsRequired that burnish cannot honour (bn_gltf_extension_support:
- * not DECODED, or FALLBACK_ONLY with a texture that has no core image):
- * BN_ERR_UNSUPPORTED naming it and its JSON pointer. bn_gltf_load declares
- * the same refusal; the bake checks it too, so that it never bakes a level
- * whose required extension it ignores. */
-static bn_result check_required(const scn_level *lv, bn_error *err)
-{
-    const bn_gltf_view *v = lv->view;
-    for (size_t i = 0; i < v->extensions_required_count; i++) {
-        const char *e = v->extensions_required[i];
-        bn_gltf_ext_support s = bn_gltf_extension_support(e);
-        int ok = s == BN_GLTF_EXT_DECODED;
-        if (s == BN_GLTF_EXT_FALLBACK_ONLY) {
-            ok = 1;
-            for (size_t t = 0; t < v->texture_count; t++)
-                ok &= !(v->textures[t].image_extension && strcmp(v->textures[t].image_extension, e) == 0 &&
-                        v->textures[t].source < 0);
-        }
-        if (!ok)
-            return bn_error_set(err, BN_ERR_UNSUPPORTED, "%s: /extensionsRequired/%zu: the required extension \"%s\" is not supported by burnish%s%s",
-                                lv->input, i, e, s == BN_GLTF_EXT_FALLBACK_ONLY ? " (a texture has no fallback image)" : "",
-                                s == BN_GLTF_EXT_APPROXIMATED ? " (it is only approximated)" : "");
-    }
-    return BN_OK;
-}
-
 /* A new dynamic object rooted at node (instance -1: the whole subtree). */
 static bake_dynamic *add_dynamic(bake_ctx *c, int node, int instance)
 {
@@ -341,8 +315,7 @@ bn_result bake_load(bake_ctx *c, bn_error *err)
         return r;
     const bn_gltf_view *v = lv->view;
     size_t nn = v->node_count;
-    if ((r = check_required(lv, err)) != BN_OK || (r = selectors(c, err)) != BN_OK ||
-        (r = material_texels(c, err)) != BN_OK)
+    if ((r = selectors(c, err)) != BN_OK || (r = material_texels(c, err)) != BN_OK)
         return r;
     /* dynamic roots: dynamic nodes in the scene whose parent is static */
     for (size_t i = 0; i < nn; i++) {

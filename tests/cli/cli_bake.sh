@@ -88,13 +88,18 @@ grep -q -- "--dynamic '\*': 3 nodes" "$tmp/sel.out" || { echo "FAIL: '*' must ma
 "$bin" bake "$level" -o "$tmp/sel/out3.gltf" --dynamic nope "${small[@]:0:10}" 2>"$tmp/sel.err" >/dev/null
 check "--dynamic matching nothing on a level that marks its dynamic nodes" 0 $?
 grep -q "warning: --dynamic 'nope' matches no node" "$tmp/sel.err" || { echo "FAIL: no warning: $(cat "$tmp/sel.err")"; fail=1; }
-# extensionsRequired that burnish cannot honour: exit 3, named
+# extensionsRequired that burnish cannot honour, and an unknown major version
+# (the loader refuses both): exit 3, named
 write_tri "$tmp/sel/fancy.gltf" '"extensionsUsed":["KHR_materials_fancy"],"extensionsRequired":["KHR_materials_fancy"],' "2.0"
 "$bin" bake "$tmp/sel/fancy.gltf" -o "$tmp/sel/out4.gltf" -q 2>"$tmp/sel.err"
 check "extensionsRequired KHR_materials_fancy" 3 $?
 { grep -q "KHR_materials_fancy" "$tmp/sel.err" && grep -q "/extensionsRequired/0" "$tmp/sel.err"; } ||
     { echo "FAIL: the message must name the extension and /extensionsRequired/0: $(cat "$tmp/sel.err")"; fail=1; }
-[ ! -e "$tmp/sel/out4.gltf" ] || { echo "FAIL: a refused level left output"; fail=1; }
+write_tri "$tmp/sel/v3.gltf" "" "3.0"
+"$bin" bake "$tmp/sel/v3.gltf" -o "$tmp/sel/out5.gltf" -q 2>"$tmp/sel.err"
+check "asset.version 3.0" 3 $?
+grep -q "3.0" "$tmp/sel.err" || { echo "FAIL: the message must name the version: $(cat "$tmp/sel.err")"; fail=1; }
+[ ! -e "$tmp/sel/out4.gltf" ] && [ ! -e "$tmp/sel/out5.gltf" ] || { echo "FAIL: a refused level left output"; fail=1; }
 # every shared scene bakes without a crash (no dynamic objects: no probes) and
 # its output validates; the shared data sits next to the checkout
 # (../shared/data), absent scenes are skipped
