@@ -86,15 +86,39 @@ bn_json *bake_report_json(const bake_ctx *c, int full)
             bn_json *e = bn_json_new(BN_JSON_OBJECT);
             STR(e, "name", dd->name);
             NUM(e, "node", dd->node);
+            if (dd->instance >= 0)
+                NUM(e, "instance", dd->instance);
             ok &= bn_json_set(e, "probe", bn_json_new_bool(dd->need_probe));
             if (dd->need_probe) {
                 NUM(e, "probeSize", dd->probe_size);
                 ok &= bn_json_set(e, "specular", bn_json_new_bool(dd->need_specular));
             }
+            ok &= bn_json_set(e, "metal", bn_json_new_bool(dd->metal_materials > 0));
+            if (dd->metal_materials > 0) {
+                double rr[2] = {dd->min_roughness, dd->max_roughness};
+                ok &= bn_json_set(e, "roughness", bn_json_new_numbers(rr, 2));
+            }
+            if (dd->skinned)
+                NUM(e, "skeletonRoot", dd->skeleton_root);
             STR(e, "reason", dd->reason);
             ok &= bn_json_push(dyn, e);
         }
         ok &= bn_json_set(o, "dynamicObjects", dyn);
+        bn_json *sels = bn_json_new(BN_JSON_ARRAY);
+        for (size_t i = 0; i < c->selector_count; i++) {
+            const bake_selector *bs = &c->selectors[i];
+            bn_json *e = bn_json_new(BN_JSON_OBJECT), *nodes = bn_json_new(BN_JSON_ARRAY);
+            STR(e, "selector", bs->text);
+            for (size_t k = 0; k < bs->count; k++) {
+                bn_json *n = bn_json_new(BN_JSON_OBJECT);
+                NUM(n, "node", bs->nodes[k]);
+                STR(n, "name", c->level.view->nodes[bs->nodes[k]].name);
+                ok &= bn_json_push(nodes, n);
+            }
+            ok &= bn_json_set(e, "nodes", nodes);
+            ok &= bn_json_push(sels, e);
+        }
+        ok &= bn_json_set(o, "selectors", sels);
         bn_json *mats = bn_json_new(BN_JSON_ARRAY);
         for (size_t i = 0; i < c->metal_count; i++) {
             const bake_metal *m = &c->metals[i];
@@ -113,6 +137,10 @@ bn_json *bake_report_json(const bake_ctx *c, int full)
         for (size_t i = 0; i < c->skipped_count; i++)
             ok &= bn_json_push(notes, bn_json_new_string(c->skipped[i]));
         ok &= bn_json_set(o, "notes", notes);
+        bn_json *warns = bn_json_new(BN_JSON_ARRAY);
+        for (size_t i = 0; i < c->warning_count; i++)
+            ok &= bn_json_push(warns, bn_json_new_string(c->warnings[i]));
+        ok &= bn_json_set(o, "warnings", warns);
         bn_json *outs = bn_json_new(BN_JSON_ARRAY);
         for (size_t i = 0; i < c->output_count; i++) {
             bn_json *e = bn_json_new(BN_JSON_OBJECT);

@@ -83,6 +83,82 @@ void scn_texture_init(void)
         srgb_init();
 }
 
+void scn_uv_apply(const scn_uv_xf *xf, const float uv[2], float out[2])
+{
+    if (!xf || !xf->on) {
+        out[0] = uv[0], out[1] = uv[1];
+        return;
+    }
+    float u = uv[0], v = uv[1];
+    out[0] = xf->x[0] * u + xf->x[1] * v + xf->x[2];
+    out[1] = xf->x[3] * u + xf->x[4] * v + xf->x[5];
+}
+
+const float *scn_tri_uv(const scn_scene *s, int set)
+{
+    if (set > 0 && set < BN_GLTF_MAX_TEXCOORD && s->uvn[set])
+        return s->uvn[set];
+    return s->uv0;
+}
+
+/* The texture coordinate of set `set` at barycentrics (w, u, v) of triangle t. */
+static void tri_uv_at(const float *const uv[BN_GLTF_MAX_TEXCOORD], int set, size_t t, float w, float u, float v,
+                      float out[2])
+{
+    const float *a = set > 0 && set < BN_GLTF_MAX_TEXCOORD && uv[set] ? uv[set] : uv[0];
+    if (!a) {
+        out[0] = out[1] = 0.0f;
+        return;
+    }
+    a += 6 * t;
+    out[0] = w * a[0] + u * a[2] + v * a[4];
+    out[1] = w * a[1] + u * a[3] + v * a[5];
+}
+
+/* A material slot's texel at the point: its TEXCOORD set, its transform. */
+static void slot_sample(const scn_scene *s, const float *const uv[BN_GLTF_MAX_TEXCOORD], int tex, int set,
+                        const scn_uv_xf *xf, size_t t, float w, float u, float v, float out[4])
+{
+    float c[2], tc[2];
+    tri_uv_at(uv, set, t, w, u, v, c);
+    scn_uv_apply(xf, c, tc);
+    scn_texture_sample(&s->textures[tex], tc[0], tc[1], out);
+}
+
+void scn_shade_material(const scn_scene *s, int mi, const float *const uv[BN_GLTF_MAX_TEXCOORD], size_t t, float w,
+                        float u, float v, int front, scn_surface *o)
+{
+    o->material = mi;
+    const scn_material *m = &s->materials[mi];
+    tri_uv_at(uv, 0, t, w, u, v, o->uv);
+    float tex[4] = {1, 1, 1, 1};
+    if (m->base_tex >= 0)
+        slot_sample(s, uv, m->base_tex, m->base_uv, &m->base_xf, t, w, u, v, tex);
+    /* per texel: metallic = factor x B, roughness = factor x G (glTF 2.0 metallicRoughnessTexture) */
+    float metallic = m->metallic, roughness = m->roughness;
+    if (m->mr_tex >= 0) {
+        float mr[4];
+        slot_sample(s, uv, m->mr_tex, m->mr_uv, &m->mr_xf, t, w, u, v, mr);
+        metallic *= mr[2];
+        roughness *= mr[1];
+    }
+    o->metallic = metallic;
+    o->roughness = roughness;
+    for (int c = 0; c < 3; c++) {
+        o->base[c] = m->base_color[c] * tex[c];
+        o->albedo[c] = o->base[c] * (1.0f - metallic);
+        o->emission[c] = 0.0f;
+    }
+    /* emission is one-sided (the side the geometric normal faces) unless double-sided */
+    if (front || m->double_sided) {
+        float et[4] = {1, 1, 1, 1};
+        if (m->emissive_tex >= 0)
+            slot_sample(s, uv, m->emissive_tex, m->emissive_uv, &m->emissive_xf, t, w, u, v, et);
+        for (int c = 0; c < 3; c++)
+            o->emission[c] = m->emission[c] * et[c];
+    }
+}
+
 void scn_surface_at(const scn_scene *s, const scn_hit *h, const float dir[3], scn_surface *o)
 {
     memset(o, 0, sizeof *o);
@@ -105,38 +181,12 @@ void scn_surface_at(const scn_scene *s, const scn_hit *h, const float dir[3], sc
         ns = bn_neg3f(ns);
     o->ng[0] = ng.x, o->ng[1] = ng.y, o->ng[2] = ng.z;
     o->ns[0] = ns.x, o->ns[1] = ns.y, o->ns[2] = ns.z;
-    int mi = s->material[t];
-    o->material = mi;
-    const scn_material *m = &s->materials[mi];
-    const float *uvs = s->uv0 + 6 * t;
-    o->uv[0] = w * uvs[0] + h->u * uvs[2] + h->v * uvs[4];
-    o->uv[1] = w * uvs[1] + h->u * uvs[3] + h->v * uvs[5];
-    const float *uv1s = s->uv1 ? s->uv1 + 6 * t : uvs;
-    float uv1[2] = {w * uv1s[0] + h->u * uv1s[2] + h->v * uv1s[4], w * uv1s[1] + h->u * uv1s[3] + h->v * uv1s[5]};
-    float tex[4] = {1, 1, 1, 1};
-    const float *uvb = m->base_uv == 1 ? uv1 : o->uv;
-    if (m->base_tex >= 0)
-        scn_texture_sample(&s->textures[m->base_tex], uvb[0], uvb[1], tex);
-    float metallic = m->metallic;
-    if (m->mr_tex >= 0) {
-        float mr[4];
-        const float *uvm = m->mr_uv == 1 ? uv1 : o->uv;
-        scn_texture_sample(&s->textures[m->mr_tex], uvm[0], uvm[1], mr);
-        metallic *= mr[2];
-    }
-    for (int c = 0; c < 3; c++)
-        o->albedo[c] = m->base_color[c] * tex[c] * (1.0f - metallic);
-    /* emission is one-sided (the side the geometric normal faces) unless double-sided */
+    const float *uv[BN_GLTF_MAX_TEXCOORD];
+    uv[0] = s->uv0;
+    for (int k = 1; k < BN_GLTF_MAX_TEXCOORD; k++)
+        uv[k] = s->uvn[k];
     int front = bn_dot3f(bn_norm3f(bn_cross3f(e1, e2)), d) < 0.0f;
-    if (front || m->double_sided) {
-        float et[4] = {1, 1, 1, 1};
-        if (m->emissive_tex >= 0) {
-            const float *uve = m->emissive_uv == 1 ? uv1 : o->uv;
-            scn_texture_sample(&s->textures[m->emissive_tex], uve[0], uve[1], et);
-        }
-        for (int c = 0; c < 3; c++)
-            o->emission[c] = m->emission[c] * et[c];
-    }
+    scn_shade_material(s, s->material[t], uv, t, w, h->u, h->v, front, o);
 }
 
 /* The sky follows OpenEXR's latitude-longitude convention (ImfEnvmap
