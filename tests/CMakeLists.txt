@@ -75,6 +75,11 @@ add_subdirectory(golden)
 add_test(NAME clients COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/clients/check_clients.sh $<TARGET_FILE:burnish>)
 bn_test_properties(clients "clients")
 set_tests_properties(clients PROPERTIES TIMEOUT 900)
+# The glTF-Transform CLI with the extension of clients/gltf-transform: copy, optimize (Draco, meshopt).
+add_test(NAME gltf_transform_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/clients/gltf_transform_roundtrip.sh
+  $<TARGET_FILE:burnish>)
+bn_test_properties(gltf_transform_roundtrip "clients;gpu")
+set_tests_properties(gltf_transform_roundtrip PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 add_test(NAME schema_check COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schemas.mjs)
 bn_test_properties(schema_check "spec")
 
