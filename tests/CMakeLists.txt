@@ -80,6 +80,9 @@ add_test(NAME gltf_transform_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/clien
   $<TARGET_FILE:burnish>)
 bn_test_properties(gltf_transform_roundtrip "clients;gpu")
 set_tests_properties(gltf_transform_roundtrip PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+add_test(NAME gltf_transform_unit COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/clients/gltf_transform_unit.mjs)
+bn_test_properties(gltf_transform_unit "clients")
+set_tests_properties(gltf_transform_unit PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 add_test(NAME schema_check COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schemas.mjs)
 bn_test_properties(schema_check "spec")
 
