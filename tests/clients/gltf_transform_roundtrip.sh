@@ -95,10 +95,11 @@ for f in "$base" "${outs[@]}"; do
 done
 
 # Renders. RENDER_TOL: copy, .glb and back are lossless, so their frames must be identical (RMSE 0,
-# no pixel off). Draco and meshopt quantize: positions by <= 0.17 mm (above), a pixel here is about
-# 8 m * 2 tan(19.5 deg) / 128 = 44 mm, so silhouettes move by < 0.4 % of a pixel; normals go to
-# 8 bits per octahedral axis (meshopt) or 10 bits (Draco), up to about 0.5 deg, which turns the
-# sphere's reflection by up to 1 deg. So only the sphere's shading and edge pixels may change: the
+# no pixel off). Draco and meshopt quantize: positions by <= 0.17 mm (above), while a pixel is
+# 2 * 8 m * tan(yfov/2 = 19.7 deg) / 96 rows = 60 mm at the box's front (the camera is 8 m away),
+# so silhouettes move by < 0.3 % of a pixel; normals go to 10 bits (Draco's default) or to 8
+# bits per octahedral axis (meshopt's filter), up to about 0.5 deg, which turns the sphere's
+# reflection by up to 1 deg. So only the sphere's shading and edge pixels may change: the
 # limits are RMSE 1.5 levels (of 255) over the frame and 1 % of the pixels off by more than 8
 # levels (the sphere covers about 6 % of the frame).
 size=128x96
