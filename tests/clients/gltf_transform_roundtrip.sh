@@ -117,15 +117,19 @@ for f in "${outs[@]}"; do
 done
 
 # Without the extension: copy drops it (glTF-Transform keeps no unknown extension), and
-# burnish validate should say what was probably lost (a warning; that rule comes with the
-# validator's work on orphan VPL accessors: until it is there, this part is skipped).
+# burnish validate says what was probably lost: the spec's rule EXTENSION_STRIPPED (a warning).
+# Until the validator has that rule (the spec's rule table names it), this part is skipped.
 node "$chk" stripped "$tmp/strip/out.gltf" || fail=1
 "$bin" validate "$tmp/strip/out.gltf" >"$tmp/v.log" 2>&1; rc=$?
 check "burnish validate strip/out.gltf: no errors" 0 $rc
-if grep -qi "warning" "$tmp/v.log" && grep -q "BURNISH_metals" "$tmp/v.log" && ! grep -q " 0 warnings" "$tmp/v.log"; then
-    echo "ok: burnish validate warns that BURNISH_metals was stripped: $(grep -i -m1 "warning " "$tmp/v.log" | tr -s ' ')"
+if grep -q "EXTENSION_STRIPPED" "$here/spec/BURNISH_metals/README.md"; then
+    if grep -q "warning *EXTENSION_STRIPPED" "$tmp/v.log"; then
+        echo "ok: burnish validate warns that BURNISH_metals was stripped: $(grep -m1 "EXTENSION_STRIPPED" "$tmp/v.log" | tr -s ' ')"
+    else
+        echo "FAIL: burnish validate strip/out.gltf: no EXTENSION_STRIPPED warning: $(head -5 "$tmp/v.log")"; fail=1
+    fi
 else
-    echo "skip: burnish validate does not warn about the stripped extension yet (the validator's rule for orphan BURNISH_metals accessors is not merged): $(head -1 "$tmp/v.log")"
+    echo "skip: burnish validate's EXTENSION_STRIPPED warning is not in this tree yet (the validator's work): $(head -1 "$tmp/v.log" | sed "s|$tmp/||")"
 fi
 
 # Sizes: every file of each output folder (the .gltf, its .bin and the probe images; not the frame).
