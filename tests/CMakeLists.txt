@@ -72,7 +72,7 @@ add_subdirectory(render)
 add_subdirectory(stress)
 add_subdirectory(cli)
 add_subdirectory(golden)
-# add_subdirectory(corpus): registered once the corpus passes
+add_subdirectory(corpus)
 
 # Third-party readers of the output, and the extension's JSON schemas (their folders hold their scripts).
 add_test(NAME clients COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/clients/check_clients.sh $<TARGET_FILE:burnish>)

@@ -344,9 +344,19 @@ bn_result bake_analyse(bake_ctx *c, bn_error *err)
                  c->desc->specular == BN_BAKE_SPECULAR_NEVER ? " (--specular 0)" : "");
         note(c, "dynamic object \"%s\" (node %d): %s", d->name, d->node, d->reason);
     }
-    c->need_vpl_output = c->desc->static_gi || rough_receivers;
+    /* The runtime draws the static scene with core PBR: punctual lights and
+     * emission directly, and every other light (emissive triangles, the sky)
+     * only through the VPL set. A static scene lit by those alone would be
+     * black without it. */
+    const scn_scene *ss = &c->level.scene;
+    int static_needs = ss->tri_count > 0 && (ss->emissive_count > 0 || ss->has_sky);
+    c->need_vpl_output = c->desc->static_gi || rough_receivers || static_needs;
     if (!c->need_vpl_output)
-        note(c, "no rough dynamic metal and no --static-gi: the VPL set is used for the bake only, not written");
+        note(c, "no rough dynamic metal, no emitter or sky lighting the static scene, no --static-gi: the VPL set is "
+                "used for the bake only, not written");
+    else if (static_needs && !c->desc->static_gi && !rough_receivers)
+        note(c, "the static scene is lit by %s, which the runtime draws through the VPL set: it is written",
+             ss->emissive_count > 0 ? (ss->has_sky ? "emissive triangles and a sky" : "emissive triangles") : "a sky");
     c->vpl_clamp = c->desc->vpl_clamp > 0 ? c->desc->vpl_clamp : 0.01 * (c->level.scene.diagonal > 0 ? c->level.scene.diagonal : 1.0);
     return BN_OK;
 }
