@@ -93,6 +93,10 @@ grep -q "warning: --dynamic 'nope' matches no node" "$tmp/sel.err" || { echo "FA
 write_tri "$tmp/sel/fancy.gltf" '"extensionsUsed":["KHR_materials_fancy"],"extensionsRequired":["KHR_materials_fancy"],' "2.0"
 "$bin" bake "$tmp/sel/fancy.gltf" -o "$tmp/sel/out4.gltf" -q 2>"$tmp/sel.err"
 check "extensionsRequired KHR_materials_fancy" 3 $?
+"$bin" render "$tmp/sel/fancy.gltf" -o "$tmp/sel/fancy.png" -q 2>/dev/null
+check "render: extensionsRequired KHR_materials_fancy" 3 $?
+"$bin" reference "$tmp/sel/fancy.gltf" -o "$tmp/sel/fancy.exr" --spp 1 --size 4x4 -q 2>/dev/null
+check "reference: extensionsRequired KHR_materials_fancy" 3 $?
 { grep -q "KHR_materials_fancy" "$tmp/sel.err" && grep -q "/extensionsRequired/0" "$tmp/sel.err"; } ||
     { echo "FAIL: the message must name the extension and /extensionsRequired/0: $(cat "$tmp/sel.err")"; fail=1; }
 write_tri "$tmp/sel/v3.gltf" "" "3.0"
