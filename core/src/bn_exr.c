@@ -17,6 +17,7 @@
  * (the library never prints).
  */
 #include "bn/bn_exr.h"
+#include "bn_exr_imf.h"
 #include "bn_exr_internal.h"
 
 #include <errno.h>
@@ -49,6 +50,12 @@ enum { RGB_MAX_DIM = 32768, RGB_MAX_TILE = 8192 };
  * 8 bits). 2048 leaves headroom; a constant slack covers tiny images. */
 #define MAX_RATIO ((size_t)2048)
 #define RATIO_SLACK ((size_t)1 << 16)
+/* DWAA/DWAB: an 8 x 8 block of a flat channel costs at least its DC value
+ * and one end-of-block AC code (2 bytes each) before deflate, which
+ * shrinks at most 1032:1; the block holds 64 pixels of 2 (HALF) or 4
+ * (FLOAT, quantised to half first) bytes: 256 * 1032 / 4 = 66048:1.
+ * 2^17 leaves headroom (docs/ecosystem.md §6). */
+#define DWA_MAX_RATIO ((size_t)1 << 17)
 
 /* ------------------------------------------------------------------------ */
 /* OpenEXR error messages: the callback runs on the calling thread (the core
@@ -452,16 +459,23 @@ bn_result bn_exr_check_chunk_table(exr_const_context_t ctx, int part, const src 
 }
 
 /* Decoded bytes may not exceed what the stored bytes can expand to. */
-bn_result bn_exr_check_ratio(size_t decoded, const src *s, const char *name, bn_error *err)
+bn_result bn_exr_check_ratio_of(size_t decoded, size_t ratio, const src *s, const char *name, const char *where,
+                                bn_error *err)
 {
     size_t cap;
-    if (!bn_size_mul_add(s->size, MAX_RATIO, RATIO_SLACK, &cap))
+    if (!bn_size_mul_add(s->size, ratio, RATIO_SLACK, &cap))
         cap = SIZE_MAX;
     if (decoded > cap)
         return bn_error_set(err, BN_ERR_PARSE,
-                            "%s: the image sizes claim %zu bytes of pixel data, more than %zu bytes of file can hold",
-                            name, decoded, s->size);
+                            "%s: %s%sthe image sizes claim %zu bytes of pixel data, more than %zu bytes of file can "
+                            "hold",
+                            name, where, where[0] ? ": " : "", decoded, s->size);
     return BN_OK;
+}
+
+bn_result bn_exr_check_ratio(size_t decoded, const src *s, const char *name, bn_error *err)
+{
+    return bn_exr_check_ratio_of(decoded, MAX_RATIO, s, name, "", err);
 }
 
 /* Sum of the bytes per pixel of every channel of a part (overflow-checked). */
@@ -536,17 +550,17 @@ const char *const bn_exr_rgb_names[3] = {"R", "G", "B"};
 /* RGB images. */
 
 static bn_result decode_tiles(exr_const_context_t ctx, const plane *pl, int width, int height, const src *s,
-                              const char *name, bn_error *err)
+                              const char *name, const char *where, bn_error *err)
 {
     int32_t tw = 0, th = 0, lw = 0, lh = 0;
     exr_result_t rv = EXR(exr_get_tile_sizes(ctx, 0, 0, 0, &tw, &th));
     if (rv == EXR_ERR_SUCCESS)
         rv = EXR(exr_get_level_sizes(ctx, 0, 0, 0, &lw, &lh));
     if (rv != EXR_ERR_SUCCESS)
-        return bn_exr_read_fail(err, s, rv, name, "tile description");
+        return bn_exr_read_fail(err, s, rv, name, where);
     if (tw < 1 || th < 1 || lw != width || lh != height)
         return bn_error_set(err, BN_ERR_PARSE,
-                            "%s: tile level 0 (%d x %d, tiles %d x %d) does not match the data window", name, (int)lw,
+                            "%s: %s: tile level 0 (%d x %d, tiles %d x %d) does not match the data window", name, where, (int)lw,
                             (int)lh, (int)tw, (int)th);
     int ntx = (int)(((int64_t)width + tw - 1) / tw), nty = (int)(((int64_t)height + th - 1) / th);
     for (int ty = 0; ty < nty; ty++) {
@@ -554,8 +568,8 @@ static bn_result decode_tiles(exr_const_context_t ctx, const plane *pl, int widt
             int64_t x0 = (int64_t)tx * tw, y0 = (int64_t)ty * th;
             int cw = (int)(width - x0 < tw ? width - x0 : tw), chh = (int)(height - y0 < th ? height - y0 : th);
             exr_chunk_info_t ci;
-            char what[64];
-            snprintf(what, sizeof what, "tile (%d, %d)", tx, ty);
+            char what[96];
+            snprintf(what, sizeof what, "%s: tile (%d, %d)", where, tx, ty);
             rv = EXR(exr_read_tile_chunk_info(ctx, 0, tx, ty, 0, 0, &ci));
             if (rv != EXR_ERR_SUCCESS)
                 return bn_exr_read_fail(err, s, rv, name, what);
@@ -567,6 +581,50 @@ static bn_result decode_tiles(exr_const_context_t ctx, const plane *pl, int widt
         }
     }
     return BN_OK;
+}
+
+const char *bn_exr_compression_name(int comp)
+{
+    static const char *const names[] = {"NONE", "RLE", "ZIPS", "ZIP", "PIZ", "PXR24", "B44", "B44A", "DWAA", "DWAB"};
+    return comp >= 0 && comp < (int)(sizeof names / sizeof names[0]) ? names[comp] : "unknown";
+}
+
+/* What the OpenEXR 3.1.5 C core decodes right (docs/ecosystem.md,
+ * "OpenEXR"): every codec but DWAA and DWAB (not implemented), and B44/B44A
+ * only when every channel is HALF (it scrambles FLOAT and UINT channels,
+ * which B44 stores raw). The rest goes to OpenEXR's C++ API. */
+static int c_core_decodes(exr_compression_t comp, int all_half)
+{
+    if (comp == EXR_COMPRESSION_DWAA || comp == EXR_COMPRESSION_DWAB)
+        return 0;
+    if (comp == EXR_COMPRESSION_B44 || comp == EXR_COMPRESSION_B44A)
+        return all_half;
+    return 1;
+}
+
+/* The largest decoded/stored byte ratio a codec can reach (the budget of
+ * bn_exr_check_ratio_of; docs/ecosystem.md §6 gives the reasoning).
+ * The lossless codecs and PXR24: MAX_RATIO. B44/B44A store a 4x4 block of
+ * HALF (32 bytes) in 14 or, when flat, 3 bytes and FLOAT/UINT data raw:
+ * below 11:1, inside MAX_RATIO. DWAA/DWAB: DWA_MAX_RATIO. */
+static size_t codec_max_ratio(exr_compression_t comp)
+{
+    return comp == EXR_COMPRESSION_DWAA || comp == EXR_COMPRESSION_DWAB ? DWA_MAX_RATIO : MAX_RATIO;
+}
+
+/* Decode part 0 of s into out->rgb (sized out->width x out->height, the data
+ * window from (min_x, min_y)) with OpenEXR's C++ API. */
+static bn_result decode_imf(const src *s, const char *name, const char *where, int min_x, int min_y,
+                            bn_image_rgbf *out, bn_error *err)
+{
+    int io = 0;
+    char msg[256] = "";
+    if (bn_exr_imf_read_rgb(s->data, s->fd, s->size, name, min_x, min_y, out->width, out->height, out->rgb, &io,
+                            msg, sizeof msg) == 0)
+        return BN_OK;
+    if (io)
+        return bn_error_set(err, BN_ERR_IO, "%s: %s: read error: %s", name, where, strerror(io));
+    return bn_error_set(err, BN_ERR_PARSE, "%s: %s: %s", name, where, msg);
 }
 
 static bn_result read_rgb(src *s, const char *name, void *out_, void *info, bn_error *err)
@@ -594,6 +652,9 @@ static bn_result read_rgb(src *s, const char *name, void *out_, void *info, bn_e
         r = bn_exr_read_fail(err, s, rv, name, "header");
     else if (st != EXR_STORAGE_SCANLINE && st != EXR_STORAGE_TILED)
         r = bn_error_set(err, BN_ERR_UNSUPPORTED, "%s: deep images are not supported", name);
+    /* Every message from here on names the codec: "sky.exr: DWAB compression: ...". */
+    char where[48];
+    snprintf(where, sizeof where, "%s compression", bn_exr_compression_name((int)comp));
     int64_t w = 0, h = 0;
     if (r == BN_OK) {
         w = (int64_t)dw.max.x - dw.min.x + 1;
@@ -603,11 +664,12 @@ static bn_result read_rgb(src *s, const char *name, void *out_, void *info, bn_e
                              "%s: image size %lld x %lld is outside the limits (%d per side, %zu pixels)", name,
                              (long long)w, (long long)h, (int)RGB_MAX_DIM, RGB_MAX_PIXELS);
     }
-    int found[3] = {0, 0, 0};
+    int found[3] = {0, 0, 0}, all_half = 1;
     size_t pixel_bytes = 0;
     for (int c = 0; r == BN_OK && c < cl->num_channels; c++) {
         const exr_attr_chlist_entry_t *e = &cl->entries[c];
         const char *cn = e->name.str ? e->name.str : "";
+        all_half &= e->pixel_type == EXR_PIXEL_HALF;
         for (int k = 0; k < 3; k++) {
             if (strcmp(cn, bn_exr_rgb_names[k]) != 0)
                 continue;
@@ -626,15 +688,17 @@ static bn_result read_rgb(src *s, const char *name, void *out_, void *info, bn_e
     if (r == BN_OK && !bn_exr_channel_bytes(cl, &pixel_bytes))
         r = bn_error_set(err, BN_ERR_OVERFLOW, "%s: too many channels", name);
     if (r == BN_OK)
-        r = bn_exr_check_chunk_table(ctx, 0, s, name, "part 0", err);
-    if (r == BN_OK && comp <= EXR_COMPRESSION_PXR24) {
-        /* The lossless codecs (and PXR24) have a known expansion bound;
-         * B44 and DWA images are bounded by the size caps alone. */
+        r = bn_exr_check_chunk_table(ctx, 0, s, name, where, err);
+    if (r == BN_OK && comp >= EXR_COMPRESSION_LAST_TYPE)
+        r = bn_error_set(err, BN_ERR_UNSUPPORTED, "%s: compression %d is not an OpenEXR 3.1 codec", name, (int)comp);
+    if (r == BN_OK) {
+        /* The declared pixel bytes against what the stored bytes can expand
+         * to under this codec, before any pixel memory is allocated. */
         size_t bytes;
         if (!bn_size_mul((size_t)w * (size_t)h, pixel_bytes, &bytes))
             r = bn_error_set(err, BN_ERR_OVERFLOW, "%s: image size overflows", name);
         else
-            r = bn_exr_check_ratio(bytes, s, name, err);
+            r = bn_exr_check_ratio_of(bytes, codec_max_ratio(comp), s, name, where, err);
     }
     if (r == BN_OK) {
         out->rgb = bn_calloc_array((size_t)w * (size_t)h, 3 * sizeof(float));
@@ -646,13 +710,22 @@ static bn_result read_rgb(src *s, const char *name, void *out_, void *info, bn_e
         out->width = (int)w;
         out->height = (int)h;
         plane pl[3] = {{"R", out->rgb, 3, 0}, {"G", out->rgb, 3, 1}, {"B", out->rgb, 3, 2}};
-        if (st == EXR_STORAGE_TILED)
-            r = decode_tiles(ctx, pl, (int)w, (int)h, s, name, err);
+        int c_core = c_core_decodes(comp, all_half);
+        if (!c_core)
+            r = decode_imf(s, name, where, dw.min.x, dw.min.y, out, err);
+        else if (st == EXR_STORAGE_TILED)
+            r = decode_tiles(ctx, pl, (int)w, (int)h, s, name, where, err);
         else
-            r = bn_exr_decode_scanlines(ctx, 0, pl, 3, dw.min.y, (int)w, (int)h, s, name, "part 0", err);
+            r = bn_exr_decode_scanlines(ctx, 0, pl, 3, dw.min.y, (int)w, (int)h, s, name, where, err);
+        if (r == BN_ERR_UNSUPPORTED && c_core) {
+            /* The C core refused a feature (not a corrupt chunk): the C++
+             * API reads the same file from scratch. */
+            memset(out->rgb, 0, (size_t)w * (size_t)h * 3 * sizeof(float));
+            r = decode_imf(s, name, where, dw.min.x, dw.min.y, out, err);
+        }
     }
     if (r == BN_OK)
-        r = bn_exr_check_values(out->rgb, (size_t)w * (size_t)h, 3, bn_exr_rgb_names, 0, 0, (int)w, name, "",
+        r = bn_exr_check_values(out->rgb, (size_t)w * (size_t)h, 3, bn_exr_rgb_names, 0, 0, (int)w, name, where,
                                 BN_ERR_INVALID, err);
     bn_exr_finish(&ctx);
     if (r != BN_OK)
@@ -668,6 +741,20 @@ bn_result bn_exr_read_rgb(const char *path, bn_image_rgbf *out, bn_error *err)
     if (!path)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_exr_read_rgb: no path");
     return bn_exr_read_file(path, read_rgb, out, NULL, err);
+}
+
+bn_result bn_exr_read_rgb_mem(const void *data, size_t size, const char *name, bn_image_rgbf *out, bn_error *err)
+{
+    if (!name)
+        name = "<memory>";
+    if (!out)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "%s: no output image", name);
+    memset(out, 0, sizeof *out);
+    if (!data && size)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "%s: no data", name);
+    static const unsigned char empty[1] = {0};
+    src s = {data ? data : empty, -1, size, 0};
+    return read_rgb(&s, name, out, NULL, err);
 }
 
 bn_result bn_exr_write_rgb(const char *path, const bn_image_rgbf *img, bn_exr_pixel type, bn_error *err)

@@ -204,8 +204,8 @@ static bn_result check_chain_part(exr_const_context_t ctx, int i, int size0, par
         codec_ok |= comp == chain_codecs[k];
     if (!codec_ok)
         return bn_error_set(err, BN_ERR_INVALID,
-                            "%s: %s uses compression %d; a cube chain is lossless (NONE, RLE, ZIPS, ZIP or PIZ)", name,
-                            want, (int)comp);
+                            "%s: %s: %s compression; a cube chain is lossless (NONE, RLE, ZIPS, ZIP or PIZ)", name,
+                            want, bn_exr_compression_name((int)comp));
     exr_attr_box2i_t dw;
     rv = EXR(exr_get_data_window(ctx, i, &dw));
     if (rv != EXR_ERR_SUCCESS)

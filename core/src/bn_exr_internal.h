@@ -99,6 +99,11 @@ bn_result bn_exr_check_chunk_table(exr_const_context_t ctx, int part, const src 
                                    const char *where, bn_error *err);
 /* Decoded bytes may not exceed what the stored bytes can expand to. */
 bn_result bn_exr_check_ratio(size_t decoded, const src *s, const char *name, bn_error *err);
+/* The same with a codec's ratio; messages read "name: where: ..." (where may be ""). */
+bn_result bn_exr_check_ratio_of(size_t decoded, size_t ratio, const src *s, const char *name, const char *where,
+                                bn_error *err);
+/* "ZIP", "DWAB", ... for an exr_compression_t; "unknown" out of range. */
+const char *bn_exr_compression_name(int comp);
 /* Sum of the bytes per pixel of every channel of a part (overflow-checked). */
 int bn_exr_channel_bytes(const exr_attr_chlist_t *cl, size_t *out);
 const char *bn_exr_pixel_name(exr_pixel_type_t t);

@@ -25,3 +25,12 @@ add_test(NAME gltf_validate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.sh
   $<TARGET_FILE:gltf_write_samples> ${BN_TEST_TMP_DIR}/gltf_validate)
 bn_test_properties(gltf_validate "gltf;clients")
 set_tests_properties(gltf_validate PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+# Skies in the compressions the OpenEXR C core cannot decode (DWAB), written at test time.
+add_executable(exr_recompress exr_recompress.c ${BN_TESTS_SOURCE_DIR}/lib/exr_fixture.cpp)
+target_include_directories(exr_recompress PRIVATE ${BN_TESTS_SOURCE_DIR}/lib)
+target_link_libraries(exr_recompress PRIVATE bn_openexr)
+set_target_properties(exr_recompress PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${BN_TESTS_BINARY_DIR})
+add_test(NAME cli_exr_sky COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_exr_sky.sh $<TARGET_FILE:burnish>
+  $<TARGET_FILE:exr_recompress>)
+bn_test_properties(cli_exr_sky "cli;exr;baker;reference")
+set_tests_properties(cli_exr_sky PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -16,6 +16,7 @@ set(BN_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=unde
 add_executable(fuzz_exr fuzz_exr.c
   ${PROJECT_SOURCE_DIR}/core/src/bn_exr.c
   ${PROJECT_SOURCE_DIR}/core/src/bn_exr_chain.c
+  ${PROJECT_SOURCE_DIR}/core/src/bn_exr_imf.cpp
   ${PROJECT_SOURCE_DIR}/core/src/bn_atomic.c
   ${PROJECT_SOURCE_DIR}/core/src/bn_error.c)
 target_include_directories(fuzz_exr PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
@@ -23,9 +24,11 @@ target_compile_options(fuzz_exr PRIVATE ${BN_FUZZ_FLAGS})
 target_link_options(fuzz_exr PRIVATE ${BN_FUZZ_FLAGS})
 target_link_libraries(fuzz_exr PRIVATE bn_openexr m)
 
-# Seed corpus for fuzz_exr: a few small valid chains.
-add_executable(make_exr_seeds make_exr_seeds.c)
-target_link_libraries(make_exr_seeds PRIVATE bn_core)
+# Seed corpus for fuzz_exr: a few small valid chains and RGB images (DWAA,
+# DWAB, B44 FLOAT: the C++ path; PIZ: the C core).
+add_executable(make_exr_seeds make_exr_seeds.c ${PROJECT_SOURCE_DIR}/tests/lib/exr_fixture.cpp)
+target_include_directories(make_exr_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests/lib)
+target_link_libraries(make_exr_seeds PRIVATE bn_core bn_openexr)
 
 # JSON -> BURNISH_metals model -> validator (bn_validate_memory), with every
 # core source instrumented. Seeds: tests/validator/ and the spec's examples.

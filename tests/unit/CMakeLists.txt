@@ -7,6 +7,8 @@ bn_add_test(unit_fresnel LABELS unit)
 bn_add_test(unit_fresnel_fit LABELS "unit;data")
 bn_add_test(unit_json LABELS unit)
 bn_add_test(unit_exr LABELS "unit;exr" LIBS bn_openexr)
+# Every OpenEXR compression, fixtures written at test time with the C++ API.
+bn_add_test(unit_exr_codecs LABELS "unit;exr" SOURCES ${BN_TESTS_SOURCE_DIR}/lib/exr_fixture.cpp LIBS bn_openexr)
 bn_add_test(unit_brdf LABELS unit)
 bn_add_test(unit_reflect LABELS unit)
 bn_add_test(unit_vpl LABELS unit)

@@ -1,4 +1,5 @@
-/* bn_exr.h: probe cube maps and lat-long skies in OpenEXR (C core API, OpenEXR 3.1).
+/* bn_exr.h: probe cube maps and lat-long skies in OpenEXR (C core API, OpenEXR 3.1;
+ * DWAA/DWAB images through the C++ API).
  *
  * Probe cube chain layout (normative: spec/BURNISH_metals/README.md, "Probe images"):
  *  - one EXR file per chain (the radiance chain of a probe, or its GGX-prefiltered
@@ -89,9 +90,16 @@ typedef struct bn_image_rgbf {
     float *rgb; /* width * height * 3, row 0 at the top */
 } bn_image_rgbf;
 
-/* Read level 0 of any RGB EXR (scanline or tiled, mip-mapped or not; HALF,
- * FLOAT or UINT channels R, G, B; an A channel is ignored). */
+/* Read level 0 of part 0 of any RGB EXR (scanline or tiled, mip-mapped or
+ * not; HALF, FLOAT or UINT channels R, G, B; an A channel is ignored) in any
+ * OpenEXR 3.1 compression: NONE, RLE, ZIPS, ZIP, PIZ, PXR24, B44, B44A
+ * through the C core; DWAA, DWAB and B44/B44A with FLOAT or UINT channels
+ * through OpenEXR's C++ API (the C core has no DWA decoder and misreads
+ * those B44 files; docs/ecosystem.md §6). Errors after the header name the codec:
+ * "sky.exr: DWAB compression: ...". */
 bn_result bn_exr_read_rgb(const char *path, bn_image_rgbf *out, bn_error *err);
+/* The same from memory (fuzzing, embedded images). `name` is for messages. */
+bn_result bn_exr_read_rgb_mem(const void *data, size_t size, const char *name, bn_image_rgbf *out, bn_error *err);
 /* Write an RGB image as a scanline FLOAT (or HALF) EXR, atomically. */
 bn_result bn_exr_write_rgb(const char *path, const bn_image_rgbf *img, bn_exr_pixel type, bn_error *err);
 void bn_image_rgbf_free(bn_image_rgbf *img);
