@@ -560,8 +560,8 @@ static bn_result decode_tiles(exr_const_context_t ctx, const plane *pl, int widt
         return bn_exr_read_fail(err, s, rv, name, where);
     if (tw < 1 || th < 1 || lw != width || lh != height)
         return bn_error_set(err, BN_ERR_PARSE,
-                            "%s: %s: tile level 0 (%d x %d, tiles %d x %d) does not match the data window", name, where, (int)lw,
-                            (int)lh, (int)tw, (int)th);
+                            "%s: %s: tile level 0 (%d x %d, tiles %d x %d) does not match the data window", name, where,
+                            (int)lw, (int)lh, (int)tw, (int)th);
     int ntx = (int)(((int64_t)width + tw - 1) / tw), nty = (int)(((int64_t)height + th - 1) / th);
     for (int ty = 0; ty < nty; ty++) {
         for (int tx = 0; tx < ntx; tx++) {

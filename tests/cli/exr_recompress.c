@@ -42,7 +42,8 @@ int main(int argc, char **argv)
                 double s = 0.0;
                 for (int j = 0; j < fy; j++)
                     for (int i = 0; i < fx; i++)
-                        s += px[(((size_t)y * fy + (size_t)j) * (size_t)w + (size_t)x * fx + (size_t)i) * 3 + (size_t)c];
+                        s += px[(((size_t)y * fy + (size_t)j) * (size_t)w + (size_t)x * fx + (size_t)i) * 3 +
+                                (size_t)c];
                 out[((size_t)y * (size_t)ow + (size_t)x) * 3 + (size_t)c] = (float)(s / (fx * fy));
             }
     int rc = out && exr_fixture_write(argv[2], comp, half, 0, 0, 0, ow, oh, out, msg, sizeof msg) == 0 ? 0 : 1;

@@ -67,7 +67,8 @@ extern "C" int exr_fixture_write(const char *path, int comp, int half_type, int 
         const size_t xs = 3 * es, ys = xs * static_cast<size_t>(width);
         for (int c = 0; c < 3; c++) {
             h.channels().insert(names[c], Imf::Channel(t));
-            const void *base = half_type ? static_cast<const void *>(hv.data() + c) : static_cast<const void *>(rgb + c);
+            const void *base =
+                half_type ? static_cast<const void *>(hv.data() + c) : static_cast<const void *>(rgb + c);
             fb.insert(names[c], Imf::Slice::Make(t, base, dw, xs, ys));
         }
         if (tiled) {
@@ -96,7 +97,8 @@ extern "C" int exr_fixture_read(const char *path, int *width, int *height, float
         Imf::InputFile in(path, 0);
         const Imath::Box2i dw = in.header().dataWindow();
         const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
-        float *px = static_cast<float *>(std::calloc(static_cast<size_t>(w) * static_cast<size_t>(h), 3 * sizeof(float)));
+        const size_t npx = static_cast<size_t>(w) * static_cast<size_t>(h);
+        float *px = static_cast<float *>(std::calloc(npx, 3 * sizeof(float)));
         if (!px) {
             set_msg(msg, msg_cap, "out of memory");
             return -1;

@@ -7,7 +7,8 @@
  * Also: errors name the file and the codec; truncated and corrupted DWA
  * files fail cleanly (file and memory readers); the pixel budget refuses a
  * DWA header that claims more than its bytes can hold, and a maximally
- * compressible (constant) DWA image still passes it; a baker probe chain
+ * compressible (constant) DWA image still passes it; a NaN or infinity is
+ * refused after the C++ decoder (B44 FLOAT) as after the C core; a baker probe chain
  * reads back bit for bit, and a chain in a lossy codec is refused as before.
  *
  * Tolerances (docs/ecosystem.md §6.1):
@@ -359,6 +360,35 @@ static void check_dwa_failures(void)
     free(flat);
 }
 
+/* Non-finite values are refused after the C++ decoder as after the C core:
+ * B44 stores FLOAT raw, so a NaN and an infinity survive it (DWA maps them
+ * to 0). */
+static void check_non_finite(const float *px)
+{
+    float *v = malloc((size_t)W * H * 3 * sizeof(float));
+    if (!v)
+        return;
+    char path[1200], msg[256];
+    static const int comps[2] = {EXR_FIXTURE_B44, EXR_FIXTURE_ZIP};
+    for (int k = 0; k < 2; k++) {
+        for (int bad = 0; bad < 2; bad++) {
+            memcpy(v, px, (size_t)W * H * 3 * sizeof(float));
+            v[((size_t)7 * W + 12) * 3 + 1] = bad ? INFINITY : NAN; /* row 7, column 12, channel G */
+            const char *cname = exr_fixture_codec_name(comps[k]);
+            snprintf(path, sizeof path, "%s/codec_%s_%s.exr", tmp_dir, cname, bad ? "inf" : "nan");
+            CHECK(exr_fixture_write(path, comps[k], 0, 0, 0, 0, W, H, v, msg, sizeof msg) == 0);
+            bn_image_rgbf in;
+            bn_error err = {0, ""};
+            CHECK(bn_exr_read_rgb(path, &in, &err) == BN_ERR_INVALID);
+            char want[96];
+            snprintf(want, sizeof want, "%s compression, row 7, column 12, channel G: value", cname);
+            CHECK_MSG(strstr(err.msg, want) != NULL && strstr(err.msg, "is not finite") != NULL, "%s", err.msg);
+            CHECK(in.rgb == NULL);
+        }
+    }
+    free(v);
+}
+
 /* A probe chain written by the baker keeps the C core path: the same values
  * as before (the writer's ZIP), and a chain in a lossy codec is refused as
  * before (chains are lossless). */
@@ -419,6 +449,7 @@ int main(void)
     fill_sky(px);
     check_codecs(px);
     check_dwa_failures();
+    check_non_finite(px);
     check_chain_unchanged(px);
     free(px);
     return bn_test_report("unit_exr_codecs");
