@@ -11,6 +11,7 @@
 
 #include "bn/bn_atomic.h"
 #include "bn/bn_bake.h"
+#include "bn/bn_gltf.h"
 #include "cli.h"
 
 static const char help[] =
@@ -21,7 +22,9 @@ static const char help[] =
     "the virtual point lights of its light, and fitted Fresnel for every metal,\n"
     "into the glTF under the BURNISH_metals extension. The input is never modified.\n"
     "\n"
-    "  -o, --output FILE        the baked .gltf or .glb (probe EXRs are written next to it)\n"
+    "  -o, --output FILE        the baked .gltf or .glb (a .glb holds its probe EXRs: one file;\n"
+    "                           a .gltf writes them next to it)\n"
+    "  --embed, --no-embed      probe EXRs inside the output (bufferViews) or next to it, either format\n"
     "  -r, --report FILE        a JSON report: settings, per-stage timing, what was baked or skipped\n"
     "  --dynamic NAME           nodes whose name matches the glob are dynamic (repeatable); nodes\n"
     "                           with BURNISH_metals {\"dynamic\": true} and animated nodes are anyway\n"
@@ -45,7 +48,10 @@ static const char help[] =
     "  --visibility MODE        roulette (default: unbiased Russian roulette, p = min(1, c/(tau C))),\n"
     "                           ward (Ward 1991: trace until the rest is below tau; classic tau 0.1) or full\n"
     "  --static-gi              also write the VPL set for the static scene's indirect light\n"
-    "  --draco                  Draco-compress the output meshes (--draco-fallback keeps uncompressed ones)\n"
+    "  --compression MODE       output meshes: keep (default: the input's Draco, meshopt or quantization),\n"
+    "                           none, draco (KHR_draco_mesh_compression) or meshopt (EXT_meshopt_compression)\n"
+    "  --draco                  = --compression draco (--draco-fallback keeps uncompressed data too,\n"
+    "                           also for meshopt)\n"
     "  --seed N                 random seed (default 1); the output is the same at any --threads\n"
     "  --threads N              worker threads (default: all cores)\n"
     "  --allow-outside-uris     accept URIs that leave the level's folder\n"
@@ -133,7 +139,8 @@ static int push(const char ***list, size_t *n, const char *s)
 
 enum {
     O_SKY = 256, O_SKY_SCALE, O_DYNAMIC, O_METAL, O_DEFMAT, O_FERR, O_PSIZE, O_PSPP, O_PAT, O_SPEC, O_VPATHS,
-    O_VDEPTH, O_VOUT, O_VBAKE, O_VCLAMP, O_VTHR, O_VIS, O_SGI, O_DRACO, O_DRACOFB, O_SEED, O_THREADS, O_OUTSIDE, O_DATA
+    O_VDEPTH, O_VOUT, O_VBAKE, O_VCLAMP, O_VTHR, O_VIS, O_SGI, O_DRACO, O_DRACOFB, O_SEED, O_THREADS, O_OUTSIDE, O_DATA,
+    O_COMPRESSION, O_EMBED, O_NOEMBED
 };
 
 int bn_cmd_bake(int argc, char **argv)
@@ -151,6 +158,8 @@ int bn_cmd_bake(int argc, char **argv)
         {"vpl-threshold", required_argument, 0, O_VTHR}, {"visibility", required_argument, 0, O_VIS},
         {"static-gi", no_argument, 0, O_SGI}, {"draco", no_argument, 0, O_DRACO},
         {"draco-fallback", no_argument, 0, O_DRACOFB}, {"seed", required_argument, 0, O_SEED},
+        {"compression", required_argument, 0, O_COMPRESSION}, {"embed", no_argument, 0, O_EMBED},
+        {"no-embed", no_argument, 0, O_NOEMBED},
         {"threads", required_argument, 0, O_THREADS}, {"allow-outside-uris", no_argument, 0, O_OUTSIDE},
         {"data-dir", required_argument, 0, O_DATA}, {"quiet", no_argument, 0, 'q'},
         {"verbose", no_argument, 0, 'v'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0},
@@ -246,7 +255,20 @@ int bn_cmd_bake(int argc, char **argv)
             break;
         case O_SGI: d.static_gi = 1; break;
         case O_DRACO: d.draco = 1; break;
-        case O_DRACOFB: d.draco = 1; d.draco_fallback = 1; break;
+        case O_DRACOFB: d.draco = d.compression == BN_GLTF_COMPRESS_KEEP; d.draco_fallback = 1; break;
+        case O_COMPRESSION:
+            if (!strcmp(optarg, "keep")) d.compression = BN_GLTF_COMPRESS_KEEP;
+            else if (!strcmp(optarg, "none")) d.compression = BN_GLTF_COMPRESS_NONE;
+            else if (!strcmp(optarg, "draco")) d.compression = BN_GLTF_COMPRESS_DRACO;
+            else if (!strcmp(optarg, "meshopt")) d.compression = BN_GLTF_COMPRESS_MESHOPT;
+            else {
+                bn_cli_error("bake", "--compression: expected keep, none, draco or meshopt, got \"%s\"", optarg);
+                goto out;
+            }
+            d.draco = d.compression == BN_GLTF_COMPRESS_DRACO;
+            break;
+        case O_EMBED: d.embed = 1; break;
+        case O_NOEMBED: d.embed = BN_BAKE_ZERO; break;
         case O_SEED:
             if (!bn_cli_parse_double("bake", "--seed", optarg, 0, 4294967295.0, &dval)) goto out;
             d.seed = dval ? (unsigned long)dval : (unsigned long)BN_BAKE_ZERO;

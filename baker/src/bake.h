@@ -114,6 +114,8 @@ bn_result bake_probes(bake_ctx *c, const scn_radiance *rad, bn_error *err); /* b
 bn_result bake_prefilter_ggx(const bn_cube_chain *radiance, int size, const double *roughness, int levels,
                              int samples, int threads, bn_cube_chain *out, bn_error *err);
 bn_result bake_write(bake_ctx *c, bn_error *err);            /* bake_write.c */
+/* Do the probe EXRs go inside the output (bufferViews)? desc.embed, else a .glb output. */
+int bake_embeds(const bn_bake_desc *d);
 bn_result bake_report_write(const bake_ctx *c, bn_error *err); /* bake_report.c */
 /* The settings and per-stage statistics as JSON: the extension's "bake"
  * object (full = 0) or the whole -r report (full = 1: also what was baked or

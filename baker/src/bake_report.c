@@ -36,7 +36,13 @@ bn_json *bake_report_json(const bake_ctx *c, int full)
     NUM(set, "probeSpp", d->probe_spp);
     NUM(set, "specular", d->specular == BN_BAKE_SPECULAR_AUTO ? -1 : d->specular == BN_BAKE_SPECULAR_ALWAYS ? 1 : 0);
     ok &= bn_json_set(set, "staticGI", bn_json_new_bool(d->static_gi));
-    ok &= bn_json_set(set, "draco", bn_json_new_bool(d->draco));
+    ok &= bn_json_set(set, "draco", bn_json_new_bool(d->draco || d->compression == BN_GLTF_COMPRESS_DRACO));
+    {
+        static const char *const comp[] = {"keep", "none", "draco", "meshopt"};
+        const int ci = d->draco && d->compression == BN_GLTF_COMPRESS_KEEP ? BN_GLTF_COMPRESS_DRACO : d->compression;
+        STR(set, "compression", ci >= 0 && ci <= BN_GLTF_COMPRESS_MESHOPT ? comp[ci] : "keep");
+        ok &= bn_json_set(set, "embed", bn_json_new_bool(bake_embeds(d)));
+    }
     if (d->sky) {
         const char *base = strrchr(d->sky, '/');
         STR(set, "sky", base ? base + 1 : d->sky);

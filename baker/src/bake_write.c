@@ -1,7 +1,9 @@
-/* bake_write.c: stage 6. Probe EXRs next to the output, then the glTF: the
- * original scene, the metal fallbacks (core baseColorFactor = F0), the
+/* bake_write.c: stage 6. Probe EXRs next to the output (or, embedded, as
+ * bufferViews of its binary buffer: a .glb is then one file), then the glTF:
+ * the original scene, the metal fallbacks (core baseColorFactor = F0), the
  * extension blocks on root, materials and nodes, and the VPL accessors.
  * Files written by a bake that then fails are removed again. */
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,6 +12,7 @@
 #include <unistd.h>
 
 #include "bake.h"
+#include "bn/bn_atomic.h"
 #include "bn/bn_checked.h"
 #include "bn/bn_json.h"
 #include "bn/bn_uri.h"
@@ -59,18 +62,91 @@ static float chain_max(const bn_cube_chain *c)
     return m;
 }
 
-static bn_result write_chain(bake_ctx *c, const char *dir, const char *file, const bn_cube_chain *chain,
-                             const char *kind, bn_error *err)
+int bake_embeds(const bn_bake_desc *d)
 {
-    char path[4096];
-    snprintf(path, sizeof path, "%s/%s", dir, file);
+    if (d->embed)
+        return d->embed > 0;
+    const char *o = d->output ? d->output : "";
+    size_t n = strlen(o);
+    return n >= 4 && o[n - 4] == '.' && tolower((unsigned char)o[n - 3]) == 'g' &&
+           tolower((unsigned char)o[n - 2]) == 'l' && tolower((unsigned char)o[n - 1]) == 'b';
+}
+
+/* The whole file at path into *out (malloc'd), at most max bytes. */
+static bn_result read_back(const char *path, size_t max, uint8_t **out, size_t *size, bn_error *err)
+{
+    *out = NULL;
+    *size = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return bn_error_set(err, BN_ERR_IO, "%s: cannot read back the probe image", path);
+    bn_result r = BN_OK;
+    long n = -1;
+    if (fseek(f, 0, SEEK_END) == 0)
+        n = ftell(f);
+    if (n <= 0 || (unsigned long)n > max || fseek(f, 0, SEEK_SET) != 0) {
+        r = bn_error_set(err, n > 0 ? BN_ERR_UNSUPPORTED : BN_ERR_IO,
+                         "%s: probe image of %ld bytes cannot be embedded (at most %zu)", path, n, max);
+    } else if (!(*out = malloc((size_t)n))) {
+        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    } else if (fread(*out, 1, (size_t)n, f) != (size_t)n) {
+        r = bn_error_set(err, BN_ERR_IO, "%s: short read of the probe image", path);
+        free(*out);
+        *out = NULL;
+    } else {
+        *size = (size_t)n;
+    }
+    fclose(f);
+    return r;
+}
+
+/* One probe chain as an EXR: a file next to the output (remembered, so that
+ * a failed bake removes it), or, when blob is not NULL, its bytes: written to
+ * a temporary file in the output's folder (bn_exr writes files; the temp is
+ * registered with bn_atomic so an interrupt removes it), read back, removed. */
+static bn_result write_chain(bake_ctx *c, const char *dir, const char *file, const bn_cube_chain *chain,
+                             const char *kind, bn_gltf_new_blob *blob, bn_error *err)
+{
+    char path[4200];
     bn_exr_write_options o = {BN_EXR_PIXEL_HALF, BN_EXR_PIXEL_FLOAT, kind};
     if (chain_max(chain) > 65504.0f)
         o.rgb_type = BN_EXR_PIXEL_FLOAT; /* HALF would overflow: keep the exact values */
+    if (!blob) {
+        snprintf(path, sizeof path, "%s/%s", dir, file);
+        bn_result r = bn_exr_write_cube_chain(path, chain, &o, err);
+        if (r == BN_OK && !remember(c, path))
+            r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        return r;
+    }
+    snprintf(path, sizeof path, "%s/.%s.embed-%ld", dir, file, (long)getpid());
+    const int slot = bn_atomic_register(path);
     bn_result r = bn_exr_write_cube_chain(path, chain, &o, err);
-    if (r == BN_OK && !remember(c, path))
-        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    uint8_t *bytes = NULL;
+    size_t size = 0;
+    if (r == BN_OK)
+        r = read_back(path, (size_t)0x7fffffff, &bytes, &size, err);
+    unlink(path);
+    if (slot >= 0)
+        bn_atomic_unregister(slot);
+    blob->data = bytes;
+    blob->size = size;
     return r;
+}
+
+/* Resource ri: the file name next to the output, or the bufferView the save
+ * gives blob ri (the blob's name is the file name it would have had). */
+static void set_resource(bn_ext_resource *res, const bn_gltf_doc *doc, const bn_gltf_edit *e, bn_gltf_new_blob *blobs,
+                         char *name, int embed, size_t ri)
+{
+    res->name = NULL;
+    if (!embed) {
+        res->uri = name;
+        res->buffer_view = -1;
+        return;
+    }
+    blobs[ri].name = name;
+    res->uri = NULL;
+    res->buffer_view = bn_gltf_blob_view_index(doc, e, ri);
 }
 
 static char *json_text(bn_json *v, bn_error *err)
@@ -105,12 +181,18 @@ bn_result bake_write(bake_ctx *c, bn_error *err)
     root.resources = bn_calloc_array(nres ? nres : 1, sizeof *root.resources);
     root.probes = bn_calloc_array(c->probe_count ? c->probe_count : 1, sizeof *root.probes);
     char (*names)[1100] = bn_calloc_array(nres ? nres : 1, sizeof *names);
+    const int embed = bake_embeds(c->desc);
+    bn_gltf_new_blob *blobs = bn_calloc_array(nres ? nres : 1, sizeof *blobs);
+    bn_gltf_edit e;
+    memset(&e, 0, sizeof e);
+    e.new_blobs = blobs;
+    e.new_blob_count = embed ? nres : 0;
     char **material_json = bn_calloc_array(v->material_count ? v->material_count : 1, sizeof(char *));
     char **node_json = bn_calloc_array(v->node_count ? v->node_count : 1, sizeof(char *));
     double (*base)[4] = bn_calloc_array(v->material_count ? v->material_count : 1, sizeof *base);
     int *base_set = bn_calloc_array(v->material_count ? v->material_count : 1, sizeof(int));
     char *root_json = NULL;
-    if (!root.resources || !root.probes || !names || !material_json || !node_json || !base || !base_set) {
+    if (!root.resources || !root.probes || !names || !blobs || !material_json || !node_json || !base || !base_set) {
         r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
         goto done;
     }
@@ -121,11 +203,9 @@ bn_result bake_write(bake_ctx *c, bn_error *err)
         const bake_dynamic *d = &c->dynamic[pr->dynamic];
         bn_ext_probe *ep = &root.probes[p];
         snprintf(names[ri], sizeof names[ri], "%s.probe%zu.radiance.exr", stem, p);
-        if ((r = write_chain(c, dir, names[ri], &pr->radiance, "radiance", err)) != BN_OK)
+        if ((r = write_chain(c, dir, names[ri], &pr->radiance, "radiance", embed ? &blobs[ri] : NULL, err)) != BN_OK)
             break;
-        root.resources[ri].uri = names[ri];
-        root.resources[ri].buffer_view = -1;
-        root.resources[ri].name = NULL;
+        set_resource(&root.resources[ri], c->level.doc, &e, blobs, names[ri], embed, ri);
         ep->radiance = (int)ri++;
         ep->name = (char *)d->name;
         memcpy(ep->position, d->probe_position, sizeof ep->position);
@@ -137,10 +217,10 @@ bn_result bake_write(bake_ctx *c, bn_error *err)
         memcpy(ep->influence_max, pr->influence_max, sizeof ep->influence_max);
         if (pr->specular.levels) {
             snprintf(names[ri], sizeof names[ri], "%s.probe%zu.specular.exr", stem, p);
-            if ((r = write_chain(c, dir, names[ri], &pr->specular, "specular", err)) != BN_OK)
+            if ((r = write_chain(c, dir, names[ri], &pr->specular, "specular", embed ? &blobs[ri] : NULL, err)) !=
+                BN_OK)
                 break;
-            root.resources[ri].uri = names[ri];
-            root.resources[ri].buffer_view = -1;
+            set_resource(&root.resources[ri], c->level.doc, &e, blobs, names[ri], embed, ri);
             ep->has_specular = 1;
             ep->specular.resource = (int)ri++;
             ep->specular.size = pr->specular.level[0].size;
@@ -208,8 +288,6 @@ bn_result bake_write(bake_ctx *c, bn_error *err)
             goto done;
         }
     }
-    bn_gltf_edit e;
-    memset(&e, 0, sizeof e);
     e.root_extension_json = root_json;
     e.material_extension_json = (const char *const *)material_json;
     e.base_color = (const double(*)[4])base;
@@ -219,6 +297,7 @@ bn_result bake_write(bake_ctx *c, bn_error *err)
     e.new_accessor_count = nacc;
     e.draco = c->desc->draco;
     e.draco_fallback = c->desc->draco_fallback;
+    e.compression = (bn_gltf_compression)c->desc->compression;
     e.generator = NULL;
     r = bn_gltf_save(c->level.doc, &e, c->desc->output, err);
     if (r == BN_OK && !remember(c, c->desc->output))
@@ -240,6 +319,10 @@ done:
     free(root.resources);
     free(root.probes);
     free(names);
+    if (blobs)
+        for (size_t i = 0; i < nres; i++)
+            free((void *)blobs[i].data);
+    free(blobs);
     free(root_json);
     if (material_json)
         for (size_t m = 0; m < v->material_count; m++)

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <set>
@@ -139,6 +140,62 @@ struct Copy {
     std::string from, rel; /* source file; destination relative to the output folder */
 };
 
+/* Is the raw "extensions" text absent, or an object with `name` alone? */
+bool only_extension(const std::string &raw, const char *name)
+{
+    if (is_null_json_text(raw))
+        return true;
+    const json j = json::parse(raw, nullptr, false);
+    return j.is_object() && (j.empty() || (j.size() == 1 && j.contains(name)));
+}
+
+/* Did a mesh of the input come from EXT_meshopt_compression (a bufferView
+ * of one of its accessors had the extension)? */
+bool input_meshopt(const bn_gltf_doc *doc)
+{
+    const tinygltf::Model &M = doc->model;
+    auto compressed = [&](int acc) {
+        if (acc < 0 || size_t(acc) >= M.accessors.size())
+            return false;
+        const int v = M.accessors[size_t(acc)].bufferView;
+        return v >= 0 && size_t(v) < M.bufferViews.size() &&
+               M.bufferViews[size_t(v)].extensions_json_string.find(kMeshoptExt) != std::string::npos;
+    };
+    for (const tinygltf::Mesh &m : M.meshes)
+        for (const tinygltf::Primitive &p : m.primitives) {
+            if (compressed(p.indices))
+                return true;
+            for (const auto &kv : p.attributes)
+                if (compressed(kv.second))
+                    return true;
+        }
+    return false;
+}
+
+/* KEEP resolved: what the input used (Draco when a primitive was Draco,
+ * meshopt when one came from EXT_meshopt_compression, else NONE); edit.draco
+ * is DRACO. */
+bn_gltf_compression effective_compression(const bn_gltf_doc *doc, const bn_gltf_edit *edit)
+{
+    bn_gltf_compression c = edit->compression;
+    if (c < BN_GLTF_COMPRESS_KEEP || c > BN_GLTF_COMPRESS_MESHOPT)
+        fail(BN_ERR_INVALID_ARG, "edit: unknown compression " + num(int(c)));
+    if (c == BN_GLTF_COMPRESS_KEEP && edit->draco)
+        c = BN_GLTF_COMPRESS_DRACO;
+    if (c != BN_GLTF_COMPRESS_KEEP)
+        return c;
+    bool draco = false;
+    for (const std::vector<char> &m : doc->was_draco)
+        for (char d : m)
+            draco = draco || d;
+    const bool meshopt = input_meshopt(doc);
+    /* Draco primitives are kept compressed under KEEP (ctx.keep_draco, even
+     * beside meshopt); the rest follows meshopt when the input used it */
+    if (meshopt)
+        return BN_GLTF_COMPRESS_MESHOPT;
+    return draco ? BN_GLTF_COMPRESS_KEEP : BN_GLTF_COMPRESS_NONE;
+}
+
 void write_atomic(const std::string &path, const void *data, size_t len)
 {
     bn_error e;
@@ -174,14 +231,24 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
     };
     if (is_input(path))
         fail(BN_ERR_INVALID, path + ": is the document's input (or one of its resources); refusing to overwrite it");
+    /* EXT_meshopt_compression was decoded at load: its objects are dropped
+     * (the save encodes again when asked). Any other extension on a buffer or
+     * bufferView would not survive the merge into one buffer. */
     for (size_t i = 0; i < M.buffers.size(); i++)
-        if (!is_null_json_text(M.buffers[i].extensions_json_string))
+        if (!only_extension(M.buffers[i].extensions_json_string, kMeshoptExt))
             fail(BN_ERR_UNSUPPORTED, doc->name + ": /buffers/" + num(i) +
                                          " has extensions; buffers are merged on save, which would break them");
     for (size_t i = 0; i < M.bufferViews.size(); i++)
-        if (!is_null_json_text(M.bufferViews[i].extensions_json_string))
+        if (!only_extension(M.bufferViews[i].extensions_json_string, kMeshoptExt))
             fail(BN_ERR_UNSUPPORTED, doc->name + ": /bufferViews/" + num(i) +
-                                         " has extensions (e.g. EXT_meshopt_compression), which tinygltf cannot write");
+                                         " has extensions other than EXT_meshopt_compression, which tinygltf cannot write");
+    if (edit->new_blob_count && !edit->new_blobs)
+        fail(BN_ERR_INVALID_ARG, "edit: new_blobs is NULL");
+    for (size_t b = 0; b < edit->new_blob_count; b++)
+        if (!edit->new_blobs[b].data || edit->new_blobs[b].size == 0 || edit->new_blobs[b].size > kHardMaxBytes)
+            fail(BN_ERR_INVALID_ARG, "edit: new blob " + num(b) + " needs data and 1 .. 2^31-1 bytes");
+    const bn_gltf_compression comp = effective_compression(doc, edit);
+    const bool fallback = edit->draco_fallback != 0;
 
     SaveCtx ctx;
     ctx.doc = doc;
@@ -191,18 +258,37 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
         ctx.src.push_back(Span{b.data.data(), b.data.size()});
     ctx.edited_mat.assign(M.materials.size(), 0);
     ctx.edited_node.assign(M.nodes.size(), 0);
+    ctx.blobs = edit->new_blobs;
+    ctx.blob_count = edit->new_blob_count;
+    /* Draco primitives of the input stay compressed with their own bytes
+     * under KEEP and DRACO (a fallback when asked, or when the input had one) */
+    const bool keep_asked = edit->compression == BN_GLTF_COMPRESS_KEEP && !edit->draco;
+    ctx.keep_draco.resize(M.meshes.size());
+    for (size_t mi = 0; mi < M.meshes.size(); mi++) {
+        ctx.keep_draco[mi].assign(M.meshes[mi].primitives.size(), 0);
+        for (size_t pi = 0; pi < M.meshes[mi].primitives.size(); pi++)
+            ctx.keep_draco[mi][pi] = (keep_asked || comp == BN_GLTF_COMPRESS_DRACO) && doc->was_draco[mi][pi];
+    }
+    const bool input_draco_required =
+        std::find(M.extensionsRequired.begin(), M.extensionsRequired.end(), kDraco) != M.extensionsRequired.end();
 
     /* 1. the edit, validated before anything is written */
     apply_edit(&ctx, edit);
     /* 2. sparse accessors are written dense (bn_gltf.h RESTRICTIONS) */
     dense_sparse_accessors(&ctx);
-    /* 3. Draco-decoded primitives are written from their decoded data */
+    /* 3. Draco-decoded primitives are written from their decoded data, or
+     *    kept compressed */
     plain_decoded_draco(&ctx);
+    keep_input_draco(&ctx, fallback || !input_draco_required);
     /* 4. new float accessors: indices accessor_count + i */
     add_new_accessors(&ctx, edit);
-    /* 5. optional Draco encoding */
-    if (edit->draco)
-        draco_encode_all(&ctx, edit->draco_fallback != 0);
+    /* 5. Draco encoding of the other primitives, or meshopt */
+    if (comp == BN_GLTF_COMPRESS_DRACO)
+        draco_encode_all(&ctx, fallback);
+    if (comp == BN_GLTF_COMPRESS_MESHOPT) {
+        ctx.meshopt_fallback = fallback;
+        meshopt_plan(&ctx);
+    }
 
     /* 6. images: GLB embeds them; .gltf copies external files next to it */
     std::vector<Copy> copies;
@@ -275,6 +361,13 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
         if (!glb)
             b["uri"] = pct_encode(bin_name);
         J["buffers"] = json::array({b});
+        if (ctx.meshopt_placeholder_bytes) {
+            /* buffer 1: the uncompressed layout of the meshopt views, no bytes */
+            json fb = json::object();
+            fb["byteLength"] = ctx.meshopt_placeholder_bytes;
+            fb["extensions"][kMeshoptExt]["fallback"] = true;
+            J["buffers"].push_back(fb);
+        }
     }
 
     /* 8. write: .bin and images first, the document last */
@@ -336,6 +429,13 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
 } // namespace bn_gltf_internal
 
 using namespace bn_gltf_internal;
+
+extern "C" int bn_gltf_blob_view_index(const bn_gltf_doc *doc, const bn_gltf_edit *edit, size_t blob)
+{
+    if (!doc || !edit || blob >= edit->new_blob_count || blob > size_t(INT_MAX))
+        return -1;
+    return int(blob);
+}
 
 extern "C" bn_result bn_gltf_save(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const char *path, bn_error *err)
 {

@@ -272,17 +272,76 @@ void fix_extension_lists(json &J, SaveCtx *ctx)
         if (ctx->draco_required)
             add(req, kDraco);
     }
+    /* meshopt: the views the post-pass encodes (merge_views, after this) */
+    drop(used, kMeshoptExt);
+    drop(req, kMeshoptExt);
+    if (!ctx->meshopt.empty()) {
+        add(used, kMeshoptExt);
+        if (!ctx->meshopt_fallback)
+            add(req, kMeshoptExt);
+    }
     for (const std::string &r : req) /* extensionsRequired must be a subset */
         add(used, r);
     set_list(J, "extensionsUsed", used);
     set_list(J, "extensionsRequired", req);
 }
 
+namespace {
+
+/* Calls f(o) for every object o with an integer "bufferView" inside an
+ * "extensions" or "extras" member of J (except the primitives' Draco objects,
+ * which for_each_view_ref visits, and the root BURNISH_metals object when the
+ * edit wrote it: that one names the output's indices already). */
+template <class F> void for_each_extension_view_ref(json &j, bool in_ext, bool in_prim, F &&f)
+{
+    if (j.is_object()) {
+        if (in_ext && j.contains("bufferView") && j["bufferView"].is_number_integer())
+            f(j);
+        for (auto it = j.begin(); it != j.end(); ++it) {
+            if (!in_ext && it.key() == "extensions" && it->is_object()) {
+                for (auto e = it->begin(); e != it->end(); ++e)
+                    if (!(in_prim && e.key() == kDraco))
+                        for_each_extension_view_ref(*e, true, false, f);
+            } else if (!in_ext && it.key() == "extras") {
+                for_each_extension_view_ref(*it, true, false, f);
+            } else {
+                for_each_extension_view_ref(*it, in_ext, !in_ext && it.key() == "primitives", f);
+            }
+        }
+    } else if (j.is_array()) {
+        for (json &c : j)
+            for_each_extension_view_ref(c, in_ext, in_prim, f);
+    }
+}
+
+/* The root's BURNISH_metals object, taken out of J while f runs when the edit
+ * wrote it (its bufferView numbers are the output's own). */
+template <class F> void without_edited_root(json &J, const SaveCtx &ctx, F &&f)
+{
+    json saved;
+    const bool take = ctx.edited_root && J.contains("extensions") && J["extensions"].is_object() &&
+                      J["extensions"].contains(kExtName);
+    if (take) {
+        saved = std::move(J["extensions"][kExtName]);
+        J["extensions"].erase(kExtName);
+    }
+    f();
+    if (take)
+        J["extensions"][kExtName] = std::move(saved);
+}
+
+} // namespace
+
 /* Compact and merge: every bufferView kept goes into one buffer, each at an
  * offset with the same remainder mod 4 as before (so every alignment rule
  * that held still holds); views no core object uses are dropped unless an
- * extension might reference bufferViews by index. */
-std::vector<uint8_t> merge_views(json &J, const SaveCtx &ctx)
+ * extension might reference bufferViews by index (then every view is kept
+ * and the references inside extensions are renumbered by the blobs' shift).
+ * The edit's blobs come first (bufferViews 0 .. n-1, bn_gltf_blob_view_index);
+ * views planned for EXT_meshopt_compression are encoded into the buffer, and
+ * their uncompressed bytes go either there too (fallback) or nowhere (the
+ * placeholder buffer 1). */
+std::vector<uint8_t> merge_views(json &J, SaveCtx &ctx)
 {
     const tinygltf::Model &S = ctx.S;
     const size_t n = S.bufferViews.size();
@@ -292,13 +351,33 @@ std::vector<uint8_t> merge_views(json &J, const SaveCtx &ctx)
         if (v >= 0 && size_t(v) < n)
             used[size_t(v)] = 1;
     };
-    const bool keep_all = extensions_reference_views(J, false);
+    bool keep_all = false;
+    without_edited_root(J, ctx, [&] { keep_all = extensions_reference_views(J, false); });
     if (keep_all)
         std::fill(used.begin(), used.end(), 1);
     for_each_view_ref(J, mark);
     std::vector<long long> remap(n, -1);
     std::vector<uint8_t> bin;
     json views = json::array();
+    auto align4 = [&] {
+        while (bin.size() % 4)
+            bin.push_back(0);
+    };
+    for (size_t b = 0; b < ctx.blob_count; b++) {
+        const bn_gltf_new_blob &blob = ctx.blobs[b];
+        align4();
+        json jv = json::object();
+        jv["buffer"] = 0;
+        jv["byteLength"] = blob.size;
+        if (!bin.empty())
+            jv["byteOffset"] = bin.size();
+        if (blob.name)
+            jv["name"] = blob.name;
+        const uint8_t *p = static_cast<const uint8_t *>(blob.data);
+        bin.insert(bin.end(), p, p + blob.size);
+        views.push_back(jv);
+    }
+    size_t placeholder = 0;
     for (size_t i = 0; i < n; i++) {
         if (!used[i])
             continue;
@@ -309,26 +388,66 @@ std::vector<uint8_t> merge_views(json &J, const SaveCtx &ctx)
         size_t end;
         if (!bn_size_add(v.byteOffset, v.byteLength, &end) || end > s.n)
             fail(BN_ERR_INVALID, ctx.doc->name + ": /bufferViews/" + num(i) + " exceeds its buffer");
-        while (bin.size() % 4 != v.byteOffset % 4)
-            bin.push_back(0);
-        const size_t off = bin.size();
-        bin.insert(bin.end(), s.p + v.byteOffset, s.p + end);
         json jv = (J.contains("bufferViews") && i < J["bufferViews"].size()) ? J["bufferViews"][i] : json::object();
-        jv["buffer"] = 0;
-        jv["byteLength"] = v.byteLength;
-        if (off)
-            jv["byteOffset"] = off;
-        else
-            jv.erase("byteOffset");
+        auto mo = ctx.meshopt.find(int(i));
+        if (mo != ctx.meshopt.end()) {
+            const MeshoptView &mv = mo->second;
+            const std::vector<uint8_t> enc =
+                meshopt_encode(mv, s.p + v.byteOffset, v.byteLength, ctx.doc->name + ": bufferView " + num(i));
+            align4();
+            json ext = json::object();
+            ext["buffer"] = 0;
+            if (!bin.empty())
+                ext["byteOffset"] = bin.size();
+            ext["byteLength"] = enc.size();
+            ext["byteStride"] = mv.stride;
+            ext["count"] = mv.count;
+            ext["mode"] = meshopt_mode_name(mv.mode);
+            bin.insert(bin.end(), enc.begin(), enc.end());
+            jv.erase("extensions");
+            jv["extensions"][kMeshoptExt] = ext;
+            jv["byteLength"] = v.byteLength;
+            if (ctx.meshopt_fallback) {
+                align4();
+                jv["buffer"] = 0;
+                if (!bin.empty())
+                    jv["byteOffset"] = bin.size();
+                else
+                    jv.erase("byteOffset");
+                bin.insert(bin.end(), s.p + v.byteOffset, s.p + end);
+            } else {
+                placeholder = (placeholder + 3) / 4 * 4;
+                jv["buffer"] = 1;
+                if (placeholder)
+                    jv["byteOffset"] = placeholder;
+                else
+                    jv.erase("byteOffset");
+                placeholder += v.byteLength;
+            }
+        } else {
+            while (bin.size() % 4 != v.byteOffset % 4)
+                bin.push_back(0);
+            const size_t off = bin.size();
+            bin.insert(bin.end(), s.p + v.byteOffset, s.p + end);
+            jv["buffer"] = 0;
+            jv["byteLength"] = v.byteLength;
+            if (off)
+                jv["byteOffset"] = off;
+            else
+                jv.erase("byteOffset");
+        }
         remap[i] = static_cast<long long>(views.size());
         views.push_back(jv);
     }
+    ctx.meshopt_placeholder_bytes = placeholder;
     auto fix = [&](json &o) {
         const long long v = o["bufferView"].get<long long>();
         if (v >= 0 && size_t(v) < n)
             o["bufferView"] = remap[size_t(v)];
     };
     for_each_view_ref(J, fix);
+    if (keep_all && ctx.blob_count)
+        without_edited_root(J, ctx, [&] { for_each_extension_view_ref(J, false, false, fix); });
     if (views.empty())
         J.erase("bufferViews");
     else

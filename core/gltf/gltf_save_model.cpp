@@ -81,6 +81,11 @@ bool draco_key(const tinygltf::Primitive &p, std::string *key)
     return true;
 }
 
+bool kept_draco(const SaveCtx &ctx, size_t mi, size_t pi)
+{
+    return mi < ctx.keep_draco.size() && pi < ctx.keep_draco[mi].size() && ctx.keep_draco[mi][pi];
+}
+
 struct DracoDone {
     std::map<std::string, int> attributes;
     int indices;
@@ -164,6 +169,44 @@ void dense_sparse_accessors(SaveCtx *ctx)
     }
 }
 
+void keep_input_draco(SaveCtx *ctx, bool fallback)
+{
+    tinygltf::Model &S = ctx->S;
+    std::set<int> accs;
+    for (size_t mi = 0; mi < S.meshes.size(); mi++)
+        for (size_t pi = 0; pi < S.meshes[mi].primitives.size(); pi++) {
+            if (!kept_draco(*ctx, mi, pi))
+                continue;
+            const tinygltf::Primitive &p = S.meshes[mi].primitives[pi];
+            const auto ext = p.extensions.find(kDraco);
+            if (ext == p.extensions.end() || !ext->second.IsObject())
+                fail(BN_ERR_INTERNAL, ctx->doc->name + ": " + prim_ptr(mi, pi) + ": the Draco object was not kept");
+            if (p.indices >= 0)
+                accs.insert(p.indices);
+            /* only the attributes the Draco object names are in its bytes */
+            const tinygltf::Value &names = ext->second.Get("attributes");
+            for (const auto &at : p.attributes)
+                if (names.IsObject() && names.Has(at.first))
+                    accs.insert(at.second);
+            ctx->draco_kept++;
+        }
+    /* the accessors hold the decoded data (tinygltf's decoded views): that
+     * is the fallback, or no bufferView at all */
+    if (!fallback)
+        for (int a : accs) {
+            S.accessors[size_t(a)].bufferView = -1;
+            S.accessors[size_t(a)].byteOffset = 0;
+        }
+    else
+        for (int a : accs) {
+            const int v = S.accessors[size_t(a)].bufferView;
+            if (v >= 0)
+                S.bufferViews[size_t(v)].byteStride = 0; /* decoded data is tightly packed */
+        }
+    if (ctx->draco_kept && !fallback)
+        ctx->draco_required = true;
+}
+
 /* Draco-decoded primitives are written from their decoded data, with
  * min/max of that data (the file's min/max describe the data before
  * quantization; the glTF-Validator checks them against the data). */
@@ -175,6 +218,8 @@ void plain_decoded_draco(SaveCtx *ctx)
     for (size_t mi = 0; mi < S.meshes.size(); mi++)
         for (size_t pi = 0; pi < S.meshes[mi].primitives.size(); pi++) {
             tinygltf::Primitive &p = S.meshes[mi].primitives[pi];
+            if (kept_draco(*ctx, mi, pi))
+                continue;
             p.extensions.erase(kDraco);
             if (!doc->was_draco[mi][pi])
                 continue;
@@ -209,10 +254,11 @@ void draco_encode_all(SaveCtx *ctx, bool fallback)
     /* references to each accessor from primitives of each key: an accessor
      * is changed in place only when nothing else uses it */
     std::map<std::string, std::map<int, int>> key_refs;
-    for (const auto &m : S.meshes)
-        for (const auto &p : m.primitives) {
+    for (size_t mi = 0; mi < S.meshes.size(); mi++)
+        for (size_t pi = 0; pi < S.meshes[mi].primitives.size(); pi++) {
+            const tinygltf::Primitive &p = S.meshes[mi].primitives[pi];
             std::string key;
-            if (!draco_key(p, &key))
+            if (kept_draco(*ctx, mi, pi) || !draco_key(p, &key))
                 continue;
             if (p.indices >= 0)
                 key_refs[key][p.indices]++;
@@ -225,6 +271,8 @@ void draco_encode_all(SaveCtx *ctx, bool fallback)
             tinygltf::Primitive &p = S.meshes[mi].primitives[pi];
             const std::string where = prim_ptr(mi, pi);
             std::string key;
+            if (kept_draco(*ctx, mi, pi))
+                continue; /* its input Draco bytes are written again */
             if (!draco_key(p, &key)) {
                 if (p.mode == TINYGLTF_MODE_TRIANGLES)
                     doc->warning("save: " + where + " not Draco-encoded (it has no POSITION, attributes other than "

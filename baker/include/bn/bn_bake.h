@@ -51,7 +51,7 @@ const char *bn_bake_stage_name(bn_bake_stage s);
 typedef struct bn_bake_desc {
     const char *input;                 /* .gltf or .glb */
     const char *data_dir;              /* measured metals and CIE tables (data/) */
-    const char *output;                /* .gltf or .glb; probe EXRs go next to it */
+    const char *output;                /* .gltf or .glb; probe EXRs go inside a .glb, next to a .gltf (embed) */
     const char *report;                /* -r report.json, or NULL */
     const char *sky;                   /* --sky lat-long EXR for rays that leave the level, or NULL */
     double sky_scale;                  /* multiplies the sky's values (0: 1) */
@@ -77,6 +77,10 @@ typedef struct bn_bake_desc {
     bn_bake_specular specular;         /* AUTO (default), NEVER, ALWAYS write the GGX chain */
     int static_gi;                     /* 1: write the VPL set for the static scene's indirect light too */
     int draco, draco_fallback;         /* Draco-encode output meshes (with an uncompressed fallback) */
+    int compression;                   /* bn_gltf_compression (bn_gltf.h): 0 KEEP the input's (Draco, meshopt,
+                                          quantized), NONE, DRACO (= draco), MESHOPT; draco_fallback applies */
+    int embed;                         /* probe EXRs: 0 by the output's name (.glb: inside it as bufferViews,
+                                          .gltf: files next to it), 1 inside, BN_BAKE_ZERO next to it */
     unsigned long seed;                /* 0: 1; (unsigned long)BN_BAKE_ZERO: 0 */
     int threads;                       /* 0 = all cores */
     int allow_outside_uris;
