@@ -17,6 +17,9 @@ bn_add_test(test_validator LABELS "validator" LIBS bn_validate)
 bn_add_test(unit_gltf_load LABELS "unit;gltf" LIBS bn_gltf)
 bn_add_test(unit_gltf_save LABELS "unit;gltf" LIBS bn_gltf)
 bn_add_test(unit_gltf_draco LABELS "unit;gltf" LIBS bn_gltf)
+# Compression kept on save (Draco, meshopt decoded here again), blobs, the corpus carried over.
+find_package(meshoptimizer CONFIG REQUIRED)
+bn_add_test(unit_gltf_save_compress LABELS "unit;gltf" LIBS bn_gltf meshoptimizer::meshoptimizer)
 # The baker's stages (their internal headers in baker/src).
 bn_add_test(unit_bake_probe LABELS "unit;baker" LIBS bn_baker)
 target_include_directories(unit_bake_probe PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
