@@ -12,7 +12,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 # Build tools and libraries (the project links each of these).
 pkgs=(
   build-essential cmake ninja-build pkg-config clang libclang-rt-14-dev
-  libtinygltf-dev nlohmann-json3-dev libstb-dev libdraco-dev
+  libtinygltf-dev nlohmann-json3-dev libstb-dev libdraco-dev libmeshoptimizer-dev
   libopenexr-dev libembree-dev libglfw3-dev libosmesa6-dev
   # tests: headless X for the GLFW backend, plots, third-party loaders
   xvfb xauth gnuplot-nox

@@ -4,8 +4,8 @@
  * their own holding exactly their elements, which the post-pass
  * (merge_views) encodes: vertex data in mode ATTRIBUTES (filter NONE: the
  * data is written losslessly, as it came), triangle-list indices in mode
- * TRIANGLES, other indices in mode INDICES. docs/conventions.md ("Mesh
- * compression on save") has the layout rules and the codec versions. */
+ * TRIANGLES, other indices in mode INDICES. docs/conventions.md §3 has the
+ * layout rules and the codec versions. */
 #include <meshoptimizer.h>
 
 #include <algorithm>

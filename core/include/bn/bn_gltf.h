@@ -24,9 +24,15 @@
  *    extension JSON is given, and never to extensionsRequired;
  *  - numbers are written locale-independently; a NaN or infinity anywhere in
  *    an edit is refused (BN_ERR_INVALID) instead of being written as null;
- *  - Draco-decoded primitives are written from the decoded data (and the
- *    buffer view targets tinygltf swaps are repaired); optional Draco encoding
- *    of every triangle mesh, with or without an uncompressed fallback;
+ *  - mesh compression (bn_gltf_compression): by default the input's is kept
+ *    (Draco primitives written again with their own Draco bytes, a meshopt
+ *    input meshopt-encoded again with libmeshoptimizer, quantized accessors
+ *    with their types); NONE writes Draco-decoded primitives plain; DRACO
+ *    encodes the other triangle meshes too; MESHOPT encodes every mesh,
+ *    animation and skin accessor the codecs take (EXT_meshopt_compression,
+ *    lossless); each with or without an uncompressed fallback
+ *    (docs/conventions.md §3);
+ *  - blobs (bn_gltf_new_blob, e.g. probe EXRs) as the first bufferViews;
  *  - the write is atomic (temp file + rename); the input is never the output.
  * RESTRICTIONS
  *  - sparse accessors are read (bn_gltf_accessor_read_*) but written dense;
@@ -365,7 +371,14 @@ typedef struct bn_gltf_edit {
     const char *generator;                  /* asset.generator, or NULL to keep */
 } bn_gltf_edit;
 
-/* The bufferView index new blob i will have in the output of bn_gltf_save(doc, edit, ...). */
+/* The bufferView index new blob i will have in the output of bn_gltf_save(doc, edit, ...).
+ * The rule: the blobs are the output's first bufferViews, blob i is bufferView i
+ * (each 4-byte aligned in buffer 0, the GLB BIN chunk or the .bin); the
+ * document's own bufferViews follow, renumbered (references the save knows are
+ * renumbered with them; "bufferView" numbers inside extensions the save does
+ * not know are shifted by new_blob_count, the edit's root extension object is
+ * written as given). -1 when blob >= edit->new_blob_count or doc/edit is NULL.
+ * docs/conventions.md §3 says why the blobs come first. */
 int bn_gltf_blob_view_index(const bn_gltf_doc *doc, const bn_gltf_edit *edit, size_t blob);
 
 /* Write the document with the edit to path (.gltf or .glb by extension).
