@@ -124,6 +124,27 @@ if command -v node >/dev/null 2>&1; then
     check "report: --draco says compression draco and draco true" 0 $?
 fi
 validates "--draco .glb" "$tmp/dr/out.glb"
+# the sample level, Draco-compressed by a bake, baked again: it stays Draco, its .bin the same size
+"$bin" bake "$level" -o "$tmp/ds/d.gltf" --draco "${small[@]}"; check "bake the sample level --draco (.gltf)" 0 $?
+"$bin" bake "$tmp/ds/d.gltf" -o "$tmp/dk2/o.gltf" "${small[@]}"; check "bake the Draco sample level again (keep)" 0 $?
+"$bin" bake "$tmp/ds/d.gltf" -o "$tmp/dn2/o.gltf" --compression none "${small[@]}"; check "... and with --compression none" 0 $?
+din=$(stat -c %s "$tmp/ds/d.bin"); dk=$(stat -c %s "$tmp/dk2/o.bin"); dn=$(stat -c %s "$tmp/dn2/o.bin")
+echo "sample level: plain .bin $(stat -c %s "$here/samples/cornell/cornell_sphere.bin") bytes; Draco input .bin $din bytes; baked again, keep: $dk bytes; none: $dn bytes"
+[ "$dk" -le $((din + 64)) ] && [ "$dn" -gt "$dk" ] && echo "ok: the Draco sample level stays Draco" \
+    || { echo "FAIL: Draco sample level: input $din, keep $dk, none $dn bytes"; fail=1; }
+validates "Draco sample level baked again" "$tmp/dk2/o.gltf"
+# quantized in, quantized out: the accessors keep their component types
+quant="$here/../shared/data/corpus/Avocado/glTF-Quantized/Avocado.gltf"
+if [ -f "$quant" ] && [ -f "$sky" ] && command -v node >/dev/null 2>&1; then
+    "$bin" bake "$quant" -o "$tmp/qa/a.glb" --sky "$sky" "${small[@]}"; check "bake a quantized input" 0 $?
+    node -e 'const fs=require("fs"),b=fs.readFileSync(process.argv[2]),o=JSON.parse(b.subarray(20,20+b.readUInt32LE(12)));
+      const i=JSON.parse(fs.readFileSync(process.argv[1]));
+      i.accessors.forEach((a,k)=>{const x=o.accessors[k];
+        if(x.componentType!==a.componentType||!!x.normalized!==!!a.normalized) throw new Error("accessor "+k+" changed type");});
+      if(!o.extensionsRequired.includes("KHR_mesh_quantization")) throw new Error("KHR_mesh_quantization dropped");' \
+      "$quant" "$tmp/qa/a.glb"
+    check "quantized in, quantized out: component types kept" 0 $?
+fi
 "$bin" bake "$level" -o "$tmp/x/out.glb" --compression zip "${small[@]}" 2>"$tmp/err.txt"; check "--compression zip refused" 1 $?
 grep -q "keep, none, draco or meshopt" "$tmp/err.txt" || { echo "FAIL: --compression zip: $(cat "$tmp/err.txt")"; fail=1; }
 [ ! -e "$tmp/x" ] || [ -z "$(ls -A "$tmp/x")" ] || { echo "FAIL: a refused bake wrote $(ls "$tmp/x")"; fail=1; }
