@@ -286,7 +286,10 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
     if (comp == BN_GLTF_COMPRESS_DRACO)
         draco_encode_all(&ctx, fallback);
     if (comp == BN_GLTF_COMPRESS_MESHOPT) {
-        ctx.meshopt_fallback = fallback;
+        /* a fallback when asked, or when the input's meshopt had one (not required) */
+        ctx.meshopt_fallback = fallback || (input_meshopt(doc) && std::find(M.extensionsRequired.begin(),
+                                                                            M.extensionsRequired.end(),
+                                                                            kMeshoptExt) == M.extensionsRequired.end());
         meshopt_plan(&ctx);
     }
 

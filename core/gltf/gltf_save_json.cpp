@@ -389,6 +389,13 @@ std::vector<uint8_t> merge_views(json &J, SaveCtx &ctx)
         if (!bn_size_add(v.byteOffset, v.byteLength, &end) || end > s.n)
             fail(BN_ERR_INVALID, ctx.doc->name + ": /bufferViews/" + num(i) + " exceeds its buffer");
         json jv = (J.contains("bufferViews") && i < J["bufferViews"].size()) ? J["bufferViews"][i] : json::object();
+        /* the input's EXT_meshopt_compression object described bytes the load
+         * decoded (into this view's own buffer): it is not carried over */
+        if (jv.contains("extensions") && jv["extensions"].is_object()) {
+            jv["extensions"].erase(kMeshoptExt);
+            if (jv["extensions"].empty())
+                jv.erase("extensions");
+        }
         auto mo = ctx.meshopt.find(int(i));
         if (mo != ctx.meshopt.end()) {
             const MeshoptView &mv = mo->second;

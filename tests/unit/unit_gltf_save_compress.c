@@ -416,6 +416,55 @@ static void test_meshopt(const char *src, const char *label)
     bn_gltf_free(doc);
 }
 
+/* A meshopt input: KEEP writes meshopt again (required, as the input had it),
+ * NONE plain data; both load back (the loader decodes) to the input's values. */
+static void test_meshopt_keep(const char *src, const char *label)
+{
+    if (!exists(src)) {
+        printf("%s: not found, skipped\n", src);
+        return;
+    }
+    bn_gltf_doc *doc = load_noimg(src);
+    if (!doc)
+        return;
+    const bn_gltf_view *v = bn_gltf_get_view(doc);
+    int was = 0;
+    for (size_t m = 0; m < v->mesh_count; m++)
+        for (size_t p = 0; p < v->meshes[m].primitive_count; p++)
+            was |= v->meshes[m].primitives[p].was_meshopt;
+    CHECK_MSG(was, "%s: no primitive was_meshopt", label);
+    for (int none = 0; none < 2; none++) {
+        char dir[256], out[1300];
+        snprintf(dir, sizeof dir, "meshopt-keep-%s-%s", label, none ? "none" : "keep");
+        snprintf(out, sizeof out, "%s/%s.glb", fresh_dir(dir), label);
+        if (save_with(doc, none ? BN_GLTF_COMPRESS_NONE : BN_GLTF_COMPRESS_KEEP, 0, out) != BN_OK)
+            continue;
+        unsigned char *bin;
+        size_t bin_n;
+        bn_json *j = parse_file(out, &bin, &bin_n);
+        CHECK_MSG(list_has(bn_json_get(j, "extensionsUsed"), "EXT_meshopt_compression") == !none, "%s %s", label,
+                  none ? "none" : "keep");
+        CHECK(list_has(bn_json_get(j, "extensionsRequired"), "EXT_meshopt_compression") == !none);
+        size_t with_ext = 0;
+        const bn_json *views = bn_json_get(j, "bufferViews");
+        for (size_t i = 0; i < bn_json_count(views); i++)
+            with_ext += bn_json_get(bn_json_get(bn_json_at(views, i), "extensions"), "EXT_meshopt_compression") != NULL;
+        CHECK_MSG((with_ext > 0) == !none, "%s: %zu meshopt views", label, with_ext);
+        printf("%s (meshopt input, %lld bytes) saved %s: %lld bytes, %zu meshopt views\n", label, fsize(src),
+               none ? "none" : "keep", fsize(out), with_ext);
+        free(bin);
+        bn_json_free(j);
+        bn_gltf_doc *d2 = load_noimg(out);
+        if (d2) {
+            char what[300];
+            snprintf(what, sizeof what, "%s meshopt input saved %s", label, none ? "none" : "keep");
+            same_mesh_values(what, doc, d2);
+            bn_gltf_free(d2);
+        }
+    }
+    bn_gltf_free(doc);
+}
+
 /* ------------------------------------------------------------------ blobs */
 
 static void test_blobs(void)
@@ -725,6 +774,12 @@ int main(void)
     test_meshopt(p, "simple_skin");
     snprintf(p, sizeof p, "%s/MeshPrimitiveModes/glTF/MeshPrimitiveModes.gltf", CORPUS);
     test_meshopt(p, "primitive_modes");
+    snprintf(p, sizeof p, "%s/SimpleSkin/glTF-Meshopt/SimpleSkin.glb", CORPUS);
+    test_meshopt(p, "simple_skin_meshopt");
+    test_meshopt_keep(p, "simple_skin_meshopt");
+    snprintf(p, sizeof p, "%s/DamagedHelmet/glTF-Meshopt/DamagedHelmet.glb", CORPUS);
+    test_meshopt(p, "helmet_meshopt");
+    test_meshopt_keep(p, "helmet_meshopt");
     test_blobs();
     /* every corpus file: what is not renumbered is written as it came */
     const char *const corpus[] = {
