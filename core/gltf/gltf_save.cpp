@@ -159,7 +159,7 @@ bool input_meshopt(const bn_gltf_doc *doc)
             return false;
         const int v = M.accessors[size_t(acc)].bufferView;
         return v >= 0 && size_t(v) < M.bufferViews.size() &&
-               M.bufferViews[size_t(v)].extensions_json_string.find(kMeshoptExt) != std::string::npos;
+               M.bufferViews[size_t(v)].extensions_json_string.find(kMeshopt) != std::string::npos;
     };
     for (const tinygltf::Mesh &m : M.meshes)
         for (const tinygltf::Primitive &p : m.primitives) {
@@ -235,11 +235,11 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
      * (the save encodes again when asked). Any other extension on a buffer or
      * bufferView would not survive the merge into one buffer. */
     for (size_t i = 0; i < M.buffers.size(); i++)
-        if (!only_extension(M.buffers[i].extensions_json_string, kMeshoptExt))
+        if (!only_extension(M.buffers[i].extensions_json_string, kMeshopt))
             fail(BN_ERR_UNSUPPORTED, doc->name + ": /buffers/" + num(i) +
                                          " has extensions; buffers are merged on save, which would break them");
     for (size_t i = 0; i < M.bufferViews.size(); i++)
-        if (!only_extension(M.bufferViews[i].extensions_json_string, kMeshoptExt))
+        if (!only_extension(M.bufferViews[i].extensions_json_string, kMeshopt))
             fail(BN_ERR_UNSUPPORTED, doc->name + ": /bufferViews/" + num(i) +
                                          " has extensions other than EXT_meshopt_compression, which tinygltf cannot write");
     if (edit->new_blob_count && !edit->new_blobs)
@@ -289,7 +289,7 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
         /* a fallback when asked, or when the input's meshopt had one (not required) */
         ctx.meshopt_fallback = fallback || (input_meshopt(doc) && std::find(M.extensionsRequired.begin(),
                                                                             M.extensionsRequired.end(),
-                                                                            kMeshoptExt) == M.extensionsRequired.end());
+                                                                            kMeshopt) == M.extensionsRequired.end());
         meshopt_plan(&ctx);
     }
 
@@ -368,7 +368,7 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
             /* buffer 1: the uncompressed layout of the meshopt views, no bytes */
             json fb = json::object();
             fb["byteLength"] = ctx.meshopt_placeholder_bytes;
-            fb["extensions"][kMeshoptExt]["fallback"] = true;
+            fb["extensions"][kMeshopt]["fallback"] = true;
             J["buffers"].push_back(fb);
         }
     }

@@ -21,8 +21,6 @@
 
 namespace bn_gltf_internal {
 
-inline constexpr const char *kMeshoptExt = "EXT_meshopt_compression";
-
 /* The bytes of one buffer of the model being written. */
 struct Span {
     const uint8_t *p;

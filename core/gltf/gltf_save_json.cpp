@@ -273,12 +273,12 @@ void fix_extension_lists(json &J, SaveCtx *ctx)
             add(req, kDraco);
     }
     /* meshopt: the views the post-pass encodes (merge_views, after this) */
-    drop(used, kMeshoptExt);
-    drop(req, kMeshoptExt);
+    drop(used, kMeshopt);
+    drop(req, kMeshopt);
     if (!ctx->meshopt.empty()) {
-        add(used, kMeshoptExt);
+        add(used, kMeshopt);
         if (!ctx->meshopt_fallback)
-            add(req, kMeshoptExt);
+            add(req, kMeshopt);
     }
     for (const std::string &r : req) /* extensionsRequired must be a subset */
         add(used, r);
@@ -392,7 +392,7 @@ std::vector<uint8_t> merge_views(json &J, SaveCtx &ctx)
         /* the input's EXT_meshopt_compression object described bytes the load
          * decoded (into this view's own buffer): it is not carried over */
         if (jv.contains("extensions") && jv["extensions"].is_object()) {
-            jv["extensions"].erase(kMeshoptExt);
+            jv["extensions"].erase(kMeshopt);
             if (jv["extensions"].empty())
                 jv.erase("extensions");
         }
@@ -412,7 +412,7 @@ std::vector<uint8_t> merge_views(json &J, SaveCtx &ctx)
             ext["mode"] = meshopt_mode_name(mv.mode);
             bin.insert(bin.end(), enc.begin(), enc.end());
             jv.erase("extensions");
-            jv["extensions"][kMeshoptExt] = ext;
+            jv["extensions"][kMeshopt] = ext;
             jv["byteLength"] = v.byteLength;
             if (ctx.meshopt_fallback) {
                 align4();
