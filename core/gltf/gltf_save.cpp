@@ -149,26 +149,15 @@ bool only_extension(const std::string &raw, const char *name)
     return j.is_object() && (j.empty() || (j.size() == 1 && j.contains(name)));
 }
 
-/* Did a mesh of the input come from EXT_meshopt_compression (a bufferView
- * of one of its accessors had the extension)? */
+/* Did a mesh of the input come from EXT_meshopt_compression (a primitive
+ * with was_meshopt: one of its accessors read a decoded bufferView)? */
 bool input_meshopt(const bn_gltf_doc *doc)
 {
-    const tinygltf::Model &M = doc->model;
-    auto compressed = [&](int acc) {
-        if (acc < 0 || size_t(acc) >= M.accessors.size())
-            return false;
-        const int v = M.accessors[size_t(acc)].bufferView;
-        return v >= 0 && size_t(v) < M.bufferViews.size() &&
-               M.bufferViews[size_t(v)].extensions_json_string.find(kMeshopt) != std::string::npos;
-    };
-    for (const tinygltf::Mesh &m : M.meshes)
-        for (const tinygltf::Primitive &p : m.primitives) {
-            if (compressed(p.indices))
+    const bn_gltf_view &v = doc->view;
+    for (size_t m = 0; m < v.mesh_count; m++)
+        for (size_t p = 0; p < v.meshes[m].primitive_count; p++)
+            if (v.meshes[m].primitives[p].was_meshopt)
                 return true;
-            for (const auto &kv : p.attributes)
-                if (compressed(kv.second))
-                    return true;
-        }
     return false;
 }
 
