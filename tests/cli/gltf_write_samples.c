@@ -1,8 +1,9 @@
 /* gltf_write_samples.c: writes a few files with the glTF shim for the
  * glTF-Validator test (tests/cli/gltf_validate.sh): Box, CornellBox, WaterBottle
  * and MetalRoughSpheresNoTextures with a BURNISH_metals extension (root,
- * material, node) and new accessors, as .gltf and .glb, with and without
- * Draco. Prints the written
+ * material, node) and new accessors, as .gltf and .glb, plain, Draco (a
+ * Draco input kept or decoded) and EXT_meshopt_compression, with and without
+ * fallbacks. Prints the written
  * paths, one per line. Usage: gltf_write_samples OUT_DIR
  */
 #include <stdio.h>
@@ -14,7 +15,7 @@
 
 #define SCENES BN_SHARED_DATA_DIR "/scenes"
 
-static int write_one(const char *src, const char *dir, const char *name, int draco, int fallback)
+static int write_one(const char *src, const char *dir, const char *name, bn_gltf_compression comp, int fallback)
 {
     bn_gltf_load_options o = {0};
     o.skip_images = 1;
@@ -43,7 +44,7 @@ static int write_one(const char *src, const char *dir, const char *name, int dra
     ed.node_extension_json = nodes;
     ed.new_accessors = na;
     ed.new_accessor_count = 2;
-    ed.draco = draco;
+    ed.compression = comp;
     ed.draco_fallback = fallback;
     ed.generator = "burnish gltf_write_samples";
     char sub[1024], out[1200];
@@ -81,17 +82,25 @@ int main(int argc, char **argv)
     fclose(probe);
     mkdir(argv[1], 0777);
     int ok = 1;
-    ok &= write_one(box, argv[1], "box.gltf", 0, 0);
-    ok &= write_one(box, argv[1], "box.glb", 0, 0);
-    ok &= write_one(box, argv[1], "box-draco-fallback.gltf", 1, 1);
-    ok &= write_one(box, argv[1], "box-draco.glb", 1, 0);
-    ok &= write_one(cornell, argv[1], "cornell.gltf", 0, 0);
-    ok &= write_one(cornell, argv[1], "cornell.glb", 0, 0);
-    ok &= write_one(cornell, argv[1], "cornell-draco-fallback.glb", 1, 1);
-    ok &= write_one(cornell, argv[1], "cornell-draco.gltf", 1, 0);
-    ok &= write_one(bottle_draco, argv[1], "bottle-from-draco.glb", 0, 0);
-    ok &= write_one(spheres, argv[1], "spheres-draco.glb", 1, 0);
-    ok &= write_one(spheres, argv[1], "spheres-draco-fallback.gltf", 1, 1);
-    ok &= write_one(bottle, argv[1], "bottle-draco-fallback.gltf", 1, 1);
+    const bn_gltf_compression K = BN_GLTF_COMPRESS_KEEP, N = BN_GLTF_COMPRESS_NONE, D = BN_GLTF_COMPRESS_DRACO,
+                              M = BN_GLTF_COMPRESS_MESHOPT;
+    ok &= write_one(box, argv[1], "box.gltf", K, 0);
+    ok &= write_one(box, argv[1], "box.glb", K, 0);
+    ok &= write_one(box, argv[1], "box-draco-fallback.gltf", D, 1);
+    ok &= write_one(box, argv[1], "box-draco.glb", D, 0);
+    ok &= write_one(box, argv[1], "box-meshopt.glb", M, 0);
+    ok &= write_one(cornell, argv[1], "cornell.gltf", K, 0);
+    ok &= write_one(cornell, argv[1], "cornell.glb", K, 0);
+    ok &= write_one(cornell, argv[1], "cornell-draco-fallback.glb", D, 1);
+    ok &= write_one(cornell, argv[1], "cornell-draco.gltf", D, 0);
+    ok &= write_one(cornell, argv[1], "cornell-meshopt-fallback.gltf", M, 1);
+    ok &= write_one(bottle_draco, argv[1], "bottle-from-draco.glb", N, 0);
+    ok &= write_one(bottle_draco, argv[1], "bottle-draco-kept.glb", K, 0);
+    ok &= write_one(bottle_draco, argv[1], "bottle-draco-kept-fallback.gltf", K, 1);
+    ok &= write_one(spheres, argv[1], "spheres-draco.glb", D, 0);
+    ok &= write_one(spheres, argv[1], "spheres-draco-fallback.gltf", D, 1);
+    ok &= write_one(spheres, argv[1], "spheres-meshopt.gltf", M, 0);
+    ok &= write_one(bottle, argv[1], "bottle-draco-fallback.gltf", D, 1);
+    ok &= write_one(bottle, argv[1], "bottle-meshopt.glb", M, 0);
     return ok ? 0 : 1;
 }

@@ -5,6 +5,10 @@
 
 static int edit_count_burnish(const bn_gltf_view *v) { return count_str(v->extensions_used, v->extensions_used_count, "BURNISH_metals"); }
 
+/* The compression roundtrip() asks for (KEEP, the default, would keep a Draco
+ * input compressed: unit_gltf_save_compress covers that). */
+static bn_gltf_compression g_compression = BN_GLTF_COMPRESS_KEEP;
+
 static void roundtrip(const char *src, const char *out_name, int material, int node)
 {
     bn_gltf_doc *doc = load_noimg(src);
@@ -37,6 +41,7 @@ static void roundtrip(const char *src, const char *out_name, int material, int n
     ed.new_accessors = na;
     ed.new_accessor_count = 2;
     ed.generator = "burnish unit_gltf";
+    ed.compression = g_compression;
     char out[1024];
     snprintf(out, sizeof out, "%s/%s", fresh_dir(out_name), out_name);
     bn_error e = {0};
@@ -60,7 +65,7 @@ static void roundtrip(const char *src, const char *out_name, int material, int n
         CHECK(w->materials[material].base_color[0] == 0.9 && w->materials[material].base_color[2] == 0.2);
         CHECK(edit_count_burnish(w) == 1);
         CHECK(count_str(w->extensions_required, w->extensions_required_count, "BURNISH_metals") == 0);
-        for (size_t i = 0; i < v->extensions_used_count; i++) /* Draco input is written uncompressed */
+        for (size_t i = 0; i < v->extensions_used_count; i++) /* Draco input is written uncompressed (NONE) */
             CHECK(count_str(w->extensions_used, w->extensions_used_count, v->extensions_used[i]) ==
                   (strcmp(v->extensions_used[i], "KHR_draco_mesh_compression") != 0));
         const bn_gltf_accessor *x0 = &w->accessors[nacc], *x1 = &w->accessors[nacc + 1];
@@ -129,9 +134,11 @@ static void test_roundtrips(void)
     }
     roundtrip(cornell, "cornell.gltf", light, 3);
     roundtrip(cornell, "cornell.glb", light, 16);
-    /* Draco-decoded input saved uncompressed, with its images (copied / embedded) */
+    /* Draco-decoded input saved uncompressed (NONE), with its images (copied / embedded) */
+    g_compression = BN_GLTF_COMPRESS_NONE;
     roundtrip(bottle, "bottle.gltf", 0, 0);
     roundtrip(bottle, "bottle.glb", 0, 0);
+    g_compression = BN_GLTF_COMPRESS_KEEP;
     char p[1100];
     snprintf(p, sizeof p, "%s/bottle.gltf/WaterBottle_normal.png", TMP);
     CHECK(exists(p));
