@@ -199,9 +199,24 @@ void keep_input_draco(SaveCtx *ctx, bool fallback)
         }
     else
         for (int a : accs) {
-            const int v = S.accessors[size_t(a)].bufferView;
-            if (v >= 0)
-                S.bufferViews[size_t(v)].byteStride = 0; /* decoded data is tightly packed */
+            tinygltf::Accessor &acc = S.accessors[size_t(a)];
+            if (acc.bufferView >= 0)
+                S.bufferViews[size_t(acc.bufferView)].byteStride = 0; /* decoded data is tightly packed */
+            /* the fallback is the decoded data, which validators check min/max
+             * against (the file's describe the data before quantization) */
+            if (acc.minValues.empty() && acc.maxValues.empty())
+                continue;
+            const size_t nc = size_t(type_components(acc.type));
+            acc.minValues.assign(nc, std::numeric_limits<double>::infinity());
+            acc.maxValues.assign(nc, -std::numeric_limits<double>::infinity());
+            for_each_value(ctx->doc, a, [&](size_t, int c, double x) {
+                acc.minValues[size_t(c)] = std::min(acc.minValues[size_t(c)], x);
+                acc.maxValues[size_t(c)] = std::max(acc.maxValues[size_t(c)], x);
+            });
+            if (acc.count == 0) {
+                acc.minValues.clear();
+                acc.maxValues.clear();
+            }
         }
     if (ctx->draco_kept && !fallback)
         ctx->draco_required = true;

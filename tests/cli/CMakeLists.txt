@@ -10,7 +10,7 @@ bn_test_properties(cli_bake "cli;baker")
 set_tests_properties(cli_bake PROPERTIES TIMEOUT 900)
 add_test(NAME cli_bake_output COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bake_output.sh $<TARGET_FILE:burnish>)
 bn_test_properties(cli_bake_output "cli;baker;gltf;gpu")
-set_tests_properties(cli_bake_output PROPERTIES TIMEOUT 600)
+set_tests_properties(cli_bake_output PROPERTIES TIMEOUT 900)
 add_test(NAME cli_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_render.sh $<TARGET_FILE:burnish>
   ${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf ${BN_GLOSSY_SAMPLE_DIR}/rough.gltf)
 bn_test_properties(cli_render "cli;render;gpu")

@@ -152,7 +152,7 @@ grep -q "keep, none, draco or meshopt" "$tmp/err.txt" || { echo "FAIL: --compres
 check "help names --compression and --embed" 0 $?
 
 # 4. interrupted while writing a .glb: nothing is left (no .glb, no temporary EXR)
-"$bin" bake "$level" -o "$tmp/i/out.glb" --metal silver=Ag --probe-size 128 --probe-spp 16 -q &
+"$bin" bake "$level" -o "$tmp/i/out.glb" --metal silver=Ag --probe-size 64 --probe-spp 16 -q &
 pid=$!; sleep 1; kill -INT $pid; wait $pid; rc=$?
 if [ $rc -ne 0 ]; then
     [ -z "$(ls -A "$tmp/i" 2>/dev/null)" ] && echo "ok: interrupted .glb bake left nothing (exit $rc)" || { echo "FAIL: interrupted bake left $(ls -A "$tmp/i")"; fail=1; }
