@@ -1,13 +1,13 @@
 # bn_gltf: glTF 2.0 load/save for C (bn_gltf.h), a C++17 shim over Debian's
 # tinygltf 2.7.0 (header-only use, implementation compiled in
-# tinygltf_impl.cpp) with Draco decoding and encoding and meshopt decoding.
+# tinygltf_impl.cpp) with Draco decoding and encoding and meshopt decoding and encoding.
 #
 # Never link -ltinygltf: libdraco.so exports an older tinygltf of its own, and
 # only the definitions compiled here are guaranteed to be the ones called
 # (docs/ecosystem.md §1). stb_image comes from libstb, named explicitly (libdraco
 # happens to export stbi_* too) and listed before draco.
 find_package(draco CONFIG REQUIRED)
-# EXT_meshopt_compression decoding: Debian libmeshoptimizer-dev 0.18 (docs/ecosystem.md).
+# EXT_meshopt_compression decoding and encoding: Debian libmeshoptimizer-dev 0.18 (docs/ecosystem.md).
 find_package(meshoptimizer CONFIG REQUIRED)
 find_path(BN_TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 find_path(BN_STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
@@ -31,6 +31,7 @@ add_library(bn_gltf STATIC
   gltf_save_edit.cpp
   gltf_save_model.cpp
   gltf_save_json.cpp
+  gltf_save_meshopt.cpp
   bn_draco_enc.cpp
 )
 set_target_properties(bn_gltf PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
