@@ -7,6 +7,10 @@
 // BN_ALPHA_MASK are set per permutation by runtime/src/rt_render_program.c.
 // Texture units: the BN_UNIT_* defines the runtime injects into every program
 // (runtime/src/rt_render.h rt_unit), as in every shader the runtime builds.
+// Texture coordinates: each texture reads the vertex shader's slot u_uv_* (the
+// slot that holds its TEXCOORD_n; -1: the primitive lacks the set, (0, 0)),
+// then KHR_texture_transform's 2x3 matrix, two rows per texture in
+// u_uv_xform (identity when the texture has none; docs/conventions.md).
 
 #ifndef SURFACE_MATERIAL_GLSL
 #define SURFACE_MATERIAL_GLSL
@@ -16,6 +20,8 @@ in vec3 v_normal;
 in vec4 v_tangent;
 in vec2 v_uv0;
 in vec2 v_uv1;
+in vec2 v_uv2;
+in vec2 v_uv3;
 in vec4 v_color;
 
 uniform vec4 u_base_color;
@@ -25,7 +31,12 @@ uniform vec3 u_emissive;          // emissiveFactor x KHR_materials_emissive_str
 uniform float u_normal_scale;
 uniform float u_occlusion_strength;
 uniform float u_alpha_cutoff;
-uniform int u_uv_base, u_uv_mr, u_uv_normal, u_uv_occlusion, u_uv_emissive; // TEXCOORD_n of each texture
+uniform int u_uv_base, u_uv_mr, u_uv_normal, u_uv_occlusion, u_uv_emissive; // the slot of each texture's set
+// KHR_texture_transform: rows 2k and 2k + 1 are texture k's (u', v') = row . (u, v, 1);
+// k = SURFACE_UV_BASE .. SURFACE_UV_EMISSIVE
+uniform vec3 u_uv_xform[10];
+const int SURFACE_UV_BASE = 0, SURFACE_UV_MR = 1, SURFACE_UV_NORMAL = 2, SURFACE_UV_OCCLUSION = 3,
+          SURFACE_UV_EMISSIVE = 4;
 
 layout(binding = BN_UNIT_BASE_COLOR) uniform sampler2D u_base_tex;      // sRGB: GL decodes to linear
 layout(binding = BN_UNIT_METALLIC_ROUGHNESS) uniform sampler2D u_mr_tex;
@@ -43,7 +54,13 @@ struct surface {
     vec3 emissive;
 };
 
-vec2 surface__uv(int set) { return set == 1 ? v_uv1 : v_uv0; }
+// The texture coordinate of texture k (SURFACE_UV_*) read from its slot.
+vec2 surface__uv(int slot, int k)
+{
+    vec2 uv = slot == 0 ? v_uv0 : slot == 1 ? v_uv1 : slot == 2 ? v_uv2 : slot == 3 ? v_uv3 : vec2(0.0);
+    vec3 h = vec3(uv, 1.0);
+    return vec2(dot(u_uv_xform[2 * k], h), dot(u_uv_xform[2 * k + 1], h));
+}
 
 // The shading normal. A back face of a double-sided material shades with the
 // flipped normal (glTF 2.0 3.9.5); single-sided back faces are culled.
@@ -53,7 +70,7 @@ vec3 surface__normal()
     if (!gl_FrontFacing)
         n = -n;
 #if defined(BN_HAS_NORMAL_TEXTURE)
-    vec2 uv = surface__uv(u_uv_normal);
+    vec2 uv = surface__uv(u_uv_normal, SURFACE_UV_NORMAL);
     vec3 t, b;
 #if defined(BN_HAS_TANGENTS)
     t = normalize(v_tangent.xyz - n * dot(n, v_tangent.xyz));
@@ -95,7 +112,7 @@ surface surface_inputs()
     bc *= v_color;
 #endif
 #if defined(BN_HAS_BASE_COLOR_TEXTURE)
-    bc *= texture(u_base_tex, surface__uv(u_uv_base));
+    bc *= texture(u_base_tex, surface__uv(u_uv_base, SURFACE_UV_BASE));
 #endif
 #if defined(BN_ALPHA_MASK)
     if (bc.a < u_alpha_cutoff)
@@ -106,18 +123,18 @@ surface surface_inputs()
     s.metallic = u_metallic;
     s.roughness = u_roughness;
 #if defined(BN_HAS_METALLIC_ROUGHNESS_TEXTURE)
-    vec4 mr = texture(u_mr_tex, surface__uv(u_uv_mr));
+    vec4 mr = texture(u_mr_tex, surface__uv(u_uv_mr, SURFACE_UV_MR));
     s.roughness *= mr.g;
     s.metallic *= mr.b;
 #endif
     s.n = surface__normal();
     s.occlusion = 1.0;
 #if defined(BN_HAS_OCCLUSION_TEXTURE)
-    s.occlusion = 1.0 + u_occlusion_strength * (texture(u_occlusion_tex, surface__uv(u_uv_occlusion)).r - 1.0);
+    s.occlusion = 1.0 + u_occlusion_strength * (texture(u_occlusion_tex, surface__uv(u_uv_occlusion, SURFACE_UV_OCCLUSION)).r - 1.0);
 #endif
     s.emissive = u_emissive;
 #if defined(BN_HAS_EMISSIVE_TEXTURE)
-    s.emissive *= texture(u_emissive_tex, surface__uv(u_uv_emissive)).rgb;
+    s.emissive *= texture(u_emissive_tex, surface__uv(u_uv_emissive, SURFACE_UV_EMISSIVE)).rgb;
 #endif
     return s;
 }

@@ -8,10 +8,15 @@
 // applies to indirect light only). The metal lobe's Fresnel is Schlick from
 // the base colour (core glTF). Permutation defines: BN_HAS_* and
 // BN_ALPHA_MASK (surface_material.glsl), DEBUG_VIEW_*, BN_HAS_VPL and
-// BN_VPL_* (runtime/src/rt_render_program.c).
+// BN_VPL_* (runtime/src/rt_render_program.c); BN_HAS_PROBE_DIFFUSE: a dynamic
+// non-metal with a probe adds the probe's diffuse irradiance
+// (surface_probe.glsl) and has no VPL term.
 
 #include "surface_material.glsl"
 #include "surface_lights.glsl"
+#if defined(BN_HAS_PROBE_DIFFUSE)
+#include "surface_probe.glsl"
+#endif
 #if defined(BN_HAS_VPL)
 #include "surface_vpl.glsl"
 layout(binding = BN_UNIT_DISTANCE) uniform samplerCube u_distance; // the visibility probe's distance impostor
@@ -52,6 +57,9 @@ void main()
 #endif
 #if defined(DEBUG_VIEW_NONE)
     vec3 c = surface_direct(s, v) + s.emissive;
+#if defined(BN_HAS_PROBE_DIFFUSE)
+    c += s.base * (1.0 - s.metallic) * (1.0 / SHADING_PI) * surface_probe_irradiance(s.n) * s.occlusion;
+#endif
 #if defined(BN_HAS_VPL)
     c += vr.radiance * s.occlusion;
 #endif

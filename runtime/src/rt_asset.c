@@ -168,17 +168,23 @@ bn_result rt_load_floats(rt_loader *L, int acc, int comps, float **out, size_t *
     return BN_OK;
 }
 
+/* One line for each extensionsUsed entry the runtime does not honour in
+ * full: how it approximates it (bn_gltf_extension_note), or that it is not
+ * known. */
 static void known_extensions(rt_loader *L)
 {
-    static const char *const known[] = {"KHR_draco_mesh_compression", "KHR_lights_punctual",
-                                        "KHR_materials_emissive_strength", BN_EXT_NAME};
     const bn_gltf_view *v = L->v;
     for (size_t i = 0; i < v->extensions_used_count; i++) {
-        int ok = 0;
-        for (size_t k = 0; k < sizeof known / sizeof known[0]; k++)
-            ok |= strcmp(v->extensions_used[i], known[k]) == 0;
-        if (!ok)
-            rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "extension %s is not supported: ignored", v->extensions_used[i]);
+        const char *name = v->extensions_used[i];
+        if (strcmp(name, BN_EXT_NAME) == 0)
+            continue;
+        bn_gltf_ext_support s = bn_gltf_extension_support(name);
+        const char *note = bn_gltf_extension_note(name);
+        if (s == BN_GLTF_EXT_APPROXIMATED || s == BN_GLTF_EXT_FALLBACK_ONLY)
+            rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "extension %s is approximated: %s", name,
+                         note && note[0] ? note : "the core glTF fallback is drawn");
+        else if (s == BN_GLTF_EXT_UNKNOWN)
+            rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "extension %s is not known: ignored", name);
     }
 }
 
@@ -216,7 +222,9 @@ bn_result bn_rt_asset_load(bn_rt_context *ctx, const bn_rt_asset_desc *desc, bn_
     if (r == BN_OK) {
         L.v = bn_gltf_get_view(L.doc);
         L.image_tex = calloc(2 * (L.v->image_count ? L.v->image_count : 1), sizeof *L.image_tex);
-        if (!L.image_tex)
+        L.tex_warned = calloc(L.v->texture_count ? L.v->texture_count : 1, 1);
+        L.skinned_mesh = calloc(L.v->mesh_count ? L.v->mesh_count : 1, 1);
+        if (!L.image_tex || !L.tex_warned || !L.skinned_mesh)
             r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
     }
     if (r == BN_OK) {
@@ -257,8 +265,14 @@ bn_result bn_rt_asset_load(bn_rt_context *ctx, const bn_rt_asset_desc *desc, bn_
         }
     }
     free(L.image_tex);
+    free(L.tex_warned);
+    free(L.skinned_mesh);
     rt_load_ext_free(&L);
-    bn_gltf_free(L.doc);
+    /* posed draws read the document every frame (bn_gltf_pose_primitive) */
+    if (r == BN_OK && a->posed_draws > 0)
+        a->doc = L.doc;
+    else
+        bn_gltf_free(L.doc);
     if (r != BN_OK) {
         bn_rt_asset_free(a);
         return r;
@@ -296,8 +310,20 @@ void bn_rt_asset_free(bn_rt_asset *a)
         GLuint vb[3] = {a->vpls.position, a->vpls.normal, a->vpls.flux};
         gl->DeleteBuffers(3, vb);
     }
-    for (int i = 0; i < a->node_count; i++)
+    for (int i = 0; a->prims && i < a->prim_count; i++)
+        free(a->prims[i].src);
+    for (int i = 0; a->nodes && i < a->node_count; i++) {
         free(a->nodes[i].name);
+        free(a->nodes[i].inst);
+        free(a->nodes[i].inst_probe);
+        free(a->nodes[i].weights);
+    }
+    for (int i = 0; i < a->wchannel_count; i++) {
+        free(a->wchannels[i].times);
+        free(a->wchannels[i].values);
+    }
+    free(a->wchannels);
+    bn_gltf_free(a->doc);
     for (int i = 0; i < a->material_count; i++) {
         free(a->materials[i].name);
         free(a->materials[i].lut_values);

@@ -10,6 +10,8 @@
 #ifndef RT_ASSET_H
 #define RT_ASSET_H
 
+#include <stdint.h>
+
 #include "bn/bn_exr.h"
 #include "bn/bn_fresnel_fit.h"
 #include "bn/bn_gltf.h"
@@ -49,6 +51,21 @@ typedef struct rt_anim_channel {
  *                td = t_k+1 - t_k, u = (t - t_k) / td; rotations normalized. */
 void rt_anim_sample(const rt_anim_channel *c, double t, double out[4]);
 
+/* A morph-weight channel (glTF path "weights"): count keys of `comps`
+ * weights (CUBICSPLINE: in-tangent, value, out-tangent per key). */
+typedef struct rt_weight_channel {
+    int node;
+    rt_anim_interp interp;
+    int comps;
+    int count;
+    float *times;
+    float *values;
+} rt_weight_channel;
+
+/* The weights at time t into out[comps], with rt_anim_sample's rules (no
+ * normalization). */
+void rt_anim_sample_weights(const rt_weight_channel *c, double t, double *out);
+
 /* Quaternion slerp (x, y, z, w), shorter arc, normalized result. */
 void rt_quat_slerp(const double a[4], const double b[4], double u, double out[4]);
 
@@ -67,16 +84,45 @@ typedef struct rt_node {
     int in_scene;            /* reachable from the default scene */
     int animated;            /* some channel targets it */
     int metal_probe_warned;
+    int skin;                /* glTF skin index, -1 */
+    int skeleton_root;       /* skinned: the skin's root joint (skeleton, else the joints' common root), -1 */
+    /* EXT_mesh_gpu_instancing: inst_count local matrices (column-major) and
+     * the probe of each instance (BURNISH_metals node.instanceProbes, -1
+     * where absent: the node's probe) */
+    int inst_count;
+    double *inst;
+    int *inst_probe;
+    /* morph weights: the node's (node.weights, else the mesh's), weight_count */
+    double *weights;
+    int weight_count;
+    int weights_animated;    /* a "weights" channel targets it */
 } rt_node;
+
+/* Texture-coordinate slots of a primitive's vertex array (surface.vert's
+ * a_uv0 .. a_uv3). */
+enum { RT_UV_SLOTS = 4 };
 
 typedef struct rt_prim {
     int mesh, index;         /* glTF mesh and primitive index */
     int material;            /* -1: the default material */
     GLuint vao, vbo, ebo;
     int index_count, vertex_count, triangles;
-    int has_tangents, has_color, has_uv0, has_uv1;
+    int has_tangents, has_color;
+    int uv_set[RT_UV_SLOTS]; /* the TEXCOORD_n each slot holds, -1: empty */
     double bmin[3], bmax[3]; /* object space */
+    /* morph targets or skin: the positions and normals are rewritten per
+     * pose (bn_gltf_pose_primitive), vertex_count x 3 floats each at the
+     * VBO's start; src maps each GPU vertex to its POSITION index (NULL:
+     * the identity), flat: normals are the posed triangles' */
+    int morphs;              /* target count */
+    int poseable;            /* the VBO takes pose updates */
+    int pose_count;          /* the POSITION accessor's count */
+    uint32_t *src;
+    int flat;
 } rt_prim;
+
+/* The slot that holds TEXCOORD_set in the primitive, -1: none. */
+int rt_prim_uv_slot(const rt_prim *P, int set);
 
 typedef struct rt_mesh {
     int first, count;        /* into prims; count 0 when nothing drawable */
@@ -87,6 +133,7 @@ typedef struct rt_texref {
     GLuint sampler;          /* 0: the texture's own state */
     int uv;                  /* TEXCOORD_0 or _1 */
     float scale;             /* normal scale, occlusion strength */
+    float xform[6];          /* KHR_texture_transform, rows of the 2x3 matrix (identity when absent) */
 } rt_texref;
 
 typedef struct rt_material {
@@ -151,12 +198,15 @@ typedef struct rt_camdef {
     double yfov, aspect, znear, zfar, xmag, ymag;
 } rt_camdef;
 
-/* One primitive of one scene node, in draw order (opaque first). */
+/* One primitive of one scene node (of one of its instances), in draw order
+ * (opaque first). */
 typedef struct rt_draw {
     int node, prim;
+    int instance;            /* EXT_mesh_gpu_instancing: the instance, -1: the node itself */
+    int posed;               /* skinned or morphed: drawn from posed world-space vertices */
     int material;            /* -1: default */
     bn_rt_draw_kind kind;
-    int probe;               /* METAL: the probe; else -1 */
+    int probe;               /* METAL, and dynamic non-metals with a probe (its diffuse irradiance); else -1 */
     int blend;               /* alphaMode BLEND: drawn after the opaque ones */
 } rt_draw;
 
@@ -184,6 +234,12 @@ struct bn_rt_asset {
     int camera_count;
     rt_anim_channel *channels;
     int channel_count;
+    rt_weight_channel *wchannels;
+    int wchannel_count;
+    /* kept for posing (bn_gltf_pose_primitive) when a draw is skinned or
+     * morphed; NULL otherwise */
+    bn_gltf_doc *doc;
+    int posed_draws;
     int animation_count;
     rt_draw *draws;
     int draw_count;
@@ -198,6 +254,18 @@ struct bn_rt_asset {
 /* World matrices of every node at time t into world[node_count * 16]
  * (nodes outside the default scene get their local chain as well). */
 void rt_asset_world(const bn_rt_asset *a, double t, double *world);
+/* The same with no animation applied (the default pose). */
+void rt_asset_world_rest(const bn_rt_asset *a, double *world);
+/* The world matrix of a draw (its node's, times its instance's local matrix). */
+void rt_draw_world(const bn_rt_asset *a, const rt_draw *d, const double *world, double out[16]);
+/* The morph weights of a node at time t (animated: the channel's; else the
+ * node's or mesh's defaults) into out[n]; n = the node's weight_count. */
+void rt_node_weights(const bn_rt_asset *a, int node, double t, int animate, double *out);
+/* Pose a skinned or morphed draw's primitive with the world matrices and
+ * weights, and write it into its VBO (world-space positions and normals);
+ * bounds (world space) into mn/mx. weights NULL: the defaults. */
+bn_result rt_pose_draw(const bn_rt_asset *a, const rt_draw *d, const double *world, const double *weights,
+                       double mn[3], double mx[3], bn_error *err);
 /* The material of a draw (the default material for -1). */
 const rt_material *rt_asset_material(const bn_rt_asset *a, int material);
 /* The Fresnel model a metal material evaluates under the frame's Fresnel

@@ -33,6 +33,8 @@ typedef struct rt_loader {
     int ext_ok;                 /* the extension is read (version 1.x) */
     GLuint *image_tex;          /* image_count * 2: linear, sRGB */
     int unsupported_skin, unsupported_weights, unsupported_mode;
+    char *tex_warned;           /* texture_count: its unusable image was reported */
+    char *skinned_mesh;         /* mesh_count: a node with a skin draws the mesh */
     char *diag_root;            /* first error diagnostic of the root value (NULL: none) */
     char **diag_material;       /* material_count: the first error diagnostic of each */
     char **diag_node;           /* node_count: the same per node */

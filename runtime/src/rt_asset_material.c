@@ -8,6 +8,7 @@
  * Normative: spec/BURNISH_metals/README.md#shading-a-metal,
  * #glossy-reflections, #fallback-rules.
  */
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -58,16 +59,28 @@ static GLuint image_texture(rt_loader *L, int ti, int srgb, const char *role, in
     *r = BN_OK;
     if (ti < 0 || (size_t)ti >= v->texture_count)
         return 0;
-    int img = v->textures[ti].source;
+    const bn_gltf_texture *tx = &v->textures[ti];
+    int img = tx->source;
+    /* each unusable texture is reported once (the first material that uses it) */
+    int first = L->tex_warned && !L->tex_warned[ti];
     if (img < 0 || (size_t)img >= v->image_count) {
-        rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "material %d: %s texture %d has no image (an extension's source?): ignored",
-              material, role, ti);
+        if (first && tx->image_extension && tx->image_extension[0])
+            rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "texture %d: %s image without a fallback: the material's factor is used",
+                         ti, tx->image_extension);
+        else if (first)
+            rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "texture %d has no image: the material's factor is used (material %d, %s)",
+                         ti, material, role);
+        if (L->tex_warned)
+            L->tex_warned[ti] = 1;
         return 0;
     }
     const bn_gltf_image *im = &v->images[img];
     if (!im->rgba8 || im->width < 1 || im->height < 1 || im->width > RT_TEX_MAX || im->height > RT_TEX_MAX) {
-        rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "material %d: %s texture %d: image %d (%s) is not decoded: ignored",
-              material, role, ti, img, im->uri && im->uri[0] ? im->uri : "embedded");
+        if (first)
+            rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "texture %d: image %d (%s) is not decoded: the material's factor is used (material %d, %s)",
+                         ti, img, im->uri && im->uri[0] ? im->uri : "embedded", material, role);
+        if (L->tex_warned)
+            L->tex_warned[ti] = 1;
         return 0;
     }
     GLuint *slot = &L->image_tex[2 * (size_t)img + (srgb ? 1 : 0)];
@@ -161,12 +174,24 @@ static bn_result texref(rt_loader *L, const bn_gltf_texture_ref *t, int srgb, co
 {
     memset(out, 0, sizeof *out);
     out->scale = (float)t->scale;
+    out->xform[0] = out->xform[4] = 1.0f; /* identity */
     if (t->texture < 0)
         return BN_OK;
-    if (t->texcoord > 1) {
-        rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "material %d: %s texture uses TEXCOORD_%d (only 0 and 1): ignored", mi, role,
-              t->texcoord);
+    if (t->texcoord < 0 || t->texcoord >= BN_GLTF_MAX_TEXCOORD) {
+        rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "material %d: %s texture uses TEXCOORD_%d (0 to %d): ignored", mi, role,
+                     t->texcoord, BN_GLTF_MAX_TEXCOORD - 1);
         return BN_OK;
+    }
+    if (t->has_transform) {
+        int finite = 1;
+        for (int k = 0; k < 6; k++)
+            finite &= isfinite(t->uv_transform[k]);
+        if (finite)
+            for (int k = 0; k < 6; k++)
+                out->xform[k] = (float)t->uv_transform[k];
+        else
+            rt_load_warn(L, BN_RT_WARN_GLTF, "material %d: %s texture: KHR_texture_transform is not finite: identity used",
+                         mi, role);
     }
     bn_result r;
     out->tex = image_texture(L, t->texture, srgb, role, mi, err, &r);

@@ -4,6 +4,7 @@
  * object-space bounds, and one vertex array per primitive on the GPU.
  */
 #include <float.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,7 +18,9 @@
 
 typedef struct vtx_arrays {
     size_t n;
-    float *pos, *nrm, *tan, *uv0, *uv1, *col; /* 3, 3, 4, 2, 2, 4 floats per vertex */
+    float *pos, *nrm, *tan, *col;  /* 3, 3, 4, 4 floats per vertex */
+    float *uv[RT_UV_SLOTS];        /* 2 floats per vertex, NULL: the slot is empty */
+    uint32_t *src;                 /* unwelded: the source vertex of each, else NULL */
 } vtx_arrays;
 
 static void vtx_free(vtx_arrays *v)
@@ -25,10 +28,19 @@ static void vtx_free(vtx_arrays *v)
     free(v->pos);
     free(v->nrm);
     free(v->tan);
-    free(v->uv0);
-    free(v->uv1);
     free(v->col);
+    for (int k = 0; k < RT_UV_SLOTS; k++)
+        free(v->uv[k]);
+    free(v->src);
     memset(v, 0, sizeof *v);
+}
+
+int rt_prim_uv_slot(const rt_prim *P, int set)
+{
+    for (int k = 0; set >= 0 && k < RT_UV_SLOTS; k++)
+        if (P->uv_set[k] == set)
+            return k;
+    return -1;
 }
 
 /* Triangle list indices from a TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN
@@ -75,14 +87,17 @@ static int unweld_flat(vtx_arrays *v, uint32_t **tris, size_t t)
     size_t n = o.n ? o.n : 1;
     o.pos = malloc(n * 3 * sizeof(float));
     o.nrm = malloc(n * 3 * sizeof(float));
-    if (v->uv0)
-        o.uv0 = malloc(n * 2 * sizeof(float));
-    if (v->uv1)
-        o.uv1 = malloc(n * 2 * sizeof(float));
+    int fail = 0;
+    for (int k = 0; k < RT_UV_SLOTS; k++)
+        if (v->uv[k]) {
+            o.uv[k] = malloc(n * 2 * sizeof(float));
+            fail |= !o.uv[k];
+        }
     if (v->col)
         o.col = malloc(n * 4 * sizeof(float));
+    o.src = malloc(n * sizeof *o.src);
     uint32_t *ni = malloc(n * sizeof *ni);
-    if (!o.pos || !o.nrm || (v->uv0 && !o.uv0) || (v->uv1 && !o.uv1) || (v->col && !o.col) || !ni) {
+    if (fail || !o.pos || !o.nrm || (v->col && !o.col) || !o.src || !ni) {
         vtx_free(&o);
         free(ni);
         return 0;
@@ -103,10 +118,10 @@ static int unweld_flat(vtx_arrays *v, uint32_t **tris, size_t t)
             o.nrm[3 * dst] = (float)fn.x;
             o.nrm[3 * dst + 1] = (float)fn.y;
             o.nrm[3 * dst + 2] = (float)fn.z;
-            if (o.uv0)
-                memcpy(o.uv0 + 2 * dst, v->uv0 + 2 * src, 2 * sizeof(float));
-            if (o.uv1)
-                memcpy(o.uv1 + 2 * dst, v->uv1 + 2 * src, 2 * sizeof(float));
+            for (int u = 0; u < RT_UV_SLOTS; u++)
+                if (o.uv[u])
+                    memcpy(o.uv[u] + 2 * dst, v->uv[u] + 2 * src, 2 * sizeof(float));
+            o.src[dst] = (uint32_t)src;
             if (o.col)
                 memcpy(o.col + 4 * dst, v->col + 4 * src, 4 * sizeof(float));
             ni[dst] = (uint32_t)dst;
@@ -119,16 +134,20 @@ static int unweld_flat(vtx_arrays *v, uint32_t **tris, size_t t)
     return 1;
 }
 
+/* Attribute locations (surface.vert): position, normal, tangent, uv slots 0
+ * and 1, colour, uv slots 2 and 3. Positions then normals lead the buffer
+ * (rt_pose_draw rewrites them). */
+enum { N_ATTR = 8 };
 static bn_result upload_prim(rt_loader *L, rt_prim *P, const vtx_arrays *v, const uint32_t *tris, size_t t,
                              bn_error *err)
 {
     const bn_gl *gl = L->a->gl;
     size_t n = v->n;
-    struct { const float *data; int comps; } attr[6] = {
-        {v->pos, 3}, {v->nrm, 3}, {v->tan, 4}, {v->uv0, 2}, {v->uv1, 2}, {v->col, 4},
+    struct { const float *data; int comps; } attr[N_ATTR] = {
+        {v->pos, 3}, {v->nrm, 3}, {v->tan, 4}, {v->uv[0], 2}, {v->uv[1], 2}, {v->col, 4}, {v->uv[2], 2}, {v->uv[3], 2},
     };
-    size_t bytes = 0, off[6];
-    for (int i = 0; i < 6; i++) {
+    size_t bytes = 0, off[N_ATTR];
+    for (int i = 0; i < N_ATTR; i++) {
         off[i] = bytes;
         if (attr[i].data)
             bytes += n * (size_t)attr[i].comps * sizeof(float);
@@ -136,18 +155,18 @@ static bn_result upload_prim(rt_loader *L, rt_prim *P, const vtx_arrays *v, cons
     unsigned char *buf = malloc(bytes ? bytes : 1);
     if (!buf)
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
-    for (int i = 0; i < 6; i++)
+    for (int i = 0; i < N_ATTR; i++)
         if (attr[i].data)
             memcpy(buf + off[i], attr[i].data, n * (size_t)attr[i].comps * sizeof(float));
     gl->CreateBuffers(1, &P->vbo);
-    gl->NamedBufferStorage(P->vbo, (GLsizeiptr)(bytes ? bytes : 4), buf, 0);
+    gl->NamedBufferStorage(P->vbo, (GLsizeiptr)(bytes ? bytes : 4), buf, P->poseable ? GL_DYNAMIC_STORAGE_BIT : 0);
     free(buf);
     gl->CreateBuffers(1, &P->ebo);
     gl->NamedBufferStorage(P->ebo, (GLsizeiptr)(t ? 3 * t * sizeof(uint32_t) : 4), tris, 0);
     gl->CreateVertexArrays(1, &P->vao);
     gl->BindVertexArray(P->vao);
     gl->BindBuffer(GL_ARRAY_BUFFER, P->vbo);
-    for (int i = 0; i < 6; i++)
+    for (int i = 0; i < N_ATTR; i++)
         if (attr[i].data) {
             gl->EnableVertexAttribArray((GLuint)i);
             gl->VertexAttribPointer((GLuint)i, attr[i].comps, GL_FLOAT, GL_FALSE, 0, (const void *)(uintptr_t)off[i]);
@@ -167,9 +186,10 @@ static bn_result load_prim(rt_loader *L, int mesh, int pi, rt_prim *P, bn_error 
     P->material = p->material >= 0 && (size_t)p->material < L->v->material_count ? p->material : -1;
     if (p->mode != BN_GLTF_MODE_TRIANGLES && p->mode != BN_GLTF_MODE_TRIANGLE_STRIP &&
         p->mode != BN_GLTF_MODE_TRIANGLE_FAN) {
-        if (!L->unsupported_mode++)
-            rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "mesh %d primitive %d: mode %d (points, lines) is not drawn", mesh, pi,
-                  p->mode);
+        static const char *const modes[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
+        L->unsupported_mode++;
+        rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "mesh %d (%s) primitive %d: mode %s is not drawn (the runtime draws triangles only)",
+                     mesh, L->v->meshes[mesh].name, pi, p->mode >= 0 && p->mode <= 3 ? modes[p->mode] : "unknown");
         return BN_OK;
     }
     if (p->position < 0) {
@@ -189,15 +209,33 @@ static bn_result load_prim(rt_loader *L, int mesh, int pi, rt_prim *P, bn_error 
         if (r == BN_OK && c2 != v.n)
             r = bn_error_set(err, BN_ERR_INVALID, "%s: mesh %d primitive %d: TANGENT count differs", L->file, mesh, pi);
     }
-    if (r == BN_OK && p->texcoord0 >= 0) {
-        r = rt_load_floats(L, p->texcoord0, 2, &v.uv0, &c2, err);
+    /* the TEXCOORD sets the material's textures use, one slot each */
+    for (int k = 0; k < RT_UV_SLOTS; k++)
+        P->uv_set[k] = -1;
+    const rt_material *mat = rt_asset_material(L->a, P->material);
+    const rt_texref *refs[5] = {&mat->base_tex, &mat->mr_tex, &mat->normal_tex, &mat->occlusion_tex,
+                                &mat->emissive_tex};
+    int slots = 0;
+    for (int k = 0; r == BN_OK && k < 5; k++) {
+        int set = refs[k]->uv;
+        if (!refs[k]->tex || rt_prim_uv_slot(P, set) >= 0)
+            continue;
+        /* texcoord0/1 are always filled; texcoord[n] for the others */
+        int acc = set == 0 ? p->texcoord0 : set == 1 ? p->texcoord1 : set < BN_GLTF_MAX_TEXCOORD ? p->texcoord[set] : -1;
+        if (acc < 0) {
+            rt_load_warn(L, BN_RT_WARN_GLTF, "mesh %d primitive %d: material %d samples TEXCOORD_%d, which it lacks: (0, 0) used",
+                         mesh, pi, P->material, set);
+            continue;
+        }
+        if (slots == RT_UV_SLOTS) {
+            rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "mesh %d primitive %d: more than %d TEXCOORD sets in one material: TEXCOORD_%d read as (0, 0)",
+                         mesh, pi, RT_UV_SLOTS, set);
+            continue;
+        }
+        r = rt_load_floats(L, acc, 2, &v.uv[slots], &c2, err);
         if (r == BN_OK && c2 != v.n)
-            r = bn_error_set(err, BN_ERR_INVALID, "%s: mesh %d primitive %d: TEXCOORD_0 count differs", L->file, mesh, pi);
-    }
-    if (r == BN_OK && p->texcoord1 >= 0) {
-        r = rt_load_floats(L, p->texcoord1, 2, &v.uv1, &c2, err);
-        if (r == BN_OK && c2 != v.n)
-            r = bn_error_set(err, BN_ERR_INVALID, "%s: mesh %d primitive %d: TEXCOORD_1 count differs", L->file, mesh, pi);
+            r = bn_error_set(err, BN_ERR_INVALID, "%s: mesh %d primitive %d: TEXCOORD_%d count differs", L->file, mesh, pi, set);
+        P->uv_set[slots++] = set;
     }
     if (r == BN_OK && p->color0 >= 0 && (size_t)p->color0 < L->v->accessor_count) {
         int cc = L->v->accessors[p->color0].components;
@@ -267,8 +305,14 @@ static bn_result load_prim(rt_loader *L, int mesh, int pi, rt_prim *P, bn_error 
         P->triangles = (int)t;
         P->has_tangents = v.tan != NULL;
         P->has_color = v.col != NULL;
-        P->has_uv0 = v.uv0 != NULL;
-        P->has_uv1 = v.uv1 != NULL;
+        P->morphs = (int)p->target_count;
+        P->pose_count = (int)L->v->accessors[p->position].count;
+        P->poseable = P->morphs > 0 || L->skinned_mesh[mesh];
+        P->flat = v.src != NULL;
+        if (P->poseable && v.src) {
+            P->src = v.src; /* kept for the pose updates */
+            v.src = NULL;
+        }
         if (L->a->gl && t > 0)
             r = upload_prim(L, P, &v, tris, t, err);
     }
@@ -305,4 +349,73 @@ bn_result rt_load_meshes(rt_loader *L, bn_error *err)
         a->meshes[m].count = a->prim_count - a->meshes[m].first;
     }
     return BN_OK;
+}
+
+/* ---- >>posing ---- */
+
+bn_result rt_pose_draw(const bn_rt_asset *a, const rt_draw *d, const double *world, const double *weights,
+                       double mn[3], double mx[3], bn_error *err)
+{
+    const rt_prim *P = &a->prims[d->prim];
+    if (!a->doc || !P->poseable || P->pose_count <= 0)
+        return bn_error_set(err, BN_ERR_INTERNAL, "pose: draw of node %d is not poseable", d->node);
+    const rt_node *nd = &a->nodes[d->node];
+    size_t np = (size_t)P->pose_count, nv = (size_t)P->vertex_count;
+    float *pos = malloc(np * 3 * sizeof *pos), *nrm = malloc(np * 3 * sizeof *nrm);
+    float *gp = P->src ? malloc(nv * 3 * sizeof *gp) : pos, *gn = P->src ? malloc(nv * 3 * sizeof *gn) : nrm;
+    bn_result r = BN_OK;
+    if (!pos || !nrm || !gp || !gn)
+        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    if (r == BN_OK)
+        r = bn_gltf_pose_primitive(a->doc, d->node, P->index, world, weights, weights ? (size_t)nd->weight_count : 0, pos,
+                                   P->flat ? NULL : nrm, np * 3, err);
+    if (r == BN_OK && P->src) {
+        for (size_t i = 0; i < nv; i++)
+            memcpy(gp + 3 * i, pos + 3 * (size_t)P->src[i], 3 * sizeof *gp);
+        if (!P->flat)
+            for (size_t i = 0; i < nv; i++)
+                memcpy(gn + 3 * i, nrm + 3 * (size_t)P->src[i], 3 * sizeof *gn);
+    }
+    if (r == BN_OK && P->flat) /* unwelded triangles 3k .. 3k + 2: their posed face normal */
+        for (size_t k = 0; k + 2 < nv; k += 3) {
+            const float *p0 = gp + 3 * k, *p1 = p0 + 3, *p2 = p0 + 6;
+            bn_vec3d e1 = bn_v3d(p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]);
+            bn_vec3d e2 = bn_v3d(p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]);
+            bn_vec3d fn = bn_norm3d(bn_cross3d(e1, e2));
+            if (bn_dot3d(fn, fn) == 0.0)
+                fn = bn_v3d(0.0, 1.0, 0.0);
+            for (size_t c = 0; c < 3; c++) {
+                gn[3 * (k + c)] = (float)fn.x;
+                gn[3 * (k + c) + 1] = (float)fn.y;
+                gn[3 * (k + c) + 2] = (float)fn.z;
+            }
+        }
+    if (r == BN_OK) {
+        for (int k = 0; k < 3; k++) {
+            mn[k] = nv ? DBL_MAX : 0.0;
+            mx[k] = nv ? -DBL_MAX : 0.0;
+        }
+        for (size_t i = 0; i < nv; i++)
+            for (int k = 0; k < 3; k++) {
+                double x = gp[3 * i + (size_t)k];
+                if (!isfinite(x)) {
+                    r = bn_error_set(err, BN_ERR_INVALID, "%s: node %d: the posed mesh is not finite", a->path, d->node);
+                    break;
+                }
+                mn[k] = x < mn[k] ? x : mn[k];
+                mx[k] = x > mx[k] ? x : mx[k];
+            }
+    }
+    if (r == BN_OK && a->gl) {
+        /* upload_prim's layout: positions at 0, normals after them */
+        a->gl->NamedBufferSubData(P->vbo, 0, (GLsizeiptr)(nv * 3 * sizeof(float)), gp);
+        a->gl->NamedBufferSubData(P->vbo, (GLintptr)(nv * 3 * sizeof(float)), (GLsizeiptr)(nv * 3 * sizeof(float)), gn);
+    }
+    if (P->src) {
+        free(gp);
+        free(gn);
+    }
+    free(pos);
+    free(nrm);
+    return r;
 }

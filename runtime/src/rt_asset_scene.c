@@ -121,6 +121,64 @@ void rt_anim_sample(const rt_anim_channel *c, double t, double out[4])
         normalize4(out);
 }
 
+void rt_anim_sample_weights(const rt_weight_channel *c, double t, double *out)
+{
+    int n = c->count, m = c->comps;
+    int cubic = c->interp == RT_INTERP_CUBICSPLINE;
+    size_t stride = (size_t)(cubic ? 3 * m : m), voff = (size_t)(cubic ? m : 0);
+    for (int i = 0; i < m; i++)
+        out[i] = 0.0;
+    if (n <= 0)
+        return;
+    if (!(t > c->times[0]) || n == 1) {
+        for (int i = 0; i < m; i++)
+            out[i] = c->values[voff + (size_t)i];
+        return;
+    }
+    if (t >= c->times[n - 1]) {
+        for (int i = 0; i < m; i++)
+            out[i] = c->values[(size_t)(n - 1) * stride + voff + (size_t)i];
+        return;
+    }
+    int lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+        int mid = lo + (hi - lo) / 2;
+        if (c->times[mid] <= t)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double t0 = c->times[lo], t1 = c->times[lo + 1], td = t1 - t0;
+    double u = td > 0.0 ? (t - t0) / td : 0.0;
+    const float *k0 = c->values + (size_t)lo * stride, *k1 = k0 + stride;
+    for (int i = 0; i < m; i++) {
+        if (c->interp == RT_INTERP_STEP) {
+            out[i] = k0[i];
+        } else if (!cubic) {
+            out[i] = (1.0 - u) * k0[i] + u * k1[i];
+        } else {
+            double u2 = u * u, u3 = u2 * u;
+            out[i] = (2.0 * u3 - 3.0 * u2 + 1.0) * k0[m + i] + (u3 - 2.0 * u2 + u) * td * k0[2 * m + i] +
+                     (-2.0 * u3 + 3.0 * u2) * k1[m + i] + (u3 - u2) * td * k1[i];
+        }
+    }
+}
+
+void rt_node_weights(const bn_rt_asset *a, int node, double t, int animate, double *out)
+{
+    const rt_node *nd = &a->nodes[node];
+    for (int i = 0; i < nd->weight_count; i++)
+        out[i] = nd->weights[i];
+    if (!animate || !nd->weights_animated)
+        return;
+    for (int k = 0; k < a->wchannel_count; k++) {
+        const rt_weight_channel *c = &a->wchannels[k];
+        if (c->node != node || c->comps != nd->weight_count)
+            continue;
+        rt_anim_sample_weights(c, t, out);
+    }
+}
+
 /* ---- >>scene ---- */
 
 static void mat4_from_array(const double *a, bn_mat4d *m)
@@ -132,7 +190,7 @@ static void mat4_from_array(const double *a, bn_mat4d *m)
 
 /* Local matrix of node i at time t: its TRS with the animated parts
  * replaced (a node with a matrix is never animated: glTF 2.0 3.7.3.2). */
-static bn_mat4d node_local(const bn_rt_asset *a, int i, double t)
+static bn_mat4d node_local_at(const bn_rt_asset *a, int i, double t, int animate)
 {
     const rt_node *n = &a->nodes[i];
     bn_mat4d m;
@@ -142,7 +200,7 @@ static bn_mat4d node_local(const bn_rt_asset *a, int i, double t)
     }
     double tr[3] = {n->t[0], n->t[1], n->t[2]}, r[4] = {n->r[0], n->r[1], n->r[2], n->r[3]},
            s[3] = {n->s[0], n->s[1], n->s[2]};
-    if (n->animated)
+    if (n->animated && animate)
         for (int k = 0; k < a->channel_count; k++) {
             const rt_anim_channel *c = &a->channels[k];
             if (c->node != i)
@@ -160,14 +218,42 @@ static bn_mat4d node_local(const bn_rt_asset *a, int i, double t)
     return bn_mat4_trsd(tr, r, s);
 }
 
-void rt_asset_world(const bn_rt_asset *a, double t, double *world)
+static void world_at(const bn_rt_asset *a, double t, int animate, double *world);
+
+void rt_asset_world(const bn_rt_asset *a, double t, double *world) { world_at(a, t, 1, world); }
+void rt_asset_world_rest(const bn_rt_asset *a, double *world) { world_at(a, 0.0, 0, world); }
+
+void rt_draw_world(const bn_rt_asset *a, const rt_draw *d, const double *world, double out[16])
+{
+    const double *w = world + (size_t)d->node * 16;
+    const rt_node *nd = &a->nodes[d->node];
+    if (d->posed) { /* posed vertices are in world space already */
+        for (int k = 0; k < 16; k++)
+            out[k] = k % 5 == 0 ? 1.0 : 0.0;
+        return;
+    }
+    if (d->instance < 0 || d->instance >= nd->inst_count) {
+        memcpy(out, w, 16 * sizeof *out);
+        return;
+    }
+    const double *l = nd->inst + (size_t)d->instance * 16;
+    for (int c = 0; c < 4; c++)
+        for (int r = 0; r < 4; r++) {
+            double s = 0.0;
+            for (int k = 0; k < 4; k++)
+                s += w[k * 4 + r] * l[c * 4 + k];
+            out[c * 4 + r] = s;
+        }
+}
+
+static void world_at(const bn_rt_asset *a, double t, int animate, double *world)
 {
     /* order lists the scene's nodes parents first; nodes outside the scene
      * are computed after, by walking up (rare: only for queries). */
     char *done = calloc((size_t)a->node_count + 1, 1);
     for (int k = 0; k < a->order_count; k++) {
         int i = a->order[k];
-        bn_mat4d l = node_local(a, i, t), w;
+        bn_mat4d l = node_local_at(a, i, t, animate), w;
         int p = a->nodes[i].parent;
         if (p >= 0 && done && done[p]) {
             bn_mat4d pm;
@@ -187,10 +273,10 @@ void rt_asset_world(const bn_rt_asset *a, double t, double *world)
             continue;
         /* chain up to a root (depth bounded by the node count: no cycles
          * survive the load) */
-        bn_mat4d w = node_local(a, i, t);
+        bn_mat4d w = node_local_at(a, i, t, animate);
         int p = a->nodes[i].parent, guard = 0;
         while (p >= 0 && guard++ < a->node_count) {
-            w = bn_mat4_muld(node_local(a, p, t), w);
+            w = bn_mat4_muld(node_local_at(a, p, t, animate), w);
             p = a->nodes[p].parent;
         }
         for (int c = 0; c < 4; c++)
@@ -201,6 +287,161 @@ void rt_asset_world(const bn_rt_asset *a, double t, double *world)
 }
 
 /* ---- >>nodes, animations ---- */
+
+enum { RT_MAX_INSTANCES = 1 << 20, RT_MAX_WEIGHTS = 1 << 10 };
+
+/* EXT_mesh_gpu_instancing: each instance's local matrix, and the probe of
+ * each from BURNISH_metals node.instanceProbes (written by the baker; an
+ * entry that is not a probe index is -1: the node's probe). */
+static bn_result load_instances(rt_loader *L, int i, rt_node *d, bn_error *err)
+{
+    const bn_gltf_node *g = &L->v->nodes[i];
+    if (g->instance_count == 0 || d->mesh < 0)
+        return BN_OK;
+    if (g->instance_count > RT_MAX_INSTANCES)
+        return bn_error_set(err, BN_ERR_INVALID, "%s: /nodes/%d/extensions/EXT_mesh_gpu_instancing: %zu instances (at most %d)",
+                            L->file, i, g->instance_count, RT_MAX_INSTANCES);
+    size_t n = g->instance_count;
+    d->inst = malloc(n * 16 * sizeof *d->inst);
+    d->inst_probe = malloc(n * sizeof *d->inst_probe);
+    if (!d->inst || !d->inst_probe)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
+    for (size_t k = 0; k < n; k++) {
+        bn_result r = bn_gltf_instance_matrix(L->doc, i, k, d->inst + k * 16, err);
+        if (r != BN_OK)
+            return r;
+        for (int c = 0; c < 16; c++)
+            if (!isfinite(d->inst[k * 16 + (size_t)c]))
+                return bn_error_set(err, BN_ERR_INVALID, "%s: /nodes/%d/extensions/EXT_mesh_gpu_instancing: instance %zu is not finite",
+                                    L->file, i, k);
+        d->inst_probe[k] = -1;
+    }
+    d->inst_count = (int)n;
+    if (!g->extensions_json)
+        return BN_OK;
+    bn_json *j = NULL;
+    bn_error e2 = {0};
+    if (bn_json_parse(g->extensions_json, strlen(g->extensions_json), L->file, &j, &e2) != BN_OK)
+        return BN_OK; /* the validator reports malformed extension JSON */
+    const bn_json *ip = bn_json_get(bn_json_get(j, BN_EXT_NAME), "instanceProbes");
+    if (ip && bn_json_is(ip, BN_JSON_ARRAY)) {
+        size_t m = bn_json_count(ip);
+        if (m != n)
+            rt_load_warn(L, BN_RT_WARN_EXTENSION_INVALID,
+                         "node %d (%s): BURNISH_metals instanceProbes has %zu entries for %zu instances: the node's probe for the rest",
+                         i, d->name, m, n);
+        for (size_t k = 0; k < m && k < n; k++) {
+            double x = bn_json_number_or(bn_json_at(ip, k), -1.0);
+            d->inst_probe[k] = x >= 0.0 && x < (double)L->a->probe_count && x == floor(x) ? (int)x : -1;
+        }
+    }
+    bn_json_free(j);
+    return BN_OK;
+}
+
+/* The node's morph weights: node.weights, else mesh.weights, else zeros,
+ * as many as the mesh's primitives have targets. */
+static bn_result load_node_weights(rt_loader *L, int i, rt_node *d, bn_error *err)
+{
+    const bn_gltf_view *v = L->v;
+    if (d->mesh < 0)
+        return BN_OK;
+    const bn_gltf_mesh *me = &v->meshes[d->mesh];
+    size_t nt = 0;
+    for (size_t k = 0; k < me->primitive_count; k++)
+        nt = me->primitives[k].target_count > nt ? me->primitives[k].target_count : nt;
+    if (nt == 0)
+        return BN_OK;
+    if (nt > RT_MAX_WEIGHTS)
+        return bn_error_set(err, BN_ERR_INVALID, "%s: /meshes/%d: %zu morph targets (at most %d)", L->file, d->mesh, nt,
+                            RT_MAX_WEIGHTS);
+    d->weights = calloc(nt, sizeof *d->weights);
+    if (!d->weights)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
+    d->weight_count = (int)nt;
+    const double *src = v->nodes[i].weights ? v->nodes[i].weights : me->weights;
+    size_t ns = v->nodes[i].weights ? v->nodes[i].weight_count : me->weight_count;
+    for (size_t k = 0; src && k < ns && k < nt; k++)
+        d->weights[k] = isfinite(src[k]) ? src[k] : 0.0;
+    return BN_OK;
+}
+
+/* A "weights" channel of animation k: the target node's weight count values per key. */
+static bn_result load_weight_channel(rt_loader *L, size_t k, size_t ci, bn_error *err)
+{
+    bn_rt_asset *a = L->a;
+    const bn_gltf_animation *an = &L->v->animations[k];
+    const bn_gltf_anim_channel *ch = &an->channels[ci];
+    if (ch->node < 0 || ch->node >= a->node_count || ch->sampler < 0 || (size_t)ch->sampler >= an->sampler_count)
+        return BN_OK;
+    rt_node *nd = &a->nodes[ch->node];
+    if (nd->weight_count == 0) {
+        rt_load_warn(L, BN_RT_WARN_GLTF, "animation %zu channel %zu: weights of node %d, whose mesh has no morph targets: ignored",
+                     k, ci, ch->node);
+        return BN_OK;
+    }
+    const bn_gltf_anim_sampler *sm = &an->samplers[ch->sampler];
+    rt_weight_channel c;
+    memset(&c, 0, sizeof c);
+    c.node = ch->node;
+    c.comps = nd->weight_count;
+    c.interp = sm->interpolation == BN_INTERP_STEP          ? RT_INTERP_STEP
+               : sm->interpolation == BN_INTERP_CUBICSPLINE ? RT_INTERP_CUBICSPLINE
+                                                            : RT_INTERP_LINEAR;
+    size_t nt = 0, nv = 0;
+    bn_result r = rt_load_floats(L, sm->input, 1, &c.times, &nt, err);
+    if (r == BN_OK)
+        r = rt_load_floats(L, sm->output, 1, &c.values, &nv, err);
+    if (r != BN_OK) {
+        free(c.times);
+        free(c.values);
+        return r;
+    }
+    size_t want = (c.interp == RT_INTERP_CUBICSPLINE ? 3 : 1) * nt * (size_t)c.comps;
+    int sorted = 1;
+    for (size_t t = 1; t < nt; t++)
+        sorted &= c.times[t] > c.times[t - 1];
+    if (nt < 1 || nv != want || !sorted || nt > INT32_MAX) {
+        rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "animation %zu channel %zu: %zu keys, %zu weights for %d targets%s: ignored", k,
+                     ci, nt, nv, c.comps, sorted ? "" : ", times not increasing");
+        free(c.times);
+        free(c.values);
+        return BN_OK;
+    }
+    rt_weight_channel *w = realloc(a->wchannels, (size_t)(a->wchannel_count + 1) * sizeof *w);
+    if (!w) {
+        free(c.times);
+        free(c.values);
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
+    }
+    a->wchannels = w;
+    c.count = (int)nt;
+    a->wchannels[a->wchannel_count++] = c;
+    nd->weights_animated = 1;
+    nd->animated = 1; /* a channel targets it: dynamic (spec #dynamic-nodes-and-probe-assignment) */
+    if (c.times[nt - 1] > a->info.duration)
+        a->info.duration = c.times[nt - 1];
+    return BN_OK;
+}
+
+/* The root joint of a skin: skin.skeleton, else the first joint whose
+ * parent is not a joint of the skin; -1 when none. */
+static int skin_root(const bn_rt_asset *a, const bn_gltf_skin *sk)
+{
+    if (sk->skeleton >= 0 && sk->skeleton < a->node_count)
+        return sk->skeleton;
+    for (size_t j = 0; j < sk->joint_count; j++) {
+        int jn = sk->joints[j];
+        if (jn < 0 || jn >= a->node_count)
+            continue;
+        int p = a->nodes[jn].parent, in = 0;
+        for (size_t q = 0; p >= 0 && q < sk->joint_count && !in; q++)
+            in = sk->joints[q] == p;
+        if (!in)
+            return jn;
+    }
+    return -1;
+}
 
 bn_result rt_load_nodes(rt_loader *L, bn_error *err)
 {
@@ -231,8 +472,15 @@ bn_result rt_load_nodes(rt_loader *L, bn_error *err)
         memcpy(d->s, g->scale, sizeof d->s);
         d->probe_own = -1;
         d->probe = -1;
-        if (g->skin >= 0 && !L->unsupported_skin++)
-            rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "node %d (%s): skins are not supported: drawn unskinned", i, d->name);
+        d->skin = g->skin >= 0 && (size_t)g->skin < v->skin_count && d->mesh >= 0 ? g->skin : -1;
+        d->skeleton_root = -1;
+        if (d->skin >= 0)
+            L->skinned_mesh[d->mesh] = 1;
+        bn_result ri = load_instances(L, i, d, err);
+        if (ri == BN_OK)
+            ri = load_node_weights(L, i, d, err);
+        if (ri != BN_OK)
+            return ri;
         const bn_ext_node *en = &L->ext->nodes[i];
         if (en->present || L->diag_node[i]) { /* a member that is not an object is an error */
             a->info.has_extension = 1;
@@ -275,8 +523,9 @@ bn_result rt_load_nodes(rt_loader *L, bn_error *err)
         for (size_t ci = 0; ci < an->channel_count; ci++) {
             const bn_gltf_anim_channel *ch = &an->channels[ci];
             if (ch->path == BN_ANIM_WEIGHTS) {
-                if (!L->unsupported_weights++)
-                    rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "animation %zu: morph target weights are not supported: ignored", k);
+                bn_result rw = load_weight_channel(L, k, ci, err);
+                if (rw != BN_OK)
+                    return rw;
                 continue;
             }
             if (ch->node < 0 || ch->node >= n || ch->sampler < 0 || (size_t)ch->sampler >= an->sampler_count)
@@ -366,6 +615,21 @@ bn_result rt_load_nodes(rt_loader *L, bn_error *err)
         a->nodes[i].dynamic = dyn;
         a->nodes[i].probe = probe;
     }
+    /* a skinned mesh moves with its skeleton: dynamic when a joint is, and
+     * shaded with the probe on the skeleton root's path when its own path
+     * has none (docs/conventions.md, skins) */
+    for (int i = 0; i < n; i++) {
+        rt_node *d = &a->nodes[i];
+        if (d->skin < 0)
+            continue;
+        const bn_gltf_skin *sk = &v->skins[d->skin];
+        d->skeleton_root = skin_root(a, sk);
+        for (size_t j = 0; j < sk->joint_count; j++)
+            if (sk->joints[j] >= 0 && sk->joints[j] < n)
+                d->dynamic |= a->nodes[sk->joints[j]].dynamic;
+        if (d->probe < 0 && d->skeleton_root >= 0)
+            d->probe = a->nodes[d->skeleton_root].probe;
+    }
     a->info.nodes = n;
     a->info.meshes = (int)v->mesh_count;
     a->info.animations = a->animation_count;
@@ -411,6 +675,16 @@ bn_result rt_load_lights_cameras(rt_loader *L, bn_error *err)
 
 /* ---- >>draws ---- */
 
+/* The probe of instance k of a node (-1: the node itself): its
+ * instanceProbes entry when the node is dynamic and has one, else the
+ * node's; a static instanced node's instances are all static. */
+static int instance_probe(const rt_node *nd, int k)
+{
+    if (k >= 0 && nd->dynamic && nd->inst_probe && nd->inst_probe[k] >= 0)
+        return nd->inst_probe[k];
+    return nd->probe;
+}
+
 bn_result rt_load_draws(rt_loader *L, bn_error *err)
 {
     bn_rt_asset *a = L->a;
@@ -418,8 +692,10 @@ bn_result rt_load_draws(rt_loader *L, bn_error *err)
     for (int k = 0; k < a->order_count; k++) {
         const rt_node *nd = &a->nodes[a->order[k]];
         if (nd->mesh >= 0)
-            total += (size_t)a->meshes[nd->mesh].count;
+            total += (size_t)a->meshes[nd->mesh].count * (size_t)(nd->inst_count > 0 ? nd->inst_count : 1);
     }
+    if (total > (size_t)INT32_MAX / 2)
+        return bn_error_set(err, BN_ERR_INVALID, "%s: %zu draws", L->file, total);
     a->draws = calloc(total ? total : 1, sizeof *a->draws);
     if (!a->draws)
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
@@ -431,6 +707,8 @@ bn_result rt_load_draws(rt_loader *L, bn_error *err)
             if (nd->mesh < 0)
                 continue;
             const rt_mesh *me = &a->meshes[nd->mesh];
+            int ninst = nd->inst_count > 0 ? nd->inst_count : 1;
+            for (int ii = 0; ii < ninst; ii++)
             for (int pi = me->first; pi < me->first + me->count; pi++) {
                 const rt_prim *P = &a->prims[pi];
                 if (P->triangles <= 0)
@@ -442,13 +720,26 @@ bn_result rt_load_draws(rt_loader *L, bn_error *err)
                 rt_draw *d = &a->draws[a->draw_count++];
                 d->node = ni;
                 d->prim = pi;
+                d->instance = nd->inst_count > 0 ? ii : -1;
+                /* skinned or morphed: posed per frame (instances of a posed
+                 * mesh are drawn at the node: glTF leaves the pair undefined) */
+                d->posed = P->poseable && (nd->skin >= 0 || P->morphs > 0);
+                if (d->posed) {
+                    d->instance = -1;
+                    if (ii > 0) {
+                        a->draw_count--;
+                        continue;
+                    }
+                    a->posed_draws++;
+                }
                 d->material = P->material;
                 d->blend = blend;
                 d->probe = -1;
                 d->kind = BN_RT_DRAW_STATIC;
+                int pr = instance_probe(nd, d->instance);
+                int loaded = pr >= 0 && pr < a->probe_count && a->probes[pr].loaded;
                 if (m->metal) {
-                    int pr = nd->probe;
-                    if (pr >= 0 && pr < a->probe_count && a->probes[pr].loaded) {
+                    if (loaded) {
                         d->kind = BN_RT_DRAW_METAL;
                         d->probe = pr;
                     } else {
@@ -459,6 +750,9 @@ bn_result rt_load_draws(rt_loader *L, bn_error *err)
                                   ni, nd->name, P->material, m->name);
                         }
                     }
+                } else if (nd->dynamic && loaded) {
+                    /* a dynamic non-metal: the probe's diffuse irradiance (shaders/README.md) */
+                    d->probe = pr;
                 }
                 if (d->kind == BN_RT_DRAW_STATIC)
                     a->info.draws_static++;
@@ -508,22 +802,31 @@ int bn_rt_asset_node_bounds(const bn_rt_asset *a, int node, double t, double mn[
         if (a->nodes[i].mesh < 0 || !is_ancestor(a, node, i))
             continue;
         const rt_mesh *me = &a->meshes[a->nodes[i].mesh];
-        bn_mat4d m;
-        mat4_from_array(w + (size_t)i * 16, &m);
-        for (int pi = me->first; pi < me->first + me->count; pi++) {
-            const rt_prim *P = &a->prims[pi];
-            if (P->vertex_count <= 0)
-                continue;
-            for (int c = 0; c < 8; c++) {
-                bn_vec3d p = bn_v3d(c & 1 ? P->bmax[0] : P->bmin[0], c & 2 ? P->bmax[1] : P->bmin[1],
-                                    c & 4 ? P->bmax[2] : P->bmin[2]);
-                p = bn_mat4_pointd(m, p);
-                double q[3] = {p.x, p.y, p.z};
-                for (int k = 0; k < 3; k++) {
-                    mn[k] = any ? fmin(mn[k], q[k]) : q[k];
-                    mx[k] = any ? fmax(mx[k], q[k]) : q[k];
+        int ninst = a->nodes[i].inst_count > 0 ? a->nodes[i].inst_count : 1;
+        for (int ii = 0; ii < ninst; ii++) {
+            rt_draw dd;
+            memset(&dd, 0, sizeof dd);
+            dd.node = i;
+            dd.instance = a->nodes[i].inst_count > 0 ? ii : -1;
+            double wi[16];
+            rt_draw_world(a, &dd, w, wi);
+            bn_mat4d m;
+            mat4_from_array(wi, &m);
+            for (int pi = me->first; pi < me->first + me->count; pi++) {
+                const rt_prim *P = &a->prims[pi];
+                if (P->vertex_count <= 0)
+                    continue;
+                for (int c = 0; c < 8; c++) {
+                    bn_vec3d p = bn_v3d(c & 1 ? P->bmax[0] : P->bmin[0], c & 2 ? P->bmax[1] : P->bmin[1],
+                                        c & 4 ? P->bmax[2] : P->bmin[2]);
+                    p = bn_mat4_pointd(m, p);
+                    double q[3] = {p.x, p.y, p.z};
+                    for (int k = 0; k < 3; k++) {
+                        mn[k] = any ? fmin(mn[k], q[k]) : q[k];
+                        mx[k] = any ? fmax(mx[k], q[k]) : q[k];
+                    }
+                    any = 1;
                 }
-                any = 1;
             }
         }
     }

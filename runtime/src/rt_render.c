@@ -92,6 +92,8 @@ void bn_rt_frames_destroy(bn_rt_frames *r)
     free(r->queries);
     free(r->stats);
     free(r->world);
+    free(r->world_rest);
+    free(r->weights);
     free(r->blend);
     free(r->draw_prog);
     free(r->plan);
@@ -266,7 +268,10 @@ static void bind_tex(const bn_gl *gl, GLuint unit, const rt_texref *t)
     gl->BindSampler(unit, t->sampler);
 }
 
-static void set_material(const bn_gl *gl, const rt_program *p, const rt_material *m)
+/* The slot of a texture's set in the primitive (-1: the primitive lacks it). */
+static int uv_slot(const rt_prim *P, const rt_texref *t) { return t->tex ? rt_prim_uv_slot(P, t->uv) : -1; }
+
+static void set_material(const bn_gl *gl, const rt_program *p, const rt_material *m, const rt_prim *P)
 {
     if (p->loc[U_BASE_COLOR] >= 0)
         gl->Uniform4f(p->loc[U_BASE_COLOR], m->base_color[0], m->base_color[1], m->base_color[2], m->base_color[3]);
@@ -276,11 +281,18 @@ static void set_material(const bn_gl *gl, const rt_program *p, const rt_material
     set1f(gl, p->loc[U_NORMAL_SCALE], m->normal_tex.scale);
     set1f(gl, p->loc[U_OCCLUSION_STRENGTH], m->occlusion_tex.scale);
     set1f(gl, p->loc[U_ALPHA_CUTOFF], m->alpha_cutoff);
-    set1i(gl, p->loc[U_UV_BASE], m->base_tex.uv);
-    set1i(gl, p->loc[U_UV_MR], m->mr_tex.uv);
-    set1i(gl, p->loc[U_UV_NORMAL], m->normal_tex.uv);
-    set1i(gl, p->loc[U_UV_OCCLUSION], m->occlusion_tex.uv);
-    set1i(gl, p->loc[U_UV_EMISSIVE], m->emissive_tex.uv);
+    set1i(gl, p->loc[U_UV_BASE], uv_slot(P, &m->base_tex));
+    set1i(gl, p->loc[U_UV_MR], uv_slot(P, &m->mr_tex));
+    set1i(gl, p->loc[U_UV_NORMAL], uv_slot(P, &m->normal_tex));
+    set1i(gl, p->loc[U_UV_OCCLUSION], uv_slot(P, &m->occlusion_tex));
+    set1i(gl, p->loc[U_UV_EMISSIVE], uv_slot(P, &m->emissive_tex));
+    if (p->loc[U_UV_XFORM] >= 0) { /* surface_material.glsl's order: base, mr, normal, occlusion, emissive */
+        const rt_texref *t[5] = {&m->base_tex, &m->mr_tex, &m->normal_tex, &m->occlusion_tex, &m->emissive_tex};
+        float x[30];
+        for (int k = 0; k < 5; k++)
+            memcpy(x + 6 * k, t[k]->xform, 6 * sizeof(float));
+        gl->Uniform3fv(p->loc[U_UV_XFORM], 10, x);
+    }
     bind_tex(gl, T_BASE, &m->base_tex);
     bind_tex(gl, T_MR, &m->mr_tex);
     bind_tex(gl, T_NORMAL, &m->normal_tex);
@@ -397,14 +409,8 @@ static void set_vpl(const bn_gl *gl, const rt_program *p, const bn_rt_asset *a, 
 /* The probe whose impostor gives a non-metal draw's VPL visibility: the one
  * whose influence box holds the draw's world bounds centre, else the one
  * whose reference point is nearest to it; -1 when no probe loaded. */
-static int visibility_probe(const bn_rt_asset *a, const rt_draw *dr, const double *world)
+static int visibility_probe(const bn_rt_asset *a, const double x[3])
 {
-    const rt_prim *P = &a->prims[dr->prim];
-    const double *w = world + (size_t)dr->node * 16;
-    double c[3] = {0.5 * (P->bmin[0] + P->bmax[0]), 0.5 * (P->bmin[1] + P->bmax[1]), 0.5 * (P->bmin[2] + P->bmax[2])};
-    double x[3];
-    for (int k = 0; k < 3; k++)
-        x[k] = w[k] * c[0] + w[4 + k] * c[1] + w[8 + k] * c[2] + w[12 + k];
     int best = -1, inside = 0;
     double bd = INFINITY;
     for (int i = 0; i < a->probe_count; i++) {
@@ -455,7 +461,21 @@ static bn_result ensure_arrays(bn_rt_frames *r, const bn_rt_asset *a, bn_error *
         if (!w)
             return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
         r->world = w;
+        double *wr = realloc(r->world_rest, (size_t)(a->node_count ? a->node_count : 1) * 16 * sizeof *wr);
+        if (!wr)
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        r->world_rest = wr;
         r->world_cap = a->node_count;
+    }
+    int nw = 1;
+    for (int i = 0; i < a->node_count; i++)
+        nw = a->nodes[i].weight_count > nw ? a->nodes[i].weight_count : nw;
+    if (r->weights_cap < nw) {
+        double *wt = realloc(r->weights, (size_t)nw * sizeof *wt);
+        if (!wt)
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        r->weights = wt;
+        r->weights_cap = nw;
     }
     if (r->stats_cap < a->draw_count || !r->stats) {
         int cap = a->draw_count ? a->draw_count : 1;
@@ -488,7 +508,12 @@ static double view_depth(const bn_rt_asset *a, const double *world, const double
 {
     const rt_draw *d = &a->draws[di];
     const rt_prim *P = &a->prims[d->prim];
-    const double *w = world + (size_t)d->node * 16;
+    double w[16];
+    rt_draw_world(a, d, world, w);
+    if (d->posed) { /* bind-pose bounds, at the node (or the skeleton root) */
+        int n = a->nodes[d->node].skeleton_root >= 0 ? a->nodes[d->node].skeleton_root : d->node;
+        memcpy(w, world + (size_t)n * 16, sizeof w);
+    }
     double c[3] = {0.5 * (P->bmin[0] + P->bmax[0]), 0.5 * (P->bmin[1] + P->bmax[1]), 0.5 * (P->bmin[2] + P->bmax[2])};
     double p[3];
     for (int k = 0; k < 3; k++)
@@ -505,8 +530,8 @@ static int cmp_far_first(const void *x, const void *y)
     return (a->draw > b->draw) - (a->draw < b->draw);
 }
 
-static void draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame *f, int *cur_prog,
-                     bn_rt_draw_stats *st)
+static bn_result draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame *f, int *cur_prog,
+                          bn_rt_draw_stats *st, bn_error *err)
 {
     const bn_gl *gl = r->gl;
     const rt_draw *dr = &a->draws[di];
@@ -518,7 +543,22 @@ static void draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame 
         gl->UseProgram(p->prog);
         *cur_prog = pi;
     }
-    const double *w = r->world + (size_t)dr->node * 16;
+    /* a skinned or morphed draw: posed now (a dynamic node at the frame's
+     * time, a static one at the default pose), world-space vertices */
+    double pmn[3] = {0, 0, 0}, pmx[3] = {0, 0, 0};
+    if (dr->posed) {
+        const rt_node *nd = &a->nodes[dr->node];
+        const double *wp = nd->dynamic ? r->world : r->world_rest, *wt = NULL;
+        if (nd->dynamic && nd->weight_count > 0) {
+            rt_node_weights(a, dr->node, f->d->time, 1, r->weights);
+            wt = r->weights;
+        }
+        bn_result pr = rt_pose_draw(a, dr, wp, wt, pmn, pmx, err);
+        if (pr != BN_OK)
+            return pr;
+    }
+    double w[16];
+    rt_draw_world(a, dr, r->world, w);
     float model[16], nm[9];
     int neg;
     for (int k = 0; k < 16; k++)
@@ -532,8 +572,14 @@ static void draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame 
         gl->UniformMatrix4fv(p->loc[U_VIEW_PROJ], 1, GL_FALSE, f->view_proj);
     set3(gl, p->loc[U_CAMERA], f->camera);
     set1f(gl, p->loc[U_DEBUG_GREY], RT_DEBUG_STATIC_GREY);
-    set_material(gl, p, m);
+    set_material(gl, p, m, P);
     const rt_plan *pl = &r->plan[di];
+    if (pl->probe_diffuse) {
+        const rt_probe *pd = &a->probes[dr->probe];
+        set1i(gl, p->loc[U_PROBE_LOD], pl->lod);
+        gl->BindTextureUnit(T_RADIANCE_LAYERS, pd->radiance_layers);
+        gl->BindSampler(T_RADIANCE_LAYERS, 0);
+    }
     if (dr->kind == BN_RT_DRAW_METAL)
         set_metal(gl, p, m, &a->probes[dr->probe], f, pl, r->karis_tex);
     int vprobe = -1;
@@ -544,7 +590,17 @@ static void draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame 
             vprobe = rt_vpl_tests(pl->vpl) ? dr->probe : -1;
         } else if (rt_vpl_tests(pl->vpl)) {
             /* the probe nearest to the draw now (dynamic draws move) */
-            vprobe = visibility_probe(a, dr, r->world);
+            double x[3];
+            if (dr->posed) {
+                for (int k = 0; k < 3; k++)
+                    x[k] = 0.5 * (pmn[k] + pmx[k]);
+            } else {
+                double c[3] = {0.5 * (P->bmin[0] + P->bmax[0]), 0.5 * (P->bmin[1] + P->bmax[1]),
+                               0.5 * (P->bmin[2] + P->bmax[2])};
+                for (int k = 0; k < 3; k++)
+                    x[k] = w[k] * c[0] + w[4 + k] * c[1] + w[8 + k] * c[2] + w[12 + k];
+            }
+            vprobe = visibility_probe(a, x);
             const rt_probe *vp = &a->probes[vprobe];
             set3(gl, p->loc[U_PROBE_POSITION], vp->position);
             set1f(gl, p->loc[U_PROBE_FAR], vp->far_distance);
@@ -578,6 +634,7 @@ static void draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const frame 
     st->vpl_diffuse_only = pl->diffuse_only;
     st->vpl_probe = vprobe;
     st->vpl_active = st->vpl_tested = st->vpl_cut = -1;
+    return BN_OK;
 }
 
 static bn_result light_count_uniforms(bn_rt_frames *r, int n)
@@ -710,6 +767,8 @@ bn_result bn_rt_render_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_
         return res;
     r->built = 0;
     rt_asset_world(a, desc->time, r->world);
+    if (a->posed_draws > 0)
+        rt_asset_world_rest(a, r->world_rest);
     /* every program the frame needs exists before the first draw, so that
      * the light count reaches each of them */
     res = prepare(r, a, &f, err);
@@ -758,7 +817,14 @@ bn_result bn_rt_render_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_
             r->blend[nblend++].depth = view_depth(a, r->world, f.view, k);
             continue;
         }
-        draw_one(r, a, k, &f, &cur, &r->stats[nstat++]);
+        res = draw_one(r, a, k, &f, &cur, &r->stats[nstat++], err);
+        if (res != BN_OK)
+            break;
+    }
+    if (res != BN_OK) {
+        gl->BindVertexArray(0);
+        gl->UseProgram(0);
+        return res;
     }
     if (nblend > 0) {
         qsort(r->blend, (size_t)nblend, sizeof *r->blend, cmp_far_first);
@@ -766,15 +832,16 @@ bn_result bn_rt_render_frame(bn_rt_frames *r, const bn_rt_asset *a, const bn_rt_
         gl->BlendEquation(GL_FUNC_ADD);
         gl->BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
         gl->DepthMask(GL_FALSE);
-        for (int k = 0; k < nblend; k++)
-            draw_one(r, a, r->blend[k].draw, &f, &cur, &r->stats[nstat++]);
+        for (int k = 0; k < nblend && res == BN_OK; k++)
+            res = draw_one(r, a, r->blend[k].draw, &f, &cur, &r->stats[nstat++], err);
         gl->DepthMask(GL_TRUE);
         gl->Disable(GL_BLEND);
     }
     gl->BindVertexArray(0);
     gl->UseProgram(0);
     gl->FrontFace(GL_CCW);
-    res = rt_gl_check(gl, "render", err);
+    if (res == BN_OK)
+        res = rt_gl_check(gl, "render", err);
     if (res == BN_OK && desc->count_samples)
         for (int k = 0; k < nstat; k++) {
             GLuint64 v = 0;

@@ -26,6 +26,9 @@ extern "C" {
 /* The converged search of BN_RT_METHOD_REFERENCE: linear samples per probe
  * texel of level 0 and secant steps. */
 enum { RT_REFERENCE_PER_TEXEL = 4, RT_REFERENCE_SECANT = 8 };
+/* A dynamic non-metal's diffuse irradiance sums the probe level with faces
+ * of this many texels (surface_probe.glsl; 96 texels in all). */
+enum { RT_PROBE_DIFFUSE_FACE = 4 };
 
 enum {
     U_MODEL, U_NORMAL_MATRIX, U_VIEW_PROJ, U_CAMERA, U_BASE_COLOR, U_METALLIC, U_ROUGHNESS, U_EMISSIVE,
@@ -34,7 +37,7 @@ enum {
     U_LUT_SIZE, U_PROBE_POSITION, U_PROBE_FAR, U_PROBE_SIZE, U_PROBE_LEVELS, U_BOX_MIN, U_BOX_MAX, U_LINEAR_MIN,
     U_LINEAR_MAX, U_SECANT_STEPS, U_SEARCH_OPTIONS, U_SPECULAR_LEVELS, U_DEBUG_MAX_READS, U_EXPOSURE, U_ORIGIN,
     U_SCALE, U_LENGTH, U_CLUSTER_LOD, U_CLUSTER_MODE, U_DFG_SIZE, U_VPL_COUNT, U_VPL_CLAMP, U_VPL_TAU,
-    U_VPL_FRESNEL, U_VPL_F0, U_VPL_FA, U_VPL_FB, U_DRAW_INDEX, U_COUNT
+    U_VPL_FRESNEL, U_VPL_F0, U_VPL_FA, U_VPL_FB, U_DRAW_INDEX, U_UV_XFORM, U_PROBE_LOD, U_COUNT
 };
 
 /* Texture units (injected as BN_UNIT_<name>: the shaders' layout(binding)).
@@ -74,6 +77,7 @@ typedef struct rt_plan {
     bn_vpl_mode vpl;       /* OFF or the mode run */
     int diffuse_only;    /* the VPLs light the diffuse lobe only */
     int dielectric;      /* METAL: metallic can be < 1 */
+    int probe_diffuse;   /* a dynamic non-metal with a probe: its diffuse irradiance, no VPL term */
     GLuint dfg;          /* PREFILTERED: the material's E_F table */
 } rt_plan;
 
@@ -115,6 +119,9 @@ struct bn_rt_frames {
      * asset and the permutation settings stay the same */
     int *draw_prog;
     rt_plan *plan;
+    double *world_rest;        /* the default pose (posed draws of static nodes) */
+    double *weights;           /* a posed draw's animated morph weights */
+    int weights_cap;
     unsigned long cache_asset; /* its serial */
     int cache_key[8], cache_valid;
     GLuint karis_tex;          /* Karis' scale / bias table (RG32F), for dielectric lobes */

@@ -37,7 +37,8 @@ static const char *const u_names[U_COUNT] = {
     "u_probe_size", "u_probe_levels", "u_box_min", "u_box_max", "u_linear_min", "u_linear_max",
     "u_secant_steps", "u_search_options", "u_specular_levels", "u_debug_max_reads", "u_exposure", "u_origin",
     "u_scale", "u_length", "u_cluster_lod", "u_cluster_mode", "u_dfg_size", "u_vpl_count", "u_vpl_clamp",
-    "u_vpl_tau", "u_vpl_fresnel", "u_vpl_f0", "u_vpl_fa", "u_vpl_fb", "u_draw_index",
+    "u_vpl_tau", "u_vpl_fresnel", "u_vpl_f0", "u_vpl_fa", "u_vpl_fb", "u_draw_index", "u_uv_xform[0]",
+    "u_probe_lod",
 };
 
 /* ---- names ---- */
@@ -325,6 +326,14 @@ void rt_draw_plan(const bn_rt_asset *a, const rt_draw *dr, const frame *f, rt_pl
             pl->vpl = mode;
             pl->diffuse_only = !vpl_lobes_all;
         }
+    } else if (dr->probe >= 0) {
+        /* a dynamic non-metal with a probe: the probe's diffuse irradiance
+         * holds the static scene's light (its indirect light as well), so
+         * no VPL term on top (shaders/README.md) */
+        const rt_probe *p = &a->probes[dr->probe];
+        pl->probe_diffuse = 1;
+        pl->lod = bn_glossy_cluster_lod(p->size, p->levels, RT_PROBE_DIFFUSE_FACE);
+        pl->face = (p->size >> pl->lod) > 0 ? (p->size >> pl->lod) : 1;
     } else if (has_vpl) {
         pl->vpl = mode;
     }
@@ -368,6 +377,8 @@ bn_result rt_draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_draw *
             def_addf(&d, "BN_VPL_STAT_WORDS=%d", RT_VPL_STAT_WORDS);
         }
     }
+    if (pl->probe_diffuse)
+        def_add(&d, "BN_HAS_PROBE_DIFFUSE");
     def_add(&d, debug_define(f->debug));
     if (m->base_tex.tex)
         def_add(&d, "BN_HAS_BASE_COLOR_TEXTURE");
@@ -375,12 +386,12 @@ bn_result rt_draw_program(bn_rt_frames *r, const bn_rt_asset *a, const rt_draw *
         def_add(&d, "BN_HAS_METALLIC_ROUGHNESS_TEXTURE");
     if (m->normal_tex.tex) {
         def_add(&d, "BN_HAS_NORMAL_TEXTURE");
-        if (P->has_tangents)
+        if (P->has_tangents && !dr->posed) /* posed: tangents are not posed, the frame is derived */
             def_add(&d, "BN_HAS_TANGENTS");
     }
     /* glTF applies occlusion to indirect light only: the probe term of a
      * metal, the VPL term */
-    if ((metal || pl->vpl != BN_VPL_OFF) && m->occlusion_tex.tex)
+    if ((metal || pl->vpl != BN_VPL_OFF || pl->probe_diffuse) && m->occlusion_tex.tex)
         def_add(&d, "BN_HAS_OCCLUSION_TEXTURE");
     if (m->emissive_tex.tex)
         def_add(&d, "BN_HAS_EMISSIVE_TEXTURE");
