@@ -10,7 +10,7 @@
 // Texture coordinates: each texture reads the vertex shader's slot u_uv_* (the
 // slot that holds its TEXCOORD_n; -1: the primitive lacks the set, (0, 0)),
 // then KHR_texture_transform's 2x3 matrix, two rows per texture in
-// u_uv_xform (identity when the texture has none; docs/conventions.md).
+// u_uv_xform (identity when the texture has none; docs/conventions.md §4).
 
 #ifndef SURFACE_MATERIAL_GLSL
 #define SURFACE_MATERIAL_GLSL

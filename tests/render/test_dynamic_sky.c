@@ -1,0 +1,201 @@
+/* test_dynamic_sky.c: a dynamic dielectric lit only by a sky is not black,
+ * and its mean radiance matches the reference renderer's of the same bake.
+ *
+ * The level (written here, ref_scene.h): a grey ground quad (static) and a
+ * sphere (dynamic, BURNISH_metals "dynamic"), no lights; baked by `burnish
+ * bake` with ../shared/data/env/KernerEnvLatLong.exr as the sky (77 when it
+ * is absent). The sphere's material is a metal in the input so that the
+ * baker gives the sphere a probe (a baker that bakes probes for dynamic
+ * dielectrics does so anyway); the baked file is then edited into a
+ * dielectric (white-grey, metallic 0, roughness 1, no BURNISH_metals block),
+ * keeping the node's probe: the case of a dynamic non-metal with a probe.
+ * The runtime frame (in-process) and `burnish reference` (same camera, black
+ * background, the same sky) are compared over a disc inside the sphere's
+ * silhouette: mean luminance ratio runtime / reference within TOL (below).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "bn/bn_exr.h"
+#include "bn/bn_json.h"
+#include "bn/bn_math.h"
+#include "gpu_test.h"
+#include "ref_scene.h"
+#include "rt_asset.h"
+
+#define SKY BN_SHARED_DATA_DIR "/env/KernerEnvLatLong.exr"
+
+enum { N = 64 };
+
+/* Why this tolerance: the runtime's E(n) sums the 4 x 4-face level of the
+ * probe (each texel the box average of its directions) seen from the probe
+ * point (the sphere's centre), where the reference integrates the sky and
+ * the ground's baked radiance at each shaded point; the ground's share
+ * differs between the two by the parallax of a 0.5-radius sphere 1 above
+ * the ground, and the reference carries Monte Carlo noise (64 spp over
+ * about 600 px: below 1 % in the mean). Measured ratio: printed. */
+#define TOL 0.15
+
+static double lum(const float *p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; }
+
+static int run(const char *cmd)
+{
+    printf("  $ %s\n", cmd);
+    int r = system(cmd);
+    return r;
+}
+
+/* Set obj[key] = val, replacing an existing member (bn_json_set appends). */
+static int put(bn_json *obj, const char *key, bn_json *val)
+{
+    for (size_t i = 0; val && i < obj->count; i++)
+        if (strcmp(obj->keys[i], key) == 0) {
+            bn_json_free(obj->items[i]);
+            val->parent = obj;
+            obj->items[i] = val;
+            return 1;
+        }
+    return bn_json_set(obj, key, val);
+}
+
+/* The baked file as a dielectric: material `mi` loses its BURNISH_metals
+ * block and becomes base 0.8, metallic 0, roughness 1. */
+static int make_dielectric(const char *path, int mi)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return 0;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *text = malloc((size_t)n + 1);
+    size_t got = text ? fread(text, 1, (size_t)n, f) : 0;
+    fclose(f);
+    if (!text || got != (size_t)n) {
+        free(text);
+        return 0;
+    }
+    bn_json *j = NULL;
+    bn_error e = {0};
+    int ok = bn_json_parse(text, got, path, &j, &e) == BN_OK;
+    free(text);
+    bn_json *m = ok ? (bn_json *)bn_json_at(bn_json_get(j, "materials"), (size_t)mi) : NULL;
+    ok = m != NULL;
+    if (ok) {
+        bn_json *pbr = bn_json_new(BN_JSON_OBJECT);
+        double bc[4] = {0.8, 0.8, 0.8, 1.0};
+        ok = pbr && bn_json_set(pbr, "baseColorFactor", bn_json_new_numbers(bc, 4)) &&
+             bn_json_set(pbr, "metallicFactor", bn_json_new_number(0.0)) &&
+             bn_json_set(pbr, "roughnessFactor", bn_json_new_number(1.0)) && put(m, "pbrMetallicRoughness", pbr) &&
+             put(m, "extensions", bn_json_new(BN_JSON_OBJECT));
+    }
+    char *out = NULL;
+    size_t len = 0;
+    ok = ok && bn_json_write(j, 1, &out, &len, &e) == BN_OK;
+    bn_json_free(j);
+    f = ok ? fopen(path, "wb") : NULL;
+    ok = f && fwrite(out, 1, len, f) == len;
+    if (f)
+        ok &= fclose(f) == 0;
+    free(out);
+    return ok;
+}
+
+int main(void)
+{
+    struct stat sb;
+    if (stat(SKY, &sb) != 0) {
+        printf("test_dynamic_sky: %s not present: skipped\n", SKY);
+        return 77;
+    }
+    char dir[1024], in[1200], out[1200], ref[1200], cmd[4096];
+    snprintf(dir, sizeof dir, "%s/test_dynamic_sky", BN_TEST_TMP_DIR);
+    mkdir(BN_TEST_TMP_DIR, 0755);
+    mkdir(dir, 0755);
+    snprintf(in, sizeof in, "%s/level.gltf", dir);
+    snprintf(out, sizeof out, "%s/baked.gltf", dir);
+    snprintf(ref, sizeof ref, "%s/reference.exr", dir);
+
+    rs_builder b;
+    rs_init(&b);
+    int grey = rs_material(&b, 0.5, 0.5, 0.5, 0.0, 1.0);
+    int metal = rs_material(&b, 0.9, 0.9, 0.9, 1.0, 0.5);
+    const float q0[3] = {-5, 0, 5}, q1[3] = {5, 0, 5}, q2[3] = {5, 0, -5}, q3[3] = {-5, 0, -5};
+    rs_node_add(&b, "ground", rs_quad(&b, q0, q1, q2, q3, grey), 0, 0, 0, 0);
+    rs_node_add(&b, "ball", rs_sphere(&b, 0.5, 48, 24, metal), 0, 1, 0, 1);
+    CHECK(b.ok && rs_write(&b, in));
+    rs_free(&b);
+
+    snprintf(cmd, sizeof cmd, "'%s' bake '%s' -o '%s' --sky '%s' --probe-size 16 --vpl-paths 4000 -q", BN_BURNISH, in, out,
+             SKY);
+    CHECK_MSG(run(cmd) == 0, "the bake failed");
+    CHECK_MSG(make_dielectric(out, metal), "%s: could not edit the material", out);
+    const double eye[3] = {0.0, 1.5, 3.0}, target[3] = {0.0, 1.0, 0.0}, yfov = 30.0;
+    snprintf(cmd, sizeof cmd,
+             "'%s' reference '%s' -o '%s' --size %dx%d --spp 64 --look-at %g,%g,%g,%g,%g,%g --yfov %g --background black "
+             "--sky '%s' -q",
+             BN_BURNISH, out, ref, N, N, eye[0], eye[1], eye[2], target[0], target[1], target[2], yfov, SKY);
+    CHECK_MSG(run(cmd) == 0, "the reference failed");
+
+    bn_rt_context *ctx = gpu_test_context(BN_RT_BACKEND_OSMESA, "test_dynamic_sky");
+    bn_rt_asset_desc d;
+    memset(&d, 0, sizeof d);
+    d.path = out;
+    bn_rt_asset *a = NULL;
+    bn_rt_frames *fr = NULL;
+    bn_error e = {0};
+    CHECK_MSG(bn_rt_asset_load(ctx, &d, &a, &e) == BN_OK, "%s: %s", out, e.msg);
+    CHECK(bn_rt_frames_create(ctx, NULL, &fr, &e) == BN_OK);
+    float *px = malloc((size_t)N * N * 4 * sizeof *px);
+    bn_image_rgbf im;
+    memset(&im, 0, sizeof im);
+    if (a && fr && px) {
+        int ball = bn_rt_asset_find_node(a, "ball"), probe_draws = 0;
+        for (int k = 0; k < a->draw_count; k++)
+            probe_draws += a->draws[k].node == ball && a->draws[k].kind == BN_RT_DRAW_STATIC && a->draws[k].probe >= 0;
+        CHECK_MSG(probe_draws == 1, "the ball is not a dynamic non-metal with a probe (%d such draws)", probe_draws);
+        bn_rt_camera cam;
+        bn_rt_camera_look_at(&cam, eye, target, NULL, yfov);
+        bn_rt_frame_desc fd;
+        memset(&fd, 0, sizeof fd);
+        fd.camera = &cam;
+        fd.width = N;
+        fd.height = N;
+        fd.output = BN_RT_OUTPUT_HDR;
+        bn_rt_frame_stats st;
+        CHECK_MSG(bn_rt_render_frame(fr, a, &fd, &st, &e) == BN_OK, "render: %s", e.msg);
+        CHECK(bn_rt_frame_read_rgba32f(fr, px, NULL, NULL, &e) == BN_OK);
+        CHECK_MSG(bn_exr_read_rgb(ref, &im, &e) == BN_OK && im.width == N && im.height == N, "%s: %s", ref, e.msg);
+        /* the disc: 0.7 of the sphere's angular radius around the image centre (the camera looks
+         * at the sphere's centre) */
+        double dist = sqrt(0.5 * 0.5 + 3.0 * 3.0), ang = asin(0.5 / dist);
+        double rpx = 0.7 * tan(ang) / tan(0.5 * yfov * BN_PI / 180.0) * 0.5 * N;
+        double sr = 0.0, sx = 0.0;
+        int cnt = 0;
+        for (int y = 0; im.rgb && y < N; y++)
+            for (int x = 0; x < N; x++) {
+                double dx = x + 0.5 - 0.5 * N, dy = y + 0.5 - 0.5 * N;
+                if (dx * dx + dy * dy > rpx * rpx)
+                    continue;
+                /* the runtime's rows are bottom up, the EXR's top down */
+                sr += lum(px + 4 * ((size_t)(N - 1 - y) * N + (size_t)x));
+                sx += lum(im.rgb + 3 * ((size_t)y * N + (size_t)x));
+                cnt++;
+            }
+        double mr = cnt ? sr / cnt : 0.0, mx = cnt ? sx / cnt : 0.0, ratio = mx > 0.0 ? mr / mx : 0.0;
+        printf("test_dynamic_sky: %d px in the disc; mean luminance runtime %.4g, reference %.4g, ratio %.4f (tolerance %.2f)\n",
+               cnt, mr, mx, ratio, TOL);
+        CHECK_MSG(cnt > 100, "the disc holds %d pixels", cnt);
+        CHECK_MSG(mx > 0.0 && mr > 0.0, "black: runtime %g, reference %g", mr, mx);
+        CHECK_MSG(fabs(ratio - 1.0) <= TOL, "runtime / reference = %.4f, outside 1 +- %.2f", ratio, TOL);
+    }
+    bn_image_rgbf_free(&im);
+    free(px);
+    bn_rt_frames_destroy(fr);
+    bn_rt_asset_free(a);
+    bn_rt_context_destroy(ctx);
+    return bn_test_report("test_dynamic_sky");
+}
