@@ -140,6 +140,11 @@ typedef struct rt_material {
     char *name;
     float base_color[4];
     float metallic, roughness;
+    /* over the metallicRoughness texture's texels (factor x texel; the
+     * factors when there is no texture): the mean roughness, which picks a
+     * metal's glossy path (the shader reads roughness per texel), and the
+     * least metallic value (below 1: the dielectric lobe is needed) */
+    float path_roughness, metallic_min;
     float emissive[3];       /* emissiveFactor x emissive strength */
     rt_texref base_tex, mr_tex, normal_tex, occlusion_tex, emissive_tex;
     int alpha_mode;          /* bn_gltf_alpha_mode */

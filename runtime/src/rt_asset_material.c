@@ -167,6 +167,8 @@ static void material_defaults(rt_material *m)
     m->alpha_cutoff = 0.5f;
     m->normal_tex.scale = 1.0f;
     m->occlusion_tex.scale = 1.0f;
+    m->path_roughness = 1.0f;
+    m->metallic_min = 1.0f;
 }
 
 static bn_result texref(rt_loader *L, const bn_gltf_texture_ref *t, int srgb, const char *role, int mi, rt_texref *out,
@@ -198,6 +200,24 @@ static bn_result texref(rt_loader *L, const bn_gltf_texture_ref *t, int srgb, co
     out->sampler = sampler_of(L, t->texture);
     out->uv = t->texcoord;
     return r;
+}
+
+/* The metallicRoughness texture's mean roughness (G) and least metallic
+ * (B), times the factors: what a draw's plan needs of the per-texel values. */
+static void texel_ranges(rt_loader *L, int ti, rt_material *m)
+{
+    const bn_gltf_image *im = &L->v->images[L->v->textures[ti].source];
+    size_t n = (size_t)im->width * (size_t)im->height;
+    double sum = 0.0;
+    int bmin = 255;
+    for (size_t i = 0; i < n; i++) {
+        sum += im->rgba8[4 * i + 1];
+        bmin = im->rgba8[4 * i + 2] < bmin ? im->rgba8[4 * i + 2] : bmin;
+    }
+    if (n > 0) {
+        m->path_roughness = (float)(m->roughness * sum / (255.0 * (double)n));
+        m->metallic_min = m->metallic * (float)bmin / 255.0f;
+    }
 }
 
 static bn_result load_lut(rt_loader *L, int mi, int acc, rt_material *m, bn_error *err)
@@ -255,6 +275,10 @@ bn_result rt_load_materials(rt_loader *L, bn_error *err)
         bn_result r = texref(L, &g->base_color_texture, 1, "baseColor", mi, &m->base_tex, err);
         if (r == BN_OK)
             r = texref(L, &g->metallic_roughness_texture, 0, "metallicRoughness", mi, &m->mr_tex, err);
+        m->path_roughness = m->roughness;
+        m->metallic_min = m->metallic;
+        if (r == BN_OK && m->mr_tex.tex)
+            texel_ranges(L, g->metallic_roughness_texture.texture, m);
         if (r == BN_OK)
             r = texref(L, &g->normal_texture, 0, "normal", mi, &m->normal_tex, err);
         if (r == BN_OK)
@@ -377,7 +401,7 @@ bn_result rt_load_dfg(rt_loader *L, bn_error *err)
         if (d->kind != BN_RT_DRAW_METAL)
             continue;
         const rt_material *m = rt_asset_material(a, d->material);
-        if (bn_glossy_choose_path(m->roughness, a->probes[d->probe].specular != 0) != BN_GLOSSY_PATH_PREFILTERED)
+        if (bn_glossy_choose_path(m->path_roughness, a->probes[d->probe].specular != 0) != BN_GLOSSY_PATH_PREFILTERED)
             continue;
         GLuint t;
         bn_result r = rt_asset_material_dfg(a, d->material, BN_RT_FRESNEL_FITTED, &t, err);

@@ -617,7 +617,7 @@ bn_result rt_load_nodes(rt_loader *L, bn_error *err)
     }
     /* a skinned mesh moves with its skeleton: dynamic when a joint is, and
      * shaded with the probe on the skeleton root's path when its own path
-     * has none (docs/conventions.md, skins) */
+     * has none (docs/conventions.md §4, skins) */
     for (int i = 0; i < n; i++) {
         rt_node *d = &a->nodes[i];
         if (d->skin < 0)

@@ -276,7 +276,7 @@ static int any_probe(const bn_rt_asset *a)
 
 /* The draw's plan under the frame's settings (spec #glossy-reflections):
  *   - a metal's path: the frame's glossy choice, or by the rule from the
- *     material's roughness factor (bn_glossy_choose_path; the prefiltered
+ *     material's roughness (the factor times the texture's mean roughness) (bn_glossy_choose_path; the prefiltered
  *     path needs the probe's GGX chain); method none: no probe term;
  *   - the clusters' level: the rule's face (or the frame's), the chain's
  *     level of that face (a probe smaller than it: its level 0);
@@ -293,13 +293,13 @@ void rt_draw_plan(const bn_rt_asset *a, const rt_draw *dr, const frame *f, rt_pl
      * static scene vpl_static */
     bn_vpl_mode mode = dr->kind == BN_RT_DRAW_METAL || a->nodes[dr->node].dynamic ? f->vpl : f->vpl_static;
     int has_vpl = a->vpls.count > 0 && mode != BN_VPL_OFF;
-    int may_dielectric = m->metallic < 1.0f || m->mr_tex.tex != 0;
+    int may_dielectric = m->metallic_min < 1.0f;
     int vpl_lobes_all = 1;
     if (dr->kind == BN_RT_DRAW_METAL) {
         const rt_probe *p = &a->probes[dr->probe];
         bn_rt_glossy g = f->glossy;
         if (g == BN_RT_GLOSSY_AUTO) {
-            bn_glossy_path gp = bn_glossy_choose_path(m->roughness, p->specular != 0);
+            bn_glossy_path gp = bn_glossy_choose_path(m->path_roughness, p->specular != 0);
             g = gp == BN_GLOSSY_PATH_CLUSTERS      ? BN_RT_GLOSSY_CLUSTERS
                 : gp == BN_GLOSSY_PATH_PREFILTERED ? BN_RT_GLOSSY_PREFILTERED
                                                    : BN_RT_GLOSSY_MIRROR;
@@ -316,7 +316,7 @@ void rt_draw_plan(const bn_rt_asset *a, const rt_draw *dr, const frame *f, rt_pl
         if (pl->path == BN_RT_PATH_VPL && !has_vpl)
             pl->path = BN_RT_PATH_NONE;
         if (pl->define_path == BN_RT_PATH_CLUSTERS) {
-            int face = f->cluster_face > 0 ? f->cluster_face : bn_glossy_cluster_facef(m->roughness);
+            int face = f->cluster_face > 0 ? f->cluster_face : bn_glossy_cluster_facef(m->path_roughness);
             pl->lod = bn_glossy_cluster_lod(p->size, p->levels, face);
             pl->face = (p->size >> pl->lod) > 0 ? (p->size >> pl->lod) : 1;
         }
