@@ -112,4 +112,21 @@ grep -q "^target: .*\(PASS\|FAIL\)" "$tmp/bench.txt" || { echo "FAIL: bench rend
 "$bin" bench render "$examples/fresnel_models.gltf" --size 16x16 --frames 20 --warmup 0 -q >/dev/null 2>&1
 check "bench render: no dynamic metal" 3 $?
 "$bin" bench render "$baked" --frames 5 >/dev/null 2>&1; check "bench render: too few frames" 1 $?
+# Third-party assets (../shared/data/corpus, when present): what the runtime cannot draw or
+# approximates is named, once each.
+corpus="$here/../shared/data/corpus"
+if [ -d "$corpus" ]; then
+    "$bin" render "$corpus/MeshPrimitiveModes/glTF/MeshPrimitiveModes.gltf" -o "$tmp/modes.png" --size 32x32 \
+        --headlight 3 >/dev/null 2>"$tmp/err"
+    check "render: points and lines" 0 $?
+    grep -q "mode POINTS is not drawn" "$tmp/err" && grep -q "mode LINE_STRIP is not drawn" "$tmp/err" ||
+        { echo "FAIL: points and lines are not named: $(cat "$tmp/err")"; fail=1; }
+    "$bin" render "$corpus/ClearCoatCarPaint/glTF-Binary/ClearCoatCarPaint.glb" -o "$tmp/cc.png" --size 32x32 \
+        --headlight 3 >/dev/null 2>"$tmp/err"
+    check "render: clearcoat" 0 $?
+    [ "$(grep -c "extension KHR_materials_clearcoat is approximated" "$tmp/err")" = 1 ] ||
+        { echo "FAIL: the clearcoat approximation is not said once: $(cat "$tmp/err")"; fail=1; }
+else
+    echo "skip: $corpus not present"
+fi
 exit $fail
