@@ -11,10 +11,12 @@
  *  - SimpleInstancing: one draw per instance (the frame's draw count is the
  *    sum of instance counts x primitives), and several instances cover
  *    pixels (occlusion queries).
- *  - SimpleSkin, AnimatedMorphCube: two --time values give different frames
- *    (the mesh node itself is not animated: only the pose moves it); at time
- *    0 the frame equals the default pose (the node drawn as static).
- *  - the per-frame cost of posing is printed (median CPU time of the frame).
+ *  - SimpleSkin, AnimatedMorphCube, RiggedFigure: two --time values give
+ *    different frames (the skinned mesh node itself is not animated: only the
+ *    pose moves it); at time 0 SimpleSkin's and AnimatedMorphCube's frame
+ *    equals the default pose (the node drawn as static).
+ *  - the per-frame cost is printed: the frame (render + glFinish) and the
+ *    pose alone (CPU posing and the vertex buffer update), medians of 9.
  */
 #include <math.h>
 #include <stdio.h>
@@ -320,7 +322,7 @@ static double median(double *v, int n)
     return n ? v[n / 2] : 0.0;
 }
 
-static void check_posed(bn_rt_context *ctx, bn_rt_frames *fr, const char *rel, const char *name)
+static void check_posed(bn_rt_context *ctx, bn_rt_frames *fr, const char *rel, const char *name, int rest_at_0)
 {
     warns w;
     bn_rt_asset *a = load(ctx, rel, &w);
@@ -341,7 +343,7 @@ static void check_posed(bn_rt_context *ctx, bn_rt_frames *fr, const char *rel, c
     bn_rt_asset_get_info(a, &info);
     bn_rt_camera cam;
     camera(a, NULL, NULL, 0.0, &cam);
-    double t1 = 0.5 * info.duration;
+    double t1 = 0.25 * info.duration; /* SimpleSkin: 45 degrees between its keys at 1 and 1.5 s */
     float *f0 = frame(fr, a, &cam, 0.0, 0, NULL), *f1 = frame(fr, a, &cam, t1, 0, NULL);
     /* the default pose: the node drawn as static (no animation, default weights) */
     a->nodes[posed].dynamic = 0;
@@ -356,10 +358,12 @@ static void check_posed(bn_rt_context *ctx, bn_rt_frames *fr, const char *rel, c
         CHECK_MSG(n01 >= W * H / 200, "%s: times 0 and %.3g give the same frame (%d px differ)", name, t1, n01);
         /* at time 0 the animation's first keys are the default pose; float rounding of the
          * sampled keys against the node's own TRS stays far below 1e-4 of a radiance ~1 */
-        CHECK_MSG(nrest == 0, "%s: time 0 differs from the default pose (%d px, max %.3g)", name, nrest, drest);
+        if (rest_at_0)
+            CHECK_MSG(nrest == 0, "%s: time 0 differs from the default pose (%d px, max %.3g)", name, nrest, drest);
     }
     /* per-frame cost: CPU time of bn_rt_render_frame with the pose, median of 9 */
     double ms[9];
+    bn_error e = {0};
     for (int k = 0; k < 9; k++) {
         bn_rt_frame_desc fd;
         memset(&fd, 0, sizeof fd);
@@ -369,14 +373,33 @@ static void check_posed(bn_rt_context *ctx, bn_rt_frames *fr, const char *rel, c
         fd.headlight = 3.0;
         fd.time = t1 * k / 8.0;
         bn_rt_frame_stats st;
-        bn_error e = {0};
         double t0 = bn_time_now();
+        e.msg[0] = '\0';
         CHECK_MSG(bn_rt_render_frame(fr, a, &fd, &st, &e) == BN_OK, "%s: %s", name, e.msg);
         bn_rt_swap(ctx, &e); /* OSMesa: glFinish */
         ms[k] = (bn_time_now() - t0) * 1e3;
     }
-    printf("%s: %d triangles, %d posed draws; frame %dx%d median %.2f ms (9 frames, render + finish)\n", name,
-           info.triangles, a->posed_draws, W, H, median(ms, 9));
+    /* the pose alone (bn_gltf_pose_primitive and the vertex buffer update), median of 9 */
+    double pms[9], *world = malloc((size_t)a->node_count * 16 * sizeof *world), *wt = malloc(1024 * sizeof *wt);
+    for (int k = 0; k < 9 && world && wt; k++) {
+        rt_asset_world(a, t1 * k / 8.0, world);
+        double t0 = bn_time_now(), mn[3], mx[3];
+        for (int d = 0; d < a->draw_count; d++) {
+            if (!a->draws[d].posed)
+                continue;
+            int nd = a->draws[d].node;
+            if (a->nodes[nd].weight_count > 0 && a->nodes[nd].weight_count <= 1024)
+                rt_node_weights(a, nd, t1 * k / 8.0, 1, wt);
+            CHECK_MSG(rt_pose_draw(a, &a->draws[d], world, a->nodes[nd].weight_count > 0 ? wt : NULL, mn, mx, &e) == BN_OK,
+                      "%s: pose: %s", name, e.msg);
+        }
+        pms[k] = (bn_time_now() - t0) * 1e3;
+    }
+    free(world);
+    free(wt);
+    printf("%s: %d triangles, %d posed draws; frame %dx%d median %.2f ms (9 frames, render + finish), of which the "
+           "pose (CPU + upload) median %.3f ms\n",
+           name, info.triangles, a->posed_draws, W, H, median(ms, 9), median(pms, 9));
     free(f0);
     free(f1);
     free(fr0);
@@ -397,9 +420,10 @@ int main(void)
     if (fr) {
         check_texture_transform(ctx, fr);
         check_instancing(ctx, fr);
-        check_posed(ctx, fr, "SimpleSkin/glTF/SimpleSkin.gltf", "SimpleSkin");
-        check_posed(ctx, fr, "AnimatedMorphCube/glTF-Quantized/AnimatedMorphCube.gltf", "AnimatedMorphCube");
-        check_posed(ctx, fr, "RiggedFigure/glTF-Draco/RiggedFigure.gltf", "RiggedFigure");
+        check_posed(ctx, fr, "SimpleSkin/glTF/SimpleSkin.gltf", "SimpleSkin", 1);
+        check_posed(ctx, fr, "AnimatedMorphCube/glTF-Quantized/AnimatedMorphCube.gltf", "AnimatedMorphCube", 1);
+        /* RiggedFigure's first keys are not its default pose: no rest check */
+        check_posed(ctx, fr, "RiggedFigure/glTF-Draco/RiggedFigure.gltf", "RiggedFigure", 0);
     }
     bn_rt_frames_destroy(fr);
     bn_rt_context_destroy(ctx);
