@@ -62,7 +62,7 @@ static bn_rt_asset *load(bn_rt_context *ctx, const char *rel, warns *w)
     return r == BN_OK ? a : NULL;
 }
 
-/* A camera at eye looking at target, yfov degrees, or framing the asset
+/* A camera at eye looking at target, yfov radians, or framing the asset
  * (eye NULL: from +Z, 0.9 of the frame). */
 static void camera(const bn_rt_asset *a, const double *eye, const double *target, double yfov, bn_rt_camera *cam)
 {
@@ -215,7 +215,7 @@ static void check_texture_transform(bn_rt_context *ctx, bn_rt_frames *fr)
     (void)ctx;
     const double eye[3] = {0.0, 0.0, 4.0}, target[3] = {0.0, 0.0, 0.0};
     bn_rt_camera cam;
-    camera(a, eye, target, 45.0, &cam);
+    camera(a, eye, target, 45.0 * BN_PI / 180.0, &cam);
     float *with = frame(fr, a, &cam, 0.0, 0, NULL);
     /* the same asset with every transform the identity */
     int transformed = 0;

@@ -9,8 +9,8 @@
  * dielectrics does so anyway); the baked file is then edited into a
  * dielectric (white-grey, metallic 0, roughness 1, no BURNISH_metals block),
  * keeping the node's probe: the case of a dynamic non-metal with a probe.
- * The runtime frame (in-process) and `burnish reference` (same camera, black
- * background, the same sky) are compared over a disc inside the sphere's
+ * The runtime frame (in-process) and `burnish reference` (same camera,
+ * the same sky) are compared over a disc inside the sphere's
  * silhouette: mean luminance ratio runtime / reference within TOL (below).
  */
 #include <math.h>
@@ -31,13 +31,19 @@
 enum { N = 64 };
 
 /* Why this tolerance: the runtime's E(n) sums the 4 x 4-face level of the
- * probe (each texel the box average of its directions) seen from the probe
- * point (the sphere's centre), where the reference integrates the sky and
- * the ground's baked radiance at each shaded point; the ground's share
- * differs between the two by the parallax of a 0.5-radius sphere 1 above
- * the ground, and the reference carries Monte Carlo noise (64 spp over
- * about 600 px: below 1 % in the mean). Measured ratio: printed. */
-#define TOL 0.15
+ * probe (box averages of level 0) at the texel centres, seen from the probe
+ * point (the sphere's centre); the reference integrates the sky (and the
+ * ground's VPLs) at each shaded point. The level's discretization alone
+ * costs this sky (a sun of radiance ~1700) 5.6 % at n = +Y: E from the 4 x 4
+ * level / E from the 16 x 16 level = 0.944, computed offline from the baked
+ * probe; for a constant sky it is +2.1 % (+Y) to -1.1 % (diagonals). The
+ * probe's own sampling noise (256 rays per texel; at 4 rays the sun is
+ * missed or caught and the mean moves by tens of %) and the reference's (32
+ * spp; 64 spp moved the means by < 0.5 %) are small beside it. Measured
+ * (llvmpipe, Debug): ratios 0.974 (side), 0.945 (above), 0.958 (low). The
+ * tolerance is the discretization's 5.6 % plus margin: 10 %. Without the
+ * probe term the ball has no light at all (no lights, no VPL term): 0. */
+#define TOL 0.10
 
 static double lum(const float *p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; }
 
@@ -129,17 +135,10 @@ int main(void)
     CHECK(b.ok && rs_write(&b, in));
     rs_free(&b);
 
-    snprintf(cmd, sizeof cmd, "'%s' bake '%s' -o '%s' --sky '%s' --probe-size 16 --vpl-paths 4000 -q", BN_BURNISH, in, out,
+    snprintf(cmd, sizeof cmd, "'%s' bake '%s' -o '%s' --sky '%s' --probe-size 16 --probe-spp 256 --vpl-paths 4000 -q", BN_BURNISH, in, out,
              SKY);
     CHECK_MSG(run(cmd) == 0, "the bake failed");
     CHECK_MSG(make_dielectric(out, metal), "%s: could not edit the material", out);
-    const double eye[3] = {0.0, 1.5, 3.0}, target[3] = {0.0, 1.0, 0.0}, yfov = 30.0;
-    snprintf(cmd, sizeof cmd,
-             "'%s' reference '%s' -o '%s' --size %dx%d --spp 64 --look-at %g,%g,%g,%g,%g,%g --yfov %g --background black "
-             "--sky '%s' -q",
-             BN_BURNISH, out, ref, N, N, eye[0], eye[1], eye[2], target[0], target[1], target[2], yfov, SKY);
-    CHECK_MSG(run(cmd) == 0, "the reference failed");
-
     bn_rt_context *ctx = gpu_test_context(BN_RT_BACKEND_OSMESA, "test_dynamic_sky");
     bn_rt_asset_desc d;
     memset(&d, 0, sizeof d);
@@ -149,16 +148,34 @@ int main(void)
     bn_error e = {0};
     CHECK_MSG(bn_rt_asset_load(ctx, &d, &a, &e) == BN_OK, "%s: %s", out, e.msg);
     CHECK(bn_rt_frames_create(ctx, NULL, &fr, &e) == BN_OK);
-    float *px = malloc((size_t)N * N * 4 * sizeof *px);
-    bn_image_rgbf im;
-    memset(&im, 0, sizeof im);
-    if (a && fr && px) {
+    if (a) {
         int ball = bn_rt_asset_find_node(a, "ball"), probe_draws = 0;
         for (int k = 0; k < a->draw_count; k++)
             probe_draws += a->draws[k].node == ball && a->draws[k].kind == BN_RT_DRAW_STATIC && a->draws[k].probe >= 0;
         CHECK_MSG(probe_draws == 1, "the ball is not a dynamic non-metal with a probe (%d such draws)", probe_draws);
+    }
+    /* three views of the ball (centre (0, 1, 0), radius 0.5), each 3 from its centre: the side
+     * (sky above, ground below), from above (mostly sky), from below the horizon (mostly ground) */
+    static const struct { const char *name; double eye[3], up[3]; } views[] = {
+        {"side", {0.0, 1.5, 3.0}, {0, 1, 0}},
+        {"above", {0.0, 4.0, 0.0}, {0, 0, -1}},
+        {"low", {0.0, 0.2, 2.9}, {0, 1, 0}},
+    };
+    const double target[3] = {0.0, 1.0, 0.0}, yfov = 30.0;
+    double sum_r = 0.0, sum_x = 0.0;
+    for (size_t v = 0; a && fr && v < sizeof views / sizeof views[0]; v++) {
+        const double *eye = views[v].eye, *up = views[v].up;
+        snprintf(cmd, sizeof cmd,
+                 "'%s' reference '%s' -o '%s' --size %dx%d --spp 32 --look-at %g,%g,%g,%g,%g,%g,%g,%g,%g --yfov %g "
+                 "--sky '%s' -q",
+                 BN_BURNISH, out, ref, N, N, eye[0], eye[1], eye[2], target[0], target[1], target[2], up[0], up[1], up[2],
+                 yfov, SKY);
+        CHECK_MSG(run(cmd) == 0, "the reference failed");
+        float *px = malloc((size_t)N * N * 4 * sizeof *px);
+        bn_image_rgbf im;
+        memset(&im, 0, sizeof im);
         bn_rt_camera cam;
-        bn_rt_camera_look_at(&cam, eye, target, NULL, yfov);
+        bn_rt_camera_look_at(&cam, eye, target, up, yfov * BN_PI / 180.0); /* radians */
         bn_rt_frame_desc fd;
         memset(&fd, 0, sizeof fd);
         fd.camera = &cam;
@@ -166,16 +183,17 @@ int main(void)
         fd.height = N;
         fd.output = BN_RT_OUTPUT_HDR;
         bn_rt_frame_stats st;
-        CHECK_MSG(bn_rt_render_frame(fr, a, &fd, &st, &e) == BN_OK, "render: %s", e.msg);
-        CHECK(bn_rt_frame_read_rgba32f(fr, px, NULL, NULL, &e) == BN_OK);
+        CHECK_MSG(px && bn_rt_render_frame(fr, a, &fd, &st, &e) == BN_OK, "render: %s", e.msg);
+        CHECK(px && bn_rt_frame_read_rgba32f(fr, px, NULL, NULL, &e) == BN_OK);
         CHECK_MSG(bn_exr_read_rgb(ref, &im, &e) == BN_OK && im.width == N && im.height == N, "%s: %s", ref, e.msg);
         /* the disc: 0.7 of the sphere's angular radius around the image centre (the camera looks
          * at the sphere's centre) */
-        double dist = sqrt(0.5 * 0.5 + 3.0 * 3.0), ang = asin(0.5 / dist);
-        double rpx = 0.7 * tan(ang) / tan(0.5 * yfov * BN_PI / 180.0) * 0.5 * N;
+        double dist = sqrt((eye[0] - target[0]) * (eye[0] - target[0]) + (eye[1] - target[1]) * (eye[1] - target[1]) +
+                           (eye[2] - target[2]) * (eye[2] - target[2]));
+        double ang = asin(0.5 / dist), rpx = 0.7 * tan(ang) / tan(0.5 * yfov * BN_PI / 180.0) * 0.5 * N;
         double sr = 0.0, sx = 0.0;
         int cnt = 0;
-        for (int y = 0; im.rgb && y < N; y++)
+        for (int y = 0; px && im.rgb && y < N; y++)
             for (int x = 0; x < N; x++) {
                 double dx = x + 0.5 - 0.5 * N, dy = y + 0.5 - 0.5 * N;
                 if (dx * dx + dy * dy > rpx * rpx)
@@ -186,14 +204,17 @@ int main(void)
                 cnt++;
             }
         double mr = cnt ? sr / cnt : 0.0, mx = cnt ? sx / cnt : 0.0, ratio = mx > 0.0 ? mr / mx : 0.0;
-        printf("test_dynamic_sky: %d px in the disc; mean luminance runtime %.4g, reference %.4g, ratio %.4f (tolerance %.2f)\n",
-               cnt, mr, mx, ratio, TOL);
-        CHECK_MSG(cnt > 100, "the disc holds %d pixels", cnt);
-        CHECK_MSG(mx > 0.0 && mr > 0.0, "black: runtime %g, reference %g", mr, mx);
-        CHECK_MSG(fabs(ratio - 1.0) <= TOL, "runtime / reference = %.4f, outside 1 +- %.2f", ratio, TOL);
+        printf("test_dynamic_sky: %-5s: %d px in the disc; mean luminance runtime %.4g, reference %.4g, ratio %.4f "
+               "(tolerance %.2f)\n", views[v].name, cnt, mr, mx, ratio, TOL);
+        CHECK_MSG(cnt > 100, "%s: the disc holds %d pixels", views[v].name, cnt);
+        CHECK_MSG(mx > 0.0 && mr > 0.0, "%s: black: runtime %g, reference %g", views[v].name, mr, mx);
+        CHECK_MSG(fabs(ratio - 1.0) <= TOL, "%s: runtime / reference = %.4f, outside 1 +- %.2f", views[v].name, ratio, TOL);
+        sum_r += mr;
+        sum_x += mx;
+        bn_image_rgbf_free(&im);
+        free(px);
     }
-    bn_image_rgbf_free(&im);
-    free(px);
+    printf("test_dynamic_sky: the three views: ratio %.4f\n", sum_x > 0.0 ? sum_r / sum_x : 0.0);
     bn_rt_frames_destroy(fr);
     bn_rt_asset_free(a);
     bn_rt_context_destroy(ctx);
