@@ -11,7 +11,12 @@
  * keeping the node's probe: the case of a dynamic non-metal with a probe.
  * The runtime frame (in-process) and `burnish reference` (same camera,
  * the same sky) are compared over a disc inside the sphere's
- * silhouette: mean luminance ratio runtime / reference within TOL (below).
+ * silhouette, in three views: mean luminance ratio runtime / reference
+ * within TOL (below).
+ * Then EXT_mesh_gpu_instancing with BURNISH_metals node.instanceProbes (as
+ * the baker writes it): the ball as two instances, the node without a probe,
+ * instanceProbes [0]: instance 0 is shaded with probe 0, instance 1 with
+ * none (its draws say so), and instance 0's half of the frame is brighter.
  */
 #include <math.h>
 #include <stdio.h>
@@ -67,13 +72,11 @@ static int put(bn_json *obj, const char *key, bn_json *val)
     return bn_json_set(obj, key, val);
 }
 
-/* The baked file as a dielectric: material `mi` loses its BURNISH_metals
- * block and becomes base 0.8, metallic 0, roughness 1. */
-static int make_dielectric(const char *path, int mi)
+static bn_json *load_json(const char *path)
 {
     FILE *f = fopen(path, "rb");
     if (!f)
-        return 0;
+        return NULL;
     fseek(f, 0, SEEK_END);
     long n = ftell(f);
     fseek(f, 0, SEEK_SET);
@@ -82,14 +85,39 @@ static int make_dielectric(const char *path, int mi)
     fclose(f);
     if (!text || got != (size_t)n) {
         free(text);
-        return 0;
+        return NULL;
     }
     bn_json *j = NULL;
     bn_error e = {0};
-    int ok = bn_json_parse(text, got, path, &j, &e) == BN_OK;
+    if (bn_json_parse(text, got, path, &j, &e) != BN_OK)
+        j = NULL;
     free(text);
-    bn_json *m = ok ? (bn_json *)bn_json_at(bn_json_get(j, "materials"), (size_t)mi) : NULL;
-    ok = m != NULL;
+    return j;
+}
+
+/* Write j to path and free it; 1 when written. */
+static int save_json(bn_json *j, const char *path)
+{
+    char *out = NULL;
+    size_t len = 0;
+    bn_error e = {0};
+    int ok = j && bn_json_write(j, 1, &out, &len, &e) == BN_OK;
+    bn_json_free(j);
+    FILE *f = ok ? fopen(path, "wb") : NULL;
+    ok = f && fwrite(out, 1, len, f) == len;
+    if (f)
+        ok &= fclose(f) == 0;
+    free(out);
+    return ok;
+}
+
+/* The baked file as a dielectric: material `mi` loses its BURNISH_metals
+ * block and becomes base 0.8, metallic 0, roughness 1. */
+static int make_dielectric(const char *path, int mi)
+{
+    bn_json *j = load_json(path);
+    bn_json *m = j ? (bn_json *)bn_json_at(bn_json_get(j, "materials"), (size_t)mi) : NULL;
+    int ok = m != NULL;
     if (ok) {
         bn_json *pbr = bn_json_new(BN_JSON_OBJECT);
         double bc[4] = {0.8, 0.8, 0.8, 1.0};
@@ -98,16 +126,72 @@ static int make_dielectric(const char *path, int mi)
              bn_json_set(pbr, "roughnessFactor", bn_json_new_number(1.0)) && put(m, "pbrMetallicRoughness", pbr) &&
              put(m, "extensions", bn_json_new(BN_JSON_OBJECT));
     }
-    char *out = NULL;
-    size_t len = 0;
-    ok = ok && bn_json_write(j, 1, &out, &len, &e) == BN_OK;
-    bn_json_free(j);
-    f = ok ? fopen(path, "wb") : NULL;
-    ok = f && fwrite(out, 1, len, f) == len;
-    if (f)
-        ok &= fclose(f) == 0;
-    free(out);
-    return ok;
+    if (!ok) {
+        bn_json_free(j);
+        return 0;
+    }
+    return save_json(j, path);
+}
+
+static void base64(const unsigned char *in, size_t n, char *out)
+{
+    static const char t[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    size_t o = 0;
+    for (size_t i = 0; i < n; i += 3) {
+        unsigned v = (unsigned)in[i] << 16 | (i + 1 < n ? (unsigned)in[i + 1] << 8 : 0) | (i + 2 < n ? in[i + 2] : 0);
+        out[o++] = t[v >> 18 & 63];
+        out[o++] = t[v >> 12 & 63];
+        out[o++] = i + 1 < n ? t[v >> 6 & 63] : '=';
+        out[o++] = i + 2 < n ? t[v & 63] : '=';
+    }
+    out[o] = '\0';
+}
+
+/* The ball as two EXT_mesh_gpu_instancing instances (x -0.7 and +0.7 from
+ * the node), its BURNISH_metals block {dynamic, instanceProbes: [0]}: the
+ * node itself has no probe, instance 0 has probe 0, instance 1 none. */
+static int make_instanced(const char *from, const char *to)
+{
+    bn_json *j = load_json(from);
+    if (!j)
+        return 0;
+    bn_json *nodes = (bn_json *)bn_json_get(j, "nodes"), *ball = NULL;
+    for (size_t i = 0; nodes && i < bn_json_count(nodes); i++) {
+        const char *nm = bn_json_string(bn_json_get(bn_json_at(nodes, i), "name"));
+        if (nm && strcmp(nm, "ball") == 0)
+            ball = (bn_json *)bn_json_at(nodes, i);
+    }
+    float tr[6] = {-0.7f, 0.0f, 0.0f, 0.7f, 0.0f, 0.0f};
+    char b64[64], uri[128];
+    base64((const unsigned char *)tr, sizeof tr, b64);
+    snprintf(uri, sizeof uri, "data:application/octet-stream;base64,%s", b64);
+    bn_json *buffers = (bn_json *)bn_json_get(j, "buffers"), *views = (bn_json *)bn_json_get(j, "bufferViews"),
+            *accs = (bn_json *)bn_json_get(j, "accessors"), *used = (bn_json *)bn_json_get(j, "extensionsUsed");
+    int ok = ball && buffers && views && accs && used;
+    if (ok) {
+        double nb = (double)bn_json_count(buffers), nv = (double)bn_json_count(views), na = (double)bn_json_count(accs);
+        bn_json *buf = bn_json_new(BN_JSON_OBJECT), *view = bn_json_new(BN_JSON_OBJECT), *acc = bn_json_new(BN_JSON_OBJECT);
+        ok = buf && view && acc && bn_json_set(buf, "byteLength", bn_json_new_number(sizeof tr)) &&
+             bn_json_set(buf, "uri", bn_json_new_string(uri)) && bn_json_push(buffers, buf) &&
+             bn_json_set(view, "buffer", bn_json_new_number(nb)) &&
+             bn_json_set(view, "byteLength", bn_json_new_number(sizeof tr)) && bn_json_push(views, view) &&
+             bn_json_set(acc, "bufferView", bn_json_new_number(nv)) &&
+             bn_json_set(acc, "componentType", bn_json_new_number(5126)) &&
+             bn_json_set(acc, "count", bn_json_new_number(2)) && bn_json_set(acc, "type", bn_json_new_string("VEC3")) &&
+             bn_json_push(accs, acc) && bn_json_push(used, bn_json_new_string("EXT_mesh_gpu_instancing"));
+        bn_json *ext = bn_json_new(BN_JSON_OBJECT), *bm = bn_json_new(BN_JSON_OBJECT), *gi = bn_json_new(BN_JSON_OBJECT),
+                *attrs = bn_json_new(BN_JSON_OBJECT), *ip = bn_json_new(BN_JSON_ARRAY);
+        ok = ok && ext && bm && gi && attrs && ip && bn_json_set(bm, "dynamic", bn_json_new_bool(1)) &&
+             bn_json_push(ip, bn_json_new_number(0)) && bn_json_set(bm, "instanceProbes", ip) &&
+             bn_json_set(attrs, "TRANSLATION", bn_json_new_number(na)) && bn_json_set(gi, "attributes", attrs) &&
+             bn_json_set(ext, "BURNISH_metals", bm) && bn_json_set(ext, "EXT_mesh_gpu_instancing", gi) &&
+             put(ball, "extensions", ext);
+    }
+    if (!ok) {
+        bn_json_free(j);
+        return 0;
+    }
+    return save_json(j, to);
 }
 
 int main(void)
@@ -215,6 +299,50 @@ int main(void)
         free(px);
     }
     printf("test_dynamic_sky: the three views: ratio %.4f\n", sum_x > 0.0 ? sum_r / sum_x : 0.0);
+    bn_rt_asset_free(a);
+    a = NULL;
+
+    /* instanceProbes: instance 0 shaded with probe 0 (its diffuse irradiance), instance 1 with
+     * none (the node has none: the VPL term alone, no sky) */
+    char inst[1200];
+    snprintf(inst, sizeof inst, "%s/instanced.gltf", dir);
+    CHECK_MSG(make_instanced(out, inst), "%s: could not write the instanced variant", inst);
+    d.path = inst;
+    CHECK_MSG(bn_rt_asset_load(ctx, &d, &a, &e) == BN_OK, "%s: %s", inst, e.msg);
+    if (a && fr) {
+        int ball = bn_rt_asset_find_node(a, "ball"), seen = 0;
+        for (int k = 0; k < a->draw_count; k++) {
+            const rt_draw *dr = &a->draws[k];
+            if (dr->node != ball)
+                continue;
+            seen++;
+            CHECK_MSG(dr->instance == 0 ? dr->probe == 0 : dr->probe == -1, "instance %d: probe %d", dr->instance,
+                      dr->probe);
+        }
+        CHECK_MSG(seen == 2, "the instanced ball has %d draws (2 expected)", seen);
+        const double eye[3] = {0.0, 1.5, 3.0};
+        bn_rt_camera cam;
+        bn_rt_camera_look_at(&cam, eye, target, NULL, 40.0 * BN_PI / 180.0);
+        bn_rt_frame_desc fd;
+        memset(&fd, 0, sizeof fd);
+        fd.camera = &cam;
+        fd.width = N;
+        fd.height = N;
+        fd.output = BN_RT_OUTPUT_HDR;
+        bn_rt_frame_stats st;
+        float *px = malloc((size_t)N * N * 4 * sizeof *px);
+        CHECK_MSG(px && bn_rt_render_frame(fr, a, &fd, &st, &e) == BN_OK, "render: %s", e.msg);
+        CHECK(px && bn_rt_frame_read_rgba32f(fr, px, NULL, NULL, &e) == BN_OK);
+        /* the ground is symmetric in x: the halves differ by the two instances */
+        double half[2] = {0.0, 0.0};
+        for (int y = 0; px && y < N; y++)
+            for (int x = 0; x < N; x++)
+                half[x >= N / 2] += lum(px + 4 * ((size_t)y * N + (size_t)x));
+        printf("test_dynamic_sky: instanced: left half (instance 0, probe 0) %.4g, right half (instance 1, no probe) %.4g\n",
+               half[0], half[1]);
+        CHECK_MSG(half[0] > 1.2 * half[1], "instance 0 (probe) is not brighter than instance 1: %g, %g", half[0], half[1]);
+        free(px);
+    }
     bn_rt_frames_destroy(fr);
     bn_rt_asset_free(a);
     bn_rt_context_destroy(ctx);
