@@ -721,13 +721,19 @@ bn_result rt_load_draws(rt_loader *L, bn_error *err)
                 d->node = ni;
                 d->prim = pi;
                 d->instance = nd->inst_count > 0 ? ii : -1;
-                /* skinned or morphed: posed per frame (instances of a posed
-                 * mesh are drawn at the node: glTF leaves the pair undefined) */
-                d->posed = P->poseable && (nd->skin >= 0 || P->morphs > 0);
+                /* skinned or morphed (or sharing the vertex buffer of a
+                 * skinned mesh): posed per frame, every draw of the primitive
+                 * writing its own pose before it draws. Instances of a posed
+                 * mesh are drawn once, at the node. */
+                d->posed = P->poseable;
                 if (d->posed) {
                     d->instance = -1;
                     if (ii > 0) {
                         a->draw_count--;
+                        if (ii == 1 && pi == me->first)
+                            rt_load_warn(L, BN_RT_WARN_UNSUPPORTED,
+                                         "node %d (%s): %d instances of a skinned or morphed mesh: drawn once, at the node",
+                                         ni, nd->name, ninst);
                         continue;
                     }
                     a->posed_draws++;
