@@ -564,6 +564,10 @@ static bn_result draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const f
     for (int k = 0; k < 16; k++)
         model[k] = (float)w[k];
     normal_matrix(w, nm, &neg);
+    if (dr->posed && a->nodes[dr->node].skin < 0) { /* morphed only: posed with the node's matrix, whose mirroring flips the winding */
+        float unused[9];
+        normal_matrix(r->world + (size_t)dr->node * 16, unused, &neg);
+    }
     if (p->loc[U_MODEL] >= 0)
         gl->UniformMatrix4fv(p->loc[U_MODEL], 1, GL_FALSE, model);
     if (p->loc[U_NORMAL_MATRIX] >= 0)
