@@ -58,7 +58,8 @@ int bn_bench_asset_exit_code(bn_result r)
     case BN_ERR_IO:
     case BN_ERR_PARSE: return BN_BENCH_EXIT_INPUT;
     case BN_ERR_INVALID:
-    case BN_ERR_OVERFLOW: return BN_BENCH_EXIT_INVALID;
+    case BN_ERR_OVERFLOW:
+    case BN_ERR_UNSUPPORTED: return BN_BENCH_EXIT_INVALID; /* an extensionsRequired entry burnish cannot honour */
     case BN_ERR_INVALID_ARG: return BN_BENCH_EXIT_USAGE;
     default: return BN_BENCH_EXIT_INTERNAL;
     }

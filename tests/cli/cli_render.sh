@@ -112,6 +112,11 @@ grep -q "^target: .*\(PASS\|FAIL\)" "$tmp/bench.txt" || { echo "FAIL: bench rend
 "$bin" bench render "$examples/fresnel_models.gltf" --size 16x16 --frames 20 --warmup 0 -q >/dev/null 2>&1
 check "bench render: no dynamic metal" 3 $?
 "$bin" bench render "$baked" --frames 5 >/dev/null 2>&1; check "bench render: too few frames" 1 $?
+# extensionsRequired naming an extension burnish cannot honour: exit 3, the name and the pointer
+printf '{"asset":{"version":"2.0"},"extensionsUsed":["EXT_foo"],"extensionsRequired":["EXT_foo"],"scenes":[{"nodes":[]}]}' \
+    >"$tmp/req.gltf"
+"$bin" render "$tmp/req.gltf" -o "$tmp/req.png" >/dev/null 2>"$tmp/err"; check "render: unsupported required extension" 3 $?
+grep -q "EXT_foo.*/extensionsRequired/0" "$tmp/err" || { echo "FAIL: the refusal does not name it: $(cat "$tmp/err")"; fail=1; }
 # Third-party assets (../shared/data/corpus, when present): what the runtime cannot draw or
 # approximates is named, once each.
 corpus="$here/../shared/data/corpus"
