@@ -126,11 +126,17 @@ if [ -d "$corpus" ]; then
     check "render: points and lines" 0 $?
     grep -q "mode POINTS is not drawn" "$tmp/err" && grep -q "mode LINE_STRIP is not drawn" "$tmp/err" ||
         { echo "FAIL: points and lines are not named: $(cat "$tmp/err")"; fail=1; }
-    "$bin" render "$corpus/ClearCoatCarPaint/glTF-Binary/ClearCoatCarPaint.glb" -o "$tmp/cc.png" --size 32x32 \
-        --headlight 3 >/dev/null 2>"$tmp/err"
-    check "render: clearcoat" 0 $?
+    # ToyCar uses clearcoat, sheen and transmission (not required: drawn with the core fallback)
+    "$bin" render "$corpus/ToyCar/glTF/ToyCar.gltf" -o "$tmp/cc.png" --size 32x32 --headlight 3 >/dev/null 2>"$tmp/err"
+    check "render: clearcoat used" 0 $?
     [ "$(grep -c "extension KHR_materials_clearcoat is approximated" "$tmp/err")" = 1 ] ||
         { echo "FAIL: the clearcoat approximation is not said once: $(cat "$tmp/err")"; fail=1; }
+    # ClearCoatCarPaint requires clearcoat: refused (exit 3), naming it and its pointer
+    "$bin" render "$corpus/ClearCoatCarPaint/glTF-Binary/ClearCoatCarPaint.glb" -o "$tmp/cc.png" --size 32x32 \
+        >/dev/null 2>"$tmp/err"
+    check "render: clearcoat required" 3 $?
+    grep -q "KHR_materials_clearcoat.*/extensionsRequired/" "$tmp/err" ||
+        { echo "FAIL: the refusal does not name clearcoat: $(cat "$tmp/err")"; fail=1; }
 else
     echo "skip: $corpus not present"
 fi
