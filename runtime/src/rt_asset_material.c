@@ -8,6 +8,7 @@
  * Normative: spec/BURNISH_metals/README.md#shading-a-metal,
  * #glossy-reflections, #fallback-rules.
  */
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -58,16 +59,28 @@ static GLuint image_texture(rt_loader *L, int ti, int srgb, const char *role, in
     *r = BN_OK;
     if (ti < 0 || (size_t)ti >= v->texture_count)
         return 0;
-    int img = v->textures[ti].source;
+    const bn_gltf_texture *tx = &v->textures[ti];
+    int img = tx->source;
+    /* each unusable texture is reported once (the first material that uses it) */
+    int first = L->tex_warned && !L->tex_warned[ti];
     if (img < 0 || (size_t)img >= v->image_count) {
-        rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "material %d: %s texture %d has no image (an extension's source?): ignored",
-              material, role, ti);
+        if (first && tx->image_extension && tx->image_extension[0])
+            rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "texture %d: %s image without a fallback: the material's factor is used",
+                         ti, tx->image_extension);
+        else if (first)
+            rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "texture %d has no image: the material's factor is used (material %d, %s)",
+                         ti, material, role);
+        if (L->tex_warned)
+            L->tex_warned[ti] = 1;
         return 0;
     }
     const bn_gltf_image *im = &v->images[img];
     if (!im->rgba8 || im->width < 1 || im->height < 1 || im->width > RT_TEX_MAX || im->height > RT_TEX_MAX) {
-        rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "material %d: %s texture %d: image %d (%s) is not decoded: ignored",
-              material, role, ti, img, im->uri && im->uri[0] ? im->uri : "embedded");
+        if (first)
+            rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "texture %d: image %d (%s) is not decoded: the material's factor is used (material %d, %s)",
+                         ti, img, im->uri && im->uri[0] ? im->uri : "embedded", material, role);
+        if (L->tex_warned)
+            L->tex_warned[ti] = 1;
         return 0;
     }
     GLuint *slot = &L->image_tex[2 * (size_t)img + (srgb ? 1 : 0)];
@@ -154,6 +167,8 @@ static void material_defaults(rt_material *m)
     m->alpha_cutoff = 0.5f;
     m->normal_tex.scale = 1.0f;
     m->occlusion_tex.scale = 1.0f;
+    m->path_roughness = 1.0f;
+    m->metallic_min = 1.0f;
 }
 
 static bn_result texref(rt_loader *L, const bn_gltf_texture_ref *t, int srgb, const char *role, int mi, rt_texref *out,
@@ -161,18 +176,48 @@ static bn_result texref(rt_loader *L, const bn_gltf_texture_ref *t, int srgb, co
 {
     memset(out, 0, sizeof *out);
     out->scale = (float)t->scale;
+    out->xform[0] = out->xform[4] = 1.0f; /* identity */
     if (t->texture < 0)
         return BN_OK;
-    if (t->texcoord > 1) {
-        rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "material %d: %s texture uses TEXCOORD_%d (only 0 and 1): ignored", mi, role,
-              t->texcoord);
+    if (t->texcoord < 0 || t->texcoord >= BN_GLTF_MAX_TEXCOORD) {
+        rt_load_warn(L, BN_RT_WARN_UNSUPPORTED, "material %d: %s texture uses TEXCOORD_%d (0 to %d): ignored", mi, role,
+                     t->texcoord, BN_GLTF_MAX_TEXCOORD - 1);
         return BN_OK;
+    }
+    if (t->has_transform) {
+        int finite = 1;
+        for (int k = 0; k < 6; k++)
+            finite &= isfinite(t->uv_transform[k]);
+        if (finite)
+            for (int k = 0; k < 6; k++)
+                out->xform[k] = (float)t->uv_transform[k];
+        else
+            rt_load_warn(L, BN_RT_WARN_GLTF, "material %d: %s texture: KHR_texture_transform is not finite: identity used",
+                         mi, role);
     }
     bn_result r;
     out->tex = image_texture(L, t->texture, srgb, role, mi, err, &r);
     out->sampler = sampler_of(L, t->texture);
     out->uv = t->texcoord;
     return r;
+}
+
+/* The metallicRoughness texture's mean roughness (G) and least metallic
+ * (B), times the factors: what a draw's plan needs of the per-texel values. */
+static void texel_ranges(rt_loader *L, int ti, rt_material *m)
+{
+    const bn_gltf_image *im = &L->v->images[L->v->textures[ti].source];
+    size_t n = (size_t)im->width * (size_t)im->height;
+    double sum = 0.0;
+    int bmin = 255;
+    for (size_t i = 0; i < n; i++) {
+        sum += im->rgba8[4 * i + 1];
+        bmin = im->rgba8[4 * i + 2] < bmin ? im->rgba8[4 * i + 2] : bmin;
+    }
+    if (n > 0) {
+        m->path_roughness = (float)(m->roughness * sum / (255.0 * (double)n));
+        m->metallic_min = m->metallic * (float)bmin / 255.0f;
+    }
 }
 
 static bn_result load_lut(rt_loader *L, int mi, int acc, rt_material *m, bn_error *err)
@@ -230,6 +275,10 @@ bn_result rt_load_materials(rt_loader *L, bn_error *err)
         bn_result r = texref(L, &g->base_color_texture, 1, "baseColor", mi, &m->base_tex, err);
         if (r == BN_OK)
             r = texref(L, &g->metallic_roughness_texture, 0, "metallicRoughness", mi, &m->mr_tex, err);
+        m->path_roughness = m->roughness;
+        m->metallic_min = m->metallic;
+        if (r == BN_OK && m->mr_tex.tex)
+            texel_ranges(L, g->metallic_roughness_texture.texture, m);
         if (r == BN_OK)
             r = texref(L, &g->normal_texture, 0, "normal", mi, &m->normal_tex, err);
         if (r == BN_OK)
@@ -352,7 +401,7 @@ bn_result rt_load_dfg(rt_loader *L, bn_error *err)
         if (d->kind != BN_RT_DRAW_METAL)
             continue;
         const rt_material *m = rt_asset_material(a, d->material);
-        if (bn_glossy_choose_path(m->roughness, a->probes[d->probe].specular != 0) != BN_GLOSSY_PATH_PREFILTERED)
+        if (bn_glossy_choose_path(m->path_roughness, a->probes[d->probe].specular != 0) != BN_GLOSSY_PATH_PREFILTERED)
             continue;
         GLuint t;
         bn_result r = rt_asset_material_dfg(a, d->material, BN_RT_FRESNEL_FITTED, &t, err);

@@ -112,4 +112,32 @@ grep -q "^target: .*\(PASS\|FAIL\)" "$tmp/bench.txt" || { echo "FAIL: bench rend
 "$bin" bench render "$examples/fresnel_models.gltf" --size 16x16 --frames 20 --warmup 0 -q >/dev/null 2>&1
 check "bench render: no dynamic metal" 3 $?
 "$bin" bench render "$baked" --frames 5 >/dev/null 2>&1; check "bench render: too few frames" 1 $?
+# extensionsRequired naming an extension burnish cannot honour: exit 3, the name and the pointer
+printf '{"asset":{"version":"2.0"},"extensionsUsed":["EXT_foo"],"extensionsRequired":["EXT_foo"],"scenes":[{"nodes":[]}]}' \
+    >"$tmp/req.gltf"
+"$bin" render "$tmp/req.gltf" -o "$tmp/req.png" >/dev/null 2>"$tmp/err"; check "render: unsupported required extension" 3 $?
+grep -q "EXT_foo.*/extensionsRequired/0" "$tmp/err" || { echo "FAIL: the refusal does not name it: $(cat "$tmp/err")"; fail=1; }
+# Third-party assets (../shared/data/corpus, when present): what the runtime cannot draw or
+# approximates is named, once each.
+corpus="$here/../shared/data/corpus"
+if [ -d "$corpus" ]; then
+    "$bin" render "$corpus/MeshPrimitiveModes/glTF/MeshPrimitiveModes.gltf" -o "$tmp/modes.png" --size 32x32 \
+        --headlight 3 >/dev/null 2>"$tmp/err"
+    check "render: points and lines" 0 $?
+    grep -q "mode POINTS is not drawn" "$tmp/err" && grep -q "mode LINE_STRIP is not drawn" "$tmp/err" ||
+        { echo "FAIL: points and lines are not named: $(cat "$tmp/err")"; fail=1; }
+    # ToyCar uses clearcoat, sheen and transmission (not required: drawn with the core fallback)
+    "$bin" render "$corpus/ToyCar/glTF/ToyCar.gltf" -o "$tmp/cc.png" --size 32x32 --headlight 3 >/dev/null 2>"$tmp/err"
+    check "render: clearcoat used" 0 $?
+    [ "$(grep -c "extension KHR_materials_clearcoat is approximated" "$tmp/err")" = 1 ] ||
+        { echo "FAIL: the clearcoat approximation is not said once: $(cat "$tmp/err")"; fail=1; }
+    # ClearCoatCarPaint requires clearcoat: refused (exit 3), naming it and its pointer
+    "$bin" render "$corpus/ClearCoatCarPaint/glTF-Binary/ClearCoatCarPaint.glb" -o "$tmp/cc.png" --size 32x32 \
+        >/dev/null 2>"$tmp/err"
+    check "render: clearcoat required" 3 $?
+    grep -q "KHR_materials_clearcoat.*/extensionsRequired/" "$tmp/err" ||
+        { echo "FAIL: the refusal does not name clearcoat: $(cat "$tmp/err")"; fail=1; }
+else
+    echo "skip: $corpus not present"
+fi
 exit $fail

@@ -194,7 +194,7 @@ typedef struct scn_load_desc {
  * descendants, and a skinned node one of whose joints is dynamic (its mesh
  * moves with the skeleton). Transforms are the nodes' own (the rest pose);
  * skinned and morphed static meshes are posed there (bn_gltf_pose_primitive,
- * default weights). docs/conventions.md §4. */
+ * default weights). docs/conventions.md §5. */
 typedef struct scn_level {
     const char *input;       /* the desc's (for messages) */
     bn_gltf_doc *doc;
