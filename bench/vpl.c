@@ -136,7 +136,7 @@ static bn_result run(vbench *b, bn_error *err)
     bd.metal = metal;
     bd.metal_count = 1;
     bd.vpl_out = counts[NCOUNT - 1];
-    bd.static_gi = 1;
+    bd.static_gi = BN_BAKE_STATIC_GI_ON;
     bd.threads = b->threads;
     if (!b->quiet)
         fprintf(io->err, "%s %s: baking %s (%d VPLs written)\n", io->prog, CMD, b->level, bd.vpl_out);

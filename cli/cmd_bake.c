@@ -57,7 +57,7 @@ static const char help[] =
     "                           ward (Ward 1991: trace until the rest is below tau; classic tau 0.1) or full\n"
     "  --static-gi              also write the VPL set for the static scene's indirect light (it is\n"
     "                           written anyway for rough dynamic metals and for a static scene lit\n"
-    "                           by emissive triangles or a sky)\n"
+    "                           by emissive triangles or a sky; --no-static-gi: only for the metals)\n"
     "  --compression MODE       output meshes: keep (default: the input's Draco, meshopt or quantization),\n"
     "                           none, draco (KHR_draco_mesh_compression) or meshopt (EXT_meshopt_compression)\n"
     "  --draco                  = --compression draco (--draco-fallback keeps uncompressed data too,\n"
@@ -184,7 +184,7 @@ static int push(const char ***list, size_t *n, const char *s)
 
 enum {
     O_SKY = 256, O_SKY_SCALE, O_DYNAMIC, O_METAL, O_DEFMAT, O_FERR, O_PSIZE, O_PSPP, O_PAT, O_SPEC, O_VPATHS,
-    O_VDEPTH, O_VOUT, O_VBAKE, O_VCLAMP, O_VTHR, O_VIS, O_SGI, O_DRACO, O_DRACOFB, O_SEED, O_THREADS, O_OUTSIDE, O_DATA,
+    O_VDEPTH, O_VOUT, O_VBAKE, O_VCLAMP, O_VTHR, O_VIS, O_SGI, O_NO_SGI, O_DRACO, O_DRACOFB, O_SEED, O_THREADS, O_OUTSIDE, O_DATA,
     O_COMPRESSION, O_EMBED, O_NOEMBED
 };
 
@@ -201,7 +201,8 @@ int bn_cmd_bake(int argc, char **argv)
         {"vpl-out", required_argument, 0, O_VOUT}, {"vpl-bake", required_argument, 0, O_VBAKE},
         {"vpl-clamp", required_argument, 0, O_VCLAMP},
         {"vpl-threshold", required_argument, 0, O_VTHR}, {"visibility", required_argument, 0, O_VIS},
-        {"static-gi", no_argument, 0, O_SGI}, {"draco", no_argument, 0, O_DRACO},
+        {"static-gi", no_argument, 0, O_SGI}, {"no-static-gi", no_argument, 0, O_NO_SGI},
+        {"draco", no_argument, 0, O_DRACO},
         {"draco-fallback", no_argument, 0, O_DRACOFB}, {"seed", required_argument, 0, O_SEED},
         {"compression", required_argument, 0, O_COMPRESSION}, {"embed", no_argument, 0, O_EMBED},
         {"no-embed", no_argument, 0, O_NOEMBED},
@@ -298,7 +299,8 @@ int bn_cmd_bake(int argc, char **argv)
             }
             d.visibility = (bn_vpl_mode)ival;
             break;
-        case O_SGI: d.static_gi = 1; break;
+        case O_SGI: d.static_gi = BN_BAKE_STATIC_GI_ON; break;
+        case O_NO_SGI: d.static_gi = BN_BAKE_STATIC_GI_OFF; break;
         case O_DRACO: d.draco = 1; break;
         case O_DRACOFB: d.draco = d.compression == BN_GLTF_COMPRESS_KEEP; d.draco_fallback = 1; break;
         case O_COMPRESSION:

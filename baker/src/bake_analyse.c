@@ -349,12 +349,14 @@ bn_result bake_analyse(bake_ctx *c, bn_error *err)
      * only through the VPL set. A static scene lit by those alone would be
      * black without it. */
     const scn_scene *ss = &c->level.scene;
-    int static_needs = ss->tri_count > 0 && (ss->emissive_count > 0 || ss->has_sky);
-    c->need_vpl_output = c->desc->static_gi || rough_receivers || static_needs;
+    int static_needs = c->desc->static_gi == BN_BAKE_STATIC_GI_AUTO && ss->tri_count > 0 &&
+                       (ss->emissive_count > 0 || ss->has_sky);
+    int static_on = c->desc->static_gi == BN_BAKE_STATIC_GI_ON;
+    c->need_vpl_output = static_on || rough_receivers || static_needs;
     if (!c->need_vpl_output)
         note(c, "no rough dynamic metal, no emitter or sky lighting the static scene, no --static-gi: the VPL set is "
                 "used for the bake only, not written");
-    else if (static_needs && !c->desc->static_gi && !rough_receivers)
+    else if (static_needs && !rough_receivers)
         note(c, "the static scene is lit by %s, which the runtime draws through the VPL set: it is written",
              ss->emissive_count > 0 ? (ss->has_sky ? "emissive triangles and a sky" : "emissive triangles") : "a sky");
     c->vpl_clamp = c->desc->vpl_clamp > 0 ? c->desc->vpl_clamp : 0.01 * (c->level.scene.diagonal > 0 ? c->level.scene.diagonal : 1.0);

@@ -35,7 +35,10 @@ bn_json *bake_report_json(const bake_ctx *c, int full)
     NUM(set, "probeSize", d->probe_size);
     NUM(set, "probeSpp", d->probe_spp);
     NUM(set, "specular", d->specular == BN_BAKE_SPECULAR_AUTO ? -1 : d->specular == BN_BAKE_SPECULAR_ALWAYS ? 1 : 0);
-    ok &= bn_json_set(set, "staticGI", bn_json_new_bool(d->static_gi));
+    ok &= bn_json_set(set, "staticGI", bn_json_new_bool(d->static_gi == BN_BAKE_STATIC_GI_ON));
+    ok &= bn_json_set(set, "staticGIMode", bn_json_new_string(d->static_gi == BN_BAKE_STATIC_GI_ON    ? "on"
+                                                             : d->static_gi == BN_BAKE_STATIC_GI_OFF ? "off"
+                                                                                                     : "auto"));
     ok &= bn_json_set(set, "draco", bn_json_new_bool(d->draco || d->compression == BN_GLTF_COMPRESS_DRACO));
     {
         static const char *const comp[] = {"keep", "none", "draco", "meshopt"};

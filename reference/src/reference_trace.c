@@ -1,6 +1,8 @@
 /* reference_trace.c: the reference renderer's path tracer (bn_reference.h).
  *
- * A path from the camera, vertex by vertex:
+ * A path from the camera, vertex by vertex (the camera ray passes through
+ * the back faces of single-sided materials, which the rasterizer culls:
+ * trace_primary):
  *   - nothing hit: the sky (scn_sky_radiance), MIS-weighted against the sky
  *     sampler when the ray was a BSDF sample;
  *   - the static scene, default mode: L_s(y) from scn_radiance_eval (the
@@ -75,6 +77,38 @@ static void trace(tctx *c, const double o[3], const double d[3], double tmin, do
     h->t = sh.t;
     h->u = sh.u;
     h->v = sh.v;
+}
+
+/* A camera ray as the rasterizer sees it: glTF culls the back faces of
+ * single-sided materials (doubleSided false, the default), so a primary ray
+ * goes on through them. Later path vertices see both sides, as the baker's
+ * probes do. A bounded number of crossings: a ray through more single-sided
+ * back faces than that stops at the last one. */
+enum { REF_CULL_CROSSINGS = 64 };
+static void trace_primary(tctx *c, const double o[3], const double d[3], double tmin, hitrec *h)
+{
+    const bn_ref_scene *s = c->s;
+    const scn_scene *sc = &s->level.scene;
+    for (int crossing = 0;; crossing++) {
+        trace(c, o, d, tmin, INFINITY, h);
+        if (!h->hit || crossing == REF_CULL_CROSSINGS)
+            return;
+        const float *P = h->dynamic ? c->j->fr.position + 9 * (size_t)h->tri : sc->position + 9 * (size_t)h->tri;
+        int32_t mat = h->dynamic ? s->dyn.material[h->tri] : sc->material[h->tri];
+        if (mat < 0 || (size_t)mat >= sc->material_count || sc->materials[mat].double_sided)
+            return;
+        double e1[3], e2[3];
+        for (int k = 0; k < 3; k++) {
+            e1[k] = (double)P[3 + k] - P[k];
+            e2[k] = (double)P[6 + k] - P[k];
+        }
+        double ng[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        if (!(ng[0] * d[0] + ng[1] * d[1] + ng[2] * d[2] > 0)) /* a front face (or degenerate): seen */
+            return;
+        double p[3] = {o[0] + h->t * d[0], o[1] + h->t * d[1], o[2] + h->t * d[2]};
+        double m = fmax(fabs(p[0]), fmax(fabs(p[1]), fabs(p[2])));
+        tmin = h->t + c->j->fr.eps_scene + 32.0 * FLT_EPSILON * m;
+    }
 }
 
 /* 1 if nothing blocks (tmin, tmax). */
@@ -494,7 +528,10 @@ static void path(tctx *c, const double org[3], const double dir[3], double tmin0
     int metal_vertices = 0, diffuse_vertices = 0;
     for (int len = 0; len < 1 + max_len + max_metal; len++) {
         hitrec h;
-        trace(c, o, w, tmin, INFINITY, &h);
+        if (len == 0)
+            trace_primary(c, o, w, tmin, &h);
+        else
+            trace(c, o, w, tmin, INFINITY, &h);
         tmin = 0;
         if (!h.hit) {
             const scn_scene *sc = &s->level.scene;
@@ -627,7 +664,7 @@ void ref_trace_row(void *user, size_t row, int thread)
             tmin = cf > 1e-6 ? d->znear / cf : 0.0;
         }
         hitrec h;
-        trace(&c, o, dir, tmin, INFINITY, &h);
+        trace_primary(&c, o, dir, tmin, &h);
         int obj = -1, metal = 0;
         if (h.hit) {
             surf y;

@@ -251,6 +251,15 @@ bn_result rt_load_materials(rt_loader *L, bn_error *err)
     const bn_gltf_view *v = L->v;
     material_defaults(&a->default_material);
     a->default_material.name = rt_dup_str("(default)");
+    /* glTF's default material is a rough white metal (base colour 1,
+     * metallic 1, roughness 1): core glTF's metal Fresnel is Schlick from the
+     * base colour, F0 = 1. A primitive without a material on a dynamic node
+     * with a probe is drawn as that metal (rt_asset_scene.c), as the baker
+     * and the reference treat it; it never has a BURNISH_metals block to
+     * carry it. */
+    a->default_material.kind = BN_FRESNEL_SCHLICK;
+    for (int c = 0; c < 3; c++)
+        a->default_material.f0[c] = 1.0f;
     a->materials = calloc(v->material_count ? v->material_count : 1, sizeof *a->materials);
     if (!a->materials || !a->default_material.name)
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);

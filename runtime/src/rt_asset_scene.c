@@ -744,7 +744,10 @@ bn_result rt_load_draws(rt_loader *L, bn_error *err)
                 d->kind = BN_RT_DRAW_STATIC;
                 int pr = instance_probe(nd, d->instance);
                 int loaded = pr >= 0 && pr < a->probe_count && a->probes[pr].loaded;
-                if (m->metal) {
+                /* a primitive without a material: glTF's default metal,
+                 * shaded with the probe where its node has one */
+                int default_metal = P->material < 0 && nd->dynamic && loaded && L->ext_ok;
+                if (m->metal || default_metal) {
                     if (loaded) {
                         d->kind = BN_RT_DRAW_METAL;
                         d->probe = pr;

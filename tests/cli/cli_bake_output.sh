@@ -17,6 +17,8 @@ khronos=0
 if command -v node >/dev/null 2>&1 && [ -d "$here/node_modules/gltf-validator" ]; then khronos=1; else
     echo "note: node or node_modules/gltf-validator missing (npm ci): the Khronos validator checks are skipped"; fi
 files_in() { find "$1" -type f | wc -l | tr -d ' '; }
+# the probe EXRs a bake of the level writes (a probe per dynamic object: the sphere and the tall box)
+exrs_of() { find "$1" -type f -name '*.exr' | wc -l | tr -d ' '; }
 validates() { # validates "what" FILE: burnish 0 errors, and the Khronos validator 0 errors
     "$bin" validate "$2" >"$tmp/v.txt"; check "$1: burnish validate" 0 $?
     grep -q " 0 errors" "$tmp/v.txt" || { echo "FAIL: $1: $(head -3 "$tmp/v.txt")"; fail=1; }
@@ -35,8 +37,9 @@ json_of() { # json_of FILE: the glTF JSON (of a .gltf, or a .glb's JSON chunk) o
 "$bin" bake "$level" -o "$tmp/glb/out.glb" -r "$tmp/glb.json" "${small[@]}"; check "bake .glb" 0 $?
 [ "$(files_in "$tmp/glb")" = 1 ] && echo "ok: the .glb is the only file" || { echo "FAIL: .glb bake wrote $(ls "$tmp/glb")"; fail=1; }
 "$bin" bake "$level" -o "$tmp/gltf/out.gltf" "${small[@]}"; check "bake .gltf" 0 $?
-[ -f "$tmp/gltf/out.probe0.radiance.exr" ] && [ "$(files_in "$tmp/gltf")" = 3 ] \
-    && echo "ok: the .gltf has its .bin and the probe EXR beside it" || { echo "FAIL: .gltf bake wrote $(ls "$tmp/gltf")"; fail=1; }
+[ -f "$tmp/gltf/out.probe0.radiance.exr" ] && [ "$(exrs_of "$tmp/gltf")" -ge 1 ] &&
+    [ "$(files_in "$tmp/gltf")" = $((2 + $(exrs_of "$tmp/gltf"))) ] \
+    && echo "ok: the .gltf has its .bin and the probe EXRs beside it ($(exrs_of "$tmp/gltf"))" || { echo "FAIL: .gltf bake wrote $(ls "$tmp/gltf")"; fail=1; }
 validates ".glb bake" "$tmp/glb/out.glb"
 validates ".gltf bake" "$tmp/gltf/out.gltf"
 if command -v node >/dev/null 2>&1; then
@@ -64,7 +67,7 @@ cmp -s "$tmp/glb.exr" "$tmp/gltf.exr" && echo "ok: .glb and .gltf+sidecar render
 
 # 2. the switches: --no-embed .glb keeps the sidecar, --embed .gltf has none
 "$bin" bake "$level" -o "$tmp/ne/out.glb" --no-embed "${small[@]}"; check "bake .glb --no-embed" 0 $?
-[ -f "$tmp/ne/out.probe0.radiance.exr" ] && [ "$(files_in "$tmp/ne")" = 2 ] && echo "ok: --no-embed writes the EXR beside the .glb" \
+[ -f "$tmp/ne/out.probe0.radiance.exr" ] && [ "$(files_in "$tmp/ne")" = $((1 + $(exrs_of "$tmp/gltf"))) ] && echo "ok: --no-embed writes the EXR beside the .glb" \
     || { echo "FAIL: --no-embed wrote $(ls "$tmp/ne")"; fail=1; }
 "$bin" bake "$level" -o "$tmp/em/out.gltf" --embed "${small[@]}"; check "bake .gltf --embed" 0 $?
 [ ! -e "$tmp/em/out.probe0.radiance.exr" ] && [ "$(files_in "$tmp/em")" = 2 ] && echo "ok: --embed puts the EXR into the .bin" \
@@ -125,9 +128,11 @@ if command -v node >/dev/null 2>&1; then
 fi
 validates "--draco .glb" "$tmp/dr/out.glb"
 # the sample level, Draco-compressed by a bake, baked again: it stays Draco, its .bin the same size
-"$bin" bake "$level" -o "$tmp/ds/d.gltf" --draco "${small[@]}"; check "bake the sample level --draco (.gltf)" 0 $?
-"$bin" bake "$tmp/ds/d.gltf" -o "$tmp/dk2/o.gltf" "${small[@]}"; check "bake the Draco sample level again (keep)" 0 $?
-"$bin" bake "$tmp/ds/d.gltf" -o "$tmp/dn2/o.gltf" --compression none "${small[@]}"; check "... and with --compression none" 0 $?
+# (--no-static-gi: no VPL set, so that the .bin holds the meshes alone; a second bake of a baked
+# file appends its VPL accessors and keeps the first bake's)
+"$bin" bake "$level" -o "$tmp/ds/d.gltf" --draco --no-static-gi "${small[@]}"; check "bake the sample level --draco (.gltf)" 0 $?
+"$bin" bake "$tmp/ds/d.gltf" -o "$tmp/dk2/o.gltf" --no-static-gi "${small[@]}"; check "bake the Draco sample level again (keep)" 0 $?
+"$bin" bake "$tmp/ds/d.gltf" -o "$tmp/dn2/o.gltf" --compression none --no-static-gi "${small[@]}"; check "... and with --compression none" 0 $?
 din=$(stat -c %s "$tmp/ds/d.bin"); dk=$(stat -c %s "$tmp/dk2/o.bin"); dn=$(stat -c %s "$tmp/dn2/o.bin")
 echo "sample level: plain .bin $(stat -c %s "$here/samples/cornell/cornell_sphere.bin") bytes; Draco input .bin $din bytes; baked again, keep: $dk bytes; none: $dn bytes"
 [ "$dk" -le $((din + 64)) ] && [ "$dn" -gt "$dk" ] && echo "ok: the Draco sample level stays Draco" \

@@ -1,10 +1,11 @@
-# The fixtures: the sample level baked with small settings (1.1 s under ASan), for the golden, twin, render
+# The fixtures: the sample level baked with small settings (1.1 s under ASan; --no-static-gi: the level
+# without a VPL set, whose only metal is mirror-like), for the golden, twin, render
 # and CLI tests; and its variants (lib/cornell_variant.cmake) baked small: the sphere rough (clusters, a GGX
 # chain and VPLs baked), moved into the back wall, and with its probe on its surface.
 file(MAKE_DIRECTORY ${BN_GOLDEN_SAMPLE_DIR})
 add_test(NAME bake_golden_sample COMMAND burnish bake
   ${PROJECT_SOURCE_DIR}/samples/cornell/cornell_sphere.gltf
-  -o ${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf --metal silver=Ag --probe-size 64 --probe-spp 1 --vpl-paths 2000
+  -o ${BN_GOLDEN_SAMPLE_DIR}/cornell.gltf --metal silver=Ag --no-static-gi --probe-size 64 --probe-spp 1 --vpl-paths 2000
   --vpl-bake 256 --threads 2 -q)
 bn_test_properties(bake_golden_sample "gpu;golden")
 set_tests_properties(bake_golden_sample PROPERTIES FIXTURES_SETUP golden_sample TIMEOUT 300)

@@ -156,22 +156,26 @@ static void check_paths(bn_rt_frames *fr, const bn_rt_asset *rough, const bn_rt_
     if (render(fr, rough, &fd, &st, "clusters 4^2")) {
         const bn_rt_draw_stats *m = metal_draw(&st);
         CHECK(m && m->cluster_face == 4);
-        int stat_unsh = 0, dyn_ward = 0;
+        int stat_unsh = 0, dyn_probe = 0;
         for (int k = 0; k < st.draws; k++) {
             const bn_rt_draw_stats *d = &st.draw[k];
             if (d->kind != BN_RT_DRAW_STATIC)
                 continue;
             const char *name = bn_rt_asset_node_name(rough, d->node);
-            int dynamic = strncmp(name, "tall_box", 8) == 0; /* the sample's dynamic object without a metal */
+            /* the sample's dynamic object without a metal: the baker gives it a
+             * probe, whose diffuse irradiance replaces the VPL term (it holds that
+             * light already: shaders/README.md) */
+            int dynamic = strncmp(name, "tall_box", 8) == 0;
             if (dynamic) {
-                dyn_ward += d->vpl == BN_VPL_WARD && d->vpl_probe >= 0;
+                dyn_probe += d->vpl == BN_VPL_OFF && has_define(fr, d->program, "BN_HAS_PROBE_DIFFUSE") &&
+                             !has_define(fr, d->program, "BN_HAS_VPL");
             } else {
                 stat_unsh += d->vpl == BN_VPL_UNSHADOWED && d->vpl_probe < 0;
                 CHECK(has_define(fr, d->program, "BN_VPL_MODE") && has_define(fr, d->program, "BN_HAS_VPL"));
             }
         }
-        CHECK_MSG(stat_unsh == 11 && dyn_ward == 5, "static unshadowed %d of 11, tall box ward %d of 5", stat_unsh,
-                  dyn_ward);
+        CHECK_MSG(stat_unsh == 11 && dyn_probe == 5, "static unshadowed %d of 11, tall box by its probe %d of 5",
+                  stat_unsh, dyn_probe);
     }
     fd.cluster_face = 0;
     fd.glossy = BN_RT_GLOSSY_AUTO;
@@ -212,7 +216,11 @@ static void check_counters(bn_rt_frames *fr, const bn_rt_asset *a, const bn_rt_c
         CHECK(nonfinite(fr, &mean[k]) == 0);
         for (int i = 0; i < st.draws; i++) {
             const bn_rt_draw_stats *d = &st.draw[i];
-            CHECK(d->vpl == modes[k]);
+            /* a dynamic non-metal with a probe has no VPL term (see above) */
+            int by_probe = d->kind == BN_RT_DRAW_STATIC && has_define(fr, d->program, "BN_HAS_PROBE_DIFFUSE");
+            CHECK(d->vpl == (by_probe ? BN_VPL_OFF : modes[k]));
+            if (by_probe)
+                continue; /* no VPL term: nothing counted */
             CHECK(d->vpl_active >= 0 && d->vpl_tested >= 0 && d->vpl_tested <= d->vpl_active);
             act[k] += d->vpl_active;
             tst[k] += d->vpl_tested;

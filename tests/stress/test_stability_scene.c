@@ -131,7 +131,7 @@ static bn_result bake(const char *level, const char *out, const char *sky, const
     d.vpl_paths = 1000;
     d.vpl_bake = 128;
     d.vpl_out = 128;
-    d.static_gi = 1;
+    d.static_gi = BN_BAKE_STATIC_GI_ON;
     if (all_vpls)
         d.vpl_bake = d.vpl_out = BN_BAKE_ALL; /* every VPL: no clustering */
     d.threads = 2;

@@ -48,6 +48,8 @@ typedef enum bn_bake_stage {
 /* Names: "load", "analyse", "vpl", "radiance", "probe", "write". */
 const char *bn_bake_stage_name(bn_bake_stage s);
 
+enum { BN_BAKE_STATIC_GI_AUTO = 0, BN_BAKE_STATIC_GI_ON = 1, BN_BAKE_STATIC_GI_OFF = 2 };
+
 typedef struct bn_bake_desc {
     const char *input;                 /* .gltf or .glb */
     const char *data_dir;              /* measured metals and CIE tables (data/) */
@@ -80,7 +82,11 @@ typedef struct bn_bake_desc {
     int probe_size;                    /* face size of level 0 (0: from the needs analysis) */
     int probe_spp;                     /* rays per level-0 texel (0: 4) */
     bn_bake_specular specular;         /* AUTO (default), NEVER, ALWAYS write the GGX chain */
-    int static_gi;                     /* 1: write the VPL set for the static scene's indirect light too */
+    /* The VPL set for the static scene's light. AUTO (0): written when the
+     * static scene is lit by emissive triangles or a sky, which the runtime
+     * shows only through it (and for rough dynamic metals anyway); ON (1):
+     * always; OFF: only for rough dynamic metals. */
+    int static_gi;                     /* BN_BAKE_STATIC_GI_* */
     int draco, draco_fallback;         /* Draco-encode output meshes (with an uncompressed fallback) */
     int compression;                   /* bn_gltf_compression (bn_gltf.h): 0 KEEP the input's (Draco, meshopt,
                                           quantized), NONE, DRACO (= draco), MESHOPT; draco_fallback applies */
