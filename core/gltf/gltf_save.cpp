@@ -282,7 +282,17 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
         meshopt_plan(&ctx);
     }
 
-    /* 6. images: GLB embeds them; .gltf copies external files next to it */
+    /* 6. images: GLB embeds them; .gltf copies external files next to it.
+     * An external image that a texture names as its core `source` in a
+     * format core glTF does not allow there (not PNG or JPEG: a KTX2 file
+     * some assets name directly) stays a file next to the .glb too: as a
+     * bufferView it would need that format as its mimeType, which makes the
+     * asset invalid (the Khronos validator's TEXTURE_INVALID_IMAGE_MIME_TYPE),
+     * where its uri is only an unrecognized image. */
+    std::set<int> core_sources;
+    for (const tinygltf::Texture &t : S.textures)
+        if (t.source >= 0)
+            core_sources.insert(t.source);
     std::vector<Copy> copies;
     std::set<std::string> taken = {stem + ".bin"};
     for (size_t i = 0; i < S.images.size(); i++) {
@@ -290,8 +300,14 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
         if (im.uri.empty())
             continue;
         const bool data_uri = bn_uri_is_data(im.uri.c_str()) != 0;
-        if (glb) {
-            std::vector<uint8_t> bytes;
+        bool embed = glb;
+        std::vector<uint8_t> bytes; /* read once: to sniff the format, then to embed */
+        if (glb && !data_uri && core_sources.count((int)i) && !doc->image_path[i].empty() && !doc->image_missing[i]) {
+            read_file(doc->image_path[i], doc->max_file_bytes, &bytes, nullptr, "image " + num(i));
+            std::string mime = sniff_mime(bytes, im.mimeType, im.uri);
+            embed = mime == "image/png" || mime == "image/jpeg";
+        }
+        if (embed) {
             if (data_uri) {
                 std::string dmime;
                 bytes = data_uri_bytes(im.uri, doc->max_data_uri_bytes, &dmime, doc->name + ": /images/" + num(i));
@@ -300,7 +316,8 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
             } else {
                 if (doc->image_path[i].empty())
                     fail(BN_ERR_INVALID, doc->name + ": /images/" + num(i) + ": no source file to embed");
-                read_file(doc->image_path[i], doc->max_file_bytes, &bytes, nullptr, "image " + num(i));
+                if (bytes.empty())
+                    read_file(doc->image_path[i], doc->max_file_bytes, &bytes, nullptr, "image " + num(i));
             }
             if (bytes.empty())
                 fail(BN_ERR_INVALID, doc->name + ": /images/" + num(i) + ": empty image data");
@@ -363,6 +380,28 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
     }
 
     /* 8. write: .bin and images first, the document last */
+    auto check_copies = [&]() {
+        for (const Copy &c : copies) {
+            const std::string to = out_dir + "/" + c.rel;
+            if (same_file(to, c.from))
+                continue;
+            if (is_input(to))
+                fail(BN_ERR_INVALID, to + ": is one of the document's inputs; refusing to overwrite it");
+        }
+    };
+    auto write_copies = [&]() {
+        for (const Copy &c : copies) {
+            const std::string to = out_dir + "/" + c.rel;
+            if (same_file(to, c.from))
+                continue; /* saving next to the input: the image is already there */
+            std::vector<unsigned char> bytes;
+            read_file(c.from, doc->max_file_bytes, &bytes, nullptr, "image");
+            const std::string sub = path_dirname(c.rel);
+            if (sub != ".")
+                mkdirs_under(out_dir, sub);
+            write_atomic(to, bytes.data(), bytes.size());
+        }
+    };
     if (glb) {
         std::string text = J.dump();
         while (text.size() % 4)
@@ -385,33 +424,19 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
             out.append(reinterpret_cast<const char *>(bin.data()), bin.size());
             out.append(binpad, '\0');
         }
+        check_copies(); /* the images a .glb cannot hold (step 6) */
+        write_copies();
         write_atomic(path, out.data(), out.size());
         return BN_OK;
     }
     const std::string bin_path = out_dir + "/" + bin_name;
     if (!bin.empty() && is_input(bin_path))
         fail(BN_ERR_INVALID, bin_path + ": is one of the document's inputs; refusing to overwrite it");
-    for (const Copy &c : copies) {
-        const std::string to = out_dir + "/" + c.rel;
-        if (same_file(to, c.from))
-            continue;
-        if (is_input(to))
-            fail(BN_ERR_INVALID, to + ": is one of the document's inputs; refusing to overwrite it");
-    }
+    check_copies();
     const std::string text = J.dump(2) + "\n";
     if (!bin.empty())
         write_atomic(bin_path, bin.data(), bin.size());
-    for (const Copy &c : copies) {
-        const std::string to = out_dir + "/" + c.rel;
-        if (same_file(to, c.from))
-            continue; /* saving next to the input: the image is already there */
-        std::vector<unsigned char> bytes;
-        read_file(c.from, doc->max_file_bytes, &bytes, nullptr, "image");
-        const std::string sub = path_dirname(c.rel);
-        if (sub != ".")
-            mkdirs_under(out_dir, sub);
-        write_atomic(to, bytes.data(), bytes.size());
-    }
+    write_copies();
     write_atomic(path, text.data(), text.size());
     return BN_OK;
 }

@@ -30,8 +30,10 @@ const foot = [(b.min[0] + b.max[0]) / 2, b.min[1], (b.min[2] + b.max[2]) / 2];
 const at = [3.4, 0.001, 1.9];
 fs.mkdirSync(outDir, { recursive: true });
 for (const buf of level.gltf.buffers) fs.copyFileSync(path.join(level.dir, buf.uri), path.join(outDir, buf.uri));
+// the rotation R = 180 degrees about +Y maps (x, y, z) to (-x, y, -z)
+const turned = [-foot[0], foot[1], -foot[2]];
 const node = placeAsset(level.gltf, m, outDir, "placed_", {
-    name: "placed_model", translation: at.map((v, k) => v - s * foot[k]), scale: [s, s, s],
+    name: "placed_model", translation: at.map((v, k) => v - s * turned[k]), rotation: [0, 1, 0, 0], scale: [s, s, s],
     extensions: { BURNISH_metals: { dynamic: true } },
 });
 level.gltf.scenes[level.gltf.scene || 0].nodes.push(node);

@@ -18,7 +18,8 @@
  *  - bn_gltf_save writes the loaded document plus a bn_gltf_edit (extension
  *    JSON for root, materials and nodes; base colour overrides; new float
  *    accessors appended in a new buffer); .gltf (+ .bin, images copied next to
- *    the output) or .glb (one BIN chunk, images embedded), by the output's
+ *    the output) or .glb (one BIN chunk, images embedded but for a texture source in a format
+ *    core glTF does not allow, not PNG or JPEG: copied next to it), by the output's
  *    extension;
  *  - "BURNISH_metals" is added to extensionsUsed by the writer whenever an
  *    extension JSON is given, and never to extensionsRequired;
