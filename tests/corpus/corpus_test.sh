@@ -22,19 +22,22 @@
 # the sRGB transfer function; corpus_compare.c):
 #   SRGB_RMSE_MAX 0.15 (15 % of the display range). The sample level itself,
 #     the Cornell box with its metal sphere and box and no corpus model, baked
-#     and compared with these same settings, measures 0.05 (the BASELINE line
+#     and compared with these same settings, measures 0.051 (the BASELINE line
 #     this script prints first): the error of the runtime's methods plus the
 #     reference's noise at REF_SPP = 64 with the small probes used here
 #     (PROBE_SIZE 32, 1 ray per texel, so that 40 bakes fit in the test's
-#     time). A model may add twice that much again: 3 x 0.05.
+#     time). A model may add twice that much again: 3 x 0.051 = 0.154.
 #   SRGB_RATIO within [0.8, 1.25]: the mean display luminance of the runtime
 #     frame over the reference's; a bias of 20 % either way (1 / 0.8 = 1.25),
-#     four times the baseline's (measured 1.05).
+#     a little over twice the baseline's own (measured 1.086).
 #   "lit": at least one pixel of the runtime frame with luminance > 1e-4.
 # A frame's relative RMSE in linear radiance (docs/BENCHMARKS.md's measure) is
 # printed too; it is not a criterion here: a visible emitter dominates it.
+# CORPUS_REFERENCE (optional): another burnish for the reference frames, to
+# measure an older build's bakes and frames against the current reference.
 set -u
 burnish=$1 compare=$2 corpus=$3 sky=$4 out=$5 filter=${6:-.}
+reference=${CORPUS_REFERENCE:-$burnish}
 here=$(cd "$(dirname "$0")/../.." && pwd)
 SRGB_RMSE_MAX=0.15 RATIO_MIN=0.8 RATIO_MAX=1.25
 PROBE_SIZE=32 SIZE=96x96 REF_SPP=64
@@ -76,7 +79,7 @@ run() {
     local skyref=()
     [ "$mode" = alone ] && skyref=(--sky "$sky")
     "$burnish" render "$baked" -o "$dir/rt.exr" --size $SIZE -q >"$dir/render.log" 2>&1 || { result="FAIL: render: $(tail -1 "$dir/render.log")"; return; }
-    "$burnish" reference "$baked" -o "$dir/ref.exr" --size $SIZE --spp $REF_SPP --background black "${skyref[@]}" \
+    "$reference" reference "$baked" -o "$dir/ref.exr" --size $SIZE --spp $REF_SPP --background black "${skyref[@]}" \
         --threads 2 >"$dir/reference.log" 2>&1 || { result="FAIL: reference: $(tail -1 "$dir/reference.log")"; return; }
     local m
     m=$("$compare" "$dir/rt.exr" "$dir/ref.exr") || { result="FAIL: compare: $m"; return; }
