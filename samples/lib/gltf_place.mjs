@@ -56,17 +56,26 @@ function accessorRange(g, i) {
 }
 
 // The world-space bounds of the asset's default scene (POSITION min/max through
-// the node transforms; instance translations widen them; a skinned mesh is
-// taken in its skeleton's frame, glTF ignoring the mesh node's own transform).
+// the node transforms; instance translations widen them). A skinned mesh
+// ignores its node's transform (glTF), and its POSITION values may be in any
+// frame (gltfpack moves the dequantization into the inverse bind matrices):
+// it is bounded by its joints' world positions instead, the skeleton's
+// extent, when the skin has two joints or more.
 export function sceneBounds(g) {
     const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
     const scene = (g.scenes || [])[g.scene || 0];
+    const worlds = new Map();
+    const skinned = [];
     const visit = (ni, parent, depth) => {
         const n = g.nodes[ni];
         if (!n || depth > 256) return;
         const w = mul(parent, localMatrix(n));
-        if (n.mesh !== undefined && g.meshes[n.mesh]) {
-            const m = n.skin !== undefined ? IDENTITY : w;
+        worlds.set(ni, w);
+        const skin = n.skin !== undefined && g.skins && g.skins[n.skin];
+        if (skin && skin.joints && skin.joints.length >= 2) {
+            skinned.push(skin);
+        } else if (n.mesh !== undefined && g.meshes[n.mesh]) {
+            const m = n.skin !== undefined ? IDENTITY : w; /* a skin with one joint: its mesh's own frame */
             const inst = n.extensions && n.extensions.EXT_mesh_gpu_instancing;
             const t = inst && inst.attributes && inst.attributes.TRANSLATION !== undefined
                 ? accessorRange(g, inst.attributes.TRANSLATION) : null;
@@ -88,6 +97,12 @@ export function sceneBounds(g) {
         for (const c of n.children || []) visit(c, w, depth + 1);
     };
     for (const r of (scene && scene.nodes) || []) visit(r, IDENTITY, 0);
+    for (const skin of skinned)
+        for (const j of skin.joints) {
+            const w = worlds.get(j);
+            if (!w) continue;
+            for (let k = 0; k < 3; k++) { lo[k] = Math.min(lo[k], w[12 + k]); hi[k] = Math.max(hi[k], w[12 + k]); }
+        }
     return lo[0] <= hi[0] ? { min: lo, max: hi } : null;
 }
 
