@@ -155,17 +155,6 @@ static int dyn_reserve(ref_dynamic *d, size_t *cap, size_t more)
     return scn_grow_arrays(d->tri_count, more, cap, 256, arrays, size, n);
 }
 
-/* The TEXCOORD_n accessor of a primitive (-1 when absent). */
-static int prim_texcoord(const bn_gltf_primitive *pr, int n)
-{
-    int a = pr->texcoord[n];
-    if (a < 0 && n == 0)
-        a = pr->texcoord0;
-    if (a < 0 && n == 1)
-        a = pr->texcoord1;
-    return a;
-}
-
 /* One primitive of instance `inst` of dynamic node `node`: its triangles
  * (local positions and normals; a skinned or morphed one is posed per frame
  * and keeps its vertex indices). */
@@ -192,7 +181,7 @@ static bn_result add_dynamic_primitive(bn_ref_scene *s, size_t *cap, int node, i
         goto done;
     }
     for (int k = 0; k < BN_GLTF_MAX_TEXCOORD; k++) {
-        int acc = prim_texcoord(pr, k);
+        int acc = scn_prim_texcoord(pr, k);
         if ((k == 0 || (s->dyn.uv_mask & (1u << k))) && acc >= 0 &&
             !(tc[k] = scn_read_floats(&s->level, acc, 2, &nt[k], err))) {
             r = err ? err->code : BN_ERR_INVALID;

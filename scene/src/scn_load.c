@@ -348,8 +348,7 @@ float *scn_read_floats(const scn_level *lv, int acc, int comps, size_t *count, b
     return out;
 }
 
-/* The TEXCOORD_n accessor of a primitive (-1 when absent). */
-static int prim_texcoord(const bn_gltf_primitive *pr, int n)
+int scn_prim_texcoord(const bn_gltf_primitive *pr, int n)
 {
     int a = pr->texcoord[n];
     if (a < 0 && n == 0)
@@ -389,7 +388,7 @@ static bn_result add_primitive(const loader *c, tri_buf *b, int node, int prim, 
         goto done;
     }
     for (int k = 0; k < BN_GLTF_MAX_TEXCOORD; k++) {
-        int acc = prim_texcoord(pr, k);
+        int acc = scn_prim_texcoord(pr, k);
         if ((k == 0 || (b->uv_mask & (1u << k))) && acc >= 0 && !(t[k] = scn_read_floats(c->lv, acc, 2, &nt[k], err))) {
             r = err ? err->code : BN_ERR_INVALID;
             goto done;

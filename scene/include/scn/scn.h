@@ -236,6 +236,8 @@ bn_mat4d scn_node_local(const bn_gltf_node *n);
 /* An accessor read as floats with `comps` components (malloc'd, *count
  * elements; NULL with err set). */
 float *scn_read_floats(const scn_level *lv, int acc, int comps, size_t *count, bn_error *err);
+/* The TEXCOORD_n accessor of a primitive (-1 when absent), n < BN_GLTF_MAX_TEXCOORD. */
+int scn_prim_texcoord(const bn_gltf_primitive *pr, int n);
 /* Index k[0..2] of triangle t of a primitive of `mode` (triangles, strip, fan). */
 void scn_tri_corners(int mode, size_t t, size_t k[3]);
 /* 1 if the primitive mode has triangles (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN). */
