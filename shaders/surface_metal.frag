@@ -26,6 +26,8 @@
 //   BN_METAL_DIELECTRIC    the material's metallic can be < 1 (factor or texture): the
 //                          dielectric lobe's probe term is computed too
 //   BN_HAS_VPL, BN_VPL_*   the VPL term (surface_vpl.glsl)
+//   BN_HAS_PROBE_DIFFUSE   no VPL term and metallic can be < 1: the dielectric texels'
+//                          diffuse lobe from the probe's irradiance (surface_probe.glsl)
 //   BN_HAS_* , BN_ALPHA_MASK  material features (surface_material.glsl)
 // Counts and thresholds are uniforms from the frame and the probe's data:
 // u_linear_min, u_linear_max, u_secant_steps, u_search_options, u_probe_*,
@@ -280,6 +282,12 @@ vec3 metal__ramp(float t)
     return metal__linear(c);
 }
 
+#if defined(BN_HAS_PROBE_DIFFUSE)
+// the dielectric texels' diffuse lobe from the probe where no VPL term lights it
+#define SURFACE_METAL
+#include "surface_probe.glsl"
+#endif
+
 void main()
 {
     surface s = surface_inputs();
@@ -295,6 +303,9 @@ void main()
     vec3 c = surface_direct(s, v) + p.env * s.occlusion + s.emissive;
 #if defined(BN_HAS_VPL)
     c += vr.radiance * s.occlusion;
+#endif
+#if defined(BN_HAS_PROBE_DIFFUSE)
+    c += s.base * (1.0 - s.metallic) * (1.0 / SHADING_PI) * surface_probe_irradiance(s.n) * s.occlusion;
 #endif
     o_color = vec4(c, s.alpha);
 #elif defined(DEBUG_VIEW_FRESNEL)

@@ -10,15 +10,18 @@
 // are seen from the probe's position (far field: the distance channel is not
 // read), which for a low-frequency sum over the whole sphere is the usual
 // irradiance-probe approximation. Why no VPL term is added on top:
-// shaders/README.md. Included by surface_static.frag with
-// BN_HAS_PROBE_DIFFUSE.
+// shaders/README.md. Included with BN_HAS_PROBE_DIFFUSE by surface_static.frag
+// (a dynamic non-metal) and by surface_metal.frag (a metal's dielectric
+// texels, where no VPL term lights their diffuse lobe).
 
 #ifndef SURFACE_PROBE_GLSL
 #define SURFACE_PROBE_GLSL
 
 #include "common_glossy.glsl"
 
-layout(binding = BN_UNIT_RADIANCE_LAYERS) uniform sampler2DArray u_radiance_layers;
+#if !defined(SURFACE_METAL)
+layout(binding = BN_UNIT_RADIANCE_LAYERS) uniform sampler2DArray u_radiance_layers; // surface_metal.frag has it
+#endif
 uniform int u_probe_lod;
 
 vec3 surface_probe_irradiance(vec3 n)

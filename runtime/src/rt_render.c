@@ -580,7 +580,7 @@ static bn_result draw_one(bn_rt_frames *r, const bn_rt_asset *a, int di, const f
     const rt_plan *pl = &r->plan[di];
     if (pl->probe_diffuse) {
         const rt_probe *pd = &a->probes[dr->probe];
-        set1i(gl, p->loc[U_PROBE_LOD], pl->lod);
+        set1i(gl, p->loc[U_PROBE_LOD], pl->diffuse_lod);
         gl->BindTextureUnit(T_RADIANCE_LAYERS, pd->radiance_layers);
         gl->BindSampler(T_RADIANCE_LAYERS, 0);
     }

@@ -77,7 +77,9 @@ typedef struct rt_plan {
     bn_vpl_mode vpl;       /* OFF or the mode run */
     int diffuse_only;    /* the VPLs light the diffuse lobe only */
     int dielectric;      /* METAL: metallic can be < 1 */
-    int probe_diffuse;   /* a dynamic non-metal with a probe: its diffuse irradiance, no VPL term */
+    int probe_diffuse;   /* the probe's diffuse irradiance, no VPL term: a dynamic non-metal with a
+                            probe, or a metal's dielectric texels where no VPL term lights them */
+    int diffuse_lod;     /* probe_diffuse: the level with RT_PROBE_DIFFUSE_FACE^2 texels a face */
     GLuint dfg;          /* PREFILTERED: the material's E_F table */
 } rt_plan;
 

@@ -325,6 +325,11 @@ void rt_draw_plan(const bn_rt_asset *a, const rt_draw *dr, const frame *f, rt_pl
         if (has_vpl && (vpl_lobes_all || may_dielectric)) {
             pl->vpl = mode;
             pl->diffuse_only = !vpl_lobes_all;
+        } else if (may_dielectric && pl->path != BN_RT_PATH_NONE) {
+            /* the dielectric texels' diffuse lobe, which no VPL term lights
+             * here: the probe's irradiance, as for a dynamic non-metal */
+            pl->probe_diffuse = 1;
+            pl->diffuse_lod = bn_glossy_cluster_lod(p->size, p->levels, RT_PROBE_DIFFUSE_FACE);
         }
     } else if (dr->probe >= 0) {
         /* a dynamic non-metal with a probe: the probe's diffuse irradiance
@@ -332,7 +337,8 @@ void rt_draw_plan(const bn_rt_asset *a, const rt_draw *dr, const frame *f, rt_pl
          * no VPL term on top (shaders/README.md) */
         const rt_probe *p = &a->probes[dr->probe];
         pl->probe_diffuse = 1;
-        pl->lod = bn_glossy_cluster_lod(p->size, p->levels, RT_PROBE_DIFFUSE_FACE);
+        pl->diffuse_lod = bn_glossy_cluster_lod(p->size, p->levels, RT_PROBE_DIFFUSE_FACE);
+        pl->lod = pl->diffuse_lod;
         pl->face = (p->size >> pl->lod) > 0 ? (p->size >> pl->lod) : 1;
     } else if (has_vpl) {
         pl->vpl = mode;
