@@ -590,7 +590,8 @@ const char *bn_exr_compression_name(int comp)
 }
 
 /* What the OpenEXR 3.1.5 C core decodes right (docs/ecosystem.md,
- * "OpenEXR"): every codec but DWAA and DWAB (not implemented), and B44/B44A
+ * "OpenEXR"): every codec but DWAA and DWAB (the C core of 3.1.5 has no DWA
+ * decoder; those files are read, completely, through the C++ API), and B44/B44A
  * only when every channel is HALF (it scrambles FLOAT and UINT channels,
  * which B44 stores raw). The rest goes to OpenEXR's C++ API. */
 static int c_core_decodes(exr_compression_t comp, int all_half)
