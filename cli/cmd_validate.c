@@ -51,7 +51,7 @@ int bn_cmd_validate(int argc, char **argv)
         bn_cli_error("validate", "no file given (see burnish validate --help)");
         return BN_EXIT_USAGE;
     }
-    bn_validate_options opt = {max_issues, outside, 0};
+    bn_validate_options opt = {.max_issues = max_issues, .allow_outside_uris = outside};
     int worst = BN_EXIT_OK, files = argc - optind;
     if (json && files > 1)
         printf("[\n");

@@ -32,7 +32,7 @@ add_library(bn_runtime STATIC
 target_include_directories(bn_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(bn_runtime SYSTEM PRIVATE ${BN_RT_STB_INCLUDE_DIR})
-target_link_libraries(bn_runtime PUBLIC bn_core bn_gltf PRIVATE PkgConfig::BN_OSMESA PkgConfig::BN_GLFW ${BN_RT_STB_LIBRARY})
+target_link_libraries(bn_runtime PUBLIC bn_core bn_validate bn_gltf PRIVATE PkgConfig::BN_OSMESA PkgConfig::BN_GLFW ${BN_RT_STB_LIBRARY})
 # The compiled-in shader directory: the source tree's shaders/ (overridden by
 # the context desc, then by $BURNISH_SHADER_DIR).
 set(BN_SOURCE_SHADER_DIR "${PROJECT_SOURCE_DIR}/shaders")

@@ -4,11 +4,11 @@
 # headers (bn/..., scn/...) of the libraries below it and no other:
 #
 #   core                                   (bottom)
-#   scene      on core                     (the static scene, Embree, L_s)
-#   baker      on scene, core
-#   reference  on scene, core
-#   runtime    on core                     (never on scene, baker, reference)
-#   validator  on core
+#   validator  on core                     (the spec's rules: the gate of every load)
+#   scene      on validator, core          (the static scene, Embree, L_s)
+#   baker      on scene, validator, core
+#   reference  on scene, validator, core
+#   runtime    on validator, core          (never on scene, baker, reference)
 #   bench      on baker, reference, runtime, validator, core
 #   cli        on everything above         (top)
 #
@@ -20,10 +20,10 @@ cd "$root"
 
 declare -A allowed=(
   [core]="core"
-  [scene]="scene core"
-  [baker]="baker scene core"
-  [reference]="reference scene core"
-  [runtime]="runtime core"
+  [scene]="scene validator core"
+  [baker]="baker scene validator core"
+  [reference]="reference scene validator core"
+  [runtime]="runtime validator core"
   [validator]="validator core"
   [bench]="bench baker reference runtime validator core"
   [cli]="cli bench baker reference runtime validator core"

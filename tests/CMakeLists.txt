@@ -3,6 +3,7 @@
 #   parity/    the C twins against the GLSL twins, and GL's own cube addressing
 #   render/    the runtime's GL foundation, assets and frames
 #   stress/    many seeded random or adversarial cases
+#   hostile/   the hostile suite: attacks by class through validate, bake and render (verdicts must agree)
 #   cli/       the burnish command line end to end (shell scripts), and the Khronos glTF-Validator
 #   golden/    frames compared with committed images; the fixtures that bake the sample levels
 #   corpus/    the third-party models of ../shared/data/corpus baked, validated, rendered against the reference
@@ -19,6 +20,8 @@
 #   validator  the validator (bn_validate, burnish validate)
 #   stress     many seeded random or adversarial cases
 #   stability  scene-level numerical stability (scaled levels, adversarial placements)
+#   hostile    the hostile suite (tests/hostile)
+#   safety     what a hostile input or a fault must not break (hostile suite, budgets, atomic output)
 #   gpu        needs an OpenGL context (OSMesa), or bakes the inputs of a test that does
 #   glfw       a GLFW window (under xvfb-run)
 #   parity     a C twin against its GLSL twin
@@ -70,6 +73,7 @@ add_subdirectory(unit)
 add_subdirectory(parity)
 add_subdirectory(render)
 add_subdirectory(stress)
+add_subdirectory(hostile)
 add_subdirectory(cli)
 add_subdirectory(golden)
 add_subdirectory(corpus)

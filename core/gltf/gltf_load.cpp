@@ -26,7 +26,7 @@ std::vector<std::string> split_lines(const std::string &s)
 }
 
 struct Options {
-    bool allow_outside = false, skip_images = false, allow_unsupported_required = false;
+    bool allow_outside = false, skip_images = false, allow_unsupported_required = false, skip_bounds = false;
     size_t max_file = kHardMaxBytes, max_data = BN_DATA_URI_MAX;
     void (*warn)(void *, const char *) = nullptr;
     void *warn_user = nullptr;
@@ -40,6 +40,7 @@ Options options_of(const bn_gltf_load_options *o)
     r.allow_outside = o->allow_outside_uris != 0;
     r.skip_images = o->skip_images != 0;
     r.allow_unsupported_required = o->allow_unsupported_required != 0;
+    r.skip_bounds = o->skip_bounds_check != 0;
     if (o->max_file_bytes)
         r.max_file = std::min(o->max_file_bytes, kHardMaxBytes);
     if (o->max_data_uri_bytes)
@@ -133,6 +134,12 @@ std::unique_ptr<bn_gltf_doc> load_impl(const uint8_t *data, size_t size, const s
     finish_draco(doc.get());
     check_references(doc.get());
     build_views(doc.get());
+    check_geometry(doc.get());
+    if (!o.skip_bounds) {
+        bn_error e;
+        if (bn_gltf_check_bounds(doc.get(), &e) != BN_OK)
+            fail(e.code, e.msg);
+    }
     if (!o.allow_unsupported_required)
         check_required_extensions(doc.get());
     return doc;

@@ -78,6 +78,10 @@ void check_references(const bn_gltf_doc *doc);
 /* Confirm every Draco primitive decoded and repair its buffer views. */
 void finish_draco(bn_gltf_doc *doc);
 
+/* gltf_pose.cpp: every FLOAT accessor finite, every primitive's attribute
+ * counts equal and its indices below its vertex count. */
+void check_geometry(const bn_gltf_doc *doc);
+
 /* gltf_view.cpp: the plain C views of bn_gltf.h. */
 void build_views(bn_gltf_doc *doc);
 

@@ -7,10 +7,12 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include <draco/compression/decode.h>
 #include <draco/core/decoder_buffer.h>
+
 #include <nlohmann/json.hpp>
 
 #include "bn/bn_uri.h"
@@ -295,7 +297,27 @@ Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *
     }
     json root;
     try {
-        root = json::parse(jb, jb + jl);
+        /* A member name repeated in an object is an error (docs/conventions.md
+         * §4): nlohmann would keep the last value, the validator's reader
+         * sees both; no reading of such a file is safe to pick. */
+        std::vector<std::unordered_set<std::string>> keys;
+        json::parser_callback_t dup = [&](int, json::parse_event_t ev, json &parsed) {
+            if (ev == json::parse_event_t::object_start) {
+                keys.emplace_back();
+            } else if (ev == json::parse_event_t::object_end) {
+                if (!keys.empty())
+                    keys.pop_back();
+            } else if (ev == json::parse_event_t::key && !keys.empty()) {
+                const std::string &k = parsed.get_ref<const std::string &>();
+                if (k.find('\0') != std::string::npos)
+                    fail(BN_ERR_PARSE, nm + ": JSON: a member name holds U+0000");
+                if (!keys.back().insert(k).second)
+                    fail(BN_ERR_PARSE, nm + ": JSON: member \"" + k + "\" appears twice in one object"
+                                            " (duplicate member names are an error)");
+            }
+            return true;
+        };
+        root = json::parse(jb, jb + jl, dup);
     } catch (const json::exception &e) {
         fail(BN_ERR_PARSE, nm + ": JSON: " + e.what());
     }

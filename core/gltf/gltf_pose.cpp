@@ -359,3 +359,252 @@ extern "C" bn_result bn_gltf_pose_primitive(const bn_gltf_doc *doc, int node, in
         return BN_OK;
     });
 }
+
+/* ---- the load's geometry checks and the world-space bound ------------------
+ * (docs/conventions.md §4: what every consumer would refuse is refused once,
+ * here, so that the validator, which loads the file, reports it too.) */
+
+namespace bn_gltf_internal {
+
+namespace {
+
+/* Every FLOAT component of the accessor finite (an accessor without a
+ * bufferView is zeros: only its sparse values are read). */
+void check_finite(const bn_gltf_doc *doc, int index)
+{
+    const tinygltf::Accessor &a = accessor_at(doc, index);
+    if (a.componentType != BN_GLTF_FLOAT || a.count == 0)
+        return;
+    if (a.bufferView < 0 && !a.sparse.isSparse)
+        return;
+    size_t bad = SIZE_MAX;
+    for_each_value(doc, index, [&](size_t i, int, double x) {
+        if (bad == SIZE_MAX && !std::isfinite(x))
+            bad = i;
+    });
+    if (bad != SIZE_MAX)
+        fail(BN_ERR_INVALID, doc->name + ": /accessors/" + num(index) + ": element " + num(bad) +
+                                 " is NaN or infinite");
+}
+
+/* The indices of a primitive below its vertex count. */
+void check_indices(const bn_gltf_doc *doc, const tinygltf::Primitive &p, const std::string &where)
+{
+    const int pos = attribute(p, "POSITION");
+    if (p.indices < 0 || pos < 0)
+        return;
+    const tinygltf::Accessor &ia = accessor_at(doc, p.indices);
+    const size_t nv = accessor_at(doc, pos).count;
+    if (ia.type != TINYGLTF_TYPE_SCALAR ||
+        (ia.componentType != BN_GLTF_UNSIGNED_BYTE && ia.componentType != BN_GLTF_UNSIGNED_SHORT &&
+         ia.componentType != BN_GLTF_UNSIGNED_INT) ||
+        ia.normalized)
+        fail(BN_ERR_INVALID, where + "/indices: accessor " + num(p.indices) +
+                                 " must be SCALAR UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+    if (ia.bufferView < 0 && !ia.sparse.isSparse) {
+        if (ia.count > 0 && nv == 0)
+            fail(BN_ERR_INVALID, where + "/indices: index 0 of 0 vertices");
+        return;
+    }
+    double worst = -1;
+    size_t at = 0;
+    for_each_value(doc, p.indices, [&](size_t i, int, double x) {
+        if (x >= double(nv) && x > worst) {
+            worst = x;
+            at = i;
+        }
+    });
+    if (worst >= 0)
+        fail(BN_ERR_INVALID, where + "/indices: element " + num(at) + " is " + num(static_cast<long long>(worst)) +
+                                 ", past the " + num(nv) + " vertices of POSITION");
+}
+
+/* Every attribute of a primitive with POSITION's count. */
+void check_attribute_counts(const bn_gltf_doc *doc, const tinygltf::Primitive &p, const std::string &where)
+{
+    const int pos = attribute(p, "POSITION");
+    if (pos < 0)
+        return;
+    const size_t nv = accessor_at(doc, pos).count;
+    for (const auto &at : p.attributes)
+        if (accessor_at(doc, at.second).count != nv)
+            fail(BN_ERR_INVALID, where + "/attributes/" + ptr_token(at.first) + ": accessor " + num(at.second) + " has " +
+                                     num(accessor_at(doc, at.second).count) + " elements, POSITION has " + num(nv));
+    for (size_t t = 0; t < p.targets.size(); t++)
+        for (const auto &at : p.targets[t])
+            if (accessor_at(doc, at.second).count != nv)
+                fail(BN_ERR_INVALID, where + "/targets/" + num(t) + "/" + ptr_token(at.first) + ": accessor " +
+                                         num(at.second) + " has " + num(accessor_at(doc, at.second).count) +
+                                         " elements, POSITION has " + num(nv));
+}
+
+bool within(double x) { return std::isfinite(x) && std::fabs(x) <= BN_GLTF_MAX_COORD; }
+
+std::string vec_text(const double *p)
+{
+    char b[96];
+    std::snprintf(b, sizeof b, "(%g, %g, %g)", p[0], p[1], p[2]);
+    return b;
+}
+
+/* World matrices of every node (the rest pose: a node outside every scene
+ * is placed by its parents too), without recursion: parents first. */
+std::vector<double> rest_world(const bn_gltf_doc *doc)
+{
+    const tinygltf::Model &m = doc->model;
+    const size_t nn = m.nodes.size();
+    std::vector<int> parent(nn, -1);
+    for (size_t i = 0; i < nn; i++)
+        for (int c : m.nodes[i].children)
+            parent[size_t(c)] = int(i);
+    std::vector<double> world(nn * 16);
+    std::vector<size_t> stack;
+    for (size_t i = 0; i < nn; i++) {
+        if (parent[i] != -1)
+            continue;
+        stack.push_back(i);
+        while (!stack.empty()) {
+            const size_t n = stack.back();
+            stack.pop_back();
+            const bn_gltf_node &v = doc->v_nodes[n];
+            double local[16];
+            if (v.has_matrix)
+                std::memcpy(local, v.matrix, sizeof local);
+            else
+                trs_matrix(v.translation, v.rotation, v.scale, local);
+            if (parent[n] == -1)
+                std::memcpy(&world[n * 16], local, sizeof local);
+            else
+                mat_mul(&world[size_t(parent[n]) * 16], local, &world[n * 16]);
+            for (int c : m.nodes[n].children)
+                stack.push_back(size_t(c));
+        }
+    }
+    return world;
+}
+
+void check_bounds_impl(const bn_gltf_doc *doc)
+{
+    const tinygltf::Model &m = doc->model;
+    const std::string pre = doc->name + ": ";
+    const std::vector<double> world = rest_world(doc);
+    const std::string lim = " exceeds the world-space limit of +-" + num(static_cast<long long>(BN_GLTF_MAX_COORD)) +
+                            " (BN_GLTF_MAX_COORD)";
+    for (size_t i = 0; i < m.nodes.size(); i++) {
+        const double *W = &world[i * 16];
+        for (int k = 0; k < 16; k++)
+            if (!std::isfinite(W[k]))
+                fail(BN_ERR_INVALID, pre + "/nodes/" + num(i) + ": the world matrix is not finite (the transforms"
+                                           " of the node and its parents overflow)");
+        if (!within(W[12]) || !within(W[13]) || !within(W[14]))
+            fail(BN_ERR_INVALID, pre + "/nodes/" + num(i) + ": the world-space origin " + vec_text(W + 12) + lim);
+    }
+    for (size_t i = 0; i < m.nodes.size(); i++) {
+        const tinygltf::Node &n = m.nodes[i];
+        if (n.mesh < 0)
+            continue;
+        const bn_gltf_node &v = doc->v_nodes[i];
+        const tinygltf::Mesh &mesh = m.meshes[size_t(n.mesh)];
+        for (size_t pi = 0; pi < mesh.primitives.size(); pi++) {
+            const int pos = attribute(mesh.primitives[pi], "POSITION");
+            if (pos < 0)
+                continue;
+            const size_t nv = accessor_at(doc, pos).count;
+            size_t cap;
+            if (!bn_size_mul(nv, 3, &cap))
+                fail(BN_ERR_OVERFLOW, pre + "/accessors/" + num(pos) + ": count overflows");
+            std::vector<float> P(cap ? cap : 1);
+            pose_impl(doc, int(i), int(pi), world.data(), nullptr, 0, P.data(), nullptr, cap);
+            double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+            for (size_t k = 0; k < nv; k++) {
+                double p[3] = {P[3 * k], P[3 * k + 1], P[3 * k + 2]};
+                if (!within(p[0]) || !within(p[1]) || !within(p[2]))
+                    fail(BN_ERR_INVALID, pre + "/nodes/" + num(i) + ": vertex " + num(k) + " of mesh " + num(n.mesh) +
+                                             " primitive " + num(pi) + " lies at " + vec_text(p) + lim);
+                for (int c = 0; c < 3; c++) {
+                    lo[c] = k ? std::min(lo[c], p[c]) : p[c];
+                    hi[c] = k ? std::max(hi[c], p[c]) : p[c];
+                }
+            }
+            if (!v.instance_count || !nv)
+                continue;
+            /* instance j: world * TRS_j * W^-1 applied to the posed box's corners
+             * (W^-1 exists when the node's matrix is invertible; else the
+             * instance matrices are applied to the local positions' box) */
+            const std::vector<float> L = read_floats(doc, pos);
+            double llo[3], lhi[3];
+            for (int c = 0; c < 3; c++) {
+                llo[c] = L[size_t(c)];
+                lhi[c] = llo[c];
+            }
+            for (size_t k = 0; k < nv; k++)
+                for (int c = 0; c < 3; c++) {
+                    llo[c] = std::min(llo[c], double(L[3 * k + size_t(c)]));
+                    lhi[c] = std::max(lhi[c], double(L[3 * k + size_t(c)]));
+                }
+            const double *W = &world[i * 16];
+            for (size_t j = 0; j < v.instance_count; j++) {
+                double T[16], WT[16];
+                bn_error e;
+                if (bn_gltf_instance_matrix(doc, int(i), j, T, &e) != BN_OK)
+                    fail(e.code, e.msg);
+                mat_mul(W, T, WT);
+                for (int corner = 0; corner < 8; corner++) {
+                    const double c3[3] = {corner & 1 ? lhi[0] : llo[0], corner & 2 ? lhi[1] : llo[1],
+                                          corner & 4 ? lhi[2] : llo[2]};
+                    double o[3];
+                    transform_point(WT, c3, o);
+                    if (!within(o[0]) || !within(o[1]) || !within(o[2]))
+                        fail(BN_ERR_INVALID, pre + "/nodes/" + num(i) + "/extensions/EXT_mesh_gpu_instancing: instance " +
+                                                 num(j) + " places mesh " + num(n.mesh) + " at " + vec_text(o) + lim);
+                }
+            }
+        }
+    }
+    /* animated translations and scales: each keyframe value within the limit */
+    for (size_t ai = 0; ai < m.animations.size(); ai++) {
+        const tinygltf::Animation &an = m.animations[ai];
+        for (size_t c = 0; c < an.channels.size(); c++) {
+            const std::string &path = an.channels[c].target_path;
+            if (path != "translation" && path != "scale")
+                continue;
+            const int out = an.samplers[size_t(an.channels[c].sampler)].output;
+            const tinygltf::Accessor &a = accessor_at(doc, out);
+            if (a.componentType != BN_GLTF_FLOAT || (a.bufferView < 0 && !a.sparse.isSparse))
+                continue;
+            for_each_value(doc, out, [&](size_t k, int, double x) {
+                if (!within(x))
+                    fail(BN_ERR_INVALID, pre + "/animations/" + num(ai) + "/samplers/" +
+                                             num(an.channels[c].sampler) + "/output: keyframe " + num(k) + " of " +
+                                             path + lim);
+            });
+        }
+    }
+}
+
+} // namespace
+
+void check_geometry(const bn_gltf_doc *doc)
+{
+    const tinygltf::Model &m = doc->model;
+    for (size_t i = 0; i < m.accessors.size(); i++)
+        check_finite(doc, int(i));
+    for (size_t mi = 0; mi < m.meshes.size(); mi++)
+        for (size_t pi = 0; pi < m.meshes[mi].primitives.size(); pi++) {
+            const std::string w = doc->name + ": " + prim_ptr(mi, pi);
+            check_attribute_counts(doc, m.meshes[mi].primitives[pi], w);
+            check_indices(doc, m.meshes[mi].primitives[pi], w);
+        }
+}
+
+} // namespace bn_gltf_internal
+
+extern "C" bn_result bn_gltf_check_bounds(const bn_gltf_doc *doc, bn_error *err)
+{
+    if (!doc)
+        return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_gltf_check_bounds: doc is required");
+    return guard(err, [&]() -> bn_result {
+        check_bounds_impl(doc);
+        return BN_OK;
+    });
+}

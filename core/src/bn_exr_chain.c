@@ -236,6 +236,14 @@ static bn_result check_chain_part(exr_const_context_t ctx, int i, int size0, par
         if (e->x_sampling != 1 || e->y_sampling != 1)
             return bn_error_set(err, BN_ERR_INVALID, "%s: %s: channel \"%.40s\" is subsampled (%d, %d)", name, want,
                                 cn, e->x_sampling, e->y_sampling);
+        int known = 0;
+        for (int k = 0; k < 4; k++)
+            known |= strcmp(cn, want_ch[k]) == 0;
+        if (!known)
+            return bn_error_set(err, BN_ERR_INVALID,
+                                "%s: %s: channel \"%.40s\" is not one of R, G, B, distance (no other channel is"
+                                " allowed: spec, Probe images)",
+                                name, want, cn);
         for (int k = 0; k < 4; k++) {
             if (strcmp(cn, want_ch[k]) != 0)
                 continue;
@@ -257,14 +265,16 @@ static bn_result check_chain_part(exr_const_context_t ctx, int i, int size0, par
     if (!bn_exr_channel_bytes(cl, &m->pixel_bytes))
         return bn_error_set(err, BN_ERR_OVERFLOW, "%s: %s: too many channels", name, want);
 
-    /* Attributes: optional on read, but when present they must agree. */
+    /* Attributes: required on every part (spec, Probe images), and must agree. */
     int32_t len = 0;
     const char *str = NULL;
     rv = EXR(exr_attr_get_string(ctx, i, "burnishLayout", &len, &str));
     if (rv == EXR_ERR_SUCCESS) {
         if (!bn_exr_attr_string_is(str, len, "gl-cube-strip"))
             return bn_error_set(err, BN_ERR_INVALID, "%s: %s: burnishLayout is not \"gl-cube-strip\"", name, want);
-    } else if (rv != EXR_ERR_NO_ATTR_BY_NAME) {
+    } else if (rv == EXR_ERR_NO_ATTR_BY_NAME) {
+        return bn_error_set(err, BN_ERR_INVALID, "%s: %s has no burnishLayout attribute", name, want);
+    } else {
         return bn_error_set(err, BN_ERR_INVALID, "%s: %s: burnishLayout is not a string", name, want);
     }
     int32_t lv = 0;
@@ -272,7 +282,9 @@ static bn_result check_chain_part(exr_const_context_t ctx, int i, int size0, par
     if (rv == EXR_ERR_SUCCESS) {
         if (lv != i)
             return bn_error_set(err, BN_ERR_INVALID, "%s: %s: burnishLevel is %d", name, want, (int)lv);
-    } else if (rv != EXR_ERR_NO_ATTR_BY_NAME) {
+    } else if (rv == EXR_ERR_NO_ATTR_BY_NAME) {
+        return bn_error_set(err, BN_ERR_INVALID, "%s: %s has no burnishLevel attribute", name, want);
+    } else {
         return bn_error_set(err, BN_ERR_INVALID, "%s: %s: burnishLevel is not an int", name, want);
     }
     rv = EXR(exr_attr_get_string(ctx, i, "burnishChain", &len, &str));
@@ -287,7 +299,11 @@ static bn_result check_chain_part(exr_const_context_t ctx, int i, int size0, par
             return bn_error_set(err, BN_ERR_INVALID, "%s: %s: burnishChain \"%s\" differs from an earlier level's",
                                 name, want, v);
         snprintf(info->chain, sizeof info->chain, "%s", v);
-    } else if (rv != EXR_ERR_NO_ATTR_BY_NAME) {
+        if (m->has_distance && strcmp(v, "specular") == 0)
+            return bn_error_set(err, BN_ERR_INVALID, "%s: %s: a specular chain has a distance channel", name, want);
+    } else if (rv == EXR_ERR_NO_ATTR_BY_NAME) {
+        return bn_error_set(err, BN_ERR_INVALID, "%s: %s has no burnishChain attribute", name, want);
+    } else {
         return bn_error_set(err, BN_ERR_INVALID, "%s: %s: burnishChain is not a string", name, want);
     }
     return bn_exr_check_chunk_table(ctx, i, s, name, want, err);

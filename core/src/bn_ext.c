@@ -47,17 +47,12 @@ static int is_int_value(const bn_json *v)
            fabs(v->number) <= 9007199254740992.0;
 }
 
-/* Members allowed in every object (glTFProperty) plus a list. Also reports
- * duplicate member names. */
+/* Members allowed in every object (glTFProperty) plus a list. (Duplicate
+ * member names are the validator's, over the whole document: validate_core.c.) */
 static void check_members(pctx *p, const bn_json *obj, const char *const *allowed)
 {
     for (size_t i = 0; i < obj->count; i++) {
         const char *k = obj->keys[i];
-        for (size_t j = 0; j < i; j++)
-            if (strcmp(obj->keys[j], k) == 0) {
-                emit(p, BN_DIAG_DUPLICATE_KEY, obj->items[i], "member \"%s\" appears more than once", k);
-                break;
-            }
         if (strcmp(k, "extensions") == 0 || strcmp(k, "extras") == 0)
             continue;
         int ok = 0;

@@ -335,6 +335,49 @@ static int match_word(parser *ps, const char *w)
     return 0;
 }
 
+typedef struct member_ref {
+    const char *key;
+    size_t index;
+} member_ref;
+
+/* qsort order of members by name, then position (the first of equal names first). */
+static int cmp_member(const void *a, const void *b)
+{
+    const member_ref *x = a, *y = b;
+    int c = strcmp(x->key, y->key);
+    return c ? c : (x->index < y->index ? -1 : x->index > y->index);
+}
+
+/* Flag every member whose name an earlier member of the object has
+ * (docs/conventions.md §4: a duplicate name is an error for every command).
+ * Small objects compare pairwise; large ones sort (n log n). */
+static int mark_duplicates(bn_json *obj)
+{
+    size_t n = obj->count;
+    if (n <= 16) {
+        for (size_t i = 1; i < n; i++)
+            for (size_t j = 0; j < i; j++)
+                if (strcmp(obj->keys[i], obj->keys[j]) == 0) {
+                    obj->items[i]->duplicate = 1;
+                    break;
+                }
+        return 1;
+    }
+    member_ref *ix = malloc(n * sizeof *ix);
+    if (!ix)
+        return 0;
+    for (size_t i = 0; i < n; i++) {
+        ix[i].key = obj->keys[i];
+        ix[i].index = i;
+    }
+    qsort(ix, n, sizeof *ix, cmp_member);
+    for (size_t k = 1; k < n; k++)
+        if (strcmp(ix[k].key, ix[k - 1].key) == 0)
+            obj->items[ix[k].index]->duplicate = 1;
+    free(ix);
+    return 1;
+}
+
 static bn_json *parse_container(parser *ps, int depth, int is_object)
 {
     bn_json *v = new_value(ps, is_object ? BN_JSON_OBJECT : BN_JSON_ARRAY);
@@ -356,10 +399,16 @@ static bn_json *parse_container(parser *ps, int depth, int is_object)
                 return fail_at(ps, ps->p, BN_ERR_PARSE, "expected a member name (string)");
             }
             size_t kl;
+            const char *key_at = ps->p;
             key = parse_string_raw(ps, &kl);
             if (!key) {
                 bn_json_free(v);
                 return NULL;
+            }
+            if (strlen(key) != kl) {
+                free(key);
+                bn_json_free(v);
+                return fail_at(ps, key_at, BN_ERR_PARSE, "a member name holds U+0000");
             }
             skip_ws(ps);
             if (ps->p >= ps->end || *ps->p != ':') {
@@ -393,6 +442,10 @@ static bn_json *parse_container(parser *ps, int depth, int is_object)
         }
         if (ps->p < ps->end && *ps->p == close) {
             ps->p++;
+            if (is_object && !mark_duplicates(v)) {
+                bn_json_free(v);
+                return fail_at(ps, ps->p, BN_ERR_OUT_OF_MEMORY, "out of memory");
+            }
             return v;
         }
         bn_json_free(v);

@@ -25,6 +25,7 @@
 #include "bn/bn_fresnel.h"
 #include "bn/bn_gltf.h"
 #include "bn/bn_json.h"
+#include "bn/bn_validate.h"
 #include "rt_asset.h"
 #include "rt_asset_load.h"
 
@@ -217,7 +218,11 @@ bn_result bn_rt_asset_load(bn_rt_context *ctx, const bn_rt_asset_desc *desc, bn_
         opt.allow_outside_uris = desc->allow_outside_uris;
         opt.warn = gltf_warn;
         opt.warn_user = &L;
-        r = bn_gltf_load(desc->path, &opt, &L.doc, err);
+        /* only a file that `burnish validate` passes is loaded (docs/conventions.md §4) */
+        bn_validate_options vo = {.allow_outside_uris = desc->allow_outside_uris};
+        r = bn_validate_gate(desc->path, &vo, err);
+        if (r == BN_OK)
+            r = bn_gltf_load(desc->path, &opt, &L.doc, err);
     }
     if (r == BN_OK) {
         L.v = bn_gltf_get_view(L.doc);

@@ -17,6 +17,7 @@
 #include "scn/scn.h"
 #include "bn/bn_checked.h"
 #include "bn/bn_math.h"
+#include "bn/bn_validate.h"
 
 /* What the loader's helpers share. */
 typedef struct loader {
@@ -657,7 +658,12 @@ bn_result scn_level_load(const scn_load_desc *d, scn_level *lv, bn_error *err)
     lo.allow_outside_uris = d->allow_outside_uris;
     lo.warn = gltf_warn;
     lo.warn_user = (void *)d;
-    bn_result r = bn_gltf_load(d->input, &lo, &lv->doc, err);
+    /* only a file that `burnish validate` passes is loaded (docs/conventions.md §4) */
+    bn_validate_options vo = {.allow_outside_uris = d->allow_outside_uris};
+    bn_result r = bn_validate_gate(d->input, &vo, err);
+    if (r != BN_OK)
+        return r;
+    r = bn_gltf_load(d->input, &lo, &lv->doc, err);
     if (r != BN_OK)
         return r;
     lv->view = bn_gltf_get_view(lv->doc);

@@ -69,12 +69,36 @@ void scn_trace_free(scn_scene *s)
     s->rtc_scene = s->rtc_device = NULL;
 }
 
+/* Embree's own bound on ray origins and directions (its ray.valid(): every
+ * component within +-FLT_LARGE = 1.844e18; tnear >= 0). The loader bounds
+ * world-space coordinates far below it (BN_GLTF_MAX_COORD, docs/conventions.md
+ * §4), so a ray outside it is a bug upstream: it is not traced (a miss, not
+ * occluded) and counted, never handed to Embree (which asserts or misbehaves). */
+#define SCN_RAY_LARGE 1.844e18f
+static _Atomic unsigned long g_invalid_rays;
+
+static int ray_valid(const float org[3], const float dir[3], float tmin, float tmax)
+{
+    for (int k = 0; k < 3; k++)
+        if (!(fabsf(org[k]) < SCN_RAY_LARGE) || !(fabsf(dir[k]) < SCN_RAY_LARGE))
+            return 0;
+    if (!(dir[0] != 0.0f || dir[1] != 0.0f || dir[2] != 0.0f))
+        return 0;
+    return tmin >= 0.0f && tmin < SCN_RAY_LARGE && tmax >= tmin; /* tmax may be +inf, not NaN */
+}
+
+unsigned long scn_trace_invalid_rays(void) { return g_invalid_rays; }
+
 void scn_rtc_closest(void *rtc_scene, const float org[3], const float dir[3], float tmin, float tmax, scn_hit *hit,
                      unsigned *geom)
 {
     hit->hit = 0;
     if (!rtc_scene)
         return;
+    if (!ray_valid(org, dir, tmin, tmax)) {
+        g_invalid_rays++;
+        return;
+    }
     struct RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     struct RTCRayHit rh;
@@ -108,6 +132,10 @@ int scn_rtc_occluded(void *rtc_scene, const float org[3], const float dir[3], fl
 {
     if (!rtc_scene)
         return 0;
+    if (!ray_valid(org, dir, tmin, tmax)) {
+        g_invalid_rays++;
+        return 0;
+    }
     struct RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     struct RTCRay r;

@@ -38,7 +38,7 @@ add_executable(fuzz_validate fuzz_validate.c ${PROJECT_SOURCE_DIR}/validator/src
   ${PROJECT_SOURCE_DIR}/validator/src/validate_core.c ${PROJECT_SOURCE_DIR}/validator/src/validate_ext.c
   ${PROJECT_SOURCE_DIR}/validator/src/validate_values.c ${PROJECT_SOURCE_DIR}/validator/src/validate_khr.c
   ${PROJECT_SOURCE_DIR}/validator/src/validate_stripped.c ${PROJECT_SOURCE_DIR}/validator/src/validate_load.c
-  ${PROJECT_SOURCE_DIR}/validator/src/validate_support.c
+  ${PROJECT_SOURCE_DIR}/validator/src/validate_support.c ${PROJECT_SOURCE_DIR}/validator/src/validate_arrays.c
   ${BN_FUZZ_CORE_SOURCES})
 target_include_directories(fuzz_validate PRIVATE ${PROJECT_SOURCE_DIR}/core/include ${PROJECT_SOURCE_DIR}/validator/include)
 target_compile_definitions(fuzz_validate PRIVATE BN_VERSION_STRING="${PROJECT_VERSION}")

@@ -147,7 +147,8 @@ def judge(case, results):
 def first_line(text):
     for line in text.splitlines():
         line = line.strip()
-        if line and not line.startswith("bake:") and "Suppressions" not in line and not line.startswith("---"):
+        if (line and not line.startswith("bake:") and "Suppressions" not in line and not line.startswith("---")
+                and "bytes template" not in line and "libOSMesa" not in line):
             return line[:200]
     return ""
 

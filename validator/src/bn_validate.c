@@ -33,6 +33,8 @@ static void add_issue(bn_validate_report *r, const bn_validate_options *opt, con
 {
     r->total++;
     r->num[bn_diag_severity(d->id)]++;
+    if (opt->errors_only && bn_diag_severity(d->id) != BN_SEV_ERROR)
+        return;
     if (opt->max_issues > 0 && r->count >= (size_t)opt->max_issues) {
         r->truncated = 1;
         return;
@@ -218,6 +220,21 @@ int vld_load_uri(vctx *v, const char *uri, const bn_json *at, bn_diag_id fail_id
 
 static uint32_t rd32(const uint8_t *p) { return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24; }
 
+/* Rule 14: every member whose name an earlier member of its object has, in
+ * the whole document (bn_json flags them; the nesting is bounded by
+ * BN_JSON_MAX_DEPTH, so the recursion is too). */
+static void check_duplicates(vctx *v, const bn_json *j)
+{
+    for (size_t i = 0; i < j->count; i++) {
+        const bn_json *c = j->items[i];
+        if (c->duplicate)
+            vld_issue(v, BN_DIAG_DUPLICATE_KEY, c, "member \"%s\" appears more than once (every command refuses it)",
+                      j->keys[i]);
+        if (c->type == BN_JSON_OBJECT || c->type == BN_JSON_ARRAY)
+            check_duplicates(v, c);
+    }
+}
+
 static void validate_bytes(vctx *v, const uint8_t *data, size_t size)
 {
     const char *json = (const char *)data;
@@ -252,6 +269,27 @@ static void validate_bytes(vctx *v, const uint8_t *data, size_t size)
             v->glb_bin = c2 + 8;
             v->glb_bin_size = l2;
             v->has_glb_bin = 1;
+            /* later chunks: well-formed, 4-byte aligned, and neither a second
+             * JSON nor a second BIN (glTF 2.0 "Binary glTF Layout"; unknown
+             * types are ignored, as the spec asks) */
+            size_t at = 20 + clen + 8 + (size_t)l2;
+            while (at < size) {
+                const size_t left = size - at;
+                const uint32_t ln = left >= 8 ? rd32(data + at) : 0, ty = left >= 8 ? rd32(data + at + 4) : 0;
+                if (left < 8 || (size_t)ln > left - 8 || ln % 4 != 0 || at % 4 != 0) {
+                    issue_ptr(v, BN_DIAG_GLB_CONTAINER, "", "GLB: the chunk at byte %zu is malformed or overruns the file",
+                              at);
+                    v->rep->unreadable = 1;
+                    return;
+                }
+                if (ty == 0x4E4F534Au || ty == 0x004E4942u) {
+                    issue_ptr(v, BN_DIAG_GLB_CONTAINER, "", "GLB: a second %s chunk at byte %zu",
+                              ty == 0x004E4942u ? "BIN" : "JSON", at);
+                    v->rep->unreadable = 1;
+                    return;
+                }
+                at += 8 + (size_t)ln;
+            }
         }
         /* trailing spaces pad the JSON chunk */
         while (json_len > 0 && (json[json_len - 1] == ' ' || json[json_len - 1] == '\0'))
@@ -270,6 +308,7 @@ static void validate_bytes(vctx *v, const uint8_t *data, size_t size)
         return;
     }
     v->doc = doc;
+    check_duplicates(v, doc);
     vld_check_asset(v);
     v->n_accessors = doc_array(v, "accessors");
     v->n_views = doc_array(v, "bufferViews");
@@ -289,6 +328,7 @@ static void validate_bytes(vctx *v, const uint8_t *data, size_t size)
     v->rep->info.meshes = v->n_meshes;
     v->rep->info.materials = v->n_materials;
     v->rep->info.buffers = v->n_buffers;
+    vld_check_arrays(v);
     vld_check_buffers(v);
     vld_check_buffer_views(v);
     vld_check_accessors(v);
@@ -313,7 +353,7 @@ static void validate_bytes(vctx *v, const uint8_t *data, size_t size)
     vld_check_extension_support(v);
     vld_check_extension(v);
     vld_check_stripped(v);
-    vld_check_decode(v, data, size);
+    vld_check_load(v, data, size);
 }
 
 static void cleanup(vctx *v)
@@ -332,7 +372,7 @@ static void cleanup(vctx *v)
 bn_result bn_validate_memory(const void *data, size_t size, const char *name, const char *base_dir,
                              const bn_validate_options *opt, bn_validate_report *out)
 {
-    static const bn_validate_options defaults = {0, 0, 0};
+    static const bn_validate_options defaults = {0};
     memset(out, 0, sizeof *out);
     vctx v;
     memset(&v, 0, sizeof v);
@@ -347,7 +387,7 @@ bn_result bn_validate_memory(const void *data, size_t size, const char *name, co
 
 bn_result bn_validate_file(const char *path, const bn_validate_options *opt, bn_validate_report *out)
 {
-    static const bn_validate_options defaults = {0, 0, 0};
+    static const bn_validate_options defaults = {0};
     const bn_validate_options *o = opt ? opt : &defaults;
     char *data;
     size_t size;
@@ -368,6 +408,35 @@ bn_result bn_validate_file(const char *path, const bn_validate_options *opt, bn_
     r = bn_validate_memory(data, size, path, dir, o, out);
     free(data);
     return r;
+}
+
+bn_result bn_validate_gate(const char *path, const bn_validate_options *opt, bn_error *err)
+{
+    bn_validate_options o = opt ? *opt : (bn_validate_options){0};
+    o.max_issues = 1; /* the first error is kept; the rest are only counted */
+    o.errors_only = 1;
+    bn_validate_report rep;
+    bn_result r = bn_validate_file(path, &o, &rep);
+    if (r != BN_OK) {
+        bn_validate_report_free(&rep);
+        return bn_error_set(err, r, "%s: out of memory while validating", path);
+    }
+    const bn_diag *first = NULL;
+    for (size_t i = 0; i < rep.count && !first; i++)
+        if (bn_diag_severity(rep.issues[i].id) == BN_SEV_ERROR)
+            first = &rep.issues[i];
+    if (!rep.num[BN_SEV_ERROR]) {
+        bn_validate_report_free(&rep);
+        return BN_OK;
+    }
+    bn_result code = rep.unreadable ? BN_ERR_PARSE : BN_ERR_INVALID;
+    if (first)
+        bn_error_set(err, code, "%s: %s%s%s (%s; `burnish validate %s` lists every issue)", path, first->pointer,
+                     first->pointer[0] ? ": " : "", first->message, bn_diag_code(first->id), path);
+    else
+        bn_error_set(err, code, "%s: %zu errors (`burnish validate %s` lists them)", path, rep.num[BN_SEV_ERROR], path);
+    bn_validate_report_free(&rep);
+    return code;
 }
 
 void bn_validate_report_free(bn_validate_report *r)

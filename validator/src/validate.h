@@ -52,6 +52,7 @@ int vld_ref(vctx *v, const bn_json *obj, const char *key, size_t count, const ch
 int vld_ref_item(vctx *v, const bn_json *j, size_t count, const char *array);
 int vld_size_member(const bn_json *obj, const char *key, size_t def, size_t *out);
 void vld_check_accessors(vctx *v);
+void vld_check_arrays(vctx *v);
 void vld_check_animations_skins(vctx *v);
 void vld_check_asset(vctx *v);
 void vld_check_buffer_views(vctx *v);
@@ -95,7 +96,7 @@ int vld_is_meshopt_fallback(const bn_json *buffer);
  * honours (bn_gltf_extension_support), and compressed payloads that do not
  * decode (bn_gltf_load). */
 void vld_check_extension_support(vctx *v);
-void vld_check_decode(vctx *v, const void *data, size_t size);
+void vld_check_load(vctx *v, const void *data, size_t size);
 
 /* validate_stripped.c: signs that a tool removed BURNISH_metals. */
 void vld_check_stripped(vctx *v);

@@ -1,7 +1,10 @@
-/* validate_load.c: rule 53, a Draco or meshopt payload that does not
- * decode: the asset is loaded with
- * bn_gltf_load_memory (images skipped, required extensions allowed) and a
- * decode failure becomes an issue at the JSON pointer the loader names. */
+/* validate_load.c: rules 53, 56 and 57: a file without errors so far is
+ * loaded as bake and render load it (bn_gltf_load_memory, images skipped,
+ * required extensions allowed: rule 46 reports those), so that a file the
+ * loaders refuse is never valid (docs/conventions.md §4): a Draco or meshopt
+ * payload that does not decode (53), any other refusal of the loader or of
+ * the extension model (56), a world-space coordinate out of range (57), each
+ * at the JSON pointer the loader names. */
 #include <stdio.h>
 #include <string.h>
 
@@ -62,39 +65,69 @@ static int about_compression(const char *msg)
     return 0;
 }
 
-void vld_check_decode(vctx *v, const void *data, size_t size)
+static void load_issue(vctx *v, bn_diag_id id, const char *pointer, const char *lead, const char *msg)
 {
-    const bn_json *first = first_compressed(v);
-    /* Only a structurally valid file is loaded: otherwise the loader's refusal
-     * repeats an issue already reported, and would be misread as a decode failure. */
-    if (!first || v->rep->num[BN_SEV_ERROR] > 0)
+    bn_diag d;
+    memset(&d, 0, sizeof d);
+    d.id = id;
+    snprintf(d.pointer, sizeof d.pointer, "%s", pointer ? pointer : "");
+    snprintf(d.message, sizeof d.message, "%s%s", lead, msg);
+    vld_sink(v, &d);
+}
+
+/* The loader's message without the leading "<file>: " (the report names the file). */
+static const char *without_name(const char *msg, const char *name)
+{
+    size_t n = name ? strlen(name) : 0;
+    if (n && strncmp(msg, name, n) == 0 && msg[n] == ':' && msg[n + 1] == ' ')
+        return msg + n + 2;
+    return msg;
+}
+
+void vld_check_load(vctx *v, const void *data, size_t size)
+{
+    /* Only a file without errors so far is loaded: otherwise the loader's
+     * refusal repeats an issue already reported (the verdict is already
+     * "invalid"), and would be misread as a decode failure. */
+    if (v->rep->num[BN_SEV_ERROR] > 0)
         return;
     bn_gltf_load_options lo;
     memset(&lo, 0, sizeof lo);
     lo.allow_outside_uris = v->opt->allow_outside_uris;
     lo.skip_images = 1;
     lo.max_file_bytes = v->opt->max_file_bytes;
-    lo.allow_unsupported_required = 1;
+    lo.allow_unsupported_required = 1; /* UNSUPPORTED_EXTENSION reports it */
+    lo.skip_bounds_check = 1;          /* COORDINATE_RANGE reports it, below */
     bn_gltf_doc *doc = NULL;
     bn_error err;
     memset(&err, 0, sizeof err);
     bn_result r = bn_gltf_load_memory(data, size, v->base_dir ? v->base_dir : "", &lo, &doc, &err);
-    if (r == BN_OK) {
+    char ptr[256];
+    if (r != BN_OK) {
+        const char *p = pointer_in(err.msg, ptr, sizeof ptr);
+        const char *m = without_name(err.msg, "<memory>");
+        if (r != BN_ERR_OUT_OF_MEMORY && (about_compression(err.msg) || (p && about_compression(p)))) {
+            const bn_json *first = first_compressed(v);
+            if (!p && first)
+                bn_json_pointer(first, ptr, sizeof ptr);
+            load_issue(v, BN_DIAG_COMPRESSED_DATA_INVALID, p || first ? ptr : "",
+                       "the loader cannot decode the compressed data: ", m);
+        } else {
+            load_issue(v, BN_DIAG_LOAD_REFUSED, p, "bake and render refuse the asset: ", m);
+        }
         bn_gltf_free(doc);
         return;
     }
-    char ptr[256];
-    const char *p = pointer_in(err.msg, ptr, sizeof ptr);
-    /* a refusal for another reason is the bake's to report (exit 2/3 there) */
-    if (r == BN_ERR_OUT_OF_MEMORY || !(about_compression(err.msg) || (p && about_compression(p))))
-        return;
-    bn_diag d;
-    memset(&d, 0, sizeof d);
-    d.id = BN_DIAG_COMPRESSED_DATA_INVALID;
-    if (p)
-        snprintf(d.pointer, sizeof d.pointer, "%s", p);
-    else
-        bn_json_pointer(first, d.pointer, sizeof d.pointer);
-    snprintf(d.message, sizeof d.message, "the loader cannot decode the compressed data: %s", err.msg);
-    vld_sink(v, &d);
+    /* the extension model as the baker, the reference and the runtime read it */
+    bn_ext_doc *ext = NULL;
+    if (bn_ext_read(bn_gltf_get_view(doc), NULL, &ext, &err) != BN_OK) {
+        const char *p = pointer_in(err.msg, ptr, sizeof ptr);
+        load_issue(v, BN_DIAG_LOAD_REFUSED, p, "bake and render refuse the extension: ", without_name(err.msg, "<memory>"));
+    }
+    bn_ext_doc_free(ext);
+    if (bn_gltf_check_bounds(doc, &err) != BN_OK) {
+        const char *p = pointer_in(err.msg, ptr, sizeof ptr);
+        load_issue(v, BN_DIAG_COORDINATE_RANGE, p, "", without_name(err.msg, "<memory>"));
+    }
+    bn_gltf_free(doc);
 }

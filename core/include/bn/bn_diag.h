@@ -33,7 +33,7 @@ typedef enum bn_severity {
     X(11, ARRAY_LENGTH, BN_SEV_ERROR, "an array has the wrong number of items")                              \
     X(12, ENUM_VALUE, BN_SEV_ERROR, "a string is not one of its allowed values")                             \
     X(13, UNEXPECTED_PROPERTY, BN_SEV_WARNING, "a property the spec does not define")                        \
-    X(14, DUPLICATE_KEY, BN_SEV_WARNING, "a JSON object repeats a member name")                              \
+    X(14, DUPLICATE_KEY, BN_SEV_ERROR, "a JSON object repeats a member name")                                \
     X(15, ONE_OF, BN_SEV_ERROR, "a resource needs exactly one of uri and bufferView")                        \
     X(16, NON_FINITE_NUMBER, BN_SEV_ERROR, "a number overflows to infinity")                                 \
     X(17, INDEX_OUT_OF_RANGE, BN_SEV_ERROR, "an index is outside its array")                                 \
@@ -74,7 +74,9 @@ typedef enum bn_severity {
     X(52, COMPRESSION_PARAMS, BN_SEV_ERROR, "a Draco or meshopt extension object is inconsistent")          \
     X(53, COMPRESSED_DATA_INVALID, BN_SEV_ERROR, "a Draco or meshopt payload does not decode")              \
     X(54, EXTENSION_STRIPPED, BN_SEV_WARNING, "BURNISH_metals was probably removed by a tool")              \
-    X(55, INSTANCE_PROBES, BN_SEV_ERROR, "instanceProbes does not match the node's EXT_mesh_gpu_instancing")
+    X(55, INSTANCE_PROBES, BN_SEV_ERROR, "instanceProbes does not match the node's EXT_mesh_gpu_instancing") \
+    X(56, LOAD_REFUSED, BN_SEV_ERROR, "the loader that bake and render use refuses the asset")              \
+    X(57, COORDINATE_RANGE, BN_SEV_ERROR, "a world-space coordinate is not finite or exceeds the limit")
 
 typedef enum bn_diag_id {
     BN_DIAG_NONE = 0,

@@ -274,7 +274,21 @@ typedef struct bn_gltf_load_options {
     /* Warnings (images that did not decode, ...) are passed here, one line each. */
     void (*warn)(void *user, const char *message);
     void *warn_user;
+    /* 1: do not apply bn_gltf_check_bounds (the validator calls it itself, to
+     * report it under its own rule). 0: a file it refuses is not loaded. */
+    int skip_bounds_check;
 } bn_gltf_load_options;
+
+/* The world-space limit of the rest pose (docs/conventions.md §4, spec
+ * "Limits"): every node's world origin, every vertex (posed: morph weights,
+ * skins, instances) and every animated translation or scale keyframe lies
+ * within +-BN_GLTF_MAX_COORD on each axis, and every world matrix is finite.
+ * Why 1e7: float positions are spaced 1 unit apart there, coarser than any
+ * detail a probe or a lightmap resolves, and squared distances across the
+ * level stay below 1e15, far from binary32 overflow and from Embree's
+ * +-1.8e18 bound on ray origins. */
+#define BN_GLTF_MAX_COORD 1.0e7
+bn_result bn_gltf_check_bounds(const bn_gltf_doc *doc, bn_error *err);
 
 /* What burnish does with a glTF extension, by name. */
 typedef enum bn_gltf_ext_support {
@@ -292,8 +306,13 @@ bn_gltf_ext_support bn_gltf_extension_support(const char *name);
 const char *bn_gltf_extension_note(const char *name);
 
 /* Load a .gltf or .glb file (NULL options = defaults).
- * Refused with BN_ERR_INVALID: an asset.version (or minVersion) whose major
- * version is not 2. Refused with BN_ERR_UNSUPPORTED: an extensionsRequired
+ * Refused with BN_ERR_PARSE: malformed JSON or GLB, a member name repeated in
+ * an object (every command reads duplicates as an error). Refused with
+ * BN_ERR_INVALID: an asset.version (or minVersion) whose major
+ * version is not 2; an index out of range, a node with two parents or a
+ * cycle; a primitive whose attributes' counts differ or whose indices reach
+ * past its vertices; a NaN or infinity in any FLOAT accessor; a rest pose
+ * outside BN_GLTF_MAX_COORD (bn_gltf_check_bounds). Refused with BN_ERR_UNSUPPORTED: an extensionsRequired
  * entry that is not BN_GLTF_EXT_DECODED (or FALLBACK_ONLY with every texture
  * having a fallback), unless allow_unsupported_required. */
 bn_result bn_gltf_load(const char *path, const bn_gltf_load_options *opt, bn_gltf_doc **out, bn_error *err);

@@ -1,6 +1,8 @@
 /* bn_json.h: a strict JSON (RFC 8259) reader, builder and writer in plain C.
  *
- * The reader keeps every member in order (duplicate names included), the
+ * The reader keeps every member in order (duplicate names included and
+ * flagged: bn_json.duplicate on the later value; a name holding U+0000 is a
+ * parse error, since C strings could not tell such names apart), the
  * 1-based line and column of every value, whether a number was written as an
  * integer, and numbers that overflow to infinity (flagged, not rejected: the
  * validator reports them). Input must be UTF-8 without a byte-order mark;
@@ -40,6 +42,7 @@ struct bn_json {
     double number;          /* NUMBER */
     int is_integer;         /* NUMBER written without fraction or exponent */
     int non_finite;         /* NUMBER that overflowed (|x| > DBL_MAX) */
+    int duplicate;          /* an OBJECT member whose name an earlier member has */
     char *string;           /* STRING (NUL-terminated; string_len excludes it) */
     size_t string_len;
     size_t count, cap;      /* ARRAY items / OBJECT members */

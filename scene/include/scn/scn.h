@@ -274,6 +274,9 @@ int scn_trace_occluded(const scn_scene *s, const float org[3], const float dir[3
 void scn_rtc_closest(void *rtc_scene, const float org[3], const float dir[3], float tmin, float tmax, scn_hit *hit,
                      unsigned *geom);
 int scn_rtc_occluded(void *rtc_scene, const float org[3], const float dir[3], float tmin, float tmax);
+/* Rays refused before Embree since the process started (non-finite or beyond
+ * Embree's range; scn_trace.c): 0 unless something upstream is wrong. */
+unsigned long scn_trace_invalid_rays(void);
 
 /* ---- surfaces (scn_surface.c) ---- */
 

@@ -25,6 +25,7 @@ typedef struct bn_validate_options {
     int max_issues;          /* 0 = unlimited; more are counted but not kept */
     int allow_outside_uris;  /* accept URIs that leave the asset's folder */
     size_t max_file_bytes;   /* 0 = 1 GiB: the asset and each external file */
+    int errors_only;         /* 1: keep only errors in the report (the others are counted) */
 } bn_validate_options;
 
 typedef struct bn_validate_info {
@@ -55,6 +56,15 @@ bn_result bn_validate_memory(const void *data, size_t size, const char *name, co
                              const bn_validate_options *opt, bn_validate_report *out);
 
 void bn_validate_report_free(bn_validate_report *r);
+
+/* The validator as the gate of every load (the baker's, the reference's and
+ * the runtime's: docs/conventions.md §4), so that a file is loaded only if
+ * `burnish validate` finds no error in it. BN_OK when it has none; else the
+ * first error as "PATH: POINTER: message (CODE; `burnish validate PATH` lists
+ * every issue)", with BN_ERR_PARSE when the file could not be parsed
+ * (IO_ERROR, JSON_SYNTAX, GLB_CONTAINER), BN_ERR_OUT_OF_MEMORY, or
+ * BN_ERR_INVALID. */
+bn_result bn_validate_gate(const char *path, const bn_validate_options *opt, bn_error *err);
 
 /* The report as JSON shaped like the Khronos glTF-Validator's
  * ({uri, validatorVersion, issues: {numErrors, numWarnings, numInfos,
