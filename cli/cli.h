@@ -21,6 +21,12 @@ enum {
 
 extern const char *bn_cli_prog; /* "burnish" */
 
+/* 1: each bn_cmd_* parses its options and operands (printing what a bad
+ * command line prints, returning its exit code) and returns BN_EXIT_OK
+ * there instead of running the command: no file is opened, nothing is
+ * written. For tests/fuzz/fuzz_options.c; 0 (the default) in burnish. */
+extern int bn_cli_parse_only;
+
 /* Map a library result to the exit code of its class. */
 int bn_cli_exit_code(bn_result r);
 

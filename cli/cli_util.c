@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 const char *bn_cli_prog = "burnish";
+int bn_cli_parse_only = 0;
 
 int bn_cli_exit_code(bn_result r)
 {

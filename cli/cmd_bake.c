@@ -217,7 +217,7 @@ int bn_cmd_bake(int argc, char **argv)
     ui u = {0, 0, isatty(2), -1, -1, {0}};
     int c, ival, rc = BN_EXIT_USAGE;
     double dval;
-    optind = 1;
+    optind = 0; /* glibc: 0 also drops a previous parse's state (bn_cli_parse_only) */
     while ((c = getopt_long(argc, argv, "o:r:qvh", opts, NULL)) != -1) {
         switch (c) {
         case 'o': d.output = optarg; break;
@@ -336,6 +336,10 @@ int bn_cmd_bake(int argc, char **argv)
     d.input = argv[optind];
     if (!d.output) {
         bn_cli_error("bake", "-o OUT.gltf|.glb is required");
+        goto out;
+    }
+    if (bn_cli_parse_only) {
+        rc = BN_EXIT_OK;
         goto out;
     }
     d.dynamic = dyn;

@@ -86,6 +86,12 @@ int bn_cmd_bench(int argc, char **argv)
         fputs(help, stdout);
         return BN_EXIT_OK;
     }
+    if (bn_cli_parse_only) { /* the studies parse their own options (bench/): not reached */
+        static const char *const studies[] = {"fresnel", "render", "reflection", "vpl", "glossy", "bake", "all"};
+        for (size_t k = 0; k < sizeof studies / sizeof studies[0]; k++)
+            if (strcmp(argv[1], studies[k]) == 0)
+                return BN_EXIT_OK;
+    }
     if (strcmp(argv[1], "fresnel") == 0)
         return bn_bench_fresnel(bn_cli_io(), argc - 1, argv + 1);
     if (strcmp(argv[1], "render") == 0)

@@ -54,7 +54,7 @@ int bn_cmd_metals(int argc, char **argv)
     double budget = 0.005;
     const char *data = NULL;
     int c;
-    optind = 1;
+    optind = 0; /* glibc: 0 also drops a previous parse's state (bn_cli_parse_only) */
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         switch (c) {
         case 'j': json = 1; break;
@@ -71,6 +71,8 @@ int bn_cmd_metals(int argc, char **argv)
         bn_cli_error("metals", "unexpected argument \"%s\"", argv[optind]);
         return BN_EXIT_USAGE;
     }
+    if (bn_cli_parse_only)
+        return BN_EXIT_OK;
     const char *dir = bn_cli_data_dir(data);
     if (!dir) {
         bn_cli_error("metals", "no data directory with metals/ found%s%s", data ? ": " : "", data ? data : "");

@@ -118,7 +118,7 @@ int bn_cmd_reference(int argc, char **argv)
     bn_ref_frame_desc_defaults(&fd);
     ui u = {0, isatty(2), -1};
     int c, v;
-    optind = 1;
+    optind = 0; /* glibc: 0 also drops a previous parse's state (bn_cli_parse_only) */
     while ((c = getopt_long(argc, argv, "o:qh", opts, NULL)) != -1) {
         switch (c) {
         case 'o': out = optarg; break;
@@ -161,6 +161,8 @@ int bn_cmd_reference(int argc, char **argv)
     const char *file = bn_cli_render_operands(cmd, argc, argv, optind, out, 1, &cam_opts, &exr);
     if (!file)
         return BN_EXIT_USAGE;
+    if (bn_cli_parse_only)
+        return BN_EXIT_OK;
     if (sd.sky && access(sd.sky, R_OK) != 0) {
         bn_cli_error(cmd, "--sky %s: cannot be read", sd.sky);
         return BN_EXIT_INPUT;

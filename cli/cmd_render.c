@@ -89,7 +89,7 @@ int bn_cmd_render(int argc, char **argv)
     bn_rt_frame_desc fd;
     memset(&fd, 0, sizeof fd);
     int c;
-    optind = 1;
+    optind = 0; /* glibc: 0 also drops a previous parse's state (bn_cli_parse_only) */
     while ((c = getopt_long(argc, argv, "o:qh", opts, NULL)) != -1) {
         switch (c) {
         case 'o': out = optarg; break;
@@ -125,6 +125,8 @@ int bn_cmd_render(int argc, char **argv)
     const char *file = bn_cli_render_operands(cmd, argc, argv, optind, out, 1, &cam_opts, &exr);
     if (!file)
         return BN_EXIT_USAGE;
+    if (bn_cli_parse_only)
+        return BN_EXIT_OK;
 
     int rc = BN_EXIT_INTERNAL;
     bn_error err = {0};

@@ -34,7 +34,7 @@ int bn_cmd_validate(int argc, char **argv)
         {0, 0, 0, 0},
     };
     int json = 0, max_issues = 0, outside = 0, c;
-    optind = 1;
+    optind = 0; /* glibc: 0 also drops a previous parse's state (bn_cli_parse_only) */
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         switch (c) {
         case 'j': json = 1; break;
@@ -51,6 +51,8 @@ int bn_cmd_validate(int argc, char **argv)
         bn_cli_error("validate", "no file given (see burnish validate --help)");
         return BN_EXIT_USAGE;
     }
+    if (bn_cli_parse_only)
+        return BN_EXIT_OK;
     bn_validate_options opt = {max_issues, outside, 0};
     int worst = BN_EXIT_OK, files = argc - optind;
     if (json && files > 1)

@@ -162,7 +162,7 @@ int bn_cmd_view(int argc, char **argv)
     s.fd.method = BN_RT_METHOD_LOCALIZED;
     s.fd.fresnel = BN_RT_FRESNEL_FITTED;
     int c;
-    optind = 1;
+    optind = 0; /* glibc: 0 also drops a previous parse's state (bn_cli_parse_only) */
     while ((c = getopt_long(argc, argv, "qh", opts, NULL)) != -1) {
         switch (c) {
         case O_LINEAR: if (!bn_cli_parse_int(cmd, "--linear", optarg, 1, 1024, &s.linear)) return BN_EXIT_USAGE; break;
@@ -198,6 +198,8 @@ int bn_cmd_view(int argc, char **argv)
     const char *file = bn_cli_render_operands(cmd, argc, argv, optind, NULL, 0, &cam_opts, NULL);
     if (!file)
         return BN_EXIT_USAGE;
+    if (bn_cli_parse_only)
+        return BN_EXIT_OK;
 
     int rc = BN_EXIT_INTERNAL;
     bn_error err = {0};

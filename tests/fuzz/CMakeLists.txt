@@ -1,10 +1,13 @@
 # libFuzzer targets, built only with BN_FUZZ=ON (configure with CC=clang):
-#   CC=clang cmake -S . -B build/fuzz -G Ninja -DBN_FUZZ=ON -DBN_SANITIZE=OFF
+# fuzz_validate, fuzz_exr, fuzz_load, fuzz_options. `make fuzz` builds, seeds
+# and runs them all (FUZZ_TIME, FUZZ_TARGETS; tests/README.md), by hand:
+#   CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DBN_FUZZ=ON -DBN_SANITIZE=OFF
 #   ninja -C build/fuzz fuzz_exr make_exr_seeds
 #   build/fuzz/tests/fuzz/make_exr_seeds corpus-exr
 #   build/fuzz/tests/fuzz/fuzz_exr -dict=tests/fuzz/exr.dict -max_total_time=600 corpus-exr
 # Crashing inputs go to tests/fuzz/regressions/<target>/, which the unit tests
-# read back (unit_exr reads regressions/exr/).
+# read back (test_validator reads regressions/validate/, unit_exr exr/,
+# unit_fuzz_regressions load/ and options/).
 if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "BN_FUZZ=ON needs clang: configure with CC=clang")
 endif()
@@ -44,5 +47,40 @@ target_include_directories(fuzz_validate PRIVATE ${PROJECT_SOURCE_DIR}/core/incl
 target_compile_definitions(fuzz_validate PRIVATE BN_VERSION_STRING="${PROJECT_VERSION}")
 target_compile_options(fuzz_validate PRIVATE ${BN_FUZZ_FLAGS})
 target_link_options(fuzz_validate PRIVATE ${BN_FUZZ_FLAGS})
-# bn_gltf (not instrumented): the decode rule loads the asset with bn_gltf_load_memory
-target_link_libraries(fuzz_validate PRIVATE bn_gltf bn_openexr m)
+
+# The glTF shim (core/gltf, tinygltf's implementation included), instrumented
+# in the targets that load glTF (the validator's decode rule loads the asset
+# with bn_gltf_load_memory too). Draco, meshoptimizer and stb are the
+# system's libraries (not instrumented).
+get_target_property(BN_FUZZ_GLTF_SOURCES bn_gltf SOURCES)
+list(TRANSFORM BN_FUZZ_GLTF_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/core/gltf/")
+function(bn_fuzz_with_gltf target)
+  target_sources(${target} PRIVATE ${BN_FUZZ_GLTF_SOURCES})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/core/gltf)
+  target_include_directories(${target} SYSTEM PRIVATE ${BN_TINYGLTF_INCLUDE_DIR} ${BN_STB_INCLUDE_DIR}
+    ${BN_NLOHMANN_INCLUDE_DIR})
+  target_link_libraries(${target} PRIVATE ${BN_STB_LIBRARY} draco::draco meshoptimizer::meshoptimizer bn_openexr m)
+endfunction()
+bn_fuzz_with_gltf(fuzz_validate)
+
+# The whole load path (bn_gltf_load_memory -> views -> bn_ext_read -> the
+# consumers' reads), every core and shim source instrumented; a GLB-aware
+# custom mutator. Seeds: tests/fuzz/make_seeds.py (make fuzz).
+add_executable(fuzz_load fuzz_load.c ${BN_FUZZ_CORE_SOURCES})
+target_include_directories(fuzz_load PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+target_compile_definitions(fuzz_load PRIVATE BN_FUZZ_ENTRY BN_VERSION_STRING="${PROJECT_VERSION}")
+target_compile_options(fuzz_load PRIVATE ${BN_FUZZ_FLAGS})
+target_link_options(fuzz_load PRIVATE ${BN_FUZZ_FLAGS})
+bn_fuzz_with_gltf(fuzz_load)
+
+# The CLI's option parsers: every command's parse step (bn_cli_parse_only),
+# the cli sources and the bench harness's option parsers instrumented, the
+# libraries behind them linked as they are (never called in parse-only mode).
+get_target_property(BN_FUZZ_CLI_SOURCES bn_cli SOURCES)
+list(TRANSFORM BN_FUZZ_CLI_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/cli/")
+add_executable(fuzz_options fuzz_options.c ${BN_FUZZ_CLI_SOURCES} ${PROJECT_SOURCE_DIR}/bench/harness.c)
+target_include_directories(fuzz_options PRIVATE ${PROJECT_SOURCE_DIR}/cli ${PROJECT_SOURCE_DIR}/bench)
+target_compile_definitions(fuzz_options PRIVATE BN_FUZZ_ENTRY BN_SOURCE_DATA_DIR="${BN_SOURCE_DATA_DIR}")
+target_compile_options(fuzz_options PRIVATE ${BN_FUZZ_FLAGS})
+target_link_options(fuzz_options PRIVATE ${BN_FUZZ_FLAGS})
+target_link_libraries(fuzz_options PRIVATE bn_core bn_validate bn_baker bn_reference bn_runtime bn_bench)

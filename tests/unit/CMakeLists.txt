@@ -44,3 +44,9 @@ bn_add_test(test_reference LABELS "unit;baker;reference" LIBS bn_baker bn_refere
 # The scene layer's flattening of instances, skins, morphs, texture transforms, selectors; the reference's
 # dynamic meshes; a corpus check (skipped parts without ../shared/data/corpus).
 bn_add_test(unit_scene LABELS "unit;scene;reference" LIBS bn_reference)
+# The fuzz targets' bodies (tests/fuzz/fuzz_load.c, fuzz_options.c) on the
+# inputs they once failed on (tests/fuzz/regressions/load/, options/) and on
+# hand-made inputs with known outcomes.
+bn_add_test(unit_fuzz_regressions LABELS "unit;gltf;cli"
+  SOURCES ${BN_TESTS_SOURCE_DIR}/fuzz/fuzz_load.c ${BN_TESTS_SOURCE_DIR}/fuzz/fuzz_options.c LIBS bn_gltf bn_cli)
+target_include_directories(unit_fuzz_regressions PRIVATE ${BN_TESTS_SOURCE_DIR}/fuzz)
