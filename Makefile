@@ -58,25 +58,55 @@ demo: build-release
 bench: build-release
 	@$(BURNISH) bench all
 
-# libFuzzer targets (tests/fuzz): JSON -> extension model -> validator, and the
-# EXR reader. Each runs FUZZ_TIME seconds on a corpus under build/fuzz-corpus
-# (seeded from the validator fixtures, the spec examples and generated EXR
-# chains; kept between runs). Crashes are written to build/fuzz-crashes/.
-FUZZ_DIR   := $(BUILD)/fuzz
-FUZZ_TIME  ?= 60
-FUZZ_CORP  := $(BUILD)/fuzz-corpus
+# libFuzzer targets (tests/fuzz): fuzz_validate (JSON -> extension model ->
+# validator), fuzz_exr (the EXR readers), fuzz_load (the whole load path:
+# .gltf/.glb -> tinygltf + the shim -> views -> BURNISH_metals -> every
+# accessor read as bake and render read them) and fuzz_options (every
+# command's option parser). Each runs FUZZ_TIME seconds (default 60) on a
+# corpus under build/fuzz-corpus/<target> kept between runs, seeded by
+# tests/fuzz/make_seeds.py (validator fixtures, spec examples, samples, the
+# small models of ../shared/data/corpus, the hostile suite written by
+# run_hostile.py --write-only, the CLI's option tables) and make_exr_seeds.
+# Crashes go to build/fuzz-crashes/<target>-*; a summary per target
+# (executions, execs/s, corpus size, crashes) is printed at the end and
+# written to build/fuzz-crashes/summary.txt. One target:
+#   make fuzz FUZZ_TARGETS=fuzz_load FUZZ_TIME=1800
+# A found crash becomes tests/fuzz/regressions/<name>/ (tests/README.md).
+FUZZ_DIR     := $(BUILD)/fuzz
+FUZZ_TIME    ?= 60
+FUZZ_CORP    := $(BUILD)/fuzz-corpus
+FUZZ_CRASH   := $(BUILD)/fuzz-crashes
+FUZZ_TARGETS ?= fuzz_validate fuzz_exr fuzz_load fuzz_options
+FUZZ_SHARED  ?= $(abspath ..)/shared/data/corpus
+# libFuzzer flags of every run: a run past 20 s on one input or 2 GiB is a
+# finding; the printing of the commands (fuzz_options) is closed.
+FUZZ_FLAGS   ?= -timeout=20 -rss_limit_mb=2048 -print_final_stats=1
+FUZZ_ARGS_fuzz_validate := -dict=tests/fuzz/gltf.dict -max_len=262144
+FUZZ_ARGS_fuzz_load     := -dict=tests/fuzz/gltf.dict -max_len=262144
+FUZZ_ARGS_fuzz_exr      := -dict=tests/fuzz/exr.dict
+FUZZ_ARGS_fuzz_options  := -dict=$(FUZZ_CORP)/options.dict -max_len=512 -close_fd_mask=3
 
 fuzz: deps
 	@CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) -G $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	    -DBN_FUZZ=ON -DBN_SANITIZE=OFF -DBN_TESTS=ON >/dev/null
-	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_validate fuzz_exr make_exr_seeds
-	@mkdir -p $(FUZZ_CORP)/validate $(FUZZ_CORP)/exr $(BUILD)/fuzz-crashes
-	@cp -n tests/validator/*.gltf spec/BURNISH_metals/examples/*.gltf $(FUZZ_CORP)/validate/ 2>/dev/null || true
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target $(FUZZ_TARGETS) make_exr_seeds
+	@mkdir -p $(FUZZ_CORP)/validate $(FUZZ_CORP)/exr $(FUZZ_CORP)/load $(FUZZ_CORP)/options $(FUZZ_CRASH)
+	@python3 tests/hostile/run_hostile.py --write-only --out $(FUZZ_CORP)/.hostile >/dev/null 2>&1 || \
+	    echo "fuzz: the hostile suite's cases could not be written (seeds without them)"
+	@python3 tests/fuzz/make_seeds.py --out $(FUZZ_CORP) --shared-corpus $(FUZZ_SHARED) --hostile $(FUZZ_CORP)/.hostile
 	@$(FUZZ_DIR)/tests/fuzz/make_exr_seeds $(FUZZ_CORP)/exr >/dev/null
-	$(FUZZ_DIR)/tests/fuzz/fuzz_validate -dict=tests/fuzz/gltf.dict -max_total_time=$(FUZZ_TIME) \
-	    -artifact_prefix=$(BUILD)/fuzz-crashes/validate- $(FUZZ_CORP)/validate
-	$(FUZZ_DIR)/tests/fuzz/fuzz_exr -dict=tests/fuzz/exr.dict -max_total_time=$(FUZZ_TIME) \
-	    -artifact_prefix=$(BUILD)/fuzz-crashes/exr- $(FUZZ_CORP)/exr
+	@rm -f $(FUZZ_CRASH)/summary.txt
+	@for t in $(FUZZ_TARGETS); do \
+	    case $$t in fuzz_validate) a="$(FUZZ_ARGS_fuzz_validate)";; fuzz_load) a="$(FUZZ_ARGS_fuzz_load)";; \
+	      fuzz_exr) a="$(FUZZ_ARGS_fuzz_exr)";; fuzz_options) a="$(FUZZ_ARGS_fuzz_options)";; *) a="";; esac; \
+	    c=$${t#fuzz_}; \
+	    echo "fuzz: $$t for $(FUZZ_TIME) s (log $(FUZZ_CRASH)/$$t.log)"; \
+	    $(FUZZ_DIR)/tests/fuzz/$$t $$a $(FUZZ_FLAGS) -max_total_time=$(FUZZ_TIME) \
+	      -artifact_prefix=$(FUZZ_CRASH)/$$c- $(FUZZ_CORP)/$$c > $(FUZZ_CRASH)/$$t.log 2>&1; \
+	    rc=$$?; python3 tests/fuzz/fuzz_summary.py $$t $$rc $(FUZZ_CRASH)/$$t.log $(FUZZ_CORP)/$$c $(FUZZ_CRASH)/$$c- \
+	      | tee -a $(FUZZ_CRASH)/summary.txt; \
+	done
+	@python3 tests/fuzz/fuzz_summary.py --check $(FUZZ_CRASH)/summary.txt
 
 clean:
 	rm -rf $(BUILD)

@@ -52,6 +52,8 @@ target_link_options(fuzz_validate PRIVATE ${BN_FUZZ_FLAGS})
 # in the targets that load glTF (the validator's decode rule loads the asset
 # with bn_gltf_load_memory too). Draco, meshoptimizer and stb are the
 # system's libraries (not instrumented).
+find_package(draco CONFIG REQUIRED)
+find_package(meshoptimizer CONFIG REQUIRED)
 get_target_property(BN_FUZZ_GLTF_SOURCES bn_gltf SOURCES)
 list(TRANSFORM BN_FUZZ_GLTF_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/core/gltf/")
 function(bn_fuzz_with_gltf target)

@@ -3,6 +3,10 @@
 
   run_hostile.py --burnish BURNISH --out DIR [--only CLASS,...] [--jobs N] [--timeout S]
                  [--rss-limit MB] [--report FILE.tsv]
+  run_hostile.py --write-only --out DIR [--burnish BURNISH] [--only CLASS,...]
+
+--write-only writes the cases and runs none of them (the fuzzers' seeds:
+make fuzz); without --burnish the case modules that need a bake are skipped.
 
 Writes every case of the case modules (cases_*.py) under DIR/<class>/<case>/,
 runs its runs with a wall-clock timeout and a resident-memory watchdog, and
@@ -154,7 +158,7 @@ def first_line(text):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--burnish", required=True)
+    ap.add_argument("--burnish", default="")
     ap.add_argument("--out", required=True)
     ap.add_argument("--only", default="")
     ap.add_argument("--jobs", type=int, default=2)
@@ -162,8 +166,11 @@ def main():
     ap.add_argument("--rss-limit", type=int, default=3072, help="MB (a run above it is a failure)")
     ap.add_argument("--report", default="")
     ap.add_argument("-v", "--verbose", action="store_true")
+    ap.add_argument("--write-only", action="store_true", help="write the cases, run none")
     a = ap.parse_args()
-    burnish = os.path.abspath(a.burnish)
+    if not a.burnish and not a.write_only:
+        ap.error("--burnish is required (unless --write-only)")
+    burnish = os.path.abspath(a.burnish) if a.burnish else ""
     out = os.path.abspath(a.out)
     shutil.rmtree(out, ignore_errors=True)
     os.makedirs(out)
@@ -172,7 +179,14 @@ def main():
     cases = []
     for mod_path in sorted(glob.glob(os.path.join(HERE, "cases_*.py"))):
         mod = importlib.import_module(os.path.basename(mod_path)[:-3])
-        for c in mod.cases(ctx):
+        try:
+            got = list(mod.cases(ctx))
+        except (OSError, subprocess.CalledProcessError) as e:
+            if not a.write_only:
+                raise
+            print("run_hostile: %s skipped (%s)" % (os.path.basename(mod_path), e), file=sys.stderr)
+            continue
+        for c in got:
             if not only or c.cls in only:
                 cases.append(c)
     names = set()
@@ -182,6 +196,9 @@ def main():
             sys.exit("run_hostile: two cases named %s/%s" % key)
         names.add(key)
         write_files(os.path.join(out, c.cls, c.name), c.files)
+    if a.write_only:
+        print("run_hostile: wrote %d cases under %s" % (len(cases), out))
+        return 0
     env = dict(os.environ)
     env.setdefault("ASAN_OPTIONS", "detect_leaks=1:abort_on_error=0")
     lsan = os.path.join(HERE, "..", "lib", "lsan.supp")
