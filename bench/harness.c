@@ -73,10 +73,10 @@ int bn_bench_help(const bn_bench_io *io, const char *help, int asked)
     return asked ? BN_BENCH_EXIT_OK : BN_BENCH_EXIT_USAGE;
 }
 
-int bn_bench_no_operands(const bn_bench_io *io, const char *cmd, int argc, char **argv, int optind)
+int bn_bench_no_operands(const bn_bench_io *io, const char *cmd, int argc, char **argv, int first)
 {
-    if (optind < argc) {
-        bn_bench_error(io, cmd, "unexpected argument \"%s\"", argv[optind]);
+    if (first < argc) {
+        bn_bench_error(io, cmd, "unexpected argument \"%s\"", argv[first]);
         return 0;
     }
     return 1;
@@ -93,11 +93,11 @@ int bn_bench_other_opt(const bn_bench_io *io, const char *cmd, const char *help,
     return -1;
 }
 
-int bn_bench_required(const bn_bench_io *io, const char *cmd, int argc, char **argv, int optind, int have,
+int bn_bench_required(const bn_bench_io *io, const char *cmd, int argc, char **argv, int first, int have,
                       const char *missing)
 {
-    if (optind != argc) {
-        bn_bench_error(io, cmd, "unexpected argument \"%s\"", argv[optind]);
+    if (first != argc) {
+        bn_bench_error(io, cmd, "unexpected argument \"%s\"", argv[first]);
         return 0;
     }
     if (!have) {

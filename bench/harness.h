@@ -18,7 +18,7 @@
 int bn_bench_help(const bn_bench_io *io, const char *help, int asked);
 /* An operand left after the options: prints "unexpected argument" and returns
  * 0; 1 when there is none. */
-int bn_bench_no_operands(const bn_bench_io *io, const char *cmd, int argc, char **argv, int optind);
+int bn_bench_no_operands(const bn_bench_io *io, const char *cmd, int argc, char **argv, int first);
 
 /* The options of the studies that bake a level and measure its frames
  * (glossy, reflection, vpl), parsed the same way everywhere:
@@ -55,7 +55,7 @@ int bn_bench_other_opt(const bn_bench_io *io, const char *cmd, const char *help,
                        bn_bench_opts *o);
 /* After the options: no operand left and the required ones given (have);
  * else "unexpected argument" or `missing` printed and 0. */
-int bn_bench_required(const bn_bench_io *io, const char *cmd, int argc, char **argv, int optind, int have,
+int bn_bench_required(const bn_bench_io *io, const char *cmd, int argc, char **argv, int first, int have,
                       const char *missing);
 
 /* The study's work folder into out: --work DIR (made when missing; its

@@ -181,11 +181,11 @@ static int ends_with(const char *s, const char *suffix)
     return n >= m && strcasecmp(s + n - m, suffix) == 0;
 }
 
-const char *bn_cli_render_operands(const char *cmd, int argc, char **argv, int optind, const char *out, int out_required,
+const char *bn_cli_render_operands(const char *cmd, int argc, char **argv, int first, const char *out, int out_required,
                                    const bn_bench_camera_opts *cam, int *exr)
 {
-    if (optind + 1 != argc) {
-        if (optind >= argc)
+    if (first + 1 != argc) {
+        if (first >= argc)
             bn_cli_error(cmd, "no asset given (see burnish %s --help)", cmd);
         else
             bn_cli_error(cmd, "one asset at a time");
@@ -206,7 +206,7 @@ const char *bn_cli_render_operands(const char *cmd, int argc, char **argv, int o
         bn_cli_error(cmd, "--camera and --look-at exclude each other");
         return NULL;
     }
-    return argv[optind];
+    return argv[first];
 }
 
 int bn_cli_load_asset(const char *cmd, bn_rt_context *ctx, const char *file, int allow_outside_uris,

@@ -66,7 +66,7 @@ int bn_cli_asset_exit_code(bn_result r);
  * an output -o ending in .png or .exr where `out_required` (*exr tells
  * which), --camera and --look-at not both. NULL after printing the error:
  * the caller exits BN_EXIT_USAGE. */
-const char *bn_cli_render_operands(const char *cmd, int argc, char **argv, int optind, const char *out, int out_required,
+const char *bn_cli_render_operands(const char *cmd, int argc, char **argv, int first, const char *out, int out_required,
                                    const bn_bench_camera_opts *cam, int *exr);
 /* Load an asset for the apps (ctx NULL: without GL), warnings printed to
  * stderr through wc (which must outlive the asset; bn_bench_load_asset). Returns BN_EXIT_OK, or the exit code

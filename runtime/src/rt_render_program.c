@@ -77,6 +77,7 @@ int bn_rt_glossy_from_name(const char *s) { return from_name(glossy_names, BN_RT
 
 /* ---- >>programs ---- */
 
+static void def_addv(rt_defines *d, const char *fmt, va_list ap) __attribute__((format(printf, 2, 0)));
 static void def_addv(rt_defines *d, const char *fmt, va_list ap)
 {
     if (d->n < RT_MAX_DEFINES) {
