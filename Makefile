@@ -77,6 +77,10 @@ FUZZ_TIME    ?= 60
 FUZZ_CORP    := $(BUILD)/fuzz-corpus
 FUZZ_CRASH   := $(BUILD)/fuzz-crashes
 FUZZ_TARGETS ?= fuzz_validate fuzz_exr fuzz_load fuzz_options
+# FUZZ_PARALLEL=1 runs the targets at the same time (each still FUZZ_TIME s of wall clock);
+# FUZZ_NICE="nice -n 19" leaves the machine to other work.
+FUZZ_PARALLEL ?= 0
+FUZZ_NICE    ?=
 FUZZ_SHARED  ?= $(abspath ..)/shared/data/corpus
 # libFuzzer flags of every run: a run past 20 s on one input or 2 GiB is a
 # finding; the printing of the commands (fuzz_options) is closed.
@@ -101,10 +105,14 @@ fuzz: deps
 	      fuzz_exr) a="$(FUZZ_ARGS_fuzz_exr)";; fuzz_options) a="$(FUZZ_ARGS_fuzz_options)";; *) a="";; esac; \
 	    c=$${t#fuzz_}; \
 	    echo "fuzz: $$t for $(FUZZ_TIME) s (log $(FUZZ_CRASH)/$$t.log)"; \
-	    $(FUZZ_DIR)/tests/fuzz/$$t $$a $(FUZZ_FLAGS) -max_total_time=$(FUZZ_TIME) \
+	    run() { $(FUZZ_NICE) $(FUZZ_DIR)/tests/fuzz/$$t $$a $(FUZZ_FLAGS) -max_total_time=$(FUZZ_TIME) \
 	      -artifact_prefix=$(FUZZ_CRASH)/$$c- $(FUZZ_CORP)/$$c > $(FUZZ_CRASH)/$$t.log 2>&1; \
-	    rc=$$?; python3 tests/fuzz/fuzz_summary.py $$t $$rc $(FUZZ_CRASH)/$$t.log $(FUZZ_CORP)/$$c $(FUZZ_CRASH)/$$c- \
-	      | tee -a $(FUZZ_CRASH)/summary.txt; \
+	      echo $$? > $(FUZZ_CRASH)/$$t.rc; }; \
+	    if [ "$(FUZZ_PARALLEL)" = 1 ]; then run & else run; fi; \
+	 done; wait
+	@for t in $(FUZZ_TARGETS); do c=$${t#fuzz_}; \
+	    python3 tests/fuzz/fuzz_summary.py $$t $$(cat $(FUZZ_CRASH)/$$t.rc) $(FUZZ_CRASH)/$$t.log $(FUZZ_CORP)/$$c \
+	      $(FUZZ_CRASH)/$$c- | tee -a $(FUZZ_CRASH)/summary.txt; \
 	done
 	@python3 tests/fuzz/fuzz_summary.py --check $(FUZZ_CRASH)/summary.txt
 
