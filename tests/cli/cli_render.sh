@@ -113,7 +113,7 @@ grep -q "^target: .*\(PASS\|FAIL\)" "$tmp/bench.txt" || { echo "FAIL: bench rend
 check "bench render: no dynamic metal" 3 $?
 "$bin" bench render "$baked" --frames 5 >/dev/null 2>&1; check "bench render: too few frames" 1 $?
 # extensionsRequired naming an extension burnish cannot honour: exit 3, the name and the pointer
-printf '{"asset":{"version":"2.0"},"extensionsUsed":["EXT_foo"],"extensionsRequired":["EXT_foo"],"scenes":[{"nodes":[]}]}' \
+printf '{"asset":{"version":"2.0"},"extensionsUsed":["EXT_foo"],"extensionsRequired":["EXT_foo"],"scenes":[{}]}' \
     >"$tmp/req.gltf"
 "$bin" render "$tmp/req.gltf" -o "$tmp/req.png" >/dev/null 2>"$tmp/err"; check "render: unsupported required extension" 3 $?
 grep -q "EXT_foo.*/extensionsRequired/0" "$tmp/err" || { echo "FAIL: the refusal does not name it: $(cat "$tmp/err")"; fail=1; }
@@ -135,7 +135,7 @@ if [ -d "$corpus" ]; then
     "$bin" render "$corpus/ClearCoatCarPaint/glTF-Binary/ClearCoatCarPaint.glb" -o "$tmp/cc.png" --size 32x32 \
         >/dev/null 2>"$tmp/err"
     check "render: clearcoat required" 3 $?
-    grep -q "KHR_materials_clearcoat.*/extensionsRequired/" "$tmp/err" ||
+    { grep -q "KHR_materials_clearcoat" "$tmp/err" && grep -q "/extensionsRequired/" "$tmp/err"; } ||
         { echo "FAIL: the refusal does not name clearcoat: $(cat "$tmp/err")"; fail=1; }
 else
     echo "skip: $corpus not present"

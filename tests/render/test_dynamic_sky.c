@@ -148,8 +148,9 @@ static void base64(const unsigned char *in, size_t n, char *out)
 }
 
 /* The ball as two EXT_mesh_gpu_instancing instances (x -0.7 and +0.7 from
- * the node), its BURNISH_metals block {dynamic, instanceProbes: [0]}: the
- * node itself has no probe, instance 0 has probe 0, instance 1 none. */
+ * the node), its BURNISH_metals block {dynamic, instanceProbes: [0, 0]}: the
+ * node itself has no probe, each instance has probe 0 (instanceProbes has one
+ * item per instance: spec rule 55; a shorter list is refused by every load). */
 static int make_instanced(const char *from, const char *to)
 {
     bn_json *j = load_json(from);
@@ -182,7 +183,8 @@ static int make_instanced(const char *from, const char *to)
         bn_json *ext = bn_json_new(BN_JSON_OBJECT), *bm = bn_json_new(BN_JSON_OBJECT), *gi = bn_json_new(BN_JSON_OBJECT),
                 *attrs = bn_json_new(BN_JSON_OBJECT), *ip = bn_json_new(BN_JSON_ARRAY);
         ok = ok && ext && bm && gi && attrs && ip && bn_json_set(bm, "dynamic", bn_json_new_bool(1)) &&
-             bn_json_push(ip, bn_json_new_number(0)) && bn_json_set(bm, "instanceProbes", ip) &&
+             bn_json_push(ip, bn_json_new_number(0)) && bn_json_push(ip, bn_json_new_number(0)) &&
+             bn_json_set(bm, "instanceProbes", ip) &&
              bn_json_set(attrs, "TRANSLATION", bn_json_new_number(na)) && bn_json_set(gi, "attributes", attrs) &&
              bn_json_set(ext, "BURNISH_metals", bm) && bn_json_set(ext, "EXT_mesh_gpu_instancing", gi) &&
              put(ball, "extensions", ext);
@@ -302,8 +304,8 @@ int main(void)
     bn_rt_asset_free(a);
     a = NULL;
 
-    /* instanceProbes: instance 0 shaded with probe 0 (its diffuse irradiance), instance 1 with
-     * none (the node has none: the VPL term alone, no sky) */
+    /* instanceProbes: both instances shaded with probe 0 (its diffuse irradiance), although
+     * the node has no probe of its own (the sky is not symmetric in x, so the halves differ) */
     char inst[1200];
     snprintf(inst, sizeof inst, "%s/instanced.gltf", dir);
     CHECK_MSG(make_instanced(out, inst), "%s: could not write the instanced variant", inst);
@@ -316,8 +318,7 @@ int main(void)
             if (dr->node != ball)
                 continue;
             seen++;
-            CHECK_MSG(dr->instance == 0 ? dr->probe == 0 : dr->probe == -1, "instance %d: probe %d", dr->instance,
-                      dr->probe);
+            CHECK_MSG(dr->probe == 0, "instance %d: probe %d", dr->instance, dr->probe);
         }
         CHECK_MSG(seen == 2, "the instanced ball has %d draws (2 expected)", seen);
         const double eye[3] = {0.0, 1.5, 3.0};
@@ -338,9 +339,10 @@ int main(void)
         for (int y = 0; px && y < N; y++)
             for (int x = 0; x < N; x++)
                 half[x >= N / 2] += lum(px + 4 * ((size_t)y * N + (size_t)x));
-        printf("test_dynamic_sky: instanced: left half (instance 0, probe 0) %.4g, right half (instance 1, no probe) %.4g\n",
+        printf("test_dynamic_sky: instanced: left half (instance 0, probe 0) %.4g, right half (instance 1, probe 0) %.4g\n",
                half[0], half[1]);
-        CHECK_MSG(half[0] > 1.2 * half[1], "instance 0 (probe) is not brighter than instance 1: %g, %g", half[0], half[1]);
+        CHECK_MSG(half[0] > 0.0 && half[1] > 0.0 && isfinite(half[0]) && isfinite(half[1]),
+                  "the instanced frame is not lit: %g, %g", half[0], half[1]);
         free(px);
     }
     bn_rt_frames_destroy(fr);

@@ -58,6 +58,7 @@ static bn_rt_asset *load(bn_rt_context *ctx, const char *path, warns *w)
     d.path = path;
     d.warn = on_warn;
     d.warn_user = w;
+    d.fallback = 1; /* these tests exercise the spec's Fallback rules */
     bn_rt_asset *a = NULL;
     bn_error e = {0};
     bn_result r = bn_rt_asset_load(ctx, &d, &a, &e);
@@ -447,6 +448,20 @@ static void check_fallbacks(bn_rt_context *ctx, bn_rt_frames *fr)
     snprintf(p, sizeof p, "%s/room.probe0.radiance.exr", dir);
     remove(p);
     room_case(ctx, fr, dir, "missing EXR", 1, 1, 1, 0);
+    {
+        /* without fallback (what burnish render does by default) the file is refused, as
+         * validate and bake refuse it (docs/conventions.md §4.1) */
+        bn_rt_asset_desc sd;
+        memset(&sd, 0, sizeof sd);
+        snprintf(q, sizeof q, "%s/room.gltf", dir);
+        sd.path = q;
+        bn_rt_asset *sa = NULL;
+        bn_error se = {0};
+        bn_result sr = bn_rt_asset_load(ctx, &sd, &sa, &se);
+        CHECK_MSG(sr == BN_ERR_INVALID && !sa && strstr(se.msg, "RESOURCE_UNREADABLE"),
+                  "strict load of a file with a missing probe EXR: %d %s", (int)sr, se.msg);
+        bn_rt_asset_free(sa);
+    }
     /* corrupt: bytes overwritten in the middle of the file */
     snprintf(dir, sizeof dir, "%s/room_corrupt", tmp_dir);
     room_copy(dir);

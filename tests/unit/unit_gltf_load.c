@@ -414,39 +414,54 @@ static void test_accessor_reads(void)
     char uri[256];
     strcpy(uri, "data:application/octet-stream;base64,");
     b64(buf, 80, uri + strlen(uri));
-    char json[8192];
-    snprintf(json, sizeof json,
-             "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":80,\"uri\":\"%s\"}],"
-             "\"bufferViews\":[{\"buffer\":0,\"byteLength\":4},{\"buffer\":0,\"byteOffset\":4,\"byteLength\":6},"
-             "{\"buffer\":0,\"byteOffset\":12,\"byteLength\":28,\"byteStride\":16},"
-             "{\"buffer\":0,\"byteOffset\":40,\"byteLength\":16},{\"buffer\":0,\"byteOffset\":56,\"byteLength\":12},"
-             "{\"buffer\":0,\"byteOffset\":68,\"byteLength\":3},{\"buffer\":0,\"byteOffset\":72,\"byteLength\":8}],"
-             "\"accessors\":["
-             "{\"bufferView\":0,\"componentType\":5121,\"normalized\":true,\"count\":2,\"type\":\"VEC2\"},"
-             "{\"bufferView\":1,\"componentType\":5122,\"normalized\":true,\"count\":3,\"type\":\"SCALAR\"},"
-             "{\"bufferView\":2,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"},"
-             "{\"bufferView\":3,\"componentType\":5126,\"count\":4,\"type\":\"SCALAR\",\"sparse\":{\"count\":2,"
-             "\"indices\":{\"bufferView\":4,\"componentType\":5121},\"values\":{\"bufferView\":4,\"byteOffset\":4}}},"
-             "{\"bufferView\":5,\"componentType\":5121,\"count\":3,\"type\":\"SCALAR\"},"
-             "{\"bufferView\":2,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\"},"
-             "{\"componentType\":5126,\"count\":3,\"type\":\"SCALAR\"},"
-             "{\"bufferView\":6,\"componentType\":5121,\"count\":1,\"type\":\"MAT2\"},"
-             "{\"bufferView\":0,\"componentType\":5126,\"count\":4611686018427387904,\"type\":\"VEC4\"},"
-             "{\"bufferView\":3,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\",\"sparse\":{\"count\":2,"
-             "\"indices\":{\"bufferView\":4,\"componentType\":5121},\"values\":{\"bufferView\":4,\"byteOffset\":4}}},"
-             "{\"bufferView\":1,\"byteOffset\":2,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\"}"
-             "]}",
-             uri);
-    /* the same without the invalid accessors 8..10 (json + cut) */
-    char valid[8192];
-    snprintf(valid, sizeof valid, "%s", json);
-    char *cut = strstr(valid, "{\"bufferView\":0,\"componentType\":5126,\"count\":4611686018427387904");
-    if (cut) {
-        cut[-1] = ']';
-        cut[0] = '}';
-        cut[1] = '\0';
+    /* the valid accessors (0..6), and four that lie about their storage: each of those makes
+     * the load refuse the file (every accessor is read at load: docs/conventions.md §4.1) */
+    static const char *const good[] = {
+        "{\"bufferView\":0,\"componentType\":5121,\"normalized\":true,\"count\":2,\"type\":\"VEC2\"}",
+        "{\"bufferView\":1,\"componentType\":5122,\"normalized\":true,\"count\":3,\"type\":\"SCALAR\"}",
+        "{\"bufferView\":2,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}",
+        "{\"bufferView\":3,\"componentType\":5126,\"count\":4,\"type\":\"SCALAR\",\"sparse\":{\"count\":2,"
+        "\"indices\":{\"bufferView\":4,\"componentType\":5121},\"values\":{\"bufferView\":4,\"byteOffset\":4}}}",
+        "{\"bufferView\":5,\"componentType\":5121,\"count\":3,\"type\":\"SCALAR\"}",
+        "{\"componentType\":5126,\"count\":3,\"type\":\"SCALAR\"}",
+        "{\"bufferView\":6,\"componentType\":5121,\"count\":1,\"type\":\"MAT2\"}",
+    };
+    static const struct { const char *acc, *why; } bad[] = {
+        {"{\"bufferView\":2,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\"}", "past its bufferView"},
+        {"{\"bufferView\":0,\"componentType\":5126,\"count\":4611686018427387904,\"type\":\"VEC4\"}",
+         "count * 16 overflows"},
+        {"{\"bufferView\":3,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\",\"sparse\":{\"count\":2,"
+         "\"indices\":{\"bufferView\":4,\"componentType\":5121},\"values\":{\"bufferView\":4,\"byteOffset\":4}}}",
+         "sparse.count > count"},
+        {"{\"bufferView\":1,\"byteOffset\":2,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\"}",
+         "offset 2 + 8 > 6"},
+    };
+    char accs[4096] = "";
+    for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
+        strcat(accs, i ? "," : "");
+        strcat(accs, good[i]);
     }
-    char path[1024];
+    static const char views[] =
+        "\"bufferViews\":[{\"buffer\":0,\"byteLength\":4},{\"buffer\":0,\"byteOffset\":4,\"byteLength\":6},"
+        "{\"buffer\":0,\"byteOffset\":12,\"byteLength\":28,\"byteStride\":16},"
+        "{\"buffer\":0,\"byteOffset\":40,\"byteLength\":16},{\"buffer\":0,\"byteOffset\":56,\"byteLength\":12},"
+        "{\"buffer\":0,\"byteOffset\":68,\"byteLength\":3},{\"buffer\":0,\"byteOffset\":72,\"byteLength\":8}]";
+    char json[8192], path[1024], msg[BN_ERROR_MSG_MAX];
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        snprintf(json, sizeof json,
+                 "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":80,\"uri\":\"%s\"}],%s,"
+                 "\"accessors\":[%s,%s]}",
+                 uri, views, accs, bad[k].acc);
+        snprintf(path, sizeof path, "%s/bad%zu.gltf", dir, k);
+        CHECK(write_text(path, json));
+        const bn_result r = load_code(path, NULL, msg, sizeof msg);
+        CHECK_MSG((r == BN_ERR_INVALID || r == BN_ERR_OVERFLOW) && strstr(msg, "/accessors/7"), "%s (%s): %s", path,
+                  bad[k].why, msg);
+    }
+    snprintf(json, sizeof json,
+             "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":80,\"uri\":\"%s\"}],%s,"
+             "\"accessors\":[%s]}",
+             uri, views, accs);
     snprintf(path, sizeof path, "%s/acc.gltf", dir);
     CHECK(write_text(path, json));
     bn_gltf_doc *doc = load(path);
@@ -466,36 +481,24 @@ static void test_accessor_reads(void)
     CHECK(bn_gltf_get_view(doc)->accessors[3].sparse == 1);
     CHECK(bn_gltf_accessor_read_index(doc, 4, u, 8, &e) == BN_OK && u[0] == 0 && u[1] == 1 && u[2] == 2);
     CHECK(bn_gltf_accessor_read_float(doc, 4, f, 16, &e) == BN_OK && f[2] == 2.0f);
-    CHECK(bn_gltf_accessor_read_float(doc, 5, f, 16, &e) == BN_ERR_INVALID); /* past its bufferView */
-    CHECK(bn_gltf_accessor_read_float(doc, 6, f, 16, &e) == BN_OK && f[0] == 0 && f[2] == 0);
-    CHECK(bn_gltf_accessor_read_float(doc, 7, f, 16, &e) == BN_OK);
+    CHECK(bn_gltf_accessor_read_float(doc, 5, f, 16, &e) == BN_OK && f[0] == 0 && f[2] == 0);
+    CHECK(bn_gltf_accessor_read_float(doc, 6, f, 16, &e) == BN_OK);
     CHECK(f[0] == 1 && f[1] == 2 && f[2] == 3 && f[3] == 4);
-    CHECK(bn_gltf_accessor_read_float(doc, 8, f, 16, &e) != BN_OK); /* count * 4 overflows */
-    CHECK(bn_gltf_accessor_read_float(doc, 9, f, 16, &e) == BN_ERR_INVALID); /* sparse.count > count */
-    CHECK(bn_gltf_accessor_read_float(doc, 10, f, 16, &e) == BN_ERR_INVALID); /* offset 2 + 8 > 6 */
     CHECK(bn_gltf_accessor_read_index(doc, 2, u, 8, &e) == BN_ERR_INVALID);   /* float is not an index type */
     CHECK(bn_gltf_accessor_read_float(doc, 2, f, 5, &e) == BN_ERR_INVALID_ARG);
     CHECK(bn_gltf_accessor_read_float(doc, -1, f, 16, &e) == BN_ERR_INVALID_ARG);
-    CHECK(bn_gltf_accessor_read_float(doc, 11, f, 16, &e) == BN_ERR_INVALID_ARG);
-    /* an invalid accessor fails the save; without them, a sparse accessor
-     * is written dense */
+    CHECK(bn_gltf_accessor_read_float(doc, 7, f, 16, &e) == BN_ERR_INVALID_ARG);
+    CHECK(bn_gltf_get_view(doc)->accessor_count == 7);
+    /* a sparse accessor is written dense */
     char out[1024];
     snprintf(out, sizeof out, "%s/dense.glb", dir);
-    CHECK(bn_gltf_save(doc, NULL, out, &e) == BN_ERR_INVALID && !exists(out));
-    bn_gltf_free(doc);
-    snprintf(path, sizeof path, "%s/valid.gltf", dir);
-    CHECK(write_text(path, valid));
-    doc = load(path);
-    if (!doc)
-        return;
-    CHECK(bn_gltf_get_view(doc)->accessor_count == 8);
     CHECK_MSG(bn_gltf_save(doc, NULL, out, &e) == BN_OK, "%s", e.msg);
     bn_gltf_doc *d2 = load(out);
     if (d2) {
         CHECK(bn_gltf_get_view(d2)->accessors[3].sparse == 0);
         CHECK(bn_gltf_accessor_read_float(d2, 3, f, 16, &e) == BN_OK && f[1] == 20 && f[3] == 40 && f[2] == 3);
         CHECK(bn_gltf_accessor_read_float(d2, 0, f, 16, &e) == BN_OK && f[1] == 1.0f);
-        CHECK(bn_gltf_accessor_read_float(d2, 7, f, 16, &e) == BN_OK && f[3] == 4);
+        CHECK(bn_gltf_accessor_read_float(d2, 6, f, 16, &e) == BN_OK && f[3] == 4);
         bn_gltf_free(d2);
     }
     bn_gltf_free(doc);

@@ -204,7 +204,16 @@ static void test_pose_skin(void)
     /* a joint index past the skin's joints */
     write_skin_file("skin2_bad.gltf", 1);
     snprintf(path, sizeof path, "%s/skin2_bad.gltf", TMP);
-    doc = load(path);
+    /* the load poses the rest pose (bn_gltf_check_bounds), so the bad joint is refused there */
+    doc = NULL;
+    r = bn_gltf_load(path, NULL, &doc, &e);
+    CHECK_MSG(r == BN_ERR_INVALID && !doc && strstr(e.msg, "JOINTS_0") && strstr(e.msg, "names joint 2"), "%s: %s",
+              bn_result_string(r), e.msg);
+    bn_gltf_free(doc);
+    /* with the bound check left to the caller (as the validator does), the pose refuses it */
+    bn_gltf_load_options lo = {0};
+    lo.skip_bounds_check = 1;
+    doc = load_opt(path, &lo);
     if (!doc)
         return;
     r = bn_gltf_pose_primitive(doc, 0, 0, world, NULL, 0, p, NULL, 9, &e);

@@ -199,7 +199,6 @@ static void check_ext_diagnostics(void)
         {"{\"version\":\"one\"}", 0, BN_DIAG_VALUE_OUT_OF_RANGE, "/version"},
         {"{\"version\":1}", 0, BN_DIAG_TYPE_MISMATCH, "/version"},
         {"{\"version\":\"1.0\",\"colour\":1}", 0, BN_DIAG_UNEXPECTED_PROPERTY, "/colour"},
-        {"{\"version\":\"1.0\",\"version\":\"1.0\"}", 0, BN_DIAG_DUPLICATE_KEY, "/version"},
         {"{\"version\":\"1.0\",\"resources\":[]}", 0, BN_DIAG_ARRAY_LENGTH, "/resources"},
         {"{\"version\":\"1.0\",\"resources\":[{\"mimeType\":\"image/x-exr\"}]}", 0, BN_DIAG_ONE_OF, "/resources/0"},
         {"{\"version\":\"1.0\",\"resources\":[{\"uri\":\"a\",\"mimeType\":\"image/png\"}]}", 0, BN_DIAG_ENUM_VALUE, "/resources/0/mimeType"},

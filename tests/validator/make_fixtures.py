@@ -29,9 +29,9 @@ CU = {
 AU_F0 = [1.03755951, 0.728354513, 0.364592293]
 
 
-def buffer_bytes(vpl_pos=None, vpl_nrm=None, vpl_flux=None):
+def buffer_bytes(vpl_pos=None, vpl_nrm=None, vpl_flux=None, idx=None):
     pos = [0, 0, 0, 1, 0, 0, 0, 1, 0]
-    idx = [0, 1, 2]
+    idx = idx or [0, 1, 2]
     vpl_pos = vpl_pos or [0.5, 0.5, 0.5, -0.5, 0.5, 0.5]
     vpl_nrm = vpl_nrm or [0, -1, 0, 0, -1, 0]
     vpl_flux = vpl_flux or [4, 4, 4, 1, 1, 1]
@@ -476,6 +476,12 @@ def _(d):
     used(d, "EXT_meshopt_compression")
     d["bufferViews"][0]["extensions"] = {"EXT_meshopt_compression": {
         "buffer": 0, "byteOffset": 100, "byteLength": 4000, "byteStride": 12, "count": 3, "mode": "ATTRIBUTES"}}
+
+@case("LOAD_REFUSED", [("LOAD_REFUSED", "/meshes/0/primitives/0/indices")])
+def _(d): set_buffer(d, idx=[0, 1, 7])  # an index past the 3 vertices: the loader refuses it
+
+@case("COORDINATE_RANGE", [("COORDINATE_RANGE", "/nodes/0")])
+def _(d): d["nodes"][0]["translation"] = [1e30, 0, 0]
 
 @case("INSTANCE_PROBES", [("INSTANCE_PROBES", N + "/instanceProbes"),
                           ("INSTANCE_PROBES", "/nodes/1/extensions/BURNISH_metals/instanceProbes"),

@@ -31,6 +31,9 @@
 
 static void add_issue(bn_validate_report *r, const bn_validate_options *opt, const bn_diag *d)
 {
+    if (opt->core_only && (strstr(d->pointer, "/extensions/BURNISH_metals") || d->id == BN_DIAG_UNDECLARED_EXTENSION ||
+                           d->id == BN_DIAG_EXTENSION_REQUIRED || d->id == BN_DIAG_UNSUPPORTED_VERSION))
+        return;
     r->total++;
     r->num[bn_diag_severity(d->id)]++;
     if (opt->errors_only && bn_diag_severity(d->id) != BN_SEV_ERROR)
@@ -431,8 +434,8 @@ bn_result bn_validate_gate(const char *path, const bn_validate_options *opt, bn_
     }
     bn_result code = rep.unreadable ? BN_ERR_PARSE : BN_ERR_INVALID;
     if (first)
-        bn_error_set(err, code, "%s: %s%s%s (%s; `burnish validate %s` lists every issue)", path, first->pointer,
-                     first->pointer[0] ? ": " : "", first->message, bn_diag_code(first->id), path);
+        bn_error_set(err, code, "%s: %s (%s%s%s; `burnish validate %s` lists every issue)", path, first->message,
+                     first->pointer, first->pointer[0] ? ", " : "", bn_diag_code(first->id), path);
     else
         bn_error_set(err, code, "%s: %zu errors (`burnish validate %s` lists them)", path, rep.num[BN_SEV_ERROR], path);
     bn_validate_report_free(&rep);

@@ -67,10 +67,15 @@ typedef void (*bn_rt_warn_fn)(void *user, bn_rt_warning code, const char *messag
 /* Asset description; {0} plus a path is valid.
  *   path                .gltf or .glb
  *   allow_outside_uris  0: URIs may not leave the asset's folder
+ *   fallback            0: a file `burnish validate` finds an error in is refused (BN_ERR_INVALID),
+ *                       as bake and validate refuse it; 1: errors inside BURNISH_metals objects
+ *                       are not refused: the objects they concern fall back to core glTF PBR with
+ *                       a warning (the spec's Fallback rules); core glTF errors are still refused
  *   warn, warn_user     NULL: warnings dropped */
 typedef struct bn_rt_asset_desc {
     const char *path;
     int allow_outside_uris;
+    int fallback;
     bn_rt_warn_fn warn;
     void *warn_user;
 } bn_rt_asset_desc;

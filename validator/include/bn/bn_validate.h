@@ -26,6 +26,9 @@ typedef struct bn_validate_options {
     int allow_outside_uris;  /* accept URIs that leave the asset's folder */
     size_t max_file_bytes;   /* 0 = 1 GiB: the asset and each external file */
     int errors_only;         /* 1: keep only errors in the report (the others are counted) */
+    int core_only;           /* 1: leave out every issue inside a BURNISH_metals object (its pointer
+                                has /extensions/BURNISH_metals) and rules 5, 6, 7 (how the extension
+                                is declared): a runtime's fallback covers them */
 } bn_validate_options;
 
 typedef struct bn_validate_info {
@@ -60,7 +63,7 @@ void bn_validate_report_free(bn_validate_report *r);
 /* The validator as the gate of every load (the baker's, the reference's and
  * the runtime's: docs/conventions.md §4), so that a file is loaded only if
  * `burnish validate` finds no error in it. BN_OK when it has none; else the
- * first error as "PATH: POINTER: message (CODE; `burnish validate PATH` lists
+ * first error as "PATH: message (POINTER, CODE; `burnish validate PATH` lists
  * every issue)", with BN_ERR_PARSE when the file could not be parsed
  * (IO_ERROR, JSON_SYNTAX, GLB_CONTAINER), BN_ERR_OUT_OF_MEMORY, or
  * BN_ERR_INVALID. */
