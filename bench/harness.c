@@ -292,6 +292,7 @@ int bn_bench_load_asset(const bn_bench_io *io, const char *cmd, bn_rt_context *c
     memset(&ad, 0, sizeof ad);
     ad.path = file;
     ad.allow_outside_uris = allow_outside_uris;
+    ad.max_memory = io->max_memory;
     wc->io = io;
     ad.warn = bn_bench_print_warning;
     ad.warn_user = wc;

@@ -3,6 +3,7 @@
 #ifndef BN_CLI_H
 #define BN_CLI_H
 
+#include <stdint.h>
 #include <stdio.h>
 
 #include "bn/bn_bench.h"
@@ -35,6 +36,17 @@ const char *bn_cli_data_dir(const char *explicit_dir);
 /* Parse a number option strictly; prints an error and returns 0 on failure. */
 int bn_cli_parse_double(const char *cmd, const char *opt, const char *s, double lo, double hi, double *out);
 int bn_cli_parse_int(const char *cmd, const char *opt, const char *s, long lo, long hi, int *out);
+
+/* --max-memory SIZE (bn_budget.h syntax: 512M, 4G, ...) within
+ * [BN_MAX_MEMORY_FLOOR, BN_MAX_MEMORY_CEILING]; prints an error naming the
+ * flag, the value and the range and returns 0 otherwise. On success the
+ * budget is also set for the loads made through bn_cli_io(). */
+int bn_cli_parse_memory(const char *cmd, const char *s, uint64_t *out);
+/* The --help line of --max-memory (the same for every command). */
+#define BN_CLI_MAX_MEMORY_HELP                                                                                 \
+    "  --max-memory SIZE     memory budget for what the input declares (accessors, images,\n"                  \
+    "                        EXR faces, meshes placed by nodes), e.g. 512M, 4G; default 1G,\n"                 \
+    "                        range 1M..1T; an input over it exits 3 naming the JSON pointer\n"
 
 /* A progress bar on stderr, "\r<label, 9 wide> [#### ] NN%", ended by a
  * newline when finished. */

@@ -2,6 +2,8 @@
  * directory lookup, option parsing (through the bench harness's parsers). */
 #include "cli.h"
 
+#include "bn/bn_budget.h"
+
 #include <limits.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -17,9 +19,12 @@ int bn_cli_exit_code(bn_result r)
     return bn_bench_exit_code(r);
 }
 
+static uint64_t cli_max_memory;
+
 const bn_bench_io *bn_cli_io(void)
 {
     static bn_bench_io io;
+    io.max_memory = cli_max_memory;
     io.out = stdout;
     io.err = stderr;
     io.prog = bn_cli_prog;
@@ -78,6 +83,18 @@ int bn_cli_parse_double(const char *cmd, const char *opt, const char *s, double 
 int bn_cli_parse_int(const char *cmd, const char *opt, const char *s, long lo, long hi, int *out)
 {
     return bn_bench_parse_int(bn_cli_io(), cmd, opt, s, lo, hi, out);
+}
+
+int bn_cli_parse_memory(const char *cmd, const char *s, uint64_t *out)
+{
+    uint64_t v = 0;
+    if (!bn_budget_parse(s, &v) || v < BN_MAX_MEMORY_FLOOR || v > BN_MAX_MEMORY_CEILING) {
+        bn_cli_error(cmd, "--max-memory: expected a size in [1M, 1T] (bytes, or with K, M, G, T), got \"%s\"", s);
+        return 0;
+    }
+    *out = v;
+    cli_max_memory = v;
+    return 1;
 }
 
 void bn_cli_progress_bar(const char *label, int pct, int finished)

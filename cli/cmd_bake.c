@@ -65,6 +65,7 @@ static const char help[] =
     "  --seed N                 random seed (default 1); the output is the same at any --threads\n"
     "  --threads N              worker threads (default: all cores)\n"
     "  --allow-outside-uris     accept URIs that leave the level's folder\n"
+    BN_CLI_MAX_MEMORY_HELP
     "  --data-dir DIR           measured metals and CIE tables\n"
     "  -q, --quiet              print nothing but errors\n"
     "  -v, --verbose            a line per stage and decision\n"
@@ -184,7 +185,7 @@ static int push(const char ***list, size_t *n, const char *s)
 
 enum {
     O_SKY = 256, O_SKY_SCALE, O_DYNAMIC, O_METAL, O_DEFMAT, O_FERR, O_PSIZE, O_PSPP, O_PAT, O_SPEC, O_VPATHS,
-    O_VDEPTH, O_VOUT, O_VBAKE, O_VCLAMP, O_VTHR, O_VIS, O_SGI, O_NO_SGI, O_DRACO, O_DRACOFB, O_SEED, O_THREADS, O_OUTSIDE, O_DATA,
+    O_VDEPTH, O_VOUT, O_VBAKE, O_VCLAMP, O_VTHR, O_VIS, O_SGI, O_NO_SGI, O_DRACO, O_DRACOFB, O_SEED, O_THREADS, O_OUTSIDE, O_MAXMEM, O_DATA,
     O_COMPRESSION, O_EMBED, O_NOEMBED
 };
 
@@ -207,6 +208,7 @@ int bn_cmd_bake(int argc, char **argv)
         {"compression", required_argument, 0, O_COMPRESSION}, {"embed", no_argument, 0, O_EMBED},
         {"no-embed", no_argument, 0, O_NOEMBED},
         {"threads", required_argument, 0, O_THREADS}, {"allow-outside-uris", no_argument, 0, O_OUTSIDE},
+        {"max-memory", required_argument, 0, O_MAXMEM},
         {"data-dir", required_argument, 0, O_DATA}, {"quiet", no_argument, 0, 'q'},
         {"verbose", no_argument, 0, 'v'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0},
     };
@@ -322,6 +324,7 @@ int bn_cmd_bake(int argc, char **argv)
             break;
         case O_THREADS: if (!bn_cli_parse_int("bake", "--threads", optarg, 0, 256, &d.threads)) goto out; break;
         case O_OUTSIDE: d.allow_outside_uris = 1; break;
+        case O_MAXMEM: if (!bn_cli_parse_memory("bake", optarg, &d.max_memory)) goto out; break;
         case O_DATA: data = optarg; break;
         case 'q': u.quiet = 1; break;
         case 'v': u.verbose = 1; break;

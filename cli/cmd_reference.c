@@ -53,6 +53,7 @@ static const char help[] =
     "  --threads N           worker threads (default: all cores)\n"
     "  --data-dir DIR        measured metals and CIE tables (spectral Fresnel truth)\n"
     "  --allow-outside-uris  accept URIs that leave the asset's folder\n"
+    BN_CLI_MAX_MEMORY_HELP
     "  -q, --quiet           no progress bar, no summary\n"
     "  -h, --help\n"
     "\n"
@@ -61,7 +62,7 @@ static const char help[] =
 
 enum {
     O_SPP = 256, O_SEED, O_FULL, O_DEPTH, O_METAL_ONLY,
-    O_JITTER, O_SKY, O_SKY_SCALE, O_BACKGROUND, O_EXPOSURE, O_THREADS, O_DATA, O_OUTSIDE
+    O_JITTER, O_SKY, O_SKY_SCALE, O_BACKGROUND, O_EXPOSURE, O_THREADS, O_DATA, O_OUTSIDE, O_MAXMEM
 };
 
 typedef struct ui {
@@ -103,7 +104,8 @@ int bn_cmd_reference(int argc, char **argv)
         {"sky-scale", required_argument, 0, O_SKY_SCALE}, {"exposure", required_argument, 0, O_EXPOSURE},
         {"background", required_argument, 0, O_BACKGROUND},
         {"threads", required_argument, 0, O_THREADS}, {"data-dir", required_argument, 0, O_DATA},
-        {"allow-outside-uris", no_argument, 0, O_OUTSIDE}, {"quiet", no_argument, 0, 'q'},
+        {"allow-outside-uris", no_argument, 0, O_OUTSIDE},
+        {"max-memory", required_argument, 0, O_MAXMEM}, {"quiet", no_argument, 0, 'q'},
         {"help", no_argument, 0, 'h'},             {0, 0, 0, 0},
     };
     const char *cmd = "reference", *out = NULL, *data = NULL;
@@ -146,6 +148,7 @@ int bn_cmd_reference(int argc, char **argv)
         case O_THREADS: if (!bn_cli_parse_int(cmd, "--threads", optarg, 1, 256, &sd.threads)) return BN_EXIT_USAGE; break;
         case O_DATA: data = optarg; break;
         case O_OUTSIDE: sd.allow_outside_uris = 1; break;
+        case O_MAXMEM: if (!bn_cli_parse_memory(cmd, optarg, &sd.max_memory)) return BN_EXIT_USAGE; break;
         case 'q': u.quiet = 1; break;
         case 'h': fputs(help, stdout); return BN_EXIT_OK;
         default:

@@ -51,6 +51,7 @@ static const char help2[] =
     "  --frames N            then render N more frames and print their median frame time\n"
     "                        (wall clock of bn_rt_render_frame + glFinish, per frame)\n"
     "  --allow-outside-uris  accept URIs that leave the asset's folder\n"
+    BN_CLI_MAX_MEMORY_HELP
     "  -q, --quiet           no warnings, no summary\n"
     "  -h, --help\n"
     "\n"
@@ -65,7 +66,7 @@ static void print_help(FILE *f)
 }
 
 enum {
-    O_LINEAR = 256, O_LINEAR_MIN, O_SECANT, O_NO_END, O_EXPOSURE, O_FRAMES, O_OUTSIDE, O_HEADLIGHT, O_STATS
+    O_LINEAR = 256, O_LINEAR_MIN, O_SECANT, O_NO_END, O_EXPOSURE, O_FRAMES, O_OUTSIDE, O_MAXMEM, O_HEADLIGHT, O_STATS
 };
 
 int bn_cmd_render(int argc, char **argv)
@@ -78,11 +79,13 @@ int bn_cmd_render(int argc, char **argv)
         {"exposure", required_argument, 0, O_EXPOSURE}, {"frames", required_argument, 0, O_FRAMES},
         {"headlight", required_argument, 0, O_HEADLIGHT}, {"stats", no_argument, 0, O_STATS},
         BN_CLI_SHADING_OPTIONS,
-        {"allow-outside-uris", no_argument, 0, O_OUTSIDE}, {"quiet", no_argument, 0, 'q'},
+        {"allow-outside-uris", no_argument, 0, O_OUTSIDE},
+        {"max-memory", required_argument, 0, O_MAXMEM}, {"quiet", no_argument, 0, 'q'},
         {"help", no_argument, 0, 'h'},            {0, 0, 0, 0},
     };
     const char *cmd = "render", *out = NULL;
     int w = 512, h = 512, frames = 0, quiet = 0, outside = 0, stats = 0, v;
+    uint64_t max_memory = 0; /* also set for bn_cli_io()'s loads by bn_cli_parse_memory */
     bn_bench_camera_opts cam_opts;
     memset(&cam_opts, 0, sizeof cam_opts);
     cam_opts.camera = -1;
@@ -105,6 +108,7 @@ int bn_cmd_render(int argc, char **argv)
         case O_HEADLIGHT: if (!bn_cli_parse_double(cmd, "--headlight", optarg, 0.0, 1e9, &fd.headlight)) return BN_EXIT_USAGE; break;
         case O_FRAMES: if (!bn_cli_parse_int(cmd, "--frames", optarg, 1, 1024, &frames)) return BN_EXIT_USAGE; break;
         case O_OUTSIDE: outside = 1; break;
+        case O_MAXMEM: if (!bn_cli_parse_memory(cmd, optarg, &max_memory)) return BN_EXIT_USAGE; break;
         case 'q': quiet = 1; break;
         case O_STATS: stats = 1; break;
         case 'h': print_help(stdout); return BN_EXIT_OK;

@@ -9,6 +9,7 @@
 
 static const char help[] =
     "usage: burnish validate FILE... [--json] [--max-issues N] [--allow-outside-uris]\n"
+    "                        [--max-memory SIZE]\n"
     "\n"
     "Checks glTF assets (.gltf or .glb) against the BURNISH_metals spec\n"
     "(spec/BURNISH_metals/README.md, \"Validation rules\") and enough of core glTF\n"
@@ -19,6 +20,7 @@ static const char help[] =
     "                      glTF-Validator's (an array when there are several files)\n"
     "  --max-issues N      keep at most N issues per file (0 = all; counts stay exact)\n"
     "  --allow-outside-uris  accept URIs that leave the asset's folder\n"
+    BN_CLI_MAX_MEMORY_HELP
     "  -h, --help\n"
     "\n"
     "exit codes: 0 valid (warnings allowed), 1 usage, 2 a file cannot be read or\n"
@@ -30,10 +32,12 @@ int bn_cmd_validate(int argc, char **argv)
         {"json", no_argument, 0, 'j'},
         {"max-issues", required_argument, 0, 'm'},
         {"allow-outside-uris", no_argument, 0, 'a'},
+        {"max-memory", required_argument, 0, 'M'},
         {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0},
     };
     int json = 0, max_issues = 0, outside = 0, c;
+    uint64_t max_memory = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         switch (c) {
@@ -43,6 +47,10 @@ int bn_cmd_validate(int argc, char **argv)
                 return BN_EXIT_USAGE;
             break;
         case 'a': outside = 1; break;
+        case 'M':
+            if (!bn_cli_parse_memory("validate", optarg, &max_memory))
+                return BN_EXIT_USAGE;
+            break;
         case 'h': fputs(help, stdout); return BN_EXIT_OK;
         default: fputs(help, stderr); return BN_EXIT_USAGE;
         }
@@ -51,7 +59,7 @@ int bn_cmd_validate(int argc, char **argv)
         bn_cli_error("validate", "no file given (see burnish validate --help)");
         return BN_EXIT_USAGE;
     }
-    bn_validate_options opt = {max_issues, outside, 0};
+    bn_validate_options opt = {max_issues, outside, 0, max_memory};
     int worst = BN_EXIT_OK, files = argc - optind;
     if (json && files > 1)
         printf("[\n");

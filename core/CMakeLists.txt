@@ -1,6 +1,7 @@
 # bn_core: GL-free C11 library shared by baker, runtime, validator and CLI.
 add_library(bn_core STATIC
   src/bn_error.c
+  src/bn_budget.c
   src/bn_math.c
   src/bn_csv.c
   src/bn_cubemap.c

@@ -299,6 +299,7 @@ bn_result bake_load(bake_ctx *c, bn_error *err)
     memset(&ld, 0, sizeof ld);
     ld.input = bd->input;
     ld.allow_outside_uris = bd->allow_outside_uris;
+    ld.max_memory = bd->max_memory;
     ld.dynamic = bd->dynamic;
     ld.dynamic_count = bd->dynamic_count;
     ld.default_material = bd->default_material;

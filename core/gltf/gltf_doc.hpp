@@ -62,6 +62,7 @@
 
 #include <tiny_gltf.h>
 
+#include "bn/bn_budget.h"
 #include "bn/bn_gltf.h"
 #include "bn/bn_uri.h"
 
@@ -154,6 +155,8 @@ struct bn_gltf_doc {
     size_t max_file_bytes = bn_gltf_internal::kHardMaxBytes, max_data_uri_bytes = BN_DATA_URI_MAX;
     void (*warn)(void *, const char *) = nullptr;
     void *warn_user = nullptr;
+    uint64_t max_memory = BN_MAX_MEMORY_DEFAULT; /* bn_budget.h */
+    mutable uint64_t declared = 0;               /* the sum so far */
     std::vector<bn_gltf_internal::FileId> inputs; /* every file read: the document and its resources */
     std::vector<std::string> image_path;          /* resolved external image file, "" when data:/bufferView */
     std::vector<char> image_missing;              /* external image that could not be read at load */
@@ -189,6 +192,17 @@ struct bn_gltf_doc {
     std::vector<std::string> tex_image_ext; /* bn_gltf_texture.image_extension storage */
     std::vector<const char *> v_used, v_required;
     bn_gltf_view view{};
+
+    /* Add `bytes` that `where` (file: JSON pointer) declares to the budget;
+     * over it, the load fails (BN_ERR_INVALID) naming where and what. */
+    void take(uint64_t bytes, const std::string &where, const char *what) const
+    {
+        if (!bn_budget_add(&declared, bytes, max_memory)) {
+            char msg[1024];
+            bn_budget_message(msg, sizeof msg, where.c_str(), what, bytes, declared, max_memory);
+            bn_gltf_internal::fail(BN_ERR_INVALID, msg);
+        }
+    }
 
     void warning(const std::string &msg) const
     {

@@ -28,6 +28,7 @@ std::vector<std::string> split_lines(const std::string &s)
 struct Options {
     bool allow_outside = false, skip_images = false, allow_unsupported_required = false;
     size_t max_file = kHardMaxBytes, max_data = BN_DATA_URI_MAX;
+    uint64_t max_memory = BN_MAX_MEMORY_DEFAULT;
     void (*warn)(void *, const char *) = nullptr;
     void *warn_user = nullptr;
 };
@@ -44,6 +45,7 @@ Options options_of(const bn_gltf_load_options *o)
         r.max_file = std::min(o->max_file_bytes, kHardMaxBytes);
     if (o->max_data_uri_bytes)
         r.max_data = std::min(o->max_data_uri_bytes, kHardMaxBytes);
+    r.max_memory = bn_budget_limit(o->max_memory);
     r.warn = o->warn;
     r.warn_user = o->warn_user;
     return r;
@@ -81,6 +83,7 @@ std::unique_ptr<bn_gltf_doc> load_impl(const uint8_t *data, size_t size, const s
     doc->allow_outside_uris = o.allow_outside;
     doc->max_file_bytes = o.max_file;
     doc->max_data_uri_bytes = o.max_data;
+    doc->max_memory = o.max_memory;
     doc->warn = o.warn;
     doc->warn_user = o.warn_user;
     if (source)
@@ -108,6 +111,8 @@ std::unique_ptr<bn_gltf_doc> load_impl(const uint8_t *data, size_t size, const s
                                                tinygltf::REQUIRE_VERSION);
     for (const std::string &w : split_lines(untoken(twarn, ctx)))
         doc->warning(w);
+    if (!ctx.budget_error.empty())
+        fail(BN_ERR_INVALID, ctx.budget_error);
     if (!ok) {
         std::string msg;
         for (const std::string &l : split_lines(untoken(terr, ctx)))
@@ -133,6 +138,7 @@ std::unique_ptr<bn_gltf_doc> load_impl(const uint8_t *data, size_t size, const s
     finish_draco(doc.get());
     check_references(doc.get());
     build_views(doc.get());
+    check_placed_meshes(doc.get());
     if (!o.allow_unsupported_required)
         check_required_extensions(doc.get());
     return doc;

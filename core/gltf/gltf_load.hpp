@@ -31,6 +31,7 @@ struct LoadCtx {
     std::map<std::string, Resource> res; /* token -> bytes */
     std::vector<std::pair<std::string, std::string>> token_uri; /* for messages */
     std::vector<char> image_skip; /* images the hook must leave undecoded (already reported) */
+    std::string budget_error;     /* an image over the memory budget (the hook cannot fail the load) */
 };
 
 /* Hand ctx's resources to the loader (file system callbacks that serve only
@@ -80,6 +81,10 @@ void finish_draco(bn_gltf_doc *doc);
 
 /* gltf_view.cpp: the plain C views of bn_gltf.h. */
 void build_views(bn_gltf_doc *doc);
+/* The world-space copies of meshes: each node of a scene that places a mesh
+ * (times its EXT_mesh_gpu_instancing count) declares the mesh's accessor
+ * bytes again (gltf_load_check.cpp; docs/conventions.md "Memory budget"). */
+void check_placed_meshes(const bn_gltf_doc *doc);
 
 } // namespace bn_gltf_internal
 

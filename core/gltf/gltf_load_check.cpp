@@ -21,7 +21,96 @@ void check_ref(int v, size_t n, bool optional, const std::string &where)
         fail(BN_ERR_INVALID, where + ": index " + num(v) + " out of range (" + num(n) + ")");
 }
 
+/* The bytes of a bufferView an accessor-like block of `count` elements of
+ * `elem` bytes at `offset` with `stride` (0: elem) needs, within the view. */
+void check_in_view(const tinygltf::Model &m, int view, size_t offset, uint64_t count, size_t elem, size_t stride,
+                   const std::string &w)
+{
+    if (view < 0 || size_t(view) >= m.bufferViews.size() || count == 0)
+        return;
+    const tinygltf::BufferView &v = m.bufferViews[size_t(view)];
+    const uint64_t st = stride ? stride : elem;
+    uint64_t need;
+    if (__builtin_mul_overflow(count - 1, st, &need) || __builtin_add_overflow(need, uint64_t(offset) + elem, &need) ||
+        need > v.byteLength)
+        fail(BN_ERR_INVALID, w + ": count " + num(size_t(count)) + " needs " +
+                                 (need == 0 ? std::string("more than 2^64") : num(size_t(need))) +
+                                 " bytes of bufferView " + num(view) + ", which holds " + num(v.byteLength));
+}
+
+/* An accessor's declared count against its bufferView (and its sparse
+ * storage against theirs), then its decoded size against the budget: an
+ * accessor without a bufferView is legal (zeros) and only the budget bounds
+ * it. */
+void check_accessor_size(const bn_gltf_doc *doc, size_t i, const std::string &w)
+{
+    const tinygltf::Model &m = doc->model;
+    const tinygltf::Accessor &a = m.accessors[i];
+    const int comps = type_components(a.type);
+    const size_t csize = size_t(component_size(a.componentType));
+    if (comps <= 0)
+        return; /* tinygltf refused the type already */
+    const size_t elem = csize * size_t(comps);
+    size_t stride = 0;
+    if (a.bufferView >= 0 && m.bufferViews[size_t(a.bufferView)].byteStride > 0)
+        stride = size_t(m.bufferViews[size_t(a.bufferView)].byteStride);
+    check_in_view(m, a.bufferView, a.byteOffset, a.count, elem, stride, w + "/count");
+    if (a.sparse.isSparse) {
+        const uint64_t sc = uint64_t(a.sparse.count);
+        if (a.sparse.count < 1 || sc > a.count)
+            fail(BN_ERR_INVALID, w + "/sparse/count: " + num(a.sparse.count) + " is not in [1, count " +
+                                     num(a.count) + "]");
+        const int ict = a.sparse.indices.componentType;
+        if (ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+            ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+            fail(BN_ERR_INVALID, w + "/sparse/indices/componentType: " + num(ict) + " is not an unsigned type");
+        check_in_view(m, a.sparse.indices.bufferView, size_t(a.sparse.indices.byteOffset), sc,
+                      size_t(component_size(ict)), 0, w + "/sparse/count");
+        check_in_view(m, a.sparse.values.bufferView, size_t(a.sparse.values.byteOffset), sc, elem, 0,
+                      w + "/sparse/count");
+    }
+    doc->take(bn_budget_accessor_bytes(a.count, unsigned(comps)), w + "/count",
+              a.bufferView < 0 ? "accessor data without a bufferView, read as floats" : "accessor data read as floats");
+}
+
 } // namespace
+
+void check_placed_meshes(const bn_gltf_doc *doc)
+{
+    const tinygltf::Model &m = doc->model;
+    /* bytes of each mesh: the accessors its primitives read */
+    std::vector<uint64_t> mesh_bytes(m.meshes.size(), 0);
+    auto acc = [&](int ai) -> uint64_t {
+        if (ai < 0 || size_t(ai) >= m.accessors.size())
+            return 0;
+        const int c = type_components(m.accessors[size_t(ai)].type);
+        return bn_budget_accessor_bytes(m.accessors[size_t(ai)].count, unsigned(c > 0 ? c : 0));
+    };
+    for (size_t mi = 0; mi < m.meshes.size(); mi++) {
+        uint64_t b = 0;
+        for (const tinygltf::Primitive &p : m.meshes[mi].primitives) {
+            bn_budget_add(&b, acc(p.indices), UINT64_MAX);
+            for (const auto &at : p.attributes)
+                bn_budget_add(&b, acc(at.second), UINT64_MAX);
+            for (const auto &t : p.targets)
+                for (const auto &at : t)
+                    bn_budget_add(&b, acc(at.second), UINT64_MAX);
+        }
+        mesh_bytes[mi] = b;
+    }
+    const bn_gltf_view &v = doc->view;
+    for (size_t ni = 0; ni < v.node_count; ni++) {
+        const bn_gltf_node &n = v.nodes[ni];
+        if (n.mesh < 0 || size_t(n.mesh) >= mesh_bytes.size())
+            continue;
+        uint64_t b = mesh_bytes[size_t(n.mesh)];
+        const uint64_t copies = n.instance_count > 0 ? uint64_t(n.instance_count) : 1;
+        if (__builtin_mul_overflow(b, copies, &b))
+            b = UINT64_MAX;
+        doc->take(b, doc->name + ": /nodes/" + num(ni) + "/mesh",
+                  copies > 1 ? "the world-space copies of its mesh, one per instance" : "the world-space copy of its mesh");
+    }
+}
 
 int node_light(const tinygltf::Node &n)
 {
@@ -54,6 +143,7 @@ void check_references(const bn_gltf_doc *doc)
         }
         if (!component_size(a.componentType))
             fail(BN_ERR_INVALID, w + "/componentType: " + num(a.componentType) + " is not a glTF 2.0 type");
+        check_accessor_size(doc, i, w);
     }
     for (size_t i = 0; i < m.images.size(); i++)
         check_ref(m.images[i].bufferView, m.bufferViews.size(), true, pre + "/images/" + num(i) + "/bufferView");

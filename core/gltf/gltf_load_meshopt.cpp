@@ -173,6 +173,7 @@ void decode_meshopt(const json &root, const std::vector<std::string> &buf_token,
             slen > sit->second.bytes.size() - size_t(soff))
             fail(BN_ERR_INVALID, where + ": byteOffset + byteLength (" + num(size_t(soff)) + " + " +
                                      num(size_t(slen)) + ") exceeds buffer " + num(size_t(sbuf)));
+        doc->take(size, where + "/count", "an EXT_meshopt_compression bufferView decoded (count x byteStride)");
         Decoded d;
         d.target_buffer = size_t(pbuf);
         d.target_offset = size_t(poff);

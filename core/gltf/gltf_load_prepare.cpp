@@ -334,6 +334,8 @@ Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *
                 if (static_cast<unsigned long long>(bl) > doc->max_file_bytes)
                     fail(BN_ERR_INVALID, where + ": byteLength " + num(bl) + " (meshopt fallback) over the limit of " +
                                              num(doc->max_file_bytes));
+                doc->take(static_cast<uint64_t>(bl), where + "/byteLength",
+                          "EXT_meshopt_compression fallback buffer, filled by decoding");
                 bytes.assign(static_cast<size_t>(bl), 0);
             } else if (uri.empty()) {
                 if (!(glb && i == 0 && g.has_bin))

@@ -53,6 +53,10 @@ bool image_hook(tinygltf::Image *img, const int idx, std::string *, std::string 
     LoadCtx *ctx = static_cast<LoadCtx *>(user);
     if (ctx->skip_images)
         return true;
+    if (!ctx->budget_error.empty()) { /* the load fails after tinygltf returns */
+        img->as_is = true;
+        return true;
+    }
     if (idx >= 0 && size_t(idx) < ctx->image_skip.size() && ctx->image_skip[size_t(idx)])
         return true;
     const std::string label = "image " + num(idx) + (img->name.empty() ? "" : " (\"" + img->name + "\")");
@@ -62,6 +66,19 @@ bool image_hook(tinygltf::Image *img, const int idx, std::string *, std::string 
         return true;
     }
     int w = 0, h = 0, comp = 0;
+    /* the header's dimensions against the budget before decoding: the decode
+     * holds stb's RGBA pixels and their copy (2 x w x h x 4 bytes) */
+    if (stbi_info_from_memory(bytes, size, &w, &h, &comp) && w > 0 && h > 0) {
+        const uint64_t need = bn_budget_image_bytes(uint64_t(w), uint64_t(h), 4, 2);
+        try {
+            ctx->doc->take(need, ctx->doc->name + ": /images/" + num(idx), "decoded RGBA8 pixels and their copy");
+        } catch (const Fail &f) {
+            ctx->budget_error = f.msg;
+            img->as_is = true;
+            return true;
+        }
+    }
+    w = h = comp = 0;
     unsigned char *px = stbi_load_from_memory(bytes, size, &w, &h, &comp, 4);
     if (!px || w < 1 || h < 1) {
         if (px)

@@ -32,6 +32,7 @@
 #include <unistd.h>
 
 #include "bn/bn_atomic.h"
+#include "bn/bn_budget.h"
 #include "bn/bn_checked.h"
 
 /* Largest finite HALF value. */
@@ -191,12 +192,14 @@ bn_result bn_exr_read_start(src *s, const char *name, const exr_context_initiali
     return BN_OK;
 }
 
-bn_result bn_exr_read_file(const char *path, bn_exr_reader read, void *out, void *info, bn_error *err)
+bn_result bn_exr_read_file(const char *path, bn_exr_reader read, void *out, void *info, bn_error *err,
+                           uint64_t max_bytes)
 {
     src s;
     bn_result r = bn_exr_src_open_file(&s, path, err);
     if (r != BN_OK)
         return r;
+    s.max_bytes = max_bytes;
     r = read(&s, path, out, info, err);
     bn_exr_src_close(&s);
     return r;
@@ -702,6 +705,17 @@ static bn_result read_rgb(src *s, const char *name, void *out_, void *info, bn_e
             r = bn_exr_check_ratio_of(bytes, codec_max_ratio(comp), s, name, where, err);
     }
     if (r == BN_OK) {
+        /* the RGB floats it decodes into, against the budget */
+        const uint64_t need = bn_budget_image_bytes((uint64_t)w, (uint64_t)h, 3, sizeof(float)),
+                       limit = bn_budget_limit(s->max_bytes);
+        if (need > limit) {
+            char what[96], msg[768];
+            snprintf(what, sizeof what, "a %lld x %lld RGB image decoded as floats", (long long)w, (long long)h);
+            bn_budget_message(msg, sizeof msg, name, what, need, need, limit);
+            r = bn_error_set(err, BN_ERR_INVALID, "%s", msg);
+        }
+    }
+    if (r == BN_OK) {
         out->rgb = bn_calloc_array((size_t)w * (size_t)h, 3 * sizeof(float));
         if (!out->rgb)
             r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory for %lld x %lld pixels", name,
@@ -736,12 +750,17 @@ static bn_result read_rgb(src *s, const char *name, void *out_, void *info, bn_e
 
 bn_result bn_exr_read_rgb(const char *path, bn_image_rgbf *out, bn_error *err)
 {
+    return bn_exr_read_rgb_limit(path, 0, out, err);
+}
+
+bn_result bn_exr_read_rgb_limit(const char *path, uint64_t max_bytes, bn_image_rgbf *out, bn_error *err)
+{
     if (!out)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_exr_read_rgb: no output image");
     memset(out, 0, sizeof *out);
     if (!path)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_exr_read_rgb: no path");
-    return bn_exr_read_file(path, read_rgb, out, NULL, err);
+    return bn_exr_read_file(path, read_rgb, out, NULL, err, max_bytes);
 }
 
 bn_result bn_exr_read_rgb_mem(const void *data, size_t size, const char *name, bn_image_rgbf *out, bn_error *err)
@@ -754,7 +773,7 @@ bn_result bn_exr_read_rgb_mem(const void *data, size_t size, const char *name, b
     if (!data && size)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "%s: no data", name);
     static const unsigned char empty[1] = {0};
-    src s = {data ? data : empty, -1, size, 0};
+    src s = {data ? data : empty, -1, size, 0, 0};
     return read_rgb(&s, name, out, NULL, err);
 }
 

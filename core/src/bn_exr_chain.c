@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bn/bn_budget.h"
 #include "bn/bn_checked.h"
 #include "bn/bn_exr.h"
 #include "bn_exr_internal.h"
@@ -332,6 +333,23 @@ static bn_result read_chain(src *s, const char *name, void *out_, void *info_, b
     }
     if (r == BN_OK)
         r = bn_exr_check_ratio(decoded, s, name, err);
+    if (r == BN_OK) {
+        /* the floats the chain decodes into (6 faces x s^2 x RGB[+distance]
+         * per level), against the budget, before any pixel is allocated */
+        uint64_t need = 0;
+        const uint64_t limit = bn_budget_limit(s->max_bytes);
+        for (int i = 0; i < n; i++)
+            bn_budget_add(&need, bn_budget_image_bytes(6u * (uint64_t)meta[i].size, (uint64_t)meta[i].size,
+                                                       meta[0].has_distance ? 4u : 3u, sizeof(float)),
+                          UINT64_MAX);
+        if (need > limit) {
+            char what[128], msg[768];
+            snprintf(what, sizeof what, "a cube chain of %d levels from %d x %d faces decoded as floats", n,
+                     meta[0].size, meta[0].size);
+            bn_budget_message(msg, sizeof msg, name, what, need, need, limit);
+            r = bn_error_set(err, BN_ERR_INVALID, "%s", msg);
+        }
+    }
     if (r == BN_OK)
         r = bn_cube_chain_alloc(out, meta[0].size, n, meta[0].has_distance, err);
     for (int i = 0; r == BN_OK && i < n; i++) {
@@ -367,6 +385,12 @@ static bn_result read_chain(src *s, const char *name, void *out_, void *info_, b
 bn_result bn_exr_read_cube_chain_mem(const void *data, size_t size, const char *name, bn_cube_chain *out,
                                      bn_exr_read_info *info, bn_error *err)
 {
+    return bn_exr_read_cube_chain_mem_limit(data, size, name, 0, out, info, err);
+}
+
+bn_result bn_exr_read_cube_chain_mem_limit(const void *data, size_t size, const char *name, uint64_t max_bytes,
+                                           bn_cube_chain *out, bn_exr_read_info *info, bn_error *err)
+{
     if (!name)
         name = "<memory>";
     if (!out)
@@ -375,16 +399,22 @@ bn_result bn_exr_read_cube_chain_mem(const void *data, size_t size, const char *
     if (!data && size)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "%s: no data", name);
     static const unsigned char empty[1] = {0};
-    src s = {data ? data : empty, -1, size, 0};
+    src s = {data ? data : empty, -1, size, 0, max_bytes};
     return read_chain(&s, name, out, info, err);
 }
 
 bn_result bn_exr_read_cube_chain(const char *path, bn_cube_chain *out, bn_exr_read_info *info, bn_error *err)
+{
+    return bn_exr_read_cube_chain_limit(path, 0, out, info, err);
+}
+
+bn_result bn_exr_read_cube_chain_limit(const char *path, uint64_t max_bytes, bn_cube_chain *out,
+                                       bn_exr_read_info *info, bn_error *err)
 {
     if (!out)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_exr_read_cube_chain: no output chain");
     memset(out, 0, sizeof *out);
     if (!path)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_exr_read_cube_chain: no path");
-    return bn_exr_read_file(path, read_chain, out, info, err);
+    return bn_exr_read_file(path, read_chain, out, info, err, max_bytes);
 }

@@ -28,6 +28,7 @@ typedef struct src {
     int fd;                    /* file source, or -1 */
     size_t size;
     int io_errno; /* set when a file read failed */
+    uint64_t max_bytes; /* the memory budget of the decode (0: BN_MAX_MEMORY_DEFAULT; bn_budget.h) */
 } src;
 
 /* A read context's initializer over s, its sizes capped. */
@@ -45,7 +46,8 @@ bn_result bn_exr_read_start(src *s, const char *name, const exr_context_initiali
                             bn_error *err);
 /* Open path as a source, run read(s, path, out, info, err), close it. */
 typedef bn_result (*bn_exr_reader)(src *s, const char *name, void *out, void *info, bn_error *err);
-bn_result bn_exr_read_file(const char *path, bn_exr_reader read, void *out, void *info, bn_error *err);
+bn_result bn_exr_read_file(const char *path, bn_exr_reader read, void *out, void *info, bn_error *err,
+                           uint64_t max_bytes);
 /* exr_finish a context when there is one; *ctx is NULL after. */
 void bn_exr_finish(exr_context_t *ctx);
 

@@ -601,6 +601,7 @@ bn_result bn_ref_scene_open(const bn_ref_scene_desc *d, bn_ref_scene **out, bn_e
     memset(&ld, 0, sizeof ld);
     ld.input = d->input;
     ld.allow_outside_uris = d->allow_outside_uris;
+    ld.max_memory = d->max_memory;
     ld.default_material = bd->default_material;
     memcpy(ld.default_base_color, bd->default_base_color, sizeof ld.default_base_color);
     ld.default_metallic = bd->default_metallic;

@@ -215,6 +215,7 @@ bn_result bn_rt_asset_load(bn_rt_context *ctx, const bn_rt_asset_desc *desc, bn_
         bn_gltf_load_options opt;
         memset(&opt, 0, sizeof opt);
         opt.allow_outside_uris = desc->allow_outside_uris;
+        opt.max_memory = desc->max_memory;
         opt.warn = gltf_warn;
         opt.warn_user = &L;
         r = bn_gltf_load(desc->path, &opt, &L.doc, err);

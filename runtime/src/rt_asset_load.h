@@ -38,6 +38,9 @@ typedef struct rt_loader {
     char *diag_root;            /* first error diagnostic of the root value (NULL: none) */
     char **diag_material;       /* material_count: the first error diagnostic of each */
     char **diag_node;           /* node_count: the same per node */
+    struct rt_chain_cache *chains; /* probe images decoded in this load, by file identity (rt_asset_probe.c) */
+    size_t chain_count;
+    uint64_t chain_bytes;       /* their decoded floats, against the memory budget */
 } rt_loader;
 
 /* One warning through desc->warn: "<file>: " and the formatted message. */

@@ -12,6 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <sys/stat.h>
+
+#include "bn/bn_budget.h"
 #include "bn/bn_checked.h"
 #include "bn/bn_cubemap.h"
 #include "bn/bn_ext.h"
@@ -61,25 +64,114 @@ static bn_result resource_bytes(rt_loader *L, int ri, char *path, size_t cap, ui
     return BN_OK;
 }
 
-static bn_result read_chain(rt_loader *L, int ri, const char *what, bn_cube_chain *c, bn_exr_read_info *info,
-                            char *label, size_t label_cap, bn_error *err)
+/* A decoded probe image, kept for the rest of the probe load: probes that
+ * name the same file (the same device and inode after resolving), the same
+ * bufferView bytes or the same resource decode it once. */
+typedef struct rt_chain_cache {
+    int kind;            /* 1 file, 2 buffer bytes, 3 resource (data: URI) */
+    uint64_t k0, k1, k2; /* dev, ino / buffer, offset, length / resource */
+    bn_cube_chain chain;
+    bn_exr_read_info info;
+    bn_result r;
+    char msg[BN_ERROR_MSG_MAX];
+} rt_chain_cache;
+
+static void chain_cache_free(rt_loader *L)
+{
+    for (size_t i = 0; i < L->chain_count; i++)
+        bn_cube_chain_free(&L->chains[i].chain);
+    free(L->chains);
+    L->chains = NULL;
+    L->chain_count = 0;
+}
+
+static uint64_t chain_floats_bytes(const bn_cube_chain *c)
+{
+    uint64_t b = 0;
+    for (int l = 0; l < c->levels; l++)
+        bn_budget_add(&b, bn_budget_image_bytes(6u * (uint64_t)c->level[l].size, (uint64_t)c->level[l].size,
+                                                c->level[l].distance ? 4u : 3u, sizeof(float)),
+                      UINT64_MAX);
+    return b;
+}
+
+/* The chain of resource ri (owned by the cache: not to be freed). A chain
+ * over the memory budget (what the probes decoded before it and its own
+ * size) is an error of the load (*over_budget = 1), not a warning. */
+static bn_result read_chain(rt_loader *L, int ri, const char *what, const bn_cube_chain **c, bn_exr_read_info *info,
+                            char *label, size_t label_cap, int *over_budget, bn_error *err)
 {
     char path[RT_PATH_CAP];
     uint8_t *data;
     size_t size;
     int owned;
+    *c = NULL;
+    *over_budget = 0;
     bn_result r = resource_bytes(L, ri, path, sizeof path, &data, &size, &owned, err);
     const bn_ext_resource *res = ri >= 0 && (size_t)ri < L->root->resource_count ? &L->root->resources[ri] : NULL;
     snprintf(label, label_cap, "%s", res && res->uri && !bn_uri_is_data(res->uri) ? res->uri : what);
     if (r != BN_OK)
         return r;
+    rt_chain_cache key;
+    memset(&key, 0, sizeof key);
+    struct stat st;
+    if (path[0] && stat(path, &st) == 0) {
+        key.kind = 1;
+        key.k0 = (uint64_t)st.st_dev;
+        key.k1 = (uint64_t)st.st_ino;
+    } else if (!path[0] && !owned && res) {
+        const bn_gltf_buffer_view *b = &L->v->buffer_views[res->buffer_view];
+        key.kind = 2;
+        key.k0 = (uint64_t)b->buffer;
+        key.k1 = b->offset;
+        key.k2 = b->length;
+    } else if (!path[0]) {
+        key.kind = 3;
+        key.k0 = (uint64_t)ri;
+    }
+    for (size_t i = 0; key.kind && i < L->chain_count; i++) {
+        const rt_chain_cache *e = &L->chains[i];
+        if (e->kind == key.kind && e->k0 == key.k0 && e->k1 == key.k1 && e->k2 == key.k2) {
+            if (owned)
+                free(data);
+            if (e->r != BN_OK)
+                return bn_error_set(err, e->r, "%s", e->msg);
+            *c = &e->chain;
+            *info = e->info;
+            return BN_OK;
+        }
+    }
+    const uint64_t limit = bn_budget_limit(L->desc->max_memory);
+    const uint64_t left = L->chain_bytes < limit ? limit - L->chain_bytes : 1;
+    bn_error e = {0};
     if (path[0])
-        r = bn_exr_read_cube_chain(path, c, info, err);
+        key.r = bn_exr_read_cube_chain_limit(path, left, &key.chain, &key.info, &e);
     else
-        r = bn_exr_read_cube_chain_mem(data, size, label, c, info, err);
+        key.r = bn_exr_read_cube_chain_mem_limit(data, size, label, left, &key.chain, &key.info, &e);
     if (owned)
         free(data);
-    return r;
+    if (key.r != BN_OK && strstr(e.msg, "over the memory budget"))
+        *over_budget = 1;
+    snprintf(key.msg, sizeof key.msg, "%s", e.msg);
+    if (key.r == BN_OK)
+        L->chain_bytes += chain_floats_bytes(&key.chain);
+    rt_chain_cache *grown = key.kind ? realloc(L->chains, (L->chain_count + 1) * sizeof *L->chains) : NULL;
+    if (!grown) {
+        if (key.r == BN_OK) {
+            /* not cached: the caller's only copy (kept until the end of the probe load) */
+            bn_cube_chain_free(&key.chain);
+            return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        }
+        return bn_error_set(err, key.r, "%s", key.msg);
+    }
+    L->chains = grown;
+    L->chains[L->chain_count] = key;
+    rt_chain_cache *slot = &L->chains[L->chain_count++];
+    if (slot->r != BN_OK)
+        return bn_error_set(err, slot->r, "%s", slot->msg);
+    *c = &slot->chain;
+    *info = slot->info;
+    return BN_OK;
 }
 
 /* The probe-image rules a runtime relies on (spec #probe-images, rules 30,
@@ -183,28 +275,29 @@ static bn_result load_probe(rt_loader *L, int pi, rt_probe *P, bn_error *err)
               named, ep->size, ep->levels, ep->far_distance, ep->radiance);
         return BN_OK;
     }
-    bn_cube_chain c = {0};
+    const bn_cube_chain *cp = NULL;
     bn_exr_read_info info;
     bn_error e = {0};
-    if (read_chain(L, ep->radiance, "radiance", &c, &info, label, sizeof label, &e) != BN_OK) {
+    int over = 0;
+    if (read_chain(L, ep->radiance, "radiance", &cp, &info, label, sizeof label, &over, &e) != BN_OK) {
+        if (over)
+            return bn_error_set(err, BN_ERR_INVALID, "%s: /extensions/BURNISH_metals/probes/%d/radiance: %s", L->file,
+                                pi, e.msg);
         rt_load_warn(L, BN_RT_WARN_PROBE, "%s: radiance %s: %s: its objects render core PBR", named, label, e.msg);
-        bn_cube_chain_free(&c);
         return BN_OK;
     }
-    if (!check_chain(&c, ep->size, ep->levels, 1, ep->far_distance, why, sizeof why)) {
+    if (!check_chain(cp, ep->size, ep->levels, 1, ep->far_distance, why, sizeof why)) {
         rt_load_warn(L, BN_RT_WARN_PROBE, "%s: radiance %s: %s: its objects render core PBR", named, label, why);
-        bn_cube_chain_free(&c);
         return BN_OK;
     }
     const bn_gl *gl = L->a->gl;
     P->radiance_format = info.rgb_type == BN_EXR_PIXEL_HALF ? GL_RGB16F : GL_RGBA32F;
-    P->radiance = rt_probe_upload_cube(gl, &c, c.levels, P->radiance_format, 0);
-    P->distance = rt_probe_upload_cube(gl, &c, c.levels, GL_R32F, 1);
+    P->radiance = rt_probe_upload_cube(gl, cp, cp->levels, P->radiance_format, 0);
+    P->distance = rt_probe_upload_cube(gl, cp, cp->levels, GL_R32F, 1);
     /* the clusters read the chain texel by texel: the same storage seen as
      * 2D arrays of the six faces (layer f = GL_TEXTURE_CUBE_MAP_POSITIVE_X + f) */
-    P->radiance_layers = rt_probe_array_view(gl, P->radiance, P->radiance_format, c.levels);
-    P->distance_layers = rt_probe_array_view(gl, P->distance, GL_R32F, c.levels);
-    bn_cube_chain_free(&c);
+    P->radiance_layers = rt_probe_array_view(gl, P->radiance, P->radiance_format, cp->levels);
+    P->distance_layers = rt_probe_array_view(gl, P->distance, GL_R32F, cp->levels);
     bn_result r = rt_gl_check(gl, "probe upload", err);
     if (r != BN_OK)
         return r;
@@ -213,23 +306,24 @@ static bn_result load_probe(rt_loader *L, int pi, rt_probe *P, bn_error *err)
         return BN_OK;
     /* The optional GGX chain: a problem with it only drops it. */
     const bn_ext_specular *sp = &ep->specular;
-    bn_cube_chain sc = {0};
+    const bn_cube_chain *scp = NULL;
     int full = bn_cube_mip_levels(sp->size);
     if (sp->levels < 1 || sp->levels > full || sp->size < 1 || (sp->size & (sp->size - 1))) {
         rt_load_warn(L, BN_RT_WARN_PROBE, "%s: the specular chain (%d levels of %d texels) does not fit a GL mip chain: not used",
               named, sp->levels, sp->size);
         return BN_OK;
     }
-    if (read_chain(L, sp->resource, "specular", &sc, &info, label, sizeof label, &e) != BN_OK ||
-        !check_chain(&sc, sp->size, sp->levels, 0, ep->far_distance, why, sizeof why)) {
+    if (read_chain(L, sp->resource, "specular", &scp, &info, label, sizeof label, &over, &e) != BN_OK ||
+        !check_chain(scp, sp->size, sp->levels, 0, ep->far_distance, why, sizeof why)) {
+        if (over)
+            return bn_error_set(err, BN_ERR_INVALID, "%s: /extensions/BURNISH_metals/probes/%d/specular/resource: %s",
+                                L->file, pi, e.msg);
         rt_load_warn(L, BN_RT_WARN_PROBE, "%s: specular %s: %s: the GGX chain is not used", named, label,
               e.msg[0] ? e.msg : why);
-        bn_cube_chain_free(&sc);
         return BN_OK;
     }
-    P->specular = rt_probe_upload_cube(gl, &sc, sc.levels, info.rgb_type == BN_EXR_PIXEL_HALF ? GL_RGB16F : GL_RGBA32F, 0);
-    P->specular_levels = sc.levels;
-    bn_cube_chain_free(&sc);
+    P->specular = rt_probe_upload_cube(gl, scp, scp->levels, info.rgb_type == BN_EXR_PIXEL_HALF ? GL_RGB16F : GL_RGBA32F, 0);
+    P->specular_levels = scp->levels;
     float rough[BN_EXR_MAX_LEVELS];
     for (int l = 0; l < sp->levels && l < BN_EXR_MAX_LEVELS; l++)
         rough[l] = (float)sp->roughness[l];
@@ -278,10 +372,13 @@ bn_result rt_load_root(rt_loader *L, bn_error *err)
     a->probe_count = (int)L->root->probe_count;
     for (int i = 0; i < a->probe_count; i++) {
         r = load_probe(L, i, &a->probes[i], err);
-        if (r != BN_OK)
+        if (r != BN_OK) {
+            chain_cache_free(L);
             return r;
+        }
         a->info.probes_loaded += a->probes[i].loaded;
     }
+    chain_cache_free(L);
     a->info.probes = a->probe_count;
     return BN_OK;
 }

@@ -655,6 +655,7 @@ bn_result scn_level_load(const scn_load_desc *d, scn_level *lv, bn_error *err)
     bn_gltf_load_options lo;
     memset(&lo, 0, sizeof lo);
     lo.allow_outside_uris = d->allow_outside_uris;
+    lo.max_memory = d->max_memory;
     lo.warn = gltf_warn;
     lo.warn_user = (void *)d;
     bn_result r = bn_gltf_load(d->input, &lo, &lv->doc, err);

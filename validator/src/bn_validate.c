@@ -299,6 +299,7 @@ static void validate_bytes(vctx *v, const uint8_t *data, size_t size)
         vld_check_nodes_core(v, parent);
         free(parent);
     }
+    vld_check_placed_meshes(v);
     vld_check_animations_skins(v);
     vld_check_material_values(v);
     vld_check_mesh_values(v);
@@ -332,7 +333,7 @@ static void cleanup(vctx *v)
 bn_result bn_validate_memory(const void *data, size_t size, const char *name, const char *base_dir,
                              const bn_validate_options *opt, bn_validate_report *out)
 {
-    static const bn_validate_options defaults = {0, 0, 0};
+    static const bn_validate_options defaults = {0, 0, 0, 0};
     memset(out, 0, sizeof *out);
     vctx v;
     memset(&v, 0, sizeof v);
@@ -347,7 +348,7 @@ bn_result bn_validate_memory(const void *data, size_t size, const char *name, co
 
 bn_result bn_validate_file(const char *path, const bn_validate_options *opt, bn_validate_report *out)
 {
-    static const bn_validate_options defaults = {0, 0, 0};
+    static const bn_validate_options defaults = {0, 0, 0, 0};
     const bn_validate_options *o = opt ? opt : &defaults;
     char *data;
     size_t size;

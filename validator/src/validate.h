@@ -39,6 +39,8 @@ typedef struct vctx {
     bn_ext_material *materials;
     bn_ext_node *nodes;
     int *probe_used;
+    uint64_t declared; /* the memory budget's sum so far (bn_budget.h) */
+    int over_budget;   /* MEMORY_BUDGET reported (once) */
 } vctx;
 
 const bn_json *vld_ext_of(const bn_json *obj);
@@ -52,6 +54,10 @@ int vld_ref(vctx *v, const bn_json *obj, const char *key, size_t count, const ch
 int vld_ref_item(vctx *v, const bn_json *j, size_t count, const char *array);
 int vld_size_member(const bn_json *obj, const char *key, size_t def, size_t *out);
 void vld_check_accessors(vctx *v);
+/* Add bytes that `at` declares (what: for the message) to the memory budget;
+ * reports MEMORY_BUDGET once when the sum passes it. */
+void vld_budget_take(vctx *v, const bn_json *at, uint64_t bytes, const char *what);
+void vld_check_placed_meshes(vctx *v);
 void vld_check_animations_skins(vctx *v);
 void vld_check_asset(vctx *v);
 void vld_check_buffer_views(vctx *v);

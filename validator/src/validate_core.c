@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bn/bn_budget.h"
 #include "bn/bn_checked.h"
 #include "bn/bn_csv.h"
 #include "bn/bn_exr.h"
@@ -176,10 +177,14 @@ void vld_check_accessors(vctx *v)
             vld_issue(v, BN_DIAG_ENUM_VALUE, tj, "type is not SCALAR, VEC2..4 or MAT2..4");
             continue;
         }
-        if (!vld_is_index(cj) || cj->number < 1) {
-            vld_issue(v, BN_DIAG_VALUE_OUT_OF_RANGE, cj, "count must be an integer >= 1");
+        if (!bn_json_is(cj, BN_JSON_NUMBER) || cj->number < 1 || cj->number != floor(cj->number) ||
+            cj->number > 9007199254740992.0) {
+            vld_issue(v, BN_DIAG_VALUE_OUT_OF_RANGE, cj, "count must be an integer in [1, 2^53]");
             continue;
         }
+        vld_budget_take(v, cj, bn_budget_accessor_bytes((uint64_t)cj->number, (unsigned)comps),
+                        bn_json_get(a, "bufferView") ? "accessor data read as floats"
+                                                     : "accessor data without a bufferView, read as floats");
         int bvi = vld_ref(v, a, "bufferView", v->n_views, "bufferViews");
         if (bvi < 0)
             continue;
@@ -333,15 +338,27 @@ void vld_check_nodes_core(vctx *v, int *parent)
                 parent[c] = (int)i;
         }
     }
-    /* cycles: walk up from every node; more than n steps means a loop */
-    for (size_t i = 0; i < v->n_nodes; i++) {
-        size_t steps = 0;
-        for (int p = parent[i]; p >= 0 && steps <= v->n_nodes; p = parent[p])
-            steps++;
-        if (steps > v->n_nodes) {
-            vld_issue(v, BN_DIAG_NODE_HIERARCHY, vld_item(v->doc, "nodes", i), "node %zu is part of a cycle", i);
-            break;
+    /* cycles: with one parent each, walk up from every node marking the path
+     * until a root or a node already known to be fine; coming back to the
+     * path is a cycle. Every node is walked once (linear time). */
+    unsigned char *state = calloc(v->n_nodes ? v->n_nodes : 1, 1); /* 0 unseen, 1 on the path, 2 fine */
+    if (state) {
+        for (size_t i = 0; i < v->n_nodes; i++) {
+            int p = (int)i;
+            while (p >= 0 && state[p] == 0) {
+                state[p] = 1;
+                p = parent[p];
+            }
+            int cyc = p >= 0 && state[p] == 1;
+            for (int q = (int)i; q >= 0 && state[q] == 1; q = parent[q])
+                state[q] = 2;
+            if (cyc) {
+                vld_issue(v, BN_DIAG_NODE_HIERARCHY, vld_item(v->doc, "nodes", (size_t)p), "node %d is part of a cycle",
+                          p);
+                break;
+            }
         }
+        free(state);
     }
     for (size_t s = 0; s < v->n_scenes; s++) {
         const bn_json *nodes = bn_json_get(vld_item(v->doc, "scenes", s), "nodes");
@@ -375,3 +392,76 @@ void vld_check_animations_skins(vctx *v)
     }
 }
 
+
+void vld_budget_take(vctx *v, const bn_json *at, uint64_t bytes, const char *what)
+{
+    const uint64_t limit = bn_budget_limit(v->opt->max_memory);
+    if (bn_budget_add(&v->declared, bytes, limit) || v->over_budget)
+        return;
+    v->over_budget = 1;
+    char msg[768];
+    bn_budget_message(msg, sizeof msg, v->name ? v->name : "asset", what, bytes, v->declared, limit);
+    vld_issue(v, BN_DIAG_MEMORY_BUDGET, at, "%s", msg);
+}
+
+/* The accessor bytes an accessor index declares (0 when it is not a valid one). */
+static uint64_t accessor_bytes(vctx *v, const bn_json *ij)
+{
+    if (!vld_is_index(ij) || (size_t)ij->number >= v->n_accessors)
+        return 0;
+    const bn_json *a = vld_item(v->doc, "accessors", (size_t)ij->number);
+    const bn_json *cj = bn_json_get(a, "count");
+    int comps = type_components(bn_json_string(bn_json_get(a, "type")));
+    if (!bn_json_is(cj, BN_JSON_NUMBER) || !(cj->number >= 1) || !comps)
+        return 0;
+    return bn_budget_accessor_bytes(cj->number > 9007199254740992.0 ? UINT64_MAX / 64 : (uint64_t)cj->number,
+                                    (unsigned)comps);
+}
+
+/* The world-space copies the loaders make (gltf_load_check.cpp,
+ * check_placed_meshes): every node with a mesh declares the mesh's accessor
+ * bytes again, times its EXT_mesh_gpu_instancing count. */
+void vld_check_placed_meshes(vctx *v)
+{
+    uint64_t *mesh_bytes = calloc(v->n_meshes ? v->n_meshes : 1, sizeof *mesh_bytes);
+    if (!mesh_bytes)
+        return;
+    for (size_t mi = 0; mi < v->n_meshes; mi++) {
+        const bn_json *prims = bn_json_get(vld_item(v->doc, "meshes", mi), "primitives");
+        uint64_t b = 0;
+        for (size_t p = 0; p < bn_json_count(prims); p++) {
+            const bn_json *pr = prims->items[p];
+            bn_budget_add(&b, accessor_bytes(v, bn_json_get(pr, "indices")), UINT64_MAX);
+            const bn_json *attrs = bn_json_get(pr, "attributes");
+            for (size_t k = 0; k < bn_json_count(attrs); k++)
+                bn_budget_add(&b, accessor_bytes(v, attrs->items[k]), UINT64_MAX);
+            const bn_json *targets = bn_json_get(pr, "targets");
+            for (size_t t = 0; t < bn_json_count(targets); t++)
+                for (size_t k = 0; k < bn_json_count(targets->items[t]); k++)
+                    bn_budget_add(&b, accessor_bytes(v, targets->items[t]->items[k]), UINT64_MAX);
+        }
+        mesh_bytes[mi] = b;
+    }
+    for (size_t i = 0; i < v->n_nodes && !v->over_budget; i++) {
+        const bn_json *n = vld_item(v->doc, "nodes", i);
+        const bn_json *mj = bn_json_get(n, "mesh");
+        if (!vld_is_index(mj) || (size_t)mj->number >= v->n_meshes)
+            continue;
+        uint64_t b = mesh_bytes[(size_t)mj->number], copies = 1;
+        const bn_json *inst = bn_json_get(bn_json_get(bn_json_get(n, "extensions"), "EXT_mesh_gpu_instancing"),
+                                          "attributes");
+        if (bn_json_count(inst) > 0) {
+            const bn_json *ij = inst->items[0];
+            if (vld_is_index(ij) && (size_t)ij->number < v->n_accessors) {
+                const bn_json *cj = bn_json_get(vld_item(v->doc, "accessors", (size_t)ij->number), "count");
+                if (bn_json_is(cj, BN_JSON_NUMBER) && cj->number >= 1 && cj->number <= 9007199254740992.0)
+                    copies = (uint64_t)cj->number;
+            }
+        }
+        if (__builtin_mul_overflow(b, copies, &b))
+            b = UINT64_MAX;
+        vld_budget_take(v, mj, b, copies > 1 ? "the world-space copies of its mesh, one per instance"
+                                             : "the world-space copy of its mesh");
+    }
+    free(mesh_bytes);
+}

@@ -16,6 +16,7 @@
 #define BN_BAKE_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "bn/bn_vpl.h"
 #include "bn/bn_error.h"
@@ -95,6 +96,9 @@ typedef struct bn_bake_desc {
     unsigned long seed;                /* 0: 1; (unsigned long)BN_BAKE_ZERO: 0 */
     int threads;                       /* 0 = all cores */
     int allow_outside_uris;
+    /* The memory budget (bn_budget.h; 0 = BN_MAX_MEMORY_DEFAULT): what the
+     * level declares (glTF sizes, the sky) is checked against it at load. */
+    uint64_t max_memory;
     /* progress: called from the baking thread with done <= total per stage */
     void (*progress)(void *user, bn_bake_stage stage, double done, double total);
     /* dynamic_match: called in the load stage once per node a --dynamic

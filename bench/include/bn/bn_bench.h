@@ -12,6 +12,7 @@
 
 #include <stdarg.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #include "bn/bn_error.h"
@@ -39,6 +40,9 @@ typedef struct bn_bench_io {
     /* The data directory for --data-dir DIR (NULL: not given); NULL when none
      * holds the measured metals. */
     const char *(*data_dir)(const char *explicit_dir);
+    /* The memory budget of the loads (bn_budget.h; 0: BN_MAX_MEMORY_DEFAULT):
+     * what --max-memory gave. */
+    uint64_t max_memory;
 } bn_bench_io;
 
 /* The studies. */

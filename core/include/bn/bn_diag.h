@@ -74,7 +74,8 @@ typedef enum bn_severity {
     X(52, COMPRESSION_PARAMS, BN_SEV_ERROR, "a Draco or meshopt extension object is inconsistent")          \
     X(53, COMPRESSED_DATA_INVALID, BN_SEV_ERROR, "a Draco or meshopt payload does not decode")              \
     X(54, EXTENSION_STRIPPED, BN_SEV_WARNING, "BURNISH_metals was probably removed by a tool")              \
-    X(55, INSTANCE_PROBES, BN_SEV_ERROR, "instanceProbes does not match the node's EXT_mesh_gpu_instancing")
+    X(55, INSTANCE_PROBES, BN_SEV_ERROR, "instanceProbes does not match the node's EXT_mesh_gpu_instancing") \
+    X(56, MEMORY_BUDGET, BN_SEV_ERROR, "the sizes the asset declares pass the memory budget (--max-memory)")
 
 typedef enum bn_diag_id {
     BN_DIAG_NONE = 0,

@@ -30,6 +30,7 @@
 #define BN_EXR_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "bn/bn_error.h"
 
@@ -84,6 +85,16 @@ bn_result bn_exr_read_cube_chain(const char *path, bn_cube_chain *out, bn_exr_re
 bn_result bn_exr_read_cube_chain_mem(const void *data, size_t size, const char *name, bn_cube_chain *out,
                                      bn_exr_read_info *info, bn_error *err);
 
+/* The readers with a memory budget (bn_budget.h; max_bytes 0: the default,
+ * which the readers above use): the floats the header declares (6 faces x
+ * s^2 x 3 or 4 channels per level; w x h x 3 for RGB) are checked against
+ * it before any pixel is allocated; over it: BN_ERR_INVALID naming the
+ * size, the budget and --max-memory. */
+bn_result bn_exr_read_cube_chain_limit(const char *path, uint64_t max_bytes, bn_cube_chain *out,
+                                       bn_exr_read_info *info, bn_error *err);
+bn_result bn_exr_read_cube_chain_mem_limit(const void *data, size_t size, const char *name, uint64_t max_bytes,
+                                           bn_cube_chain *out, bn_exr_read_info *info, bn_error *err);
+
 /* An RGB float image (lat-long skies, rendered frames). */
 typedef struct bn_image_rgbf {
     int width, height;
@@ -99,6 +110,7 @@ typedef struct bn_image_rgbf {
  * "sky.exr: DWAB compression: ...". */
 bn_result bn_exr_read_rgb(const char *path, bn_image_rgbf *out, bn_error *err);
 /* The same from memory (fuzzing, embedded images). `name` is for messages. */
+bn_result bn_exr_read_rgb_limit(const char *path, uint64_t max_bytes, bn_image_rgbf *out, bn_error *err);
 bn_result bn_exr_read_rgb_mem(const void *data, size_t size, const char *name, bn_image_rgbf *out, bn_error *err);
 /* Write an RGB image as a scanline FLOAT (or HALF) EXR, atomically. */
 bn_result bn_exr_write_rgb(const char *path, const bn_image_rgbf *img, bn_exr_pixel type, bn_error *err);

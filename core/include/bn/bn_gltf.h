@@ -274,6 +274,12 @@ typedef struct bn_gltf_load_options {
     /* Warnings (images that did not decode, ...) are passed here, one line each. */
     void (*warn)(void *user, const char *message);
     void *warn_user;
+    /* The memory budget (bn_budget.h; 0 = BN_MAX_MEMORY_DEFAULT): the sum of
+     * what the document declares (accessor data read as floats, decoded
+     * images, meshopt views, meshes times the nodes that place them) is
+     * checked against it before any of it is allocated; over it, the load is
+     * refused with BN_ERR_INVALID naming the JSON pointer. */
+    uint64_t max_memory;
 } bn_gltf_load_options;
 
 /* What burnish does with a glTF extension, by name. */

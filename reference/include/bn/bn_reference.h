@@ -103,6 +103,7 @@ typedef struct bn_ref_scene_desc {
     int threads;
     int fresnel_one;
     int allow_outside_uris;
+    uint64_t max_memory; /* the memory budget (bn_budget.h; 0: the default) */
     void (*log)(void *user, const char *line);
     void *user;
 } bn_ref_scene_desc;

@@ -5,6 +5,8 @@
 #ifndef BN_RT_ASSET_H
 #define BN_RT_ASSET_H
 
+#include <stdint.h>
+
 #include "bn/bn_error.h"
 #include "bn/bn_rt_context.h"
 
@@ -73,6 +75,9 @@ typedef struct bn_rt_asset_desc {
     int allow_outside_uris;
     bn_rt_warn_fn warn;
     void *warn_user;
+    /* The memory budget (bn_budget.h; 0 = BN_MAX_MEMORY_DEFAULT): the glTF's
+     * declared sizes and each probe image's decoded size. */
+    uint64_t max_memory;
 } bn_rt_asset_desc;
 
 typedef struct bn_rt_asset bn_rt_asset;

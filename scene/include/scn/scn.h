@@ -170,6 +170,7 @@ enum { SCN_DEFAULT_VPL_PATHS = 20000, SCN_DEFAULT_VPL_DEPTH = 4, SCN_DEFAULT_VPL
 typedef struct scn_load_desc {
     const char *input;                 /* .gltf or .glb */
     int allow_outside_uris;
+    uint64_t max_memory;               /* the memory budget (bn_budget.h; 0: the default) */
     /* Selectors that make nodes dynamic (docs/conventions.md "Dynamic selectors"):
      *   GLOB        fnmatch glob on the node's name; "*" matches every node,
      *               named or not (other globs match named nodes only)

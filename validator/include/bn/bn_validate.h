@@ -13,6 +13,7 @@
 #define BN_VALIDATE_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "bn/bn_diag.h"
 #include "bn/bn_error.h"
@@ -25,6 +26,9 @@ typedef struct bn_validate_options {
     int max_issues;          /* 0 = unlimited; more are counted but not kept */
     int allow_outside_uris;  /* accept URIs that leave the asset's folder */
     size_t max_file_bytes;   /* 0 = 1 GiB: the asset and each external file */
+    /* The memory budget (bn_budget.h; 0 = BN_MAX_MEMORY_DEFAULT): the sizes the
+     * asset declares, added up as the loaders do (MEMORY_BUDGET when over). */
+    uint64_t max_memory;
 } bn_validate_options;
 
 typedef struct bn_validate_info {
