@@ -252,16 +252,10 @@ bn_result bn_rt_asset_load(bn_rt_context *ctx, const bn_rt_asset_desc *desc, bn_
         rt_load_warn(&L, BN_RT_WARN_NO_EXTENSION, "no BURNISH_metals: every mesh renders with core glTF PBR");
     if (r == BN_OK) {
         double mn[3], mx[3];
-        int any = 0;
-        for (int k = 0; k < a->order_count; k++) {
-            if (a->order[k] < 0 || a->nodes[a->order[k]].parent >= 0)
-                continue;
-            if (bn_rt_asset_node_bounds(a, a->order[k], 0.0, mn, mx)) {
-                for (int c = 0; c < 3; c++) {
-                    a->info.bounds_min[c] = any ? fmin(a->info.bounds_min[c], mn[c]) : mn[c];
-                    a->info.bounds_max[c] = any ? fmax(a->info.bounds_max[c], mx[c]) : mx[c];
-                }
-                any = 1;
+        if (rt_asset_scene_bounds(a, 0.0, mn, mx)) {
+            for (int c = 0; c < 3; c++) {
+                a->info.bounds_min[c] = mn[c];
+                a->info.bounds_max[c] = mx[c];
             }
         }
     }

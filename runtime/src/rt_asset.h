@@ -259,6 +259,9 @@ struct bn_rt_asset {
 /* World matrices of every node at time t into world[node_count * 16]
  * (nodes outside the default scene get their local chain as well). */
 void rt_asset_world(const bn_rt_asset *a, double t, double *world);
+/* The world-space box of the meshes under the roots of the scene order, in
+ * one pass over the nodes; 0 when there is none. */
+int rt_asset_scene_bounds(const bn_rt_asset *a, double t, double mn[3], double mx[3]);
 /* The same with no animation applied (the default pose). */
 void rt_asset_world_rest(const bn_rt_asset *a, double *world);
 /* The world matrix of a draw (its node's, times its instance's local matrix). */

@@ -268,21 +268,44 @@ static void world_at(const bn_rt_asset *a, double t, int animate, double *world)
         if (done)
             done[i] = 1;
     }
+    /* the rest: walk up from each to a node already done (or a root),
+     * keeping the path, then compute it downwards: each node once */
+    int *path = done ? malloc((size_t)(a->node_count > 0 ? a->node_count : 1) * sizeof *path) : NULL;
     for (int i = 0; i < a->node_count; i++) {
         if (done && done[i])
             continue;
-        /* chain up to a root (depth bounded by the node count: no cycles
-         * survive the load) */
-        bn_mat4d w = node_local_at(a, i, t, animate);
-        int p = a->nodes[i].parent, guard = 0;
-        while (p >= 0 && guard++ < a->node_count) {
-            w = bn_mat4_muld(node_local_at(a, p, t, animate), w);
-            p = a->nodes[p].parent;
+        if (!path) { /* out of memory: each node on its own, walking up */
+            bn_mat4d w = node_local_at(a, i, t, animate);
+            int p = a->nodes[i].parent, guard = 0;
+            while (p >= 0 && guard++ < a->node_count) {
+                w = bn_mat4_muld(node_local_at(a, p, t, animate), w);
+                p = a->nodes[p].parent;
+            }
+            for (int c = 0; c < 4; c++)
+                for (int r = 0; r < 4; r++)
+                    world[(size_t)i * 16 + (size_t)(c * 4 + r)] = w.m[c][r];
+            continue;
         }
-        for (int c = 0; c < 4; c++)
-            for (int r = 0; r < 4; r++)
-                world[(size_t)i * 16 + (size_t)(c * 4 + r)] = w.m[c][r];
+        int np = 0;
+        for (int n = i; n >= 0 && !done[n] && np < a->node_count; n = a->nodes[n].parent)
+            path[np++] = n;
+        while (np > 0) {
+            int n = path[--np], p = a->nodes[n].parent;
+            bn_mat4d l = node_local_at(a, n, t, animate), w;
+            if (p >= 0 && done[p]) {
+                bn_mat4d pm;
+                mat4_from_array(world + (size_t)p * 16, &pm);
+                w = bn_mat4_muld(pm, l);
+            } else {
+                w = l;
+            }
+            for (int c = 0; c < 4; c++)
+                for (int r = 0; r < 4; r++)
+                    world[(size_t)n * 16 + (size_t)(c * 4 + r)] = w.m[c][r];
+            done[n] = 1;
+        }
     }
+    free(path);
     free(done);
 }
 
@@ -493,22 +516,15 @@ bn_result rt_load_nodes(rt_loader *L, bn_error *err)
             }
         }
     }
-    /* parents: the first parent wins; a second parent or a cycle is cut */
+    /* parents: the loader refused a second parent and any cycle
+     * (gltf_load_check.cpp, check_references, in linear time), so each
+     * child's one parent is taken as it is (no walk up per child) */
     for (int i = 0; i < n; i++)
         for (size_t k = 0; k < v->nodes[i].child_count; k++) {
             int c = v->nodes[i].children[k];
             if (c < 0 || c >= n || c == i || a->nodes[c].parent >= 0)
                 continue;
-            int p = i, guard = 0, cycle = 0;
-            while (p >= 0 && guard++ <= n) {
-                if (p == c) {
-                    cycle = 1;
-                    break;
-                }
-                p = a->nodes[p].parent;
-            }
-            if (!cycle)
-                a->nodes[c].parent = i;
+            a->nodes[c].parent = i;
         }
     /* animations: channels with their sampler data */
     size_t nch = 0;
@@ -787,28 +803,39 @@ bn_result bn_rt_asset_node_world(const bn_rt_asset *a, int node, double t, doubl
     return BN_OK;
 }
 
-static int is_ancestor(const bn_rt_asset *a, int anc, int n)
+/* mark[i] = 1 for the nodes under one of the tops (top[k] = 1): each node's
+ * chain of parents is walked once, up to a node already decided (linear
+ * time, no recursion; the parents form a forest, checked at load). */
+static void mark_under(const bn_rt_asset *a, const char *top, char *mark)
 {
-    int guard = 0;
-    while (n >= 0 && guard++ <= a->node_count) {
-        if (n == anc)
-            return 1;
-        n = a->nodes[n].parent;
+    enum { UNSEEN = 0, YES = 1, NO = 2, ON_PATH = 3 };
+    for (int i = 0; i < a->node_count; i++) {
+        int n = i;
+        while (n >= 0 && mark[n] == UNSEEN && !top[n]) {
+            mark[n] = ON_PATH;
+            n = a->nodes[n].parent;
+        }
+        const char v = n >= 0 && (top[n] || mark[n] == YES) ? YES : NO;
+        if (n >= 0 && top[n])
+            mark[n] = YES;
+        for (int q = i; q >= 0 && mark[q] == ON_PATH; q = a->nodes[q].parent)
+            mark[q] = v;
     }
-    return 0;
+    for (int i = 0; i < a->node_count; i++)
+        mark[i] = mark[i] == YES;
 }
 
-int bn_rt_asset_node_bounds(const bn_rt_asset *a, int node, double t, double mn[3], double mx[3])
+/* The world-space box of the meshes of the marked nodes (one world
+ * computation for all of them). */
+static int marked_bounds(const bn_rt_asset *a, const char *mark, double t, double mn[3], double mx[3])
 {
-    if (!a || node < 0 || node >= a->node_count)
-        return 0;
     double *w = malloc((size_t)a->node_count * 16 * sizeof *w);
     if (!w)
         return 0;
     rt_asset_world(a, t, w);
     int any = 0;
     for (int i = 0; i < a->node_count; i++) {
-        if (a->nodes[i].mesh < 0 || !is_ancestor(a, node, i))
+        if (a->nodes[i].mesh < 0 || !mark[i])
             continue;
         const rt_mesh *me = &a->meshes[a->nodes[i].mesh];
         int ninst = a->nodes[i].inst_count > 0 ? a->nodes[i].inst_count : 1;
@@ -841,4 +868,39 @@ int bn_rt_asset_node_bounds(const bn_rt_asset *a, int node, double t, double mn[
     }
     free(w);
     return any;
+}
+
+/* tops: nodes whose subtrees count; NULL: the roots of the scene order. */
+static int bounds_under(const bn_rt_asset *a, int node, double t, double mn[3], double mx[3])
+{
+    char *top = calloc((size_t)a->node_count, 1), *mark = calloc((size_t)a->node_count, 1);
+    int any = 0;
+    if (top && mark) {
+        if (node >= 0) {
+            top[node] = 1;
+        } else {
+            for (int k = 0; k < a->order_count; k++)
+                if (a->order[k] >= 0 && a->nodes[a->order[k]].parent < 0)
+                    top[a->order[k]] = 1;
+        }
+        mark_under(a, top, mark);
+        any = marked_bounds(a, mark, t, mn, mx);
+    }
+    free(top);
+    free(mark);
+    return any;
+}
+
+int bn_rt_asset_node_bounds(const bn_rt_asset *a, int node, double t, double mn[3], double mx[3])
+{
+    if (!a || node < 0 || node >= a->node_count)
+        return 0;
+    return bounds_under(a, node, t, mn, mx);
+}
+
+int rt_asset_scene_bounds(const bn_rt_asset *a, double t, double mn[3], double mx[3])
+{
+    if (!a || a->node_count <= 0)
+        return 0;
+    return bounds_under(a, -1, t, mn, mx);
 }
