@@ -4,6 +4,7 @@
 #include "harness.h"
 
 #include <dirent.h>
+#include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <getopt.h>
@@ -135,10 +136,27 @@ int bn_bench_parse_int(const bn_bench_io *io, const char *cmd, const char *opt, 
     return 1;
 }
 
+/* One decimal dimension of WxH: digits only (no sign, no space), at most
+ * 16384; *end after it. strtol with errno: no wrap-around. */
+static int parse_dim(const char *s, const char **end, int *out)
+{
+    if (!isdigit((unsigned char)*s))
+        return 0;
+    char *e;
+    errno = 0;
+    long v = strtol(s, &e, 10);
+    if (errno || v < 1 || v > 16384)
+        return 0;
+    *out = (int)v;
+    *end = e;
+    return 1;
+}
+
 int bn_bench_parse_size(const bn_bench_io *io, const char *cmd, const char *s, int *w, int *h)
 {
-    int a = 0, b = 0, n = 0;
-    if (sscanf(s, "%dx%d%n", &a, &b, &n) != 2 || s[n] != '\0' || a < 1 || b < 1 || a > 16384 || b > 16384) {
+    int a = 0, b = 0;
+    const char *p = s, *q = s;
+    if (!parse_dim(s, &p, &a) || *p != 'x' || !parse_dim(p + 1, &q, &b) || *q != '\0') {
         bn_bench_error(io, cmd, "--size: expected WxH with 1 <= W, H <= 16384, got \"%s\"", s);
         return 0;
     }

@@ -43,7 +43,8 @@ static const char help[] =
     "  --sky FILE.exr           lat-long HDR sky for rays that leave the level (OpenEXR convention, +Y up)\n"
     "  --sky-scale S            multiply the sky (default 1)\n"
     "  --fresnel-error E        error budget of the fitted Fresnel (default 0.005)\n"
-    "  --probe-size N           face size of the probes' level 0 (power of two; default from the needs)\n"
+    "  --probe-size N           face size of the probes' level 0 (power of two in 1..2048; default from\n"
+    "                           the needs)\n"
     "  --probe-spp N            rays per level-0 texel (default 4)\n"
     "  --probe-at NODE=x,y,z    reference point of a dynamic object's probe (default: its bounds' centre)\n"
     "  --specular auto|0|1      write the GGX-prefiltered chain (default auto: for rough metals)\n"
@@ -255,7 +256,9 @@ int bn_cmd_bake(int argc, char **argv)
             d.fresnel_error = d.fresnel_error == 0 ? BN_BAKE_ZERO : d.fresnel_error;
             break;
         case O_PSIZE:
-            if (!bn_cli_parse_int("bake", "--probe-size", optarg, 1, 8192, &ival)) goto out;
+            /* 2048: its chain (6 faces x 2048^2 x 4 floats, 4/3 for the mips) is 0.5 GiB, half the
+             * default memory budget (docs/conventions.md "Memory budget") */
+            if (!bn_cli_parse_int("bake", "--probe-size", optarg, 1, 2048, &ival)) goto out;
             if (ival & (ival - 1)) {
                 bn_cli_error("bake", "--probe-size: %d is not a power of two", ival);
                 goto out;
