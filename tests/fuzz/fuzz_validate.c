@@ -13,7 +13,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    bn_validate_options opt = {64, 0, (size_t)1 << 24};
+    bn_validate_options opt = {64, 0, (size_t)1 << 24, 0};
     bn_validate_report r;
     bn_validate_memory(data, size, "fuzz", NULL, &opt, &r);
     char *json = NULL;

@@ -119,7 +119,7 @@ static int check_good_dir(const char *dir, int depth)
 
 static void check_max_issues_and_json(void)
 {
-    bn_validate_options opt = {1, 0, 0};
+    bn_validate_options opt = {1, 0, 0, 0};
     bn_validate_report r;
     bn_validate_file(FIXTURES "/NODE_PROBE_NO_MESH.gltf", &opt, &r);
     CHECK(r.count == 1 && r.total == 1 && !r.truncated);
