@@ -477,6 +477,13 @@ def _(d):
     d["bufferViews"][0]["extensions"] = {"EXT_meshopt_compression": {
         "buffer": 0, "byteOffset": 100, "byteLength": 4000, "byteStride": 12, "count": 3, "mode": "ATTRIBUTES"}}
 
+# an accessor without a bufferView (legal: zeros) whose count declares 1.2e9 bytes of floats,
+# over the default memory budget of 1 GiB (docs/conventions.md "Memory budget")
+@case("MEMORY_BUDGET", [("MEMORY_BUDGET", "/accessors/6/count")])
+def _(d):
+    d["accessors"].append({"componentType": 5126, "count": 100000000, "type": "VEC3"})
+
+
 @case("INSTANCE_PROBES", [("INSTANCE_PROBES", N + "/instanceProbes"),
                           ("INSTANCE_PROBES", "/nodes/1/extensions/BURNISH_metals/instanceProbes"),
                           ("INDEX_OUT_OF_RANGE", "/nodes/1/extensions/BURNISH_metals/instanceProbes/1")])
