@@ -482,6 +482,12 @@ def _(d): set_buffer(d, idx=[0, 1, 7])  # an index past the 3 vertices: the load
 
 @case("COORDINATE_RANGE", [("COORDINATE_RANGE", "/nodes/0")])
 def _(d): d["nodes"][0]["translation"] = [1e30, 0, 0]
+# an accessor without a bufferView (legal: zeros) whose count declares 1.2e9 bytes of floats,
+# over the default memory budget of 1 GiB (docs/conventions.md "Memory budget")
+@case("MEMORY_BUDGET", [("MEMORY_BUDGET", "/accessors/6/count")])
+def _(d):
+    d["accessors"].append({"componentType": 5126, "count": 100000000, "type": "VEC3"})
+
 
 @case("INSTANCE_PROBES", [("INSTANCE_PROBES", N + "/instanceProbes"),
                           ("INSTANCE_PROBES", "/nodes/1/extensions/BURNISH_metals/instanceProbes"),

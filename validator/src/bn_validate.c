@@ -342,6 +342,7 @@ static void validate_bytes(vctx *v, const uint8_t *data, size_t size)
         vld_check_nodes_core(v, parent);
         free(parent);
     }
+    vld_check_placed_meshes(v);
     vld_check_animations_skins(v);
     vld_check_material_values(v);
     vld_check_mesh_values(v);

@@ -76,7 +76,8 @@ typedef enum bn_severity {
     X(54, EXTENSION_STRIPPED, BN_SEV_WARNING, "BURNISH_metals was probably removed by a tool")              \
     X(55, INSTANCE_PROBES, BN_SEV_ERROR, "instanceProbes does not match the node's EXT_mesh_gpu_instancing") \
     X(56, LOAD_REFUSED, BN_SEV_ERROR, "the loader that bake and render use refuses the asset")              \
-    X(57, COORDINATE_RANGE, BN_SEV_ERROR, "a world-space coordinate is not finite or exceeds the limit")
+    X(57, COORDINATE_RANGE, BN_SEV_ERROR, "a world-space coordinate is not finite or exceeds the limit") \
+    X(58, MEMORY_BUDGET, BN_SEV_ERROR, "the sizes the asset declares pass the memory budget (--max-memory)")
 
 typedef enum bn_diag_id {
     BN_DIAG_NONE = 0,

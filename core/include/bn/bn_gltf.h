@@ -277,6 +277,12 @@ typedef struct bn_gltf_load_options {
     /* 1: do not apply bn_gltf_check_bounds (the validator calls it itself, to
      * report it under its own rule). 0: a file it refuses is not loaded. */
     int skip_bounds_check;
+    /* The memory budget (bn_budget.h; 0 = BN_MAX_MEMORY_DEFAULT): the sum of
+     * what the document declares (accessor data read as floats, decoded
+     * images, meshopt views, meshes times the nodes that place them) is
+     * checked against it before any of it is allocated; over it, the load is
+     * refused with BN_ERR_INVALID naming the JSON pointer. */
+    uint64_t max_memory;
 } bn_gltf_load_options;
 
 /* The world-space limit of the rest pose (docs/conventions.md §4, spec

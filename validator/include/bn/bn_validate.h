@@ -13,6 +13,7 @@
 #define BN_VALIDATE_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "bn/bn_diag.h"
 #include "bn/bn_error.h"
@@ -29,6 +30,9 @@ typedef struct bn_validate_options {
     int core_only;           /* 1: leave out every issue inside a BURNISH_metals object (its pointer
                                 has /extensions/BURNISH_metals) and rules 5, 6, 7 (how the extension
                                 is declared): a runtime's fallback covers them */
+    /* The memory budget (bn_budget.h; 0 = BN_MAX_MEMORY_DEFAULT): the sizes the
+     * asset declares, added up as the loaders do (MEMORY_BUDGET when over). */
+    uint64_t max_memory;
 } bn_validate_options;
 
 typedef struct bn_validate_info {
