@@ -45,7 +45,7 @@ def cases(ctx):
             raise SystemExit("cases_exr: %s: the pattern is not in %s (the EXR layout changed?)" % (name, ex))
         files[ex] = nb
         out.append(H.Case(CLS, name, files, main="baked.gltf", expect="refuse"))
-    return out
+    return out + huge_cases(ctx)
 
 
 def _nth(b, old, new, n):
@@ -55,3 +55,74 @@ def _nth(b, old, new, n):
         if i < 0:
             return None
     return b[:i] + new + b[i + len(old):]
+
+
+def exr_header_only(face):
+    """A multi-part scanline OpenEXR chain (one part per level, ZIP, 16 lines
+    a chunk; R G B distance FLOAT; the spec's names and attributes) whose
+    level 0 declares faces of `face` texels, with chunk tables pointing at one
+    tiny chunk per part: its header alone is what a reader must refuse, before
+    allocating the pixels (docs/conventions.md, memory budget)."""
+    import struct as S
+
+    def attr(name, typ, data):
+        return name.encode() + b"\0" + typ.encode() + b"\0" + S.pack("<i", len(data)) + data
+
+    def string(x):
+        return x.encode()
+
+    ch = b""
+    for n in (b"B", b"G", b"R", b"distance"):
+        ch += n + b"\0" + S.pack("<iB3xii", 2, 0, 1, 1)  # FLOAT, linear 0, sampling 1 1
+    ch += b"\0"
+    levels = face.bit_length()
+    hdr = b"\x76\x2f\x31\x01" + S.pack("<i", 2 | 0x1000)
+    counts = []
+    for l in range(levels):
+        s = max(1, face >> l)
+        w, h = s, 6 * s
+        n = (h + 15) // 16
+        counts.append(n)
+        hdr += attr("channels", "chlist", ch)
+        hdr += attr("chunkCount", "int", S.pack("<i", n))
+        hdr += attr("compression", "compression", b"\x03")
+        hdr += attr("dataWindow", "box2i", S.pack("<iiii", 0, 0, w - 1, h - 1))
+        hdr += attr("displayWindow", "box2i", S.pack("<iiii", 0, 0, w - 1, h - 1))
+        hdr += attr("lineOrder", "lineOrder", b"\x00")
+        hdr += attr("name", "string", string("level%d" % l))
+        hdr += attr("pixelAspectRatio", "float", S.pack("<f", 1.0))
+        hdr += attr("screenWindowCenter", "v2f", S.pack("<ff", 0.0, 0.0))
+        hdr += attr("screenWindowWidth", "float", S.pack("<f", 1.0))
+        hdr += attr("type", "string", string("scanlineimage"))
+        hdr += attr("burnishLayout", "string", b"gl-cube-strip")
+        hdr += attr("burnishLevel", "int", S.pack("<i", l))
+        hdr += attr("burnishChain", "string", b"radiance")
+        hdr += b"\0"
+    hdr += b"\0"
+    chunks_at = len(hdr) + 8 * sum(counts)
+    chunk_len = 4 + 4 + 4 + 8
+    tables = b""
+    for l, n in enumerate(counts):
+        tables += S.pack("<%dQ" % n, *([chunks_at + l * chunk_len] * n))
+    chunks = b"".join(S.pack("<iii", l, 0, 8) + b"\0" * 8 for l in range(levels))
+    return hdr + tables + chunks
+
+
+def huge_cases(ctx):
+    """A baked level whose probe names a one-level chain of huge faces."""
+    baked = ctx.bake("dynamic_box", H.level_files(dynamic_box=True), ["--probe-size", "8", "--vpl-paths", "500"])
+    import json
+    out = []
+    for face in (2048, 4096, 8192):
+        doc = json.loads(baked["baked.gltf"])
+        ext = doc["extensions"]["BURNISH_metals"]
+        p = ext["probes"][0]
+        p["size"] = face
+        rad = ext["resources"][p["radiance"]]
+        files = {k: v for k, v in baked.items() if k != rad["uri"]}
+        rad["uri"] = "huge.exr"
+        files["baked.gltf"] = json.dumps(doc).encode()
+        files["huge.exr"] = exr_header_only(face)
+        out.append(H.Case(CLS, "huge_face_%d" % face, files, main="baked.gltf", expect="refuse",
+                          declared="face %d: %.1e B" % (face, face * face * 6 * 16.0)))
+    return out
