@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "bn/bn_atomic.h"
+#include "bn/bn_gltf.h"
 #include "bn/bn_math.h"
 #include "bn/bn_timer.h"
 
@@ -183,6 +184,11 @@ int bn_bench_parse_look_at(const bn_bench_io *io, const char *cmd, const char *s
         bn_bench_error(io, cmd, "--look-at: expected ex,ey,ez,tx,ty,tz[,ux,uy,uz], got \"%s\"", s);
         return 0;
     }
+    for (int k = 0; k < n; k++)
+        if (!(fabs(v[k]) <= BN_GLTF_MAX_COORD)) { /* the world-space limit: docs/conventions.md §4.2 */
+            bn_bench_error(io, cmd, "--look-at: %g is outside the world-space limit of +-%g", v[k], BN_GLTF_MAX_COORD);
+            return 0;
+        }
     memcpy(o->eye, v, sizeof o->eye);
     memcpy(o->target, v + 3, sizeof o->target);
     o->have_up = n == 9;

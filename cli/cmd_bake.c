@@ -1,6 +1,7 @@
 /* cmd_bake.c: `burnish bake LEVEL -o OUT [options]`: argument parsing,
  * progress, signals and the closing summary around bn_bake(). */
 #define _XOPEN_SOURCE 700 /* sigaction */
+#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <signal.h>
@@ -160,8 +161,21 @@ static int parse_default_material(const char *s, bn_bake_desc *d)
         return 1;
     }
     double v[5] = {0.5, 0.5, 0.5, 0.0, 1.0};
-    int n = sscanf(s, "%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4]);
-    if (n < 3)
+    int n = 0;
+    const char *p = s;
+    while (n < 5) { /* r,g,b[,metallic[,roughness]]: numbers only, nothing after them */
+        char *end;
+        errno = 0;
+        v[n] = strtod(p, &end);
+        if (end == p || errno)
+            return 0;
+        n++;
+        p = end;
+        if (*p != ',')
+            break;
+        p++;
+    }
+    if (n < 3 || *p != '\0')
         return 0;
     for (int i = 0; i < 5; i++)
         if (!(v[i] >= 0 && v[i] <= 1))
@@ -172,6 +186,27 @@ static int parse_default_material(const char *s, bn_bake_desc *d)
     d->default_roughness = v[4] ? v[4] : BN_BAKE_ZERO;
     d->default_material = 1;
     return 1;
+}
+
+/* NODE=x,y,z: three finite numbers within the world-space limit (BN_GLTF_MAX_COORD,
+ * docs/conventions.md §4.2), nothing after them. */
+static int probe_at_ok(const char *s)
+{
+    const char *p = strchr(s, '=');
+    if (!p || p == s)
+        return 0;
+    p++;
+    for (int k = 0; k < 3; k++) {
+        char *end;
+        errno = 0;
+        double v = strtod(p, &end);
+        if (end == p || errno || !(fabs(v) <= BN_GLTF_MAX_COORD))
+            return 0;
+        p = end;
+        if (k < 2 && *p++ != ',')
+            return 0;
+    }
+    return *p == '\0';
 }
 
 static int push(const char ***list, size_t *n, const char *s)
@@ -239,8 +274,10 @@ int bn_cmd_bake(int argc, char **argv)
             if (!push(&met, &d.metal_count, optarg)) goto oom;
             break;
         case O_PAT:
-            if (!strchr(optarg, '=')) {
-                bn_cli_error("bake", "--probe-at: expected NODE=x,y,z, got \"%s\"", optarg);
+            if (!probe_at_ok(optarg)) {
+                bn_cli_error("bake", "--probe-at: expected NODE=x,y,z with |x|, |y|, |z| <= %g (the world-space limit), "
+                                     "got \"%s\"",
+                             BN_GLTF_MAX_COORD, optarg);
                 goto out;
             }
             if (!push(&pat, &d.probe_at_count, optarg)) goto oom;
