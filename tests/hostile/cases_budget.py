@@ -27,12 +27,38 @@ def png(w, h):
     return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(b"\0" * 64)) + chunk(b"IEND", b"")
 
 
-def textured(img_bytes):
+def textured(img_bytes, where="file"):
+    """The level with the floor textured by img_bytes: an external file, a data: URI, or
+    (where="glb") a bufferView of a .glb's BIN chunk; the floor gets TEXCOORD_0."""
+    import base64
     d = H.level()
-    d["images"] = [{"uri": "big.png"}]
+    b = base64.b64decode(d["buffers"][0]["uri"].split(",", 1)[1])
+    b += b"\0" * ((-len(b)) % 4)
+    uv_at = len(b)
+    b += struct.pack("<8f", 0, 0, 1, 0, 1, 1, 0, 1)
+    d["bufferViews"].append({"buffer": 0, "byteOffset": uv_at, "byteLength": 32})
+    d["accessors"].append({"bufferView": len(d["bufferViews"]) - 1, "componentType": 5126, "count": 4, "type": "VEC2"})
+    d["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = len(d["accessors"]) - 1
     d["textures"] = [{"source": 0}]
     d["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {"index": 0}
-    return {"asset.gltf": d, "big.png": img_bytes}
+    files = {}
+    if where == "file":
+        d["images"] = [{"uri": "big.png"}]
+        files["big.png"] = img_bytes
+    elif where == "data":
+        d["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(img_bytes).decode()}]
+    if where == "glb":
+        b += b"\0" * ((-len(b)) % 4)
+        d["bufferViews"].append({"buffer": 0, "byteOffset": len(b), "byteLength": len(img_bytes)})
+        b += img_bytes
+        d["images"] = [{"bufferView": len(d["bufferViews"]) - 1, "mimeType": "image/png"}]
+        del d["buffers"][0]["uri"]
+        d["buffers"][0]["byteLength"] = len(b)
+        return {"asset.glb": H.glb(d, b)}
+    d["buffers"][0]["uri"] = H.data_uri(b)
+    d["buffers"][0]["byteLength"] = len(b)
+    files["asset.gltf"] = d
+    return files
 
 
 def chain(n):
@@ -97,9 +123,13 @@ def cases(ctx):
     d = H.level()
     d["buffers"][0]["byteLength"] = 2 ** 53
     out.append(H.Case(CLS, "buffer_length_2p53_data_uri", {"asset.gltf": d}, expect="refuse", declared="9.0e15 B"))
-    # Image dimensions (png(), textured()): the loaders refuse a 16k PNG from its header
-    # (stbi_info before decoding), but the validator does not read image headers yet, so
-    # the case would show a verdict disagreement; it joins the suite with that check.
+    # Image dimensions: refused from the PNG header (stbi_info) before decoding, by the
+    # loaders and by the validator (which loads every file it passes, images' headers read)
+    for w, h, exp in ((16384, 16384, "refuse"), (65535, 65535, "refuse"), (4096, 4096, None)):
+        for where in ("file", "data", "glb"):
+            out.append(H.Case(CLS, "png_%dx%d_%s" % (w, h, where), textured(png(w, h), where),
+                              main="asset.glb" if where == "glb" else "asset.gltf", expect=exp,
+                              declared="%.1e B RGBA8" % (w * h * 4.0)))
     # node graphs: deep and wide, small enough for the ASan build's timeout
     out.append(H.Case(CLS, "chain_1e4", {"asset.gltf": chain(10000)}, expect="accept", declared="1e4 nodes"))
     out.append(H.Case(CLS, "flat_1e4", {"asset.gltf": flat(10000)}, expect="accept", declared="1e4 nodes"))
