@@ -11,6 +11,7 @@ add_library(bn_core STATIC
   src/bn_timer.c
   src/bn_atomic.c
   src/bn_uri.c
+  src/bn_fs.c
   src/bn_json.c
   src/bn_diag.c
   src/bn_ext.c

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <memory>
 
+#include "bn/bn_fs.h"
 #include "bn/bn_uri.h"
 #include "gltf_doc.hpp"
 
@@ -47,40 +48,34 @@ bool file_id(const std::string &path, FileId *id)
 }
 
 void read_file(const std::string &path, size_t max, std::vector<unsigned char> *out, FileId *id,
-               const std::string &what)
+               const std::string &what, const char *folder, bool allow_outside)
 {
-    FILE *f = std::fopen(path.c_str(), "rb");
-    if (!f)
-        fail(BN_ERR_IO, what + ": cannot open " + path + ": " + std::strerror(errno));
-    struct stat st;
-    if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
-        std::fclose(f);
-        fail(BN_ERR_IO, what + ": " + path + " is not a regular file");
-    }
+    bn_input_file f;
+    bn_error e;
+    bn_error_clear(&e);
+    /* the size limit is applied below, with the 2 GiB message */
+    const bn_result r = bn_input_open(path.c_str(), folder, allow_outside ? 1 : 0, 0, &f, &e);
+    if (r != BN_OK)
+        fail(r, what + ": " + e.msg);
+    struct Closer {
+        bn_input_file *f;
+        ~Closer() { bn_input_close(f); }
+    } closer{&f};
     if (id) {
-        id->dev = st.st_dev;
-        id->ino = st.st_ino;
+        id->dev = static_cast<dev_t>(f.dev);
+        id->ino = static_cast<ino_t>(f.ino);
     }
-    const unsigned long long sz = static_cast<unsigned long long>(st.st_size);
+    const unsigned long long sz = f.size;
     if (sz > max) {
-        std::fclose(f);
         if (sz > kHardMaxBytes)
             fail(BN_ERR_UNSUPPORTED, what + ": " + path + " is " + std::to_string(sz) +
                                          " bytes; files of 2 GiB and more are not supported (tinygltf sizes are 32-bit)");
         fail(BN_ERR_INVALID, what + ": " + path + " is " + std::to_string(sz) + " bytes, over the limit of " +
                                  num(max));
     }
-    try {
-        out->resize(static_cast<size_t>(sz));
-    } catch (...) {
-        std::fclose(f);
-        throw;
-    }
-    const size_t got = sz ? std::fread(out->data(), 1, static_cast<size_t>(sz), f) : 0;
-    const bool bad = got != sz || std::ferror(f);
-    std::fclose(f);
-    if (bad)
-        fail(BN_ERR_IO, what + ": read error on " + path);
+    out->resize(static_cast<size_t>(sz));
+    if (sz && bn_input_read(&f, path.c_str(), out->data(), &e) != BN_OK)
+        fail(BN_ERR_IO, what + ": " + e.msg);
 }
 
 std::vector<unsigned char> data_uri_bytes(const std::string &uri, size_t max, std::string *mime,

@@ -120,9 +120,11 @@ struct FileId {
 
 bool file_id(const std::string &path, FileId *id);
 
-/* Read a whole regular file, refusing more than max bytes. */
+/* Read a whole regular file, refusing more than max bytes (bn_fs.h: never
+ * blocks, refuses FIFOs, devices and directories). With a folder (and
+ * allow_outside false) the file's real path must lie inside the folder's. */
 void read_file(const std::string &path, size_t max, std::vector<unsigned char> *out, FileId *id,
-               const std::string &what);
+               const std::string &what, const char *folder = nullptr, bool allow_outside = false);
 
 /* The bytes of a data: URI, at most max of them; its media type into *mime
  * when mime is not null. A failure is reported as where + "/uri: ...". */

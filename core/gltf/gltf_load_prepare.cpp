@@ -13,6 +13,7 @@
 #include <draco/core/decoder_buffer.h>
 #include <nlohmann/json.hpp>
 
+#include "bn/bn_fs.h"
 #include "bn/bn_uri.h"
 #include "gltf_doc.hpp"
 #include "gltf_load.hpp"
@@ -352,7 +353,7 @@ Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *
             } else {
                 const std::string path = external_path(doc, base_dir_given, uri, where);
                 FileId id;
-                read_file(path, doc->max_file_bytes, &bytes, &id, where);
+                read_file(path, doc->max_file_bytes, &bytes, &id, where, doc->base_dir.c_str(), doc->allow_outside_uris);
                 inputs->push_back(id);
                 if (bytes.size() < static_cast<unsigned long long>(bl))
                     fail(BN_ERR_INVALID, where + ": " + path + " has " + num(bytes.size()) + " bytes, byteLength is " +
@@ -431,7 +432,8 @@ Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *
                     if (!skip_images) {
                         try {
                             FileId id;
-                            read_file(path, doc->max_file_bytes, &bytes, &id, "image " + num(i));
+                            read_file(path, doc->max_file_bytes, &bytes, &id, where, doc->base_dir.c_str(),
+                                      doc->allow_outside_uris);
                             inputs->push_back(id);
                         } catch (const Fail &f) {
                             if (f.code != BN_ERR_IO)
@@ -441,11 +443,20 @@ Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *
                             bytes.clear();
                         }
                     } else {
-                        FileId id;
-                        if (file_id(path, &id))
-                            inputs->push_back(id);
-                        else
+                        /* not read, but checked as a read would be (bn_fs.h) */
+                        bn_input_file f;
+                        bn_error fe;
+                        bn_error_clear(&fe);
+                        const bn_result fr =
+                            bn_input_open(path.c_str(), doc->base_dir.c_str(), doc->allow_outside_uris, 0, &f, &fe);
+                        if (fr == BN_OK) {
+                            inputs->push_back(FileId{static_cast<dev_t>(f.dev), static_cast<ino_t>(f.ino)});
+                            bn_input_close(&f);
+                        } else if (fr == BN_ERR_IO) {
                             (*image_missing)[i] = 1;
+                        } else {
+                            fail(fr, where + ": " + fe.msg);
+                        }
                     }
                 }
                 if (bytes.empty()) {

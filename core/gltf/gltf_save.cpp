@@ -303,7 +303,8 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
         bool embed = glb;
         std::vector<uint8_t> bytes; /* read once: to sniff the format, then to embed */
         if (glb && !data_uri && core_sources.count((int)i) && !doc->image_path[i].empty() && !doc->image_missing[i]) {
-            read_file(doc->image_path[i], doc->max_file_bytes, &bytes, nullptr, "image " + num(i));
+            read_file(doc->image_path[i], doc->max_file_bytes, &bytes, nullptr, doc->name + ": /images/" + num(i),
+                      doc->base_dir.c_str(), doc->allow_outside_uris);
             std::string mime = sniff_mime(bytes, im.mimeType, im.uri);
             embed = mime == "image/png" || mime == "image/jpeg";
         }
@@ -317,7 +318,8 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
                 if (doc->image_path[i].empty())
                     fail(BN_ERR_INVALID, doc->name + ": /images/" + num(i) + ": no source file to embed");
                 if (bytes.empty())
-                    read_file(doc->image_path[i], doc->max_file_bytes, &bytes, nullptr, "image " + num(i));
+                    read_file(doc->image_path[i], doc->max_file_bytes, &bytes, nullptr, doc->name + ": /images/" + num(i),
+                      doc->base_dir.c_str(), doc->allow_outside_uris);
             }
             if (bytes.empty())
                 fail(BN_ERR_INVALID, doc->name + ": /images/" + num(i) + ": empty image data");
@@ -395,7 +397,7 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
             if (same_file(to, c.from))
                 continue; /* saving next to the input: the image is already there */
             std::vector<unsigned char> bytes;
-            read_file(c.from, doc->max_file_bytes, &bytes, nullptr, "image");
+            read_file(c.from, doc->max_file_bytes, &bytes, nullptr, "image", doc->base_dir.c_str(), doc->allow_outside_uris);
             const std::string sub = path_dirname(c.rel);
             if (sub != ".")
                 mkdirs_under(out_dir, sub);

@@ -8,57 +8,16 @@
 #include <string.h>
 
 #include "bn/bn_checked.h"
+#include "bn/bn_fs.h"
 #include "bn/bn_json.h"
 
 bn_result bn_read_file(const char *path, size_t max_bytes, char **data, size_t *len, bn_error *err)
 {
-    *data = NULL;
-    *len = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return bn_error_set(err, BN_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    if (!buf) {
-        fclose(f);
-        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", path);
-    }
-    for (;;) {
-        if (n + 1 >= cap) {
-            if (cap > max_bytes) {
-                free(buf);
-                fclose(f);
-                return bn_error_set(err, BN_ERR_INVALID, "%s: larger than the limit of %zu bytes", path, max_bytes);
-            }
-            size_t ncap;
-            char *nb = bn_size_mul(cap, 2, &ncap) ? realloc(buf, ncap) : NULL;
-            if (!nb) {
-                free(buf);
-                fclose(f);
-                return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", path);
-            }
-            buf = nb;
-            cap = ncap;
-        }
-        size_t got = fread(buf + n, 1, cap - 1 - n, f);
-        n += got;
-        if (got == 0)
-            break;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        free(buf);
-        return bn_error_set(err, BN_ERR_IO, "%s: read error", path);
-    }
-    if (n > max_bytes) {
-        free(buf);
-        return bn_error_set(err, BN_ERR_INVALID, "%s: larger than the limit of %zu bytes", path, max_bytes);
-    }
-    buf[n] = '\0';
-    *data = buf;
-    *len = n;
-    return BN_OK;
+    /* a regular file only, its size checked before it is read (bn_fs.h) */
+    uint8_t *d = NULL;
+    bn_result r = bn_input_slurp(path, NULL, 1, (uint64_t)max_bytes, &d, len, NULL, err);
+    *data = (char *)d;
+    return r;
 }
 
 /* Parse one decimal number (optional sign, digits, fraction, exponent) from

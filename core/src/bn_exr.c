@@ -17,6 +17,7 @@
  * (the library never prints).
  */
 #include "bn/bn_exr.h"
+#include "bn/bn_fs.h"
 #include "bn_exr_imf.h"
 #include "bn_exr_internal.h"
 
@@ -151,23 +152,18 @@ bn_result bn_exr_read_fail(bn_error *err, const src *s, exr_result_t rv, const c
     return bn_error_set(err, bn_exr_read_code(rv, s), "%s: %s: %s", name, what, bn_exr_exr_msg(rv));
 }
 
-/* Open `path` as a pread source. */
-bn_result bn_exr_src_open_file(src *s, const char *path, bn_error *err)
+/* Open `path` as a pread source: a regular file (never blocking on a FIFO
+ * or a device, bn_fs.h), inside `folder` unless it is NULL or allow_outside. */
+bn_result bn_exr_src_open_file(src *s, const char *path, const char *folder, int allow_outside, bn_error *err)
 {
     memset(s, 0, sizeof *s);
-    s->fd = open(path, O_RDONLY);
-    if (s->fd < 0)
-        return bn_error_set(err, BN_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    struct stat st;
-    int e = fstat(s->fd, &st) != 0 ? errno : 0;
-    if (e || !S_ISREG(st.st_mode)) {
-        close(s->fd);
-        s->fd = -1;
-        if (e)
-            return bn_error_set(err, BN_ERR_IO, "%s: cannot stat: %s", path, strerror(e));
-        return bn_error_set(err, BN_ERR_IO, "%s: not a regular file", path);
-    }
-    s->size = (size_t)st.st_size;
+    s->fd = -1;
+    bn_input_file f;
+    bn_result r = bn_input_open(path, folder, allow_outside, (uint64_t)SIZE_MAX, &f, err);
+    if (r != BN_OK)
+        return r;
+    s->fd = f.fd;
+    s->size = (size_t)f.size;
     return BN_OK;
 }
 
@@ -191,10 +187,11 @@ bn_result bn_exr_read_start(src *s, const char *name, const exr_context_initiali
     return BN_OK;
 }
 
-bn_result bn_exr_read_file(const char *path, bn_exr_reader read, void *out, void *info, bn_error *err)
+bn_result bn_exr_read_file(const char *path, const char *folder, int allow_outside, bn_exr_reader read, void *out,
+                           void *info, bn_error *err)
 {
     src s;
-    bn_result r = bn_exr_src_open_file(&s, path, err);
+    bn_result r = bn_exr_src_open_file(&s, path, folder, allow_outside, err);
     if (r != BN_OK)
         return r;
     r = read(&s, path, out, info, err);
@@ -741,7 +738,7 @@ bn_result bn_exr_read_rgb(const char *path, bn_image_rgbf *out, bn_error *err)
     memset(out, 0, sizeof *out);
     if (!path)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_exr_read_rgb: no path");
-    return bn_exr_read_file(path, read_rgb, out, NULL, err);
+    return bn_exr_read_file(path, NULL, 0, read_rgb, out, NULL, err);
 }
 
 bn_result bn_exr_read_rgb_mem(const void *data, size_t size, const char *name, bn_image_rgbf *out, bn_error *err)

@@ -381,10 +381,16 @@ bn_result bn_exr_read_cube_chain_mem(const void *data, size_t size, const char *
 
 bn_result bn_exr_read_cube_chain(const char *path, bn_cube_chain *out, bn_exr_read_info *info, bn_error *err)
 {
+    return bn_exr_read_cube_chain_in(path, NULL, 0, out, info, err);
+}
+
+bn_result bn_exr_read_cube_chain_in(const char *path, const char *folder, int allow_outside, bn_cube_chain *out,
+                                    bn_exr_read_info *info, bn_error *err)
+{
     if (!out)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_exr_read_cube_chain: no output chain");
     memset(out, 0, sizeof *out);
     if (!path)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_exr_read_cube_chain: no path");
-    return bn_exr_read_file(path, read_chain, out, info, err);
+    return bn_exr_read_file(path, folder, allow_outside, read_chain, out, info, err);
 }

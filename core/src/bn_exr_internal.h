@@ -36,8 +36,9 @@ exr_context_initializer_t bn_exr_read_init(src *s, int max_w, int max_h, int max
 bn_result bn_exr_read_code(exr_result_t rv, const src *s);
 /* "name: what: reason" with the class of bn_exr_read_code. */
 bn_result bn_exr_read_fail(bn_error *err, const src *s, exr_result_t rv, const char *name, const char *what);
-/* Open `path` as a pread source; bn_exr_src_close closes it. */
-bn_result bn_exr_src_open_file(src *s, const char *path, bn_error *err);
+/* Open `path` as a pread source (a regular file, inside folder unless it is
+ * NULL or allow_outside: bn_fs.h); bn_exr_src_close closes it. */
+bn_result bn_exr_src_open_file(src *s, const char *path, const char *folder, int allow_outside, bn_error *err);
 void bn_exr_src_close(src *s);
 /* Start reading s with init into *ctx: BN_OK, else "name: not a readable
  * OpenEXR file: reason" (*ctx NULL). */
@@ -45,7 +46,8 @@ bn_result bn_exr_read_start(src *s, const char *name, const exr_context_initiali
                             bn_error *err);
 /* Open path as a source, run read(s, path, out, info, err), close it. */
 typedef bn_result (*bn_exr_reader)(src *s, const char *name, void *out, void *info, bn_error *err);
-bn_result bn_exr_read_file(const char *path, bn_exr_reader read, void *out, void *info, bn_error *err);
+bn_result bn_exr_read_file(const char *path, const char *folder, int allow_outside, bn_exr_reader read, void *out,
+                           void *info, bn_error *err);
 /* exr_finish a context when there is one; *ctx is NULL after. */
 void bn_exr_finish(exr_context_t *ctx);
 

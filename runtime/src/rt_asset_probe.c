@@ -74,7 +74,7 @@ static bn_result read_chain(rt_loader *L, int ri, const char *what, bn_cube_chai
     if (r != BN_OK)
         return r;
     if (path[0])
-        r = bn_exr_read_cube_chain(path, c, info, err);
+        r = bn_exr_read_cube_chain_in(path, L->v->base_dir, L->desc->allow_outside_uris, c, info, err);
     else
         r = bn_exr_read_cube_chain_mem(data, size, label, c, info, err);
     if (owned)

@@ -22,6 +22,7 @@
 #include "bn/bn_json.h"
 #include "bn/bn_math.h"
 #include "bn/bn_probe_check.h"
+#include "bn/bn_fs.h"
 #include "bn/bn_uri.h"
 #include "validate.h"
 
@@ -205,12 +206,13 @@ int vld_load_uri(vctx *v, const char *uri, const bn_json *at, bn_diag_id fail_id
         vld_issue(v, r == BN_ERR_INVALID ? BN_DIAG_URI_ESCAPES : fail_id, at, "%s", err.msg);
         return -1;
     }
-    char *buf;
-    if (bn_read_file(path, max_bytes(v), &buf, size, &err) != BN_OK) {
-        vld_issue(v, fail_id, at, "%s", err.msg);
+    /* a regular file inside the asset's folder (symlinks resolved), bn_fs.h */
+    r = bn_input_slurp(path, v->base_dir, v->opt->allow_outside_uris, max_bytes(v), data, size, NULL, &err);
+    if (r != BN_OK) {
+        vld_issue(v, r == BN_ERR_INVALID && strstr(err.msg, "outside the asset's folder") ? BN_DIAG_URI_ESCAPES : fail_id,
+                  at, "%s", err.msg);
         return -1;
     }
-    *data = (uint8_t *)buf;
     return 0;
 }
 

@@ -80,6 +80,11 @@ typedef struct bn_exr_read_info {
 
 /* Read a chain written in the layout above; info may be NULL. */
 bn_result bn_exr_read_cube_chain(const char *path, bn_cube_chain *out, bn_exr_read_info *info, bn_error *err);
+/* The same for a file an asset names: a regular file (bn_fs.h: never blocks
+ * on a FIFO or device) whose real path lies inside `folder` unless
+ * allow_outside. Every reader of a path opens it this way. */
+bn_result bn_exr_read_cube_chain_in(const char *path, const char *folder, int allow_outside, bn_cube_chain *out,
+                                    bn_exr_read_info *info, bn_error *err);
 /* The same from memory (bufferView resources, fuzzing). `name` is for messages. */
 bn_result bn_exr_read_cube_chain_mem(const void *data, size_t size, const char *name, bn_cube_chain *out,
                                      bn_exr_read_info *info, bn_error *err);
