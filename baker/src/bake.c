@@ -9,6 +9,7 @@
 #include <errno.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "bake.h"
 #include "bn/bn_atomic.h"
@@ -72,6 +73,9 @@ static bn_result check_desc(const bn_bake_desc *d, bn_error *err)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "an input and an output are required");
     if (same_file(d->input, d->output) || strcmp(d->input, d->output) == 0)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "%s: refusing to overwrite the input", d->output);
+    bn_result clash = bake_output_check_clash(d->input, d->output, err);
+    if (clash != BN_OK)
+        return clash;
     if (d->report && same_file(d->input, d->report))
         return bn_error_set(err, BN_ERR_INVALID_ARG, "%s: refusing to overwrite the input", d->report);
     if (!(d->fresnel_error >= 0) || d->vpl_paths < 0 || d->vpl_depth < 0 || d->vpl_out < 0 || d->vpl_bake < 0 || !(d->vpl_threshold >= 0) ||
@@ -137,6 +141,7 @@ bn_result bn_bake(const bn_bake_desc *d, bn_bake_stats *stats, bn_error *err)
     for (int s = 0; s < BN_STAGE_COUNT && r == BN_OK; s++) {
         double ts = bn_time_now();
         bake_progress(&c, (bn_bake_stage)s, 0, 1);
+        bn_fault_stage(stage_names[s]);
         switch (s) {
         case BN_STAGE_LOAD: r = bake_load(&c, err); break;
         case BN_STAGE_ANALYSE: r = bake_analyse(&c, err); break;
@@ -157,14 +162,24 @@ bn_result bn_bake(const bn_bake_desc *d, bn_bake_stats *stats, bn_error *err)
             r = bn_error_set(err, BN_ERR_INTERRUPTED, "interrupted");
         if (r != BN_OK)
             stats->failed_stage = s;
+        if (r != BN_OK && c.switched)
+            break; /* the new output is in place: say so below */
         stats->stage[s].seconds = bn_time_now() - ts;
         bake_progress(&c, (bn_bake_stage)s, 1, 1);
         if (r == BN_OK)
             bake_log(&c, 1, "%s: %.3f s%s", stage_names[s], stats->stage[s].seconds, "");
     }
+    /* what the output is now (docs/conventions.md "Output files") */
+    const char *state = c.switched ? "the new output is complete"
+                        : c.had_previous || access(d->output, F_OK) == 0 ? "the previous output is intact"
+                                                                          : "no output was written";
     if (r == BN_ERR_INTERRUPTED) {
         bn_atomic_abort_all();
-        bn_error_set(err, BN_ERR_INTERRUPTED, "interrupted: no output was written");
+        bn_error_set(err, BN_ERR_INTERRUPTED, "interrupted%s: %s", c.switched ? " after the switch" : "", state);
+    } else if (r != BN_OK && stats->failed_stage == BN_STAGE_WRITE) {
+        char msg[sizeof err->msg];
+        snprintf(msg, sizeof msg, "%s", err->msg);
+        bn_error_set(err, r, "%s; %s", msg, state);
     }
     stats->peak_rss_mb = peak_rss_mb();
     if (r == BN_OK && d->report)

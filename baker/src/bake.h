@@ -126,10 +126,31 @@ typedef struct bake_ctx {
     size_t warning_count;
     char **outputs;          /* files written (for the summary and cleanup) */
     size_t output_count;
+    /* bake_output.c: the output as one step */
+    char **old_refs;         /* files the previous output named (inside its folder) */
+    size_t old_ref_count;
+    int had_previous;        /* the output path existed when the write stage began */
+    int switched;            /* the new output replaced the previous one */
 } bake_ctx;
 
 
 /* ---- the stages ---- */
+
+/* bake_output.c (docs/conventions.md "Output files"): before the write
+ * stage writes anything, removes stale temps of dead processes, protects the
+ * input's files, remembers what the previous output named and starts
+ * staging; after it, switches with one rename and removes what only the
+ * previous output used. bake_output_abort removes every staged temp. */
+bn_result bake_output_begin(bake_ctx *c, bn_error *err);
+bn_result bake_output_finish(bake_ctx *c, bn_error *err);
+void bake_output_abort(bake_ctx *c);
+/* A clash of the output with a file the input names (by name or by
+ * device+inode), known before any work: BN_ERR_INVALID_ARG. */
+bn_result bake_output_check_clash(const char *input, const char *output, bn_error *err);
+/* The files a glTF/GLB names (buffers, images, BURNISH_metals resources),
+ * resolved against its folder, only those inside it; *n entries malloc'd. */
+char **bake_output_refs(const char *gltf, size_t *n);
+void bake_output_free_list(char **l, size_t n);
 
 bn_result bake_load(bake_ctx *c, bn_error *err);             /* bake_load.c */
 bn_result bake_analyse(bake_ctx *c, bn_error *err);          /* bake_analyse.c */

@@ -54,5 +54,6 @@ void bake_ctx_free(bake_ctx *c)
     for (size_t i = 0; i < c->output_count; i++)
         free(c->outputs[i]);
     free(c->outputs);
+    bake_output_free_list(c->old_refs, c->old_ref_count);
     memset(c, 0, sizeof *c);
 }

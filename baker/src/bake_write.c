@@ -3,7 +3,8 @@
  * the original scene, the metal fallbacks (core baseColorFactor = F0), the
  * extension blocks on root, materials and nodes (an instanced dynamic node's
  * instanceProbes), and the VPL accessors.
- * Files written by a bake that then fails are removed again. */
+ * The files are content-addressed and staged; bake_output.c switches them
+ * in with one rename (docs/conventions.md "Output files"). */
 #include <ctype.h>
 #include <math.h>
 #include <stdio.h>
@@ -15,30 +16,9 @@
 #include "bake.h"
 #include "bn/bn_atomic.h"
 #include "bn/bn_checked.h"
+#include "bn/bn_fs.h"
 #include "bn/bn_json.h"
 #include "bn/bn_uri.h"
-
-static int remember(bake_ctx *c, const char *path)
-{
-    char **n = bn_realloc_array(c->outputs, c->output_count + 1, sizeof *n);
-    if (!n)
-        return 0;
-    c->outputs = n;
-    size_t l = strlen(path);
-    if (!(c->outputs[c->output_count] = malloc(l + 1)))
-        return 0;
-    memcpy(c->outputs[c->output_count++], path, l + 1);
-    return 1;
-}
-
-static void forget_all(bake_ctx *c)
-{
-    for (size_t i = 0; i < c->output_count; i++) {
-        unlink(c->outputs[i]);
-        free(c->outputs[i]);
-    }
-    c->output_count = 0;
-}
 
 /* "dir/name.gltf" -> dir "dir", stem "name". */
 static void split_output(const char *out, char *dir, size_t dcap, char *stem, size_t scap)
@@ -101,27 +81,63 @@ static bn_result read_back(const char *path, size_t max, uint8_t **out, size_t *
     return r;
 }
 
-/* One probe chain as an EXR: a file next to the output (remembered, so that
- * a failed bake removes it), or, when blob is not NULL, its bytes: written to
- * a temporary file in the output's folder (bn_exr writes files; the temp is
- * registered with bn_atomic so an interrupt removes it), read back, removed. */
-static bn_result write_chain(bake_ctx *c, const char *dir, const char *file, const bn_cube_chain *chain,
-                             const char *kind, bn_gltf_new_blob *blob, bn_error *err)
+/* 64-bit FNV-1a of a file's bytes as 16 hex digits (the same hash as the
+ * .bin's, docs/conventions.md "Output files"). */
+static bn_result file_hash16(const char *path, char out[17], bn_error *err)
 {
+    uint8_t *d;
+    size_t n;
+    bn_result r = bn_input_slurp(path, NULL, 1, 0, &d, &n, NULL, err);
+    if (r != BN_OK)
+        return r;
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (size_t i = 0; i < n; i++) {
+        h ^= d[i];
+        h *= 0x100000001b3ull;
+    }
+    free(d);
+    snprintf(out, 17, "%016llx", (unsigned long long)h);
+    return BN_OK;
+}
+
+/* One probe chain as an EXR: a file next to the output named by its bytes'
+ * hash (file: "stem.probeN." and ext: "radiance.exr"), staged for the switch
+ * (bake_output.c), or, when blob is not NULL, its bytes: written to a
+ * temporary file in the output's folder (bn_exr writes files; the temp is
+ * registered with bn_atomic so an interrupt removes it), read back, removed.
+ * *name receives the file name. */
+static bn_result write_chain(bake_ctx *c, const char *dir, const char *file, const char *ext,
+                             const bn_cube_chain *chain, const char *kind, bn_gltf_new_blob *blob, char *name,
+                             size_t name_cap, bn_error *err)
+{
+    (void)c;
     char path[4200];
     bn_exr_write_options o = {BN_EXR_PIXEL_HALF, BN_EXR_PIXEL_FLOAT, kind};
     if (chain_max(chain) > 65504.0f)
         o.rgb_type = BN_EXR_PIXEL_FLOAT; /* HALF would overflow: keep the exact values */
+    /* a temp name the next bake removes if this process dies (".tmp-<pid>-") */
+    snprintf(path, sizeof path, "%s/%s%s%s.tmp-%ld-x", dir, blob ? "." : "", file, kind, (long)getpid());
+    const int slot = bn_atomic_register(path);
+    bn_atomic_stage_pause(1);
+    bn_result r = bn_exr_write_cube_chain(path, chain, &o, err);
+    bn_atomic_stage_pause(0);
     if (!blob) {
-        snprintf(path, sizeof path, "%s/%s", dir, file);
-        bn_result r = bn_exr_write_cube_chain(path, chain, &o, err);
-        if (r == BN_OK && !remember(c, path))
-            r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        char h[17];
+        if (r == BN_OK)
+            r = file_hash16(path, h, err);
+        if (r == BN_OK) {
+            snprintf(name, name_cap, "%s%s.%s", file, h, ext);
+            char final[4400];
+            snprintf(final, sizeof final, "%s/%s", dir, name);
+            r = bn_atomic_stage_add(path, final, err); /* registers the temp itself */
+        } else {
+            unlink(path);
+        }
+        if (slot >= 0)
+            bn_atomic_unregister(slot);
         return r;
     }
-    snprintf(path, sizeof path, "%s/.%s.embed-%ld", dir, file, (long)getpid());
-    const int slot = bn_atomic_register(path);
-    bn_result r = bn_exr_write_cube_chain(path, chain, &o, err);
+    snprintf(name, name_cap, "%s%s", file, ext);
     uint8_t *bytes = NULL;
     size_t size = 0;
     if (r == BN_OK)
@@ -197,14 +213,19 @@ bn_result bake_write(bake_ctx *c, bn_error *err)
         r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
         goto done;
     }
+    /* the output as one step: staged from here (bake_output.c) */
+    if ((r = bake_output_begin(c, err)) != BN_OK)
+        goto done;
     /* probe images */
     size_t ri = 0;
     for (size_t p = 0; p < c->probe_count && r == BN_OK; p++) {
         const bake_probe_result *pr = &c->probes[p];
         const bake_dynamic *d = &c->dynamic[pr->dynamic];
         bn_ext_probe *ep = &root.probes[p];
-        snprintf(names[ri], sizeof names[ri], "%s.probe%zu.radiance.exr", stem, p);
-        if ((r = write_chain(c, dir, names[ri], &pr->radiance, "radiance", embed ? &blobs[ri] : NULL, err)) != BN_OK)
+        char file[1100];
+        snprintf(file, sizeof file, "%s.probe%zu.", stem, p);
+        if ((r = write_chain(c, dir, file, "radiance.exr", &pr->radiance, "radiance", embed ? &blobs[ri] : NULL,
+                             names[ri], sizeof names[ri], err)) != BN_OK)
             break;
         set_resource(&root.resources[ri], c->level.doc, &e, blobs, names[ri], embed, ri);
         ep->radiance = (int)ri++;
@@ -217,9 +238,8 @@ bn_result bake_write(bake_ctx *c, bn_error *err)
         memcpy(ep->influence_min, pr->influence_min, sizeof ep->influence_min);
         memcpy(ep->influence_max, pr->influence_max, sizeof ep->influence_max);
         if (pr->specular.levels) {
-            snprintf(names[ri], sizeof names[ri], "%s.probe%zu.specular.exr", stem, p);
-            if ((r = write_chain(c, dir, names[ri], &pr->specular, "specular", embed ? &blobs[ri] : NULL, err)) !=
-                BN_OK)
+            if ((r = write_chain(c, dir, file, "specular.exr", &pr->specular, "specular", embed ? &blobs[ri] : NULL,
+                                 names[ri], sizeof names[ri], err)) != BN_OK)
                 break;
             set_resource(&root.resources[ri], c->level.doc, &e, blobs, names[ri], embed, ri);
             ep->has_specular = 1;
@@ -325,10 +345,11 @@ bn_result bake_write(bake_ctx *c, bn_error *err)
     e.draco_fallback = c->desc->draco_fallback;
     e.compression = (bn_gltf_compression)c->desc->compression;
     e.generator = NULL;
+    e.content_names = 1;
     r = bn_gltf_save(c->level.doc, &e, c->desc->output, err);
-    if (r == BN_OK && !remember(c, c->desc->output))
-        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
-    if (r == BN_OK) {
+    if (r == BN_OK)
+        r = bake_output_finish(c, err);
+    if (c->switched) {
         size_t total = 0;
         for (size_t i = 0; i < c->output_count; i++) {
             struct stat st;
@@ -340,8 +361,8 @@ bn_result bake_write(bake_ctx *c, bn_error *err)
         c->stats->probes = c->probe_count;
     }
 done:
-    if (r != BN_OK)
-        forget_all(c);
+    if (r != BN_OK && !c->switched)
+        bake_output_abort(c);
     free(root.resources);
     free(root.probes);
     free(names);

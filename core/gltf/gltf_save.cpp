@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <set>
 #include <sstream>
@@ -183,6 +185,20 @@ bn_gltf_compression effective_compression(const bn_gltf_doc *doc, const bn_gltf_
     if (meshopt)
         return BN_GLTF_COMPRESS_MESHOPT;
     return draco ? BN_GLTF_COMPRESS_KEEP : BN_GLTF_COMPRESS_NONE;
+}
+
+/* 64-bit FNV-1a of the bytes as 16 hex digits (docs/conventions.md
+ * "Output files": content-addressed names). */
+std::string content_hash16(const uint8_t *p, size_t n)
+{
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (size_t i = 0; i < n; i++) {
+        h ^= p[i];
+        h *= 0x100000001b3ull;
+    }
+    char out[17];
+    std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+    return out;
 }
 
 void write_atomic(const std::string &path, const void *data, size_t len)
@@ -363,7 +379,8 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
     restore_all(J, ctx);
     fix_extension_lists(J, &ctx);
     std::vector<uint8_t> bin = merge_views(J, ctx);
-    const std::string bin_name = stem + ".bin";
+    const std::string bin_name = edit->content_names ? stem + "." + content_hash16(bin.data(), bin.size()) + ".bin"
+                                                     : stem + ".bin";
     if (bin.empty()) {
         J.erase("buffers");
     } else {

@@ -216,6 +216,14 @@ static int64_t sink_write(exr_const_context_t ctxt, void *userdata, const void *
     (void)error_cb;
     sink *k = userdata;
     uint64_t done = 0;
+    /* one fault step per file (bn_atomic.h): OpenEXR writes its header an
+     * attribute at a time, and every later call leaves the same state (a
+     * partial temp file) */
+    int fault = k->writes++ == 0 ? bn_fault_step("write") : 0;
+    if (fault) {
+        k->io_errno = fault;
+        return -1;
+    }
     while (done < sz) {
         ssize_t w = pwrite(k->fd, (const unsigned char *)buffer + done, (size_t)(sz - done), (off_t)(offset + done));
         if (w < 0) {
@@ -333,6 +341,7 @@ bn_result bn_exr_write_begin(bn_exr_writer *w, const char *path, exr_result_t *r
         return r;
     w->k.fd = fileno(w->af.f);
     w->k.io_errno = 0;
+    w->k.writes = 0;
     exr_context_initializer_t init = bn_exr_write_init(&w->k);
     w->ctx = NULL;
     w->what = "cannot start writing";

@@ -56,6 +56,7 @@ void bn_exr_finish(exr_context_t *ctx);
 typedef struct sink {
     int fd;
     int io_errno;
+    int writes; /* write calls so far (the fault hook counts the first as the file's write step) */
 } sink;
 
 exr_pixel_type_t bn_exr_exr_type(bn_exr_pixel p);
