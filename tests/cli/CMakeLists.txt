@@ -42,3 +42,11 @@ add_test(NAME cli_exr_sky COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_exr_sky.sh $<T
   $<TARGET_FILE:exr_recompress>)
 bn_test_properties(cli_exr_sky "cli;exr;baker;reference")
 set_tests_properties(cli_exr_sky PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+# The last good bake is never lost: ENOSPC, SIGKILL and SIGINT at every write step, SIGINT/SIGTERM at every
+# stage, through the BN_FAULT hook of bn_atomic (docs/conventions.md "Fault injection").
+find_program(BN_PYTHON3 python3)
+if(BN_PYTHON3)
+  add_test(NAME cli_atomic_faults COMMAND ${BN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_atomic_faults.py $<TARGET_FILE:burnish>)
+  bn_test_properties(cli_atomic_faults "cli;safety")
+  set_tests_properties(cli_atomic_faults PROPERTIES TIMEOUT 900)
+endif()
