@@ -104,6 +104,32 @@ bn_result bn_uri_resolve(const char *base_dir, const char *uri, int allow_outsid
         if (*seg == '/')
             seg++;
     }
+    if (!absolute) {
+        /* remove the dot segments ("a/../b" -> "b", "./b" -> "b", RFC 3986
+         * 5.2.4) so that no folder named on the way needs to exist */
+        size_t o = 0;
+        for (char *seg = dec; *seg;) {
+            char *slash = strchr(seg, '/');
+            size_t sl = slash ? (size_t)(slash - seg) : strlen(seg);
+            if (sl == 2 && seg[0] == '.' && seg[1] == '.' && o > 0 && !(o >= 2 && dec[o - 1] == '.' && dec[o - 2] == '.' && (o == 2 || dec[o - 3] == '/'))) {
+                while (o > 0 && dec[o - 1] != '/')
+                    o--;
+                if (o > 0)
+                    o--;
+            } else if (sl == 0 || (sl == 1 && seg[0] == '.')) {
+                /* dropped */
+            } else {
+                if (o > 0)
+                    dec[o++] = '/';
+                memmove(dec + o, seg, sl);
+                o += sl;
+            }
+            seg += sl;
+            if (*seg == '/')
+                seg++;
+        }
+        dec[o] = '\0';
+    }
     int w;
     if (absolute || !base_dir || !*base_dir)
         w = snprintf(out, cap, "%s", dec);

@@ -16,6 +16,7 @@
 #include "bn/bn_json.h"
 #include "bn/bn_math.h"
 #include "bn/bn_probe_check.h"
+#include "bn/bn_fs.h"
 #include "bn/bn_uri.h"
 #include "validate.h"
 
@@ -299,9 +300,22 @@ void vld_check_materials_core(vctx *v)
         if (uri && !bn_uri_is_data(uri)) {
             char path[4096];
             bn_error err;
-            if (bn_uri_resolve(v->base_dir ? v->base_dir : ".", uri, v->opt->allow_outside_uris, path, sizeof path, &err) ==
-                BN_ERR_INVALID)
+            bn_result rr = bn_uri_resolve(v->base_dir ? v->base_dir : ".", uri, v->opt->allow_outside_uris, path,
+                                          sizeof path, &err);
+            if (rr == BN_ERR_INVALID) {
                 vld_issue(v, BN_DIAG_URI_ESCAPES, bn_json_get(im, "uri"), "%s", err.msg);
+            } else if (rr == BN_OK && v->base_dir) {
+                /* the loaders open it as bn_fs.h says (a missing image is
+                 * their warning): a FIFO, a device, a directory or a file
+                 * outside the folder is refused here too */
+                bn_input_file f;
+                bn_result fr = bn_input_open(path, v->base_dir, v->opt->allow_outside_uris, 0, &f, &err);
+                if (fr == BN_OK)
+                    bn_input_close(&f);
+                else if (fr == BN_ERR_INVALID)
+                    vld_issue(v, strstr(err.msg, "outside the asset's folder") ? BN_DIAG_URI_ESCAPES : BN_DIAG_IO_ERROR,
+                              bn_json_get(im, "uri"), "%s", err.msg);
+            }
         }
     }
 }
