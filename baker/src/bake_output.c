@@ -150,15 +150,15 @@ static int hex16_at(const char *s)
     return 1;
 }
 
-/* One of the content-addressed names a bake of `stem` writes:
- * stem.<16hex>.bin, stem.probe<N>.<16hex>.radiance.exr / .specular.exr. */
+/* One of the names a bake of `stem` writes: stem.bin, stem.<16hex>.bin,
+ * stem.probe<N>[.<16hex>].radiance.exr / .specular.exr. */
 static int bake_owned_name(const char *name, const char *stem)
 {
     size_t sl = strlen(stem);
     if (strncmp(name, stem, sl) != 0 || name[sl] != '.')
         return 0;
     const char *p = name + sl + 1;
-    if (strlen(p) == 20 && hex16_at(p) && strcmp(p + 16, ".bin") == 0)
+    if (strcmp(p, "bin") == 0 || (strlen(p) == 20 && hex16_at(p) && strcmp(p + 16, ".bin") == 0))
         return 1;
     if (strncmp(p, "probe", 5) != 0)
         return 0;
@@ -167,9 +167,11 @@ static int bake_owned_name(const char *name, const char *stem)
         return 0;
     while (isdigit((unsigned char)*p))
         p++;
-    if (*p++ != '.' || strlen(p) < 17 || !hex16_at(p) || p[16] != '.')
+    if (*p++ != '.')
         return 0;
-    return strcmp(p + 17, "radiance.exr") == 0 || strcmp(p + 17, "specular.exr") == 0;
+    if (strlen(p) >= 17 && hex16_at(p) && p[16] == '.')
+        p += 17;
+    return strcmp(p, "radiance.exr") == 0 || strcmp(p, "specular.exr") == 0;
 }
 
 static void split(const char *out, char *dir, size_t dcap, char *stem, size_t scap)

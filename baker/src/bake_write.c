@@ -100,8 +100,9 @@ static bn_result file_hash16(const char *path, char out[17], bn_error *err)
     return BN_OK;
 }
 
-/* One probe chain as an EXR: a file next to the output named by its bytes'
- * hash (file: "stem.probeN." and ext: "radiance.exr"), staged for the switch
+/* One probe chain as an EXR: a file next to the output (file: "stem.probeN."
+ * and ext: "radiance.exr"; the hash of its bytes between them when the
+ * plain name holds other bytes), staged for the switch
  * (bake_output.c), or, when blob is not NULL, its bytes: written to a
  * temporary file in the output's folder (bn_exr writes files; the temp is
  * registered with bn_atomic so an interrupt removes it), read back, removed.
@@ -122,17 +123,21 @@ static bn_result write_chain(bake_ctx *c, const char *dir, const char *file, con
     bn_result r = bn_exr_write_cube_chain(path, chain, &o, err);
     bn_atomic_stage_pause(0);
     if (!blob) {
+        /* the plain name, unless a file there holds other bytes (the
+         * previous output's, say): then the content-addressed name */
+        char final[4400];
+        snprintf(name, name_cap, "%s%s", file, ext);
+        snprintf(final, sizeof final, "%s/%s", dir, name);
         char h[17];
-        if (r == BN_OK)
+        if (r == BN_OK && access(final, F_OK) == 0 && !bn_atomic_same_bytes(path, final)) {
             r = file_hash16(path, h, err);
-        if (r == BN_OK) {
             snprintf(name, name_cap, "%s%s.%s", file, h, ext);
-            char final[4400];
             snprintf(final, sizeof final, "%s/%s", dir, name);
-            r = bn_atomic_stage_add(path, final, err); /* registers the temp itself */
-        } else {
-            unlink(path);
         }
+        if (r == BN_OK)
+            r = bn_atomic_stage_add(path, final, err); /* registers the temp itself */
+        else
+            unlink(path);
         if (slot >= 0)
             bn_atomic_unregister(slot);
         return r;

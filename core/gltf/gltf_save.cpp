@@ -379,8 +379,27 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
     restore_all(J, ctx);
     fix_extension_lists(J, &ctx);
     std::vector<uint8_t> bin = merge_views(J, ctx);
-    const std::string bin_name = edit->content_names ? stem + "." + content_hash16(bin.data(), bin.size()) + ".bin"
-                                                     : stem + ".bin";
+    std::string bin_name = stem + ".bin";
+    if (edit->content_names && !bin.empty()) {
+        /* the plain name, unless a file there holds other bytes (the
+         * previous output's): then the content-addressed name */
+        std::vector<unsigned char> there;
+        const std::string plain = out_dir + "/" + bin_name;
+        struct stat st;
+        if (stat(plain.c_str(), &st) == 0) {
+            bool same = false;
+            if (S_ISREG(st.st_mode) && static_cast<unsigned long long>(st.st_size) == bin.size()) {
+                try {
+                    read_file(plain, bin.size(), &there, nullptr, "save");
+                    same = there.size() == bin.size() && std::memcmp(there.data(), bin.data(), bin.size()) == 0;
+                } catch (const Fail &) {
+                    same = false;
+                }
+            }
+            if (!same)
+                bin_name = stem + "." + content_hash16(bin.data(), bin.size()) + ".bin";
+        }
+    }
     if (bin.empty()) {
         J.erase("buffers");
     } else {

@@ -253,8 +253,7 @@ void bn_atomic_stage_abort(void)
     stage_paused = 0;
 }
 
-/* Same bytes in both files (both regular)? */
-static int same_bytes(const char *a, const char *b)
+int bn_atomic_same_bytes(const char *a, const char *b)
 {
     FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
     int same = fa && fb;
@@ -333,7 +332,7 @@ bn_result bn_atomic_stage_commit(const char *main_path, int (*cancelled)(void), 
     for (size_t i = 0; i < stage_n; i++) {
         struct stat st;
         if (stat(stage[i].final, &st) == 0 && is_protected(&st) &&
-            (i == main_i || !same_bytes(stage[i].tmp, stage[i].final))) {
+            (i == main_i || !bn_atomic_same_bytes(stage[i].tmp, stage[i].final))) {
             bn_error_set(err, BN_ERR_INVALID, "%s: is a file the input uses; refusing to replace it", stage[i].final);
             rollback();
             return err ? err->code : BN_ERR_INVALID;
@@ -346,7 +345,7 @@ bn_result bn_atomic_stage_commit(const char *main_path, int (*cancelled)(void), 
         staged *s = &stage[i];
         struct stat st;
         int exists = stat(s->final, &st) == 0;
-        if (exists && S_ISREG(st.st_mode) && same_bytes(s->tmp, s->final)) {
+        if (exists && S_ISREG(st.st_mode) && bn_atomic_same_bytes(s->tmp, s->final)) {
             unlink(s->tmp); /* already there, byte for byte */
         } else {
             if (step_before("rename") || rename(s->tmp, s->final) != 0) {

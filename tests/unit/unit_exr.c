@@ -660,8 +660,8 @@ static void check_read_rejections(void)
     CHECK(write_raw_rgb(path, 8, 48, 0, 0, EXR_PIXEL_FLOAT, 0));
     expect_read_error("unit_exr_rgb_single.exr", BN_ERR_INVALID, "part 0");
     expect_read_error("unit_exr_missing.exr", BN_ERR_IO, "unit_exr_missing.exr");
-    CHECK(bn_exr_read_cube_chain(tmp_dir, &c, NULL, &err) == BN_ERR_IO); /* a directory */
-    CHECK_MSG(strstr(err.msg, "not a regular file") != NULL, "%s", err.msg);
+    CHECK(bn_exr_read_cube_chain(tmp_dir, &c, NULL, &err) == BN_ERR_INVALID); /* a directory (bn_fs.h) */
+    CHECK_MSG(strstr(err.msg, "only regular files") != NULL, "%s", err.msg);
     static const char junk[] = "this is not an OpenEXR file at all";
     CHECK(bn_exr_read_cube_chain_mem(junk, sizeof junk, "junk", &c, NULL, &err) == BN_ERR_PARSE);
     CHECK_MSG(strncmp(err.msg, "junk: ", 6) == 0, "%s", err.msg);

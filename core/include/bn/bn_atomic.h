@@ -70,6 +70,8 @@ void bn_atomic_stage_protect(unsigned long long dev, unsigned long long ino);
  * rename: when it returns non-zero the commit rolls back and returns
  * BN_ERR_INTERRUPTED. */
 bn_result bn_atomic_stage_commit(const char *main_path, int (*cancelled)(void), bn_error *err);
+/* 1 if both files can be read and hold the same bytes. */
+int bn_atomic_same_bytes(const char *a, const char *b);
 /* Remove every staged temp and end staging. */
 void bn_atomic_stage_abort(void);
 /* 1 once the last commit's main rename happened (the new output is in place). */

@@ -370,8 +370,9 @@ typedef struct bn_gltf_edit {
     const bn_gltf_new_blob *new_blobs;      /* appended as bufferViews, in order */
     size_t new_blob_count;
     const char *generator;                  /* asset.generator, or NULL to keep */
-    int content_names;                      /* 1: the .bin is named "<stem>.<16 hex digits of its bytes'
-                                               hash>.bin" (docs/conventions.md "Output files") */
+    int content_names;                      /* 1: when "<stem>.bin" holds other bytes, the .bin is
+                                               "<stem>.<16 hex digits of its bytes' hash>.bin"
+                                               (docs/conventions.md "Output files") */
 } bn_gltf_edit;
 
 /* The bufferView index new blob i will have in the output of bn_gltf_save(doc, edit, ...).
