@@ -382,7 +382,8 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
     std::string bin_name = stem + ".bin";
     if (edit->content_names && !bin.empty()) {
         /* the plain name, unless a file there holds other bytes (the
-         * previous output's): then the content-addressed name */
+         * previous output's) or is the input's: then the content-addressed
+         * name */
         std::vector<unsigned char> there;
         const std::string plain = out_dir + "/" + bin_name;
         struct stat st;
@@ -396,7 +397,7 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
                     same = false;
                 }
             }
-            if (!same)
+            if (!same || is_input(plain))
                 bin_name = stem + "." + content_hash16(bin.data(), bin.size()) + ".bin";
         }
     }
