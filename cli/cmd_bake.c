@@ -66,7 +66,8 @@ static const char help[] =
     "                           also for meshopt)\n"
     "  --seed N                 random seed (default 1); the output is the same at any --threads\n"
     "  --threads N              worker threads (default: all cores)\n"
-    "  --allow-outside-uris     accept URIs that leave the level's folder\n"
+    "  --allow-outside-uris     allow URIs that resolve outside the level's folder\n"
+    "                           (absolute, ../, symlinks); still only regular files\n"
     BN_CLI_MAX_MEMORY_HELP
     "  --data-dir DIR           measured metals and CIE tables\n"
     "  -q, --quiet              print nothing but errors\n"

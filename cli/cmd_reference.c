@@ -52,7 +52,8 @@ static const char help[] =
     "  --exposure E          multiply the radiance before the PNG encoding (default 1)\n"
     "  --threads N           worker threads (default: all cores)\n"
     "  --data-dir DIR        measured metals and CIE tables (spectral Fresnel truth)\n"
-    "  --allow-outside-uris  accept URIs that leave the asset's folder\n"
+    "  --allow-outside-uris  allow URIs that resolve outside the asset's folder\n"
+    "                        (absolute, ../, symlinks); still only regular files\n"
     BN_CLI_MAX_MEMORY_HELP
     "  -q, --quiet           no progress bar, no summary\n"
     "  -h, --help\n"

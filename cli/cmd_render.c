@@ -50,7 +50,8 @@ static const char help2[] =
     "                        share of VPL visibility tests skipped (counted in the first frame)\n"
     "  --frames N            then render N more frames and print their median frame time\n"
     "                        (wall clock of bn_rt_render_frame + glFinish, per frame)\n"
-    "  --allow-outside-uris  accept URIs that leave the asset's folder\n"
+    "  --allow-outside-uris  allow URIs that resolve outside the asset's folder\n"
+    "                        (absolute, ../, symlinks); still only regular files\n"
     BN_CLI_MAX_MEMORY_HELP
     "  -q, --quiet           no warnings, no summary\n"
     "  -h, --help\n"

@@ -19,7 +19,8 @@ static const char help[] =
     "  --json              a JSON report per file, shaped like the Khronos\n"
     "                      glTF-Validator's (an array when there are several files)\n"
     "  --max-issues N      keep at most N issues per file (0 = all; counts stay exact)\n"
-    "  --allow-outside-uris  accept URIs that leave the asset's folder\n"
+    "  --allow-outside-uris  allow URIs that resolve outside the asset's folder\n"
+    "                        (absolute, ../, symlinks); still only regular files\n"
     BN_CLI_MAX_MEMORY_HELP
     "  -h, --help\n"
     "\n"

@@ -35,7 +35,8 @@ static const char help[] =
     "  --frames N            quit after N frames and print their median frame time (tests)\n"
     "  --keys KEYS           press one key per frame from KEYS (tests): letters and digits as\n"
     "                        below, '_' space, '<' '>' for [ ], '(' ')' for , .\n"
-    "  --allow-outside-uris  accept URIs that leave the asset's folder\n"
+    "  --allow-outside-uris  allow URIs that resolve outside the asset's folder\n"
+    "                        (absolute, ../, symlinks); still only regular files\n"
     BN_CLI_MAX_MEMORY_HELP
     "  -q, --quiet           no warnings\n"
     "  -h, --help\n"

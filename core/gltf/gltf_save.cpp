@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <set>
 #include <sstream>
@@ -185,6 +187,20 @@ bn_gltf_compression effective_compression(const bn_gltf_doc *doc, const bn_gltf_
     return draco ? BN_GLTF_COMPRESS_KEEP : BN_GLTF_COMPRESS_NONE;
 }
 
+/* 64-bit FNV-1a of the bytes as 16 hex digits (docs/conventions.md
+ * "Output files": content-addressed names). */
+std::string content_hash16(const uint8_t *p, size_t n)
+{
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (size_t i = 0; i < n; i++) {
+        h ^= p[i];
+        h *= 0x100000001b3ull;
+    }
+    char out[17];
+    std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+    return out;
+}
+
 void write_atomic(const std::string &path, const void *data, size_t len)
 {
     bn_error e;
@@ -303,7 +319,8 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
         bool embed = glb;
         std::vector<uint8_t> bytes; /* read once: to sniff the format, then to embed */
         if (glb && !data_uri && core_sources.count((int)i) && !doc->image_path[i].empty() && !doc->image_missing[i]) {
-            read_file(doc->image_path[i], doc->max_file_bytes, &bytes, nullptr, "image " + num(i));
+            read_file(doc->image_path[i], doc->max_file_bytes, &bytes, nullptr, doc->name + ": /images/" + num(i),
+                      doc->base_dir.c_str(), doc->allow_outside_uris);
             std::string mime = sniff_mime(bytes, im.mimeType, im.uri);
             embed = mime == "image/png" || mime == "image/jpeg";
         }
@@ -317,7 +334,8 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
                 if (doc->image_path[i].empty())
                     fail(BN_ERR_INVALID, doc->name + ": /images/" + num(i) + ": no source file to embed");
                 if (bytes.empty())
-                    read_file(doc->image_path[i], doc->max_file_bytes, &bytes, nullptr, "image " + num(i));
+                    read_file(doc->image_path[i], doc->max_file_bytes, &bytes, nullptr, doc->name + ": /images/" + num(i),
+                      doc->base_dir.c_str(), doc->allow_outside_uris);
             }
             if (bytes.empty())
                 fail(BN_ERR_INVALID, doc->name + ": /images/" + num(i) + ": empty image data");
@@ -361,7 +379,28 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
     restore_all(J, ctx);
     fix_extension_lists(J, &ctx);
     std::vector<uint8_t> bin = merge_views(J, ctx);
-    const std::string bin_name = stem + ".bin";
+    std::string bin_name = stem + ".bin";
+    if (edit->content_names && !bin.empty()) {
+        /* the plain name, unless a file there holds other bytes (the
+         * previous output's) or is the input's: then the content-addressed
+         * name */
+        std::vector<unsigned char> there;
+        const std::string plain = out_dir + "/" + bin_name;
+        struct stat st;
+        if (stat(plain.c_str(), &st) == 0) {
+            bool same = false;
+            if (S_ISREG(st.st_mode) && static_cast<unsigned long long>(st.st_size) == bin.size()) {
+                try {
+                    read_file(plain, bin.size(), &there, nullptr, "save");
+                    same = there.size() == bin.size() && std::memcmp(there.data(), bin.data(), bin.size()) == 0;
+                } catch (const Fail &) {
+                    same = false;
+                }
+            }
+            if (!same || is_input(plain))
+                bin_name = stem + "." + content_hash16(bin.data(), bin.size()) + ".bin";
+        }
+    }
     if (bin.empty()) {
         J.erase("buffers");
     } else {
@@ -395,7 +434,7 @@ bn_result save_impl(const bn_gltf_doc *doc, const bn_gltf_edit *edit, const std:
             if (same_file(to, c.from))
                 continue; /* saving next to the input: the image is already there */
             std::vector<unsigned char> bytes;
-            read_file(c.from, doc->max_file_bytes, &bytes, nullptr, "image");
+            read_file(c.from, doc->max_file_bytes, &bytes, nullptr, "image", doc->base_dir.c_str(), doc->allow_outside_uris);
             const std::string sub = path_dirname(c.rel);
             if (sub != ".")
                 mkdirs_under(out_dir, sub);

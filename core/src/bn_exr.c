@@ -17,6 +17,7 @@
  * (the library never prints).
  */
 #include "bn/bn_exr.h"
+#include "bn/bn_fs.h"
 #include "bn_exr_imf.h"
 #include "bn_exr_internal.h"
 
@@ -152,23 +153,18 @@ bn_result bn_exr_read_fail(bn_error *err, const src *s, exr_result_t rv, const c
     return bn_error_set(err, bn_exr_read_code(rv, s), "%s: %s: %s", name, what, bn_exr_exr_msg(rv));
 }
 
-/* Open `path` as a pread source. */
-bn_result bn_exr_src_open_file(src *s, const char *path, bn_error *err)
+/* Open `path` as a pread source: a regular file (never blocking on a FIFO
+ * or a device, bn_fs.h), inside `folder` unless it is NULL or allow_outside. */
+bn_result bn_exr_src_open_file(src *s, const char *path, const char *folder, int allow_outside, bn_error *err)
 {
     memset(s, 0, sizeof *s);
-    s->fd = open(path, O_RDONLY);
-    if (s->fd < 0)
-        return bn_error_set(err, BN_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    struct stat st;
-    int e = fstat(s->fd, &st) != 0 ? errno : 0;
-    if (e || !S_ISREG(st.st_mode)) {
-        close(s->fd);
-        s->fd = -1;
-        if (e)
-            return bn_error_set(err, BN_ERR_IO, "%s: cannot stat: %s", path, strerror(e));
-        return bn_error_set(err, BN_ERR_IO, "%s: not a regular file", path);
-    }
-    s->size = (size_t)st.st_size;
+    s->fd = -1;
+    bn_input_file f;
+    bn_result r = bn_input_open(path, folder, allow_outside, (uint64_t)SIZE_MAX, &f, err);
+    if (r != BN_OK)
+        return r;
+    s->fd = f.fd;
+    s->size = (size_t)f.size;
     return BN_OK;
 }
 
@@ -192,11 +188,11 @@ bn_result bn_exr_read_start(src *s, const char *name, const exr_context_initiali
     return BN_OK;
 }
 
-bn_result bn_exr_read_file(const char *path, bn_exr_reader read, void *out, void *info, bn_error *err,
-                           uint64_t max_bytes)
+bn_result bn_exr_read_file(const char *path, const char *folder, int allow_outside, bn_exr_reader read, void *out,
+                           void *info, bn_error *err, uint64_t max_bytes)
 {
     src s;
-    bn_result r = bn_exr_src_open_file(&s, path, err);
+    bn_result r = bn_exr_src_open_file(&s, path, folder, allow_outside, err);
     if (r != BN_OK)
         return r;
     s.max_bytes = max_bytes;
@@ -222,6 +218,14 @@ static int64_t sink_write(exr_const_context_t ctxt, void *userdata, const void *
     (void)error_cb;
     sink *k = userdata;
     uint64_t done = 0;
+    /* one fault step per file (bn_atomic.h): OpenEXR writes its header an
+     * attribute at a time, and every later call leaves the same state (a
+     * partial temp file) */
+    int fault = k->writes++ == 0 ? bn_fault_step("write") : 0;
+    if (fault) {
+        k->io_errno = fault;
+        return -1;
+    }
     while (done < sz) {
         ssize_t w = pwrite(k->fd, (const unsigned char *)buffer + done, (size_t)(sz - done), (off_t)(offset + done));
         if (w < 0) {
@@ -339,6 +343,7 @@ bn_result bn_exr_write_begin(bn_exr_writer *w, const char *path, exr_result_t *r
         return r;
     w->k.fd = fileno(w->af.f);
     w->k.io_errno = 0;
+    w->k.writes = 0;
     exr_context_initializer_t init = bn_exr_write_init(&w->k);
     w->ctx = NULL;
     w->what = "cannot start writing";
@@ -760,7 +765,7 @@ bn_result bn_exr_read_rgb_limit(const char *path, uint64_t max_bytes, bn_image_r
     memset(out, 0, sizeof *out);
     if (!path)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_exr_read_rgb: no path");
-    return bn_exr_read_file(path, read_rgb, out, NULL, err, max_bytes);
+    return bn_exr_read_file(path, NULL, 0, read_rgb, out, NULL, err, max_bytes);
 }
 
 bn_result bn_exr_read_rgb_mem(const void *data, size_t size, const char *name, bn_image_rgbf *out, bn_error *err)

@@ -421,16 +421,22 @@ bn_result bn_exr_read_cube_chain_mem_limit(const void *data, size_t size, const 
 
 bn_result bn_exr_read_cube_chain(const char *path, bn_cube_chain *out, bn_exr_read_info *info, bn_error *err)
 {
-    return bn_exr_read_cube_chain_limit(path, 0, out, info, err);
+    return bn_exr_read_cube_chain_in(path, NULL, 0, 0, out, info, err);
 }
 
 bn_result bn_exr_read_cube_chain_limit(const char *path, uint64_t max_bytes, bn_cube_chain *out,
                                        bn_exr_read_info *info, bn_error *err)
+{
+    return bn_exr_read_cube_chain_in(path, NULL, 0, max_bytes, out, info, err);
+}
+
+bn_result bn_exr_read_cube_chain_in(const char *path, const char *folder, int allow_outside, uint64_t max_bytes,
+                                    bn_cube_chain *out, bn_exr_read_info *info, bn_error *err)
 {
     if (!out)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_exr_read_cube_chain: no output chain");
     memset(out, 0, sizeof *out);
     if (!path)
         return bn_error_set(err, BN_ERR_INVALID_ARG, "bn_exr_read_cube_chain: no path");
-    return bn_exr_read_file(path, read_chain, out, info, err, max_bytes);
+    return bn_exr_read_file(path, folder, allow_outside, read_chain, out, info, err, max_bytes);
 }

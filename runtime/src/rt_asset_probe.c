@@ -145,7 +145,8 @@ static bn_result read_chain(rt_loader *L, int ri, const char *what, const bn_cub
     const uint64_t left = L->chain_bytes < limit ? limit - L->chain_bytes : 1;
     bn_error e = {0};
     if (path[0])
-        key.r = bn_exr_read_cube_chain_limit(path, left, &key.chain, &key.info, &e);
+        key.r = bn_exr_read_cube_chain_in(path, L->v->base_dir, L->desc->allow_outside_uris, left, &key.chain,
+                                          &key.info, &e);
     else
         key.r = bn_exr_read_cube_chain_mem_limit(data, size, label, left, &key.chain, &key.info, &e);
     if (owned)
