@@ -283,6 +283,7 @@ Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *
                  bool skip_images, LoadCtx *ctx, std::vector<FileId> *inputs, std::vector<std::string> *image_path,
                  std::vector<char> *image_missing)
 {
+    (void)skip_images; /* images are read either way: the hook decodes or only checks them */
     const std::string &nm = doc->name;
     Prepared P;
     GlbParts g;
@@ -453,34 +454,21 @@ Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *
                 } else {
                     const std::string path = external_path(doc, base_dir_given, uri, where);
                     (*image_path)[i] = path;
-                    if (!skip_images) {
-                        try {
-                            FileId id;
-                            read_file(path, doc->max_file_bytes, &bytes, &id, where, doc->base_dir.c_str(),
-                                      doc->allow_outside_uris);
-                            inputs->push_back(id);
-                        } catch (const Fail &f) {
-                            if (f.code != BN_ERR_IO)
-                                throw;
-                            doc->warning(f.msg + "; image kept undecoded");
-                            (*image_missing)[i] = 1;
-                            bytes.clear();
-                        }
-                    } else {
-                        /* not read, but checked as a read would be (bn_fs.h) */
-                        bn_input_file f;
-                        bn_error fe;
-                        bn_error_clear(&fe);
-                        const bn_result fr =
-                            bn_input_open(path.c_str(), doc->base_dir.c_str(), doc->allow_outside_uris, 0, &f, &fe);
-                        if (fr == BN_OK) {
-                            inputs->push_back(FileId{static_cast<dev_t>(f.dev), static_cast<ino_t>(f.ino)});
-                            bn_input_close(&f);
-                        } else if (fr == BN_ERR_IO) {
-                            (*image_missing)[i] = 1;
-                        } else {
-                            fail(fr, where + ": " + fe.msg);
-                        }
+                    /* read also when images are not decoded: the hook checks
+                     * their headers' sizes against the budget either way, so
+                     * that the validator (which skips decoding) refuses what
+                     * the loaders refuse */
+                    try {
+                        FileId id;
+                        read_file(path, doc->max_file_bytes, &bytes, &id, where, doc->base_dir.c_str(),
+                                  doc->allow_outside_uris);
+                        inputs->push_back(id);
+                    } catch (const Fail &f) {
+                        if (f.code != BN_ERR_IO)
+                            throw;
+                        doc->warning(f.msg + "; image kept undecoded");
+                        (*image_missing)[i] = 1;
+                        bytes.clear();
                     }
                 }
                 if (bytes.empty()) {

@@ -44,6 +44,26 @@ bool fs_write(std::string *err, const std::string &, const std::vector<unsigned 
     return false;
 }
 
+/* The width and height an image's header declares: a PNG's IHDR read
+ * directly (stb's info refuses sizes over 2^30 bytes as "too large" without
+ * giving them, and those are exactly the ones the budget must name), else
+ * stb's header parse (JPEG, BMP, ...). */
+bool image_size(const unsigned char *b, int size, int *w, int *h)
+{
+    static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (size >= 24 && std::memcmp(b, png, 8) == 0 && std::memcmp(b + 12, "IHDR", 4) == 0) {
+        const uint32_t W = uint32_t(b[16]) << 24 | uint32_t(b[17]) << 16 | uint32_t(b[18]) << 8 | b[19];
+        const uint32_t H = uint32_t(b[20]) << 24 | uint32_t(b[21]) << 16 | uint32_t(b[22]) << 8 | b[23];
+        if (W == 0 || H == 0 || W > 0x7fffffffu || H > 0x7fffffffu)
+            return false;
+        *w = int(W);
+        *h = int(H);
+        return true;
+    }
+    int comp = 0;
+    return stbi_info_from_memory(b, size, w, h, &comp) != 0;
+}
+
 /* Image loader hook: never fails the load. EXR (magic 76 2F 31 01) and data
  * stb cannot decode stay undecoded (uri/bufferView kept) with a warning;
  * decoded images are always 8-bit RGBA. */
@@ -51,8 +71,6 @@ bool image_hook(tinygltf::Image *img, const int idx, std::string *, std::string 
                 const unsigned char *bytes, int size, void *user)
 {
     LoadCtx *ctx = static_cast<LoadCtx *>(user);
-    if (ctx->skip_images)
-        return true;
     if (!ctx->budget_error.empty()) { /* the load fails after tinygltf returns */
         img->as_is = true;
         return true;
@@ -67,8 +85,10 @@ bool image_hook(tinygltf::Image *img, const int idx, std::string *, std::string 
     }
     int w = 0, h = 0, comp = 0;
     /* the header's dimensions against the budget before decoding: the decode
-     * holds stb's RGBA pixels and their copy (2 x w x h x 4 bytes) */
-    if (stbi_info_from_memory(bytes, size, &w, &h, &comp) && w > 0 && h > 0) {
+     * holds stb's RGBA pixels and their copy (2 x w x h x 4 bytes); also when
+     * images are not decoded (skip_images: the validator), so that both
+     * refuse the same files */
+    if (image_size(bytes, size, &w, &h) && w > 0 && h > 0) {
         const uint64_t need = bn_budget_image_bytes(uint64_t(w), uint64_t(h), 4, 2);
         try {
             ctx->doc->take(need, ctx->doc->name + ": /images/" + num(idx), "decoded RGBA8 pixels and their copy");
@@ -77,6 +97,10 @@ bool image_hook(tinygltf::Image *img, const int idx, std::string *, std::string 
             img->as_is = true;
             return true;
         }
+    }
+    if (ctx->skip_images) {
+        img->as_is = true;
+        return true;
     }
     w = h = comp = 0;
     unsigned char *px = stbi_load_from_memory(bytes, size, &w, &h, &comp, 4);
