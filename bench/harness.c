@@ -317,6 +317,7 @@ int bn_bench_load_asset(const bn_bench_io *io, const char *cmd, bn_rt_context *c
     ad.path = file;
     ad.allow_outside_uris = allow_outside_uris;
     ad.max_memory = io->max_memory;
+    ad.fallback = io->fallback;
     wc->io = io;
     ad.warn = bn_bench_print_warning;
     ad.warn_user = wc;

@@ -48,6 +48,16 @@ int bn_cli_parse_int(const char *cmd, const char *opt, const char *s, long lo, l
  * flag, the value and the range and returns 0 otherwise. On success the
  * budget is also set for the loads made through bn_cli_io(). */
 int bn_cli_parse_memory(const char *cmd, const char *s, uint64_t *out);
+/* --fallback (render, view): the loads made through bn_cli_io() keep an
+ * asset whose BURNISH_metals objects have errors, those objects drawn with
+ * core PBR (the spec's Fallback rules); without it such an asset is refused
+ * as validate and bake refuse it. */
+extern int bn_cli_fallback;
+#define BN_CLI_FALLBACK_HELP                                                                                   \
+    "  --fallback            draw an asset whose BURNISH_metals data has errors: each object whose\n"          \
+    "                        probe or material fails falls back to core glTF PBR with a warning\n"            \
+    "                        (the spec's Fallback rules); without it such an asset exits 3, as in\n"          \
+    "                        validate and bake. Core glTF errors exit 3 either way\n"
 /* The --help line of --max-memory (the same for every command). */
 #define BN_CLI_MAX_MEMORY_HELP                                                                                 \
     "  --max-memory SIZE     memory budget for what the input declares (accessors, images,\n"                  \

@@ -21,11 +21,13 @@ int bn_cli_exit_code(bn_result r)
 }
 
 static uint64_t cli_max_memory;
+int bn_cli_fallback = 0;
 
 const bn_bench_io *bn_cli_io(void)
 {
     static bn_bench_io io;
     io.max_memory = cli_max_memory;
+    io.fallback = bn_cli_fallback;
     io.out = stdout;
     io.err = stderr;
     io.prog = bn_cli_prog;

@@ -53,6 +53,7 @@ static const char help2[] =
     "  --allow-outside-uris  allow URIs that resolve outside the asset's folder\n"
     "                        (absolute, ../, symlinks); still only regular files\n"
     BN_CLI_MAX_MEMORY_HELP
+    BN_CLI_FALLBACK_HELP
     "  -q, --quiet           no warnings, no summary\n"
     "  -h, --help\n"
     "\n"
@@ -67,7 +68,7 @@ static void print_help(FILE *f)
 }
 
 enum {
-    O_LINEAR = 256, O_LINEAR_MIN, O_SECANT, O_NO_END, O_EXPOSURE, O_FRAMES, O_OUTSIDE, O_MAXMEM, O_HEADLIGHT, O_STATS
+    O_LINEAR = 256, O_LINEAR_MIN, O_SECANT, O_NO_END, O_EXPOSURE, O_FRAMES, O_OUTSIDE, O_MAXMEM, O_FALLBACK, O_HEADLIGHT, O_STATS
 };
 
 int bn_cmd_render(int argc, char **argv)
@@ -81,12 +82,13 @@ int bn_cmd_render(int argc, char **argv)
         {"headlight", required_argument, 0, O_HEADLIGHT}, {"stats", no_argument, 0, O_STATS},
         BN_CLI_SHADING_OPTIONS,
         {"allow-outside-uris", no_argument, 0, O_OUTSIDE},
-        {"max-memory", required_argument, 0, O_MAXMEM}, {"quiet", no_argument, 0, 'q'},
+        {"max-memory", required_argument, 0, O_MAXMEM}, {"fallback", no_argument, 0, O_FALLBACK}, {"quiet", no_argument, 0, 'q'},
         {"help", no_argument, 0, 'h'},            {0, 0, 0, 0},
     };
     const char *cmd = "render", *out = NULL;
     int w = 512, h = 512, frames = 0, quiet = 0, outside = 0, stats = 0, v;
     uint64_t max_memory = 0; /* also set for bn_cli_io()'s loads by bn_cli_parse_memory */
+    bn_cli_fallback = 0;
     bn_bench_camera_opts cam_opts;
     memset(&cam_opts, 0, sizeof cam_opts);
     cam_opts.camera = -1;
@@ -110,6 +112,7 @@ int bn_cmd_render(int argc, char **argv)
         case O_FRAMES: if (!bn_cli_parse_int(cmd, "--frames", optarg, 1, 1024, &frames)) return BN_EXIT_USAGE; break;
         case O_OUTSIDE: outside = 1; break;
         case O_MAXMEM: if (!bn_cli_parse_memory(cmd, optarg, &max_memory)) return BN_EXIT_USAGE; break;
+        case O_FALLBACK: bn_cli_fallback = 1; break;
         case 'q': quiet = 1; break;
         case O_STATS: stats = 1; break;
         case 'h': print_help(stdout); return BN_EXIT_OK;

@@ -38,6 +38,7 @@ static const char help[] =
     "  --allow-outside-uris  allow URIs that resolve outside the asset's folder\n"
     "                        (absolute, ../, symlinks); still only regular files\n"
     BN_CLI_MAX_MEMORY_HELP
+    BN_CLI_FALLBACK_HELP
     "  -q, --quiet           no warnings\n"
     "  -h, --help\n"
     "\n"
@@ -60,7 +61,7 @@ static const char help[] =
     "5 internal error (no display, no OpenGL 4.5 context, a shader).\n";
 
 enum {
-    O_LINEAR = 256, O_SECANT, O_EXPOSURE, O_FRAMES, O_KEYS, O_PAUSED, O_OUTSIDE, O_MAXMEM, O_HEADLIGHT
+    O_LINEAR = 256, O_SECANT, O_EXPOSURE, O_FRAMES, O_KEYS, O_PAUSED, O_OUTSIDE, O_MAXMEM, O_FALLBACK, O_HEADLIGHT
 };
 
 /* The key a --keys character stands for, or -1. */
@@ -144,7 +145,7 @@ int bn_cmd_view(int argc, char **argv)
         {"secant", required_argument, 0, O_SECANT}, {"exposure", required_argument, 0, O_EXPOSURE},
         {"frames", required_argument, 0, O_FRAMES}, {"keys", required_argument, 0, O_KEYS},
         {"paused", no_argument, 0, O_PAUSED},    {"headlight", required_argument, 0, O_HEADLIGHT},    {"allow-outside-uris", no_argument, 0, O_OUTSIDE},
-        {"max-memory", required_argument, 0, O_MAXMEM},
+        {"max-memory", required_argument, 0, O_MAXMEM}, {"fallback", no_argument, 0, O_FALLBACK},
         {"quiet", no_argument, 0, 'q'},          {"help", no_argument, 0, 'h'},
         BN_CLI_SHADING_OPTIONS,
         {0, 0, 0, 0},
@@ -152,6 +153,7 @@ int bn_cmd_view(int argc, char **argv)
     const char *cmd = "view", *keys = "";
     int w = 1280, h = 720, frames = 0, quiet = 0, outside = 0, v;
     uint64_t max_memory = 0; /* also set for bn_cli_io()'s loads by bn_cli_parse_memory */
+    bn_cli_fallback = 0;
     double headlight = -1.0; /* -1: by the asset */
     bn_bench_camera_opts cam_opts;
     memset(&cam_opts, 0, sizeof cam_opts);
@@ -185,6 +187,7 @@ int bn_cmd_view(int argc, char **argv)
         case O_HEADLIGHT: if (!bn_cli_parse_double(cmd, "--headlight", optarg, 0.0, 1e9, &headlight)) return BN_EXIT_USAGE; break;
         case O_OUTSIDE: outside = 1; break;
         case O_MAXMEM: if (!bn_cli_parse_memory(cmd, optarg, &max_memory)) return BN_EXIT_USAGE; break;
+        case O_FALLBACK: bn_cli_fallback = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(help, stdout); return BN_EXIT_OK;
         default:

@@ -21,6 +21,9 @@ add_executable(fuzz_exr fuzz_exr.c
   ${PROJECT_SOURCE_DIR}/core/src/bn_exr_chain.c
   ${PROJECT_SOURCE_DIR}/core/src/bn_exr_imf.cpp
   ${PROJECT_SOURCE_DIR}/core/src/bn_atomic.c
+  ${PROJECT_SOURCE_DIR}/core/src/bn_fs.c
+  ${PROJECT_SOURCE_DIR}/core/src/bn_uri.c
+  ${PROJECT_SOURCE_DIR}/core/src/bn_budget.c
   ${PROJECT_SOURCE_DIR}/core/src/bn_error.c)
 target_include_directories(fuzz_exr PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
 target_compile_options(fuzz_exr PRIVATE ${BN_FUZZ_FLAGS})

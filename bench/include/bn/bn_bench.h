@@ -43,6 +43,9 @@ typedef struct bn_bench_io {
     /* The memory budget of the loads (bn_budget.h; 0: BN_MAX_MEMORY_DEFAULT):
      * what --max-memory gave. */
     uint64_t max_memory;
+    /* 1: --fallback: errors inside BURNISH_metals objects are not refused; the
+     * objects fall back to core PBR with a warning (bn_rt_asset_desc.fallback). */
+    int fallback;
 } bn_bench_io;
 
 /* The studies. */
