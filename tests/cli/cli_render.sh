@@ -112,6 +112,20 @@ grep -q "^target: .*\(PASS\|FAIL\)" "$tmp/bench.txt" || { echo "FAIL: bench rend
 "$bin" bench render "$examples/fresnel_models.gltf" --size 16x16 --frames 20 --warmup 0 -q >/dev/null 2>&1
 check "bench render: no dynamic metal" 3 $?
 "$bin" bench render "$baked" --frames 5 >/dev/null 2>&1; check "bench render: too few frames" 1 $?
+# an invalid BURNISH_metals resource (a probe EXR missing): refused by default, as validate refuses
+# it; --fallback draws it, the probe's objects with core PBR and a probe warning
+mkdir -p "$tmp/nofb"
+cp "$(dirname "$baked")"/*.gltf "$(dirname "$baked")"/*.bin "$tmp/nofb/" 2>/dev/null
+for e in "$(dirname "$baked")"/*.exr; do cp "$e" "$tmp/nofb/"; done
+first_exr=$(ls "$tmp/nofb"/*.exr | head -1)
+rm -f "$first_exr"
+nofb="$tmp/nofb/$(basename "$baked")"
+"$bin" validate "$nofb" >/dev/null 2>&1; check "validate: a probe EXR missing" 3 $?
+"$bin" render "$nofb" -o "$tmp/nofb.png" --size 32x32 >/dev/null 2>"$tmp/err"; check "render: a probe EXR missing" 3 $?
+grep -q "RESOURCE_UNREADABLE" "$tmp/err" || { echo "FAIL: the refusal does not name the rule: $(cat "$tmp/err")"; fail=1; }
+"$bin" render "$nofb" -o "$tmp/nofb.png" --size 32x32 --fallback >/dev/null 2>"$tmp/err"
+check "render --fallback: a probe EXR missing" 0 $?
+grep -q "probe" "$tmp/err" || { echo "FAIL: render --fallback does not warn about the probe: $(cat "$tmp/err")"; fail=1; }
 # extensionsRequired naming an extension burnish cannot honour: exit 3, the name and the pointer
 printf '{"asset":{"version":"2.0"},"extensionsUsed":["EXT_foo"],"extensionsRequired":["EXT_foo"],"scenes":[{}]}' \
     >"$tmp/req.gltf"
