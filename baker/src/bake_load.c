@@ -21,20 +21,17 @@ static void load_log(void *user, int verbose, const char *line)
         c->desc->log(c->desc->user, verbose, line);
 }
 
-/* 1 if a descendant of node (not the node itself) has a mesh. */
-static int subtree_has_mesh(const scn_level *lv, int node)
+/* below[i] = 1 when a descendant of node i (not i itself) has a mesh: one
+ * pass over the scene's nodes children first (lv->order reversed; linear:
+ * docs/conventions.md, "Linear in the node graph"). */
+static void mesh_below(const scn_level *lv, char *below)
 {
     const bn_gltf_view *v = lv->view;
-    for (size_t i = 0; i < v->node_count; i++) {
-        if ((int)i == node || v->nodes[i].mesh < 0)
-            continue;
-        int p = lv->parent[i];
-        for (int guard = 0; p >= 0 && p != node && guard < 100000; guard++)
-            p = lv->parent[p];
-        if (p == node)
-            return 1;
+    for (size_t k = lv->order_count; k > 0; k--) {
+        int i = lv->order[k - 1], p = lv->parent[i];
+        if (p >= 0 && (below[i] || v->nodes[i].mesh >= 0))
+            below[p] = 1;
     }
-    return 0;
 }
 
 /* A new dynamic object rooted at node (instance -1: the whole subtree). */
@@ -177,8 +174,15 @@ static bn_result selectors(bake_ctx *c, bn_error *err)
     return BN_OK;
 }
 
+static int cmp_int(const void *x, const void *y)
+{
+    int a = *(const int *)x, b = *(const int *)y;
+    return (a > b) - (a < b);
+}
+
 /* The skeleton root of a skin: skin.skeleton, else the first joint whose
- * parent is not a joint of the skin; -1 when none. */
+ * parent is not a joint of the skin; -1 when none. "A joint of the skin"
+ * by binary search in a sorted copy of the joints (J log J, not J^2). */
 static int skeleton_root(const scn_level *lv, int skin)
 {
     const bn_gltf_view *v = lv->view;
@@ -187,17 +191,27 @@ static int skeleton_root(const scn_level *lv, int skin)
     const bn_gltf_skin *sk = &v->skins[skin];
     if (sk->skeleton >= 0 && (size_t)sk->skeleton < v->node_count)
         return sk->skeleton;
-    for (size_t j = 0; j < sk->joint_count; j++) {
+    int *sorted = bn_calloc_array(sk->joint_count ? sk->joint_count : 1, sizeof *sorted);
+    int root = -1;
+    if (sorted && sk->joint_count)
+        memcpy(sorted, sk->joints, sk->joint_count * sizeof *sorted);
+    if (sorted)
+        qsort(sorted, sk->joint_count, sizeof *sorted, cmp_int);
+    for (size_t j = 0; j < sk->joint_count && root < 0; j++) {
         int n = sk->joints[j];
         if (n < 0 || (size_t)n >= v->node_count)
             continue;
         int p = lv->parent[n], inside = 0;
-        for (size_t q = 0; q < sk->joint_count && p >= 0 && !inside; q++)
-            inside = sk->joints[q] == p;
+        if (p >= 0 && sorted)
+            inside = bsearch(&p, sorted, sk->joint_count, sizeof *sorted, cmp_int) != NULL;
+        else if (p >= 0) /* out of memory: the quadratic scan */
+            for (size_t q = 0; q < sk->joint_count && !inside; q++)
+                inside = sk->joints[q] == p;
         if (!inside)
-            return n;
+            root = n;
     }
-    return -1;
+    free(sorted);
+    return root;
 }
 
 /* What primitive p of mesh mi adds to object d's metals and surfaces. */
@@ -318,6 +332,10 @@ bn_result bake_load(bake_ctx *c, bn_error *err)
     size_t nn = v->node_count;
     if ((r = selectors(c, err)) != BN_OK || (r = material_texels(c, err)) != BN_OK)
         return r;
+    char *below = bn_calloc_array(nn ? nn : 1, 1);
+    if (!below)
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    mesh_below(lv, below);
     /* dynamic roots: dynamic nodes in the scene whose parent is static */
     for (size_t i = 0; i < nn; i++) {
         if (!lv->in_scene[i] || !lv->node_is_dynamic[i] || (lv->parent[i] >= 0 && lv->node_is_dynamic[lv->parent[i]]))
@@ -326,32 +344,67 @@ bn_result bake_load(bake_ctx *c, bn_error *err)
          * instance of its mesh, and one for its children's meshes if any */
         size_t ni = v->nodes[i].instance_count;
         for (size_t q = 0; q < ni; q++)
-            if (!add_dynamic(c, (int)i, (int)q))
+            if (!add_dynamic(c, (int)i, (int)q)) {
+                free(below);
                 return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
-        if (ni && !subtree_has_mesh(lv, (int)i))
+            }
+        if (ni && !below[i])
             continue;
         bake_dynamic *d = add_dynamic(c, (int)i, -1);
-        if (!d)
+        if (!d) {
+            free(below);
             return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        }
         if (ni) {
             d->children_only = 1;
             snprintf(d->name, sizeof d->name, "%.48s/children", v->nodes[i].name[0] ? v->nodes[i].name : "(unnamed)");
         }
     }
-    /* bounds, metals and surfaces of each dynamic object: walk its subtree's meshes */
+    free(below);
+    /* bounds, metals and surfaces of each dynamic object: its subtree's
+     * meshes. Under a dynamic root every node is dynamic (scn_level_load
+     * spreads it to descendants), so no root lies below another and each
+     * mesh node has one root, its nearest: root_of[] in one pass parents
+     * first, then the mesh nodes grouped by root (in node order, as each
+     * object takes them). Linear in the nodes (docs/conventions.md). */
+    int *root_of = bn_calloc_array(nn ? nn : 1, sizeof *root_of);
+    size_t *gfirst = bn_calloc_array(nn + 1, sizeof *gfirst);
+    int *gnode = bn_calloc_array(nn ? nn : 1, sizeof *gnode);
+    if (!root_of || !gfirst || !gnode)
+        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    for (size_t i = 0; r == BN_OK && i < nn; i++)
+        root_of[i] = -1;
+    for (size_t di = 0; r == BN_OK && di < c->dynamic_count; di++)
+        root_of[c->dynamic[di].node] = c->dynamic[di].node;
+    for (size_t k = 0; r == BN_OK && k < lv->order_count; k++) {
+        int i = lv->order[k], p = lv->parent[i];
+        if (root_of[i] < 0 && p >= 0)
+            root_of[i] = root_of[p];
+    }
+    for (size_t i = 0; r == BN_OK && i < nn; i++)
+        if (root_of[i] >= 0 && v->nodes[i].mesh >= 0 && (size_t)v->nodes[i].mesh < v->mesh_count)
+            gfirst[root_of[i] + 1]++;
+    for (size_t i = 0; r == BN_OK && i < nn; i++)
+        gfirst[i + 1] += gfirst[i];
+    for (size_t i = 0; r == BN_OK && i < nn; i++)
+        if (root_of[i] >= 0 && v->nodes[i].mesh >= 0 && (size_t)v->nodes[i].mesh < v->mesh_count)
+            gnode[gfirst[root_of[i]]++] = (int)i;
+    for (size_t i = nn; r == BN_OK && i > 0; i--) /* back to the start of each row */
+        gfirst[i] = gfirst[i - 1];
+    if (r == BN_OK)
+        gfirst[0] = 0;
     for (size_t di = 0; di < c->dynamic_count && r == BN_OK; di++) {
         bake_dynamic *d = &c->dynamic[di];
-        for (size_t i = 0; i < nn && r == BN_OK; i++) {
-            int root = (int)i;
-            while (root >= 0 && root != d->node)
-                root = lv->parent[root];
-            if (root != d->node || v->nodes[i].mesh < 0 || (size_t)v->nodes[i].mesh >= v->mesh_count)
-                continue;
-            if ((d->instance >= 0 && (int)i != d->node) || (d->children_only && (int)i == d->node))
+        for (size_t q = gfirst[d->node]; q < gfirst[d->node + 1] && r == BN_OK; q++) {
+            int i = gnode[q];
+            if ((d->instance >= 0 && i != d->node) || (d->children_only && i == d->node))
                 continue; /* an instance is its node's mesh alone; the children object is the rest */
-            r = add_mesh_node(c, d, (int)i, err);
+            r = add_mesh_node(c, d, i, err);
         }
     }
+    free(root_of);
+    free(gfirst);
+    free(gnode);
     if (r != BN_OK)
         return r;
     c->stats->static_triangles = lv->scene.tri_count;

@@ -43,19 +43,125 @@ bn_mat4d scn_node_local(const bn_gltf_node *n)
     return bn_mat4_trsd(n->translation, n->rotation, n->scale);
 }
 
-static void walk_nodes(scn_level *lv, int node, bn_mat4d parent_world, int depth)
+/* The default scene's nodes, parents first, into lv->in_scene and
+ * lv->world: each root in turn, its subtree breadth first through an
+ * explicit queue (a chain 10^6 deep needs no stack), each node once (a root
+ * already reached from an earlier root is not walked again); the queue is
+ * lv->order, which keeps that order. lv->parent
+ * holds every node's parent already. Linear in the nodes and their children
+ * (docs/conventions.md, "Linear in the node graph"). */
+static void walk_scene(scn_level *lv, int scene)
 {
     const bn_gltf_view *v = lv->view;
-    if (node < 0 || (size_t)node >= v->node_count || depth > 1000 || lv->in_scene[node])
-        return;
-    lv->in_scene[node] = 1;
-    lv->world[node] = bn_mat4_muld(parent_world, scn_node_local(&v->nodes[node]));
-    for (size_t k = 0; k < v->nodes[node].child_count; k++) {
-        int ch = v->nodes[node].children[k];
-        if (ch >= 0 && (size_t)ch < v->node_count && lv->parent[ch] < 0)
-            lv->parent[ch] = node;
-        walk_nodes(lv, ch, lv->world[node], depth + 1);
+    size_t nn = v->node_count, tail = 0;
+    int *queue = lv->order;
+    for (size_t k = 0; k < v->scenes[scene].node_count; k++) {
+        int r = v->scenes[scene].nodes[k];
+        if (r < 0 || (size_t)r >= nn || lv->in_scene[r])
+            continue;
+        lv->in_scene[r] = 1;
+        lv->world[r] = scn_node_local(&v->nodes[r]);
+        size_t head = tail;
+        queue[tail++] = r;
+        while (head < tail) {
+            int p = queue[head++];
+            for (size_t c = 0; c < v->nodes[p].child_count; c++) {
+                int ch = v->nodes[p].children[c];
+                if (ch < 0 || (size_t)ch >= nn || lv->in_scene[ch] || lv->parent[ch] != p)
+                    continue;
+                lv->in_scene[ch] = 1;
+                lv->world[ch] = bn_mat4_muld(lv->world[p], scn_node_local(&v->nodes[ch]));
+                queue[tail++] = ch;
+            }
+        }
     }
+    lv->order_count = tail;
+}
+
+/* Dynamic spreads from the marked nodes to their descendants and from a
+ * dynamic joint to every node whose skin has it (and on from there): the
+ * nodes reached from the marks along the edges parent -> child and joint ->
+ * skin -> skinned node, found by one breadth-first pass over those edges
+ * (each node and each skin entered once: linear in nodes + joints). */
+static bn_result propagate_dynamic(scn_level *lv, int *queue, bn_error *err)
+{
+    const bn_gltf_view *v = lv->view;
+    size_t nn = v->node_count, ns = v->skin_count, nj = 0;
+    for (size_t s = 0; s < ns; s++)
+        nj += v->skins[s].joint_count;
+    /* joint -> its skins, skin -> its nodes (compressed rows) */
+    size_t *jfirst = bn_calloc_array(nn + 1, sizeof *jfirst), *ufirst = bn_calloc_array(ns + 1, sizeof *ufirst);
+    int *jskin = bn_calloc_array(nj ? nj : 1, sizeof *jskin), *unode = bn_calloc_array(nn ? nn : 1, sizeof *unode);
+    char *skin_done = bn_calloc_array(ns ? ns : 1, 1);
+    bn_result r = BN_OK;
+    if (!jfirst || !ufirst || !jskin || !unode || !skin_done) {
+        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
+    }
+    for (size_t s = 0; s < ns; s++)
+        for (size_t j = 0; j < v->skins[s].joint_count; j++) {
+            int jn = v->skins[s].joints[j];
+            if (jn >= 0 && (size_t)jn < nn)
+                jfirst[jn + 1]++;
+        }
+    for (size_t i = 0; i < nn; i++)
+        jfirst[i + 1] += jfirst[i];
+    for (size_t s = 0; s < ns; s++)
+        for (size_t j = 0; j < v->skins[s].joint_count; j++) {
+            int jn = v->skins[s].joints[j];
+            if (jn >= 0 && (size_t)jn < nn)
+                jskin[jfirst[jn]++] = (int)s;
+        }
+    for (size_t i = nn; i > 0; i--) /* back to the start of each row */
+        jfirst[i] = jfirst[i - 1];
+    jfirst[0] = 0;
+    for (size_t i = 0; i < nn; i++) {
+        int sk = v->nodes[i].skin;
+        if (sk >= 0 && (size_t)sk < ns)
+            ufirst[sk + 1]++;
+    }
+    for (size_t s = 0; s < ns; s++)
+        ufirst[s + 1] += ufirst[s];
+    for (size_t i = 0; i < nn; i++) {
+        int sk = v->nodes[i].skin;
+        if (sk >= 0 && (size_t)sk < ns)
+            unode[ufirst[sk]++] = (int)i;
+    }
+    for (size_t s = ns; s > 0; s--)
+        ufirst[s] = ufirst[s - 1];
+    ufirst[0] = 0;
+    size_t head = 0, tail = 0;
+    for (size_t i = 0; i < nn; i++)
+        if (lv->node_is_dynamic[i])
+            queue[tail++] = (int)i;
+    while (head < tail) {
+        int p = queue[head++];
+        for (size_t c = 0; c < v->nodes[p].child_count; c++) {
+            int ch = v->nodes[p].children[c];
+            if (ch >= 0 && (size_t)ch < nn && lv->parent[ch] == p && !lv->node_is_dynamic[ch]) {
+                lv->node_is_dynamic[ch] = 1;
+                queue[tail++] = ch;
+            }
+        }
+        for (size_t q = jfirst[p]; q < jfirst[p + 1]; q++) {
+            int s = jskin[q];
+            if (skin_done[s])
+                continue;
+            skin_done[s] = 1;
+            for (size_t u = ufirst[s]; u < ufirst[s + 1]; u++)
+                if (!lv->node_is_dynamic[unode[u]]) {
+                    lv->node_is_dynamic[unode[u]] = 1;
+                    queue[tail++] = unode[u];
+                }
+        }
+    }
+done:
+    free(jfirst);
+    free(ufirst);
+    free(jskin);
+    free(unode);
+    free(skin_done);
+    return r;
 }
 
 /* A selector's node index after "#" or "/nodes/": decimal digits only, in range. */
@@ -679,46 +785,45 @@ bn_result scn_level_load(const scn_load_desc *d, scn_level *lv, bn_error *err)
     lv->node_is_dynamic = bn_calloc_array(nn ? nn : 1, 1);
     if (!lv->world || !lv->parent || !lv->in_scene || !lv->node_is_dynamic)
         return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    int *queue = bn_calloc_array(nn ? nn : 1, sizeof *queue);
+    lv->order = bn_calloc_array(nn ? nn : 1, sizeof *lv->order);
+    if (!queue || !lv->order) {
+        free(queue);
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    /* every node's parent: the loader refused a second parent and any cycle
+     * (gltf_load_check.cpp, check_references), so the first is the one */
     for (size_t i = 0; i < nn; i++)
         lv->parent[i] = -1;
+    for (size_t i = 0; i < nn; i++)
+        for (size_t k = 0; k < v->nodes[i].child_count; k++) {
+            int ch = v->nodes[i].children[k];
+            if (ch >= 0 && (size_t)ch < nn && (size_t)ch != i && lv->parent[ch] < 0)
+                lv->parent[ch] = (int)i;
+        }
     int scene = v->default_scene >= 0 ? v->default_scene : (v->scene_count ? 0 : -1);
     if (scene >= 0)
-        for (size_t k = 0; k < v->scenes[scene].node_count; k++)
-            walk_nodes(lv, v->scenes[scene].nodes[k], bn_mat4_identityd(), 0);
+        walk_scene(lv, scene);
     /* dynamic marks: extension flag, animation targets, the selectors */
     for (size_t i = 0; i < nn; i++)
         if (lv->ext->nodes[i].dynamic)
             lv->node_is_dynamic[i] = 1;
-    if ((r = apply_selectors(d, lv, err)) != BN_OK)
+    if ((r = apply_selectors(d, lv, err)) != BN_OK) {
+        free(queue);
         return r;
+    }
     for (size_t a = 0; a < v->animation_count; a++)
         for (size_t k = 0; k < v->animations[a].channel_count; k++) {
             int tn = v->animations[a].channels[k].node;
             if (tn >= 0 && (size_t)tn < nn)
                 lv->node_is_dynamic[tn] = 1;
         }
-    /* propagate to descendants (parents precede children in no particular
-     * order, so iterate to a fixed point; the hierarchy is a forest), and to
-     * a skinned node from its skin's joints: a mesh a dynamic joint deforms
-     * moves with it */
-    for (int changed = 1, guard = 0; changed && guard < 1000; guard++) {
-        changed = 0;
-        for (size_t i = 0; i < nn; i++) {
-            if (lv->node_is_dynamic[i])
-                continue;
-            int dyn = lv->parent[i] >= 0 && lv->node_is_dynamic[lv->parent[i]];
-            int sk = v->nodes[i].skin;
-            if (!dyn && sk >= 0 && (size_t)sk < v->skin_count)
-                for (size_t j = 0; j < v->skins[sk].joint_count && !dyn; j++) {
-                    int jn = v->skins[sk].joints[j];
-                    dyn = jn >= 0 && (size_t)jn < nn && lv->node_is_dynamic[jn];
-                }
-            if (dyn) {
-                lv->node_is_dynamic[i] = 1;
-                changed = 1;
-            }
-        }
-    }
+    /* to descendants, and to a skinned node from its skin's joints: a mesh
+     * a dynamic joint deforms moves with it */
+    r = propagate_dynamic(lv, queue, err);
+    free(queue);
+    if (r != BN_OK)
+        return r;
     /* materials: one scene material per glTF material, plus the default (last) */
     loader c = {d, lv};
     scn_scene *s = &lv->scene;
@@ -846,6 +951,7 @@ void scn_level_free(scn_level *lv)
     free(lv->node_is_dynamic);
     free(lv->in_scene);
     free(lv->parent);
+    free(lv->order);
     free(lv->world);
     free(lv->instance_count);
     free(lv->instance_first);

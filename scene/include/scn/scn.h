@@ -204,7 +204,9 @@ typedef struct scn_level {
     scn_scene scene;
     char *node_is_dynamic;   /* node_count flags */
     char *in_scene;          /* node_count: reached from the default scene */
-    int *parent;             /* node_count: the parent node, -1 */
+    int *parent;             /* node_count: the parent node, -1 (every node, in the scene or not) */
+    int *order;              /* the in_scene nodes, parents before children */
+    size_t order_count;
     bn_mat4d *world;         /* node_count: world matrices of the rest pose (in_scene nodes) */
     /* Per node: its instances (EXT_mesh_gpu_instancing; a node without it has
      * one) and their world matrices world(node) x TRS_i of the rest pose:
