@@ -344,6 +344,8 @@ void bn_rt_asset_free(bn_rt_asset *a)
     free(a->lights);
     free(a->cameras);
     free(a->channels);
+    free(a->node_chan);
+    free(a->node_wchan);
     free(a->draws);
     free(a->textures);
     free(a->samplers);

@@ -96,6 +96,10 @@ typedef struct rt_node {
     double *weights;
     int weight_count;
     int weights_animated;    /* a "weights" channel targets it */
+    /* the channels that target it: a->node_chan[chan_first .. + chan_count]
+     * (indices of a->channels, in their order), likewise the weight channels */
+    int chan_first, chan_count;
+    int wchan_first, wchan_count;
 } rt_node;
 
 /* Texture-coordinate slots of a primitive's vertex array (surface.vert's
@@ -241,6 +245,8 @@ struct bn_rt_asset {
     int channel_count;
     rt_weight_channel *wchannels;
     int wchannel_count;
+    int *node_chan;          /* channel_count: channel indices grouped by node (rt_node.chan_first) */
+    int *node_wchan;         /* wchannel_count: weight channel indices grouped by node */
     /* kept for posing (bn_gltf_pose_primitive) when a draw is skinned or
      * morphed; NULL otherwise */
     bn_gltf_doc *doc;

@@ -171,8 +171,8 @@ void rt_node_weights(const bn_rt_asset *a, int node, double t, int animate, doub
         out[i] = nd->weights[i];
     if (!animate || !nd->weights_animated)
         return;
-    for (int k = 0; k < a->wchannel_count; k++) {
-        const rt_weight_channel *c = &a->wchannels[k];
+    for (int q = 0; q < nd->wchan_count; q++) {
+        const rt_weight_channel *c = &a->wchannels[a->node_wchan[nd->wchan_first + q]];
         if (c->node != node || c->comps != nd->weight_count)
             continue;
         rt_anim_sample_weights(c, t, out);
@@ -201,8 +201,8 @@ static bn_mat4d node_local_at(const bn_rt_asset *a, int i, double t, int animate
     double tr[3] = {n->t[0], n->t[1], n->t[2]}, r[4] = {n->r[0], n->r[1], n->r[2], n->r[3]},
            s[3] = {n->s[0], n->s[1], n->s[2]};
     if (n->animated && animate)
-        for (int k = 0; k < a->channel_count; k++) {
-            const rt_anim_channel *c = &a->channels[k];
+        for (int q = 0; q < n->chan_count; q++) { /* its own channels only: linear per frame */
+            const rt_anim_channel *c = &a->channels[a->node_chan[n->chan_first + q]];
             if (c->node != i)
                 continue;
             double v[4];
@@ -448,22 +448,84 @@ static bn_result load_weight_channel(rt_loader *L, size_t k, size_t ci, bn_error
 }
 
 /* The root joint of a skin: skin.skeleton, else the first joint whose
- * parent is not a joint of the skin; -1 when none. */
-static int skin_root(const bn_rt_asset *a, const bn_gltf_skin *sk)
+ * parent is not a joint of the skin; -1 when none. mark: node_count bytes,
+ * all 0, left so (the joints are marked and unmarked: linear in them). */
+static int skin_root(const bn_rt_asset *a, const bn_gltf_skin *sk, char *mark)
 {
     if (sk->skeleton >= 0 && sk->skeleton < a->node_count)
         return sk->skeleton;
-    for (size_t j = 0; j < sk->joint_count; j++) {
+    for (size_t j = 0; j < sk->joint_count; j++)
+        if (sk->joints[j] >= 0 && sk->joints[j] < a->node_count)
+            mark[sk->joints[j]] = 1;
+    int root = -1;
+    for (size_t j = 0; j < sk->joint_count && root < 0; j++) {
         int jn = sk->joints[j];
         if (jn < 0 || jn >= a->node_count)
             continue;
-        int p = a->nodes[jn].parent, in = 0;
-        for (size_t q = 0; p >= 0 && q < sk->joint_count && !in; q++)
-            in = sk->joints[q] == p;
-        if (!in)
-            return jn;
+        int p = a->nodes[jn].parent;
+        if (p < 0 || !mark[p])
+            root = jn;
     }
-    return -1;
+    for (size_t j = 0; j < sk->joint_count; j++)
+        if (sk->joints[j] >= 0 && sk->joints[j] < a->node_count)
+            mark[sk->joints[j]] = 0;
+    return root;
+}
+
+/* The indices 0..count-1 grouped by node_of[k] (a counting sort: each
+ * node's in their order): idx[first[i] .. first[i] + cnt[i]] for node i; a
+ * node_of outside 0..n-1 is left out. Returns idx (malloc), NULL when out of
+ * memory. */
+static int *group_by_node(int n, int count, const int *node_of, int *first, int *cnt)
+{
+    int *idx = malloc((size_t)(count ? count : 1) * sizeof *idx);
+    if (!idx)
+        return NULL;
+    memset(cnt, 0, (size_t)n * sizeof *cnt);
+    for (int k = 0; k < count; k++)
+        if (node_of[k] >= 0 && node_of[k] < n)
+            cnt[node_of[k]]++;
+    for (int i = 0, run = 0; i < n; i++) {
+        first[i] = run;
+        run += cnt[i];
+        cnt[i] = 0;
+    }
+    for (int k = 0; k < count; k++)
+        if (node_of[k] >= 0 && node_of[k] < n)
+            idx[first[node_of[k]] + cnt[node_of[k]]++] = k;
+    return idx;
+}
+
+/* a->node_chan and a->node_wchan, and each node's rows of them. */
+static bn_result index_channels(rt_loader *L, bn_error *err)
+{
+    bn_rt_asset *a = L->a;
+    int n = a->node_count, m = a->channel_count > a->wchannel_count ? a->channel_count : a->wchannel_count;
+    int *first = malloc((size_t)(n ? n : 1) * sizeof *first), *cnt = malloc((size_t)(n ? n : 1) * sizeof *cnt);
+    int *node_of = malloc((size_t)(m ? m : 1) * sizeof *node_of);
+    bn_result r = BN_OK;
+    if (first && cnt && node_of) {
+        for (int k = 0; k < a->channel_count; k++)
+            node_of[k] = a->channels[k].node;
+        a->node_chan = group_by_node(n, a->channel_count, node_of, first, cnt);
+        for (int i = 0; i < n; i++) {
+            a->nodes[i].chan_first = first[i];
+            a->nodes[i].chan_count = cnt[i];
+        }
+        for (int k = 0; k < a->wchannel_count; k++)
+            node_of[k] = a->wchannels[k].node;
+        a->node_wchan = group_by_node(n, a->wchannel_count, node_of, first, cnt);
+        for (int i = 0; i < n; i++) {
+            a->nodes[i].wchan_first = first[i];
+            a->nodes[i].wchan_count = cnt[i];
+        }
+    }
+    if (!first || !cnt || !node_of || !a->node_chan || !a->node_wchan)
+        r = bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
+    free(first);
+    free(cnt);
+    free(node_of);
+    return r;
 }
 
 bn_result rt_load_nodes(rt_loader *L, bn_error *err)
@@ -617,35 +679,91 @@ bn_result rt_load_nodes(rt_loader *L, bn_error *err)
             }
         }
     }
+    bn_result ri = index_channels(L, err);
+    if (ri != BN_OK)
+        return ri;
     /* dynamic (spec #dynamic-nodes-and-probe-assignment): flagged, animated,
      * or under a dynamic node; the probe of the nearest node on the path to
-     * the root that has one. Every node, in or out of the scene. */
-    for (int i = 0; i < n; i++) {
-        int p = i, guard = 0, dyn = 0, probe = -1;
-        while (p >= 0 && guard++ <= n) {
-            dyn |= a->nodes[p].dynamic || a->nodes[p].animated;
-            if (probe < 0 && a->nodes[p].probe_own >= 0)
-                probe = a->nodes[p].probe_own;
-            p = a->nodes[p].parent;
-        }
-        a->nodes[i].dynamic = dyn;
-        a->nodes[i].probe = probe;
+     * the root that has one. Every node, in or out of the scene, in one pass
+     * parents first (docs/conventions.md, "Linear in the node graph"): from
+     * every root down, breadth first; the loader refused cycles, and a node
+     * no root reaches would be taken as a root of its own. */
+    int *all = malloc((size_t)(n ? n : 1) * sizeof *all);
+    char *mark = calloc((size_t)(n ? n : 1), 1);
+    if (!all || !mark) {
+        free(all);
+        free(mark);
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
     }
+    int na = 0, next = 0;
+    for (int i = 0; i < n; i++)
+        if (a->nodes[i].parent < 0) {
+            all[na++] = i;
+            mark[i] = 1;
+        }
+    for (int h = 0; h < na || na < n; h++) {
+        if (h == na) { /* unreached (not possible past the loader's checks): the lowest such as a root */
+            while (mark[next])
+                next++;
+            all[na++] = next;
+            mark[next] = 1;
+        }
+        int p = all[h];
+        for (size_t k = 0; k < v->nodes[p].child_count; k++) {
+            int c = v->nodes[p].children[k];
+            if (c >= 0 && c < n && a->nodes[c].parent == p && !mark[c]) {
+                all[na++] = c;
+                mark[c] = 1;
+            }
+        }
+    }
+    memset(mark, 0, (size_t)n);
+    for (int k = 0; k < n; k++) {
+        rt_node *d = &a->nodes[all[k]];
+        int dyn = d->dynamic || d->animated, probe = d->probe_own;
+        if (d->parent >= 0 && mark[d->parent]) {
+            dyn |= a->nodes[d->parent].dynamic;
+            if (probe < 0)
+                probe = a->nodes[d->parent].probe;
+        }
+        d->dynamic = dyn;
+        d->probe = probe;
+        mark[all[k]] = 1;
+    }
+    memset(mark, 0, (size_t)n);
+    free(all);
     /* a skinned mesh moves with its skeleton: dynamic when a joint is, and
      * shaded with the probe on the skeleton root's path when its own path
-     * has none (docs/conventions.md §6, skins) */
+     * has none (docs/conventions.md §6, skins). Each skin's root and whether
+     * a joint is dynamic are found once (the joints' values from the pass
+     * above), however many nodes share it. */
+    int *sroot = malloc((v->skin_count ? v->skin_count : 1) * sizeof *sroot);
+    char *sdyn = calloc(v->skin_count ? v->skin_count : 1, 1);
+    if (!sroot || !sdyn) {
+        free(sroot);
+        free(sdyn);
+        free(mark);
+        return bn_error_set(err, BN_ERR_OUT_OF_MEMORY, "%s: out of memory", L->file);
+    }
+    for (size_t s = 0; s < v->skin_count; s++) {
+        const bn_gltf_skin *sk = &v->skins[s];
+        sroot[s] = skin_root(a, sk, mark);
+        for (size_t j = 0; j < sk->joint_count; j++)
+            if (sk->joints[j] >= 0 && sk->joints[j] < n)
+                sdyn[s] |= (char)(a->nodes[sk->joints[j]].dynamic != 0);
+    }
     for (int i = 0; i < n; i++) {
         rt_node *d = &a->nodes[i];
         if (d->skin < 0)
             continue;
-        const bn_gltf_skin *sk = &v->skins[d->skin];
-        d->skeleton_root = skin_root(a, sk);
-        for (size_t j = 0; j < sk->joint_count; j++)
-            if (sk->joints[j] >= 0 && sk->joints[j] < n)
-                d->dynamic |= a->nodes[sk->joints[j]].dynamic;
+        d->skeleton_root = sroot[d->skin];
+        d->dynamic |= sdyn[d->skin];
         if (d->probe < 0 && d->skeleton_root >= 0)
             d->probe = a->nodes[d->skeleton_root].probe;
     }
+    free(sroot);
+    free(sdyn);
+    free(mark);
     a->info.nodes = n;
     a->info.meshes = (int)v->mesh_count;
     a->info.animations = a->animation_count;
