@@ -60,6 +60,49 @@ bool int_member(const json &o, const char *k, long long lo, long long hi, long l
     fail(BN_ERR_INVALID, where + "/" + k + ": not an integer");
 }
 
+/* A member name repeated in an object is an error (docs/conventions.md §4):
+ * nlohmann would keep the last value, the validator's reader sees both; no
+ * reading of such a file is safe to pick. Checked by a SAX pass of its own
+ * before the DOM parse: nlohmann's parse with a callback is quadratic in an
+ * array of objects (its end_object scans the whole enclosing container for
+ * a discarded value after every member object: docs/ecosystem.md), so the
+ * DOM parse runs without one (docs/conventions.md, "Linear in the node
+ * graph"). A syntax error ends the pass; the DOM parse then reports it. */
+struct DupKeys {
+    const std::string &nm;
+    std::vector<std::unordered_set<std::string>> keys;
+    bool null() { return true; }
+    bool boolean(bool) { return true; }
+    bool number_integer(json::number_integer_t) { return true; }
+    bool number_unsigned(json::number_unsigned_t) { return true; }
+    bool number_float(json::number_float_t, const json::string_t &) { return true; }
+    bool string(json::string_t &) { return true; }
+    bool binary(json::binary_t &) { return true; }
+    bool start_object(std::size_t)
+    {
+        keys.emplace_back();
+        return true;
+    }
+    bool key(json::string_t &k)
+    {
+        if (k.find('\0') != std::string::npos)
+            fail(BN_ERR_PARSE, nm + ": JSON: a member name holds U+0000");
+        if (!keys.empty() && !keys.back().insert(k).second)
+            fail(BN_ERR_PARSE, nm + ": JSON: member \"" + k + "\" appears twice in one object"
+                                    " (duplicate member names are an error)");
+        return true;
+    }
+    bool end_object()
+    {
+        if (!keys.empty())
+            keys.pop_back();
+        return true;
+    }
+    bool start_array(std::size_t) { return true; }
+    bool end_array() { return true; }
+    bool parse_error(std::size_t, const std::string &, const nlohmann::detail::exception &) { return false; }
+};
+
 /* Depth bound, and integers that tinygltf stores in an int must fit one
  * (it casts silently). byteLength/byteOffset/count are size_t there; min/max
  * are doubles; extensions/extras are kept raw (and truncated only in Value). */
@@ -300,24 +343,9 @@ Prepared prepare(const uint8_t *data, size_t size, bool glb, const bn_gltf_doc *
         /* A member name repeated in an object is an error (docs/conventions.md
          * §4): nlohmann would keep the last value, the validator's reader
          * sees both; no reading of such a file is safe to pick. */
-        std::vector<std::unordered_set<std::string>> keys;
-        json::parser_callback_t dup = [&](int, json::parse_event_t ev, json &parsed) {
-            if (ev == json::parse_event_t::object_start) {
-                keys.emplace_back();
-            } else if (ev == json::parse_event_t::object_end) {
-                if (!keys.empty())
-                    keys.pop_back();
-            } else if (ev == json::parse_event_t::key && !keys.empty()) {
-                const std::string &k = parsed.get_ref<const std::string &>();
-                if (k.find('\0') != std::string::npos)
-                    fail(BN_ERR_PARSE, nm + ": JSON: a member name holds U+0000");
-                if (!keys.back().insert(k).second)
-                    fail(BN_ERR_PARSE, nm + ": JSON: member \"" + k + "\" appears twice in one object"
-                                            " (duplicate member names are an error)");
-            }
-            return true;
-        };
-        root = json::parse(jb, jb + jl, dup);
+        DupKeys dk{nm, {}};
+        json::sax_parse(jb, jb + jl, &dk);
+        root = json::parse(jb, jb + jl);
     } catch (const json::exception &e) {
         fail(BN_ERR_PARSE, nm + ": JSON: " + e.what());
     }
