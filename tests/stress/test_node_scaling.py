@@ -13,7 +13,9 @@ and VPL work of the bake) that does not grow with n and, at 10^3 nodes, is
 nearly all of the time. Fitting log t directly would flatten the slope; the
 difference t(10^4) - t(10^3) would be mostly noise. t0 as a fitted
 parameter, with weights 1/t^2 (timing noise on a shared machine is about
-proportional to the time), uses all the sizes for k.
+proportional to the time), uses all the sizes for k. Each time is the least
+of up to 3 runs (3 under 2 s, 2 under 6 s): with three sizes (a capped
+command) the fit is exact and one 2x spike at 10^3 alone would read 2.2.
 
 Why the bound 1.3: a linear cost gives k = 1, n log n about 1.08 over these
 sizes, and the page faults of larger heaps gave up to 1.20 on the release
@@ -154,8 +156,17 @@ def main():
                 else:
                     argv = [a.burnish, "render", gl, "-o", os.path.join(a.out, "%s_%d.png" % (shape, n)),
                             "--size", "16x16", "-q"]
+                # the least of up to 3 runs (interference only adds time): 3 under
+                # 2 s, 2 under 6 s, else 1, so that a spike at a small size, where
+                # the fit is most sensitive, does not make the slope
                 try:
                     dt, rc, out = run(argv, a.timeout)
+                    reps = 3 if dt < 2.0 else 2 if dt < 6.0 else 1
+                    for _ in range(reps - 1):
+                        if rc != 0:
+                            break
+                        dt2, rc, out = run(argv, a.timeout)
+                        dt = min(dt, dt2)
                 except subprocess.TimeoutExpired:
                     failures.append("%s %s n=%d: past %.0f s" % (shape, cmd, n, a.timeout))
                     print("%-6s %-9s %8d  TIMEOUT (> %.0f s)" % (shape, cmd, n, a.timeout), flush=True)
