@@ -201,4 +201,7 @@ void bake_ctx_free(bake_ctx *c);
 void bake_log(const bake_ctx *c, int verbose, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 void bake_progress(const bake_ctx *c, bn_bake_stage stage, double done, double total);
 
+/* bake_write.c: "dir/name.gltf" -> dir "dir", stem "name" (the output's folder and stem). */
+void bake_split_output(const char *out, char *dir, size_t dcap, char *stem, size_t scap);
+
 #endif

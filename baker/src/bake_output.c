@@ -174,17 +174,6 @@ static int bake_owned_name(const char *name, const char *stem)
     return strcmp(p, "radiance.exr") == 0 || strcmp(p, "specular.exr") == 0;
 }
 
-static void split(const char *out, char *dir, size_t dcap, char *stem, size_t scap)
-{
-    bn_path_dirname(out, dir, dcap);
-    const char *base = strrchr(out, '/');
-    base = base ? base + 1 : out;
-    snprintf(stem, scap, "%s", base);
-    char *dot = strrchr(stem, '.');
-    if (dot && dot != stem)
-        *dot = '\0';
-}
-
 /* Files of this output's folder a bake of `stem` may remove: stale temps
  * (dead processes) and, when `keep` is given, owned names not in keep. */
 static void sweep(const char *dir, const char *stem, char **keep, size_t nkeep, int owned)
@@ -229,7 +218,7 @@ bn_result bake_output_begin(bake_ctx *c, bn_error *err)
     (void)err;
     const char *out = c->desc->output;
     char dir[4096], stem[1024];
-    split(out, dir, sizeof dir, stem, sizeof stem);
+    bake_split_output(out, dir, sizeof dir, stem, sizeof stem);
     struct stat st;
     c->had_previous = stat(out, &st) == 0;
     c->switched = 0;
@@ -288,7 +277,7 @@ bn_result bake_output_finish(bake_ctx *c, bn_error *err)
             unlink(p);
     }
     char dir[4096], stem[1024];
-    split(out, dir, sizeof dir, stem, sizeof stem);
+    bake_split_output(out, dir, sizeof dir, stem, sizeof stem);
     /* files of our own naming left by a bake killed before its switch (the
      * files the other output of this stem, .gltf beside .glb, names stay) */
     char sib[4400];

@@ -21,7 +21,7 @@
 #include "bn/bn_uri.h"
 
 /* "dir/name.gltf" -> dir "dir", stem "name". */
-static void split_output(const char *out, char *dir, size_t dcap, char *stem, size_t scap)
+void bake_split_output(const char *out, char *dir, size_t dcap, char *stem, size_t scap)
 {
     bn_path_dirname(out, dir, dcap);
     const char *base = strrchr(out, '/');
@@ -188,7 +188,7 @@ bn_result bake_write(bake_ctx *c, bn_error *err)
 {
     const bn_gltf_view *v = c->level.view;
     char dir[4096], stem[1024];
-    split_output(c->desc->output, dir, sizeof dir, stem, sizeof stem);
+    bake_split_output(c->desc->output, dir, sizeof dir, stem, sizeof stem);
     bn_result r = BN_OK;
     bn_ext_root root;
     memset(&root, 0, sizeof root);

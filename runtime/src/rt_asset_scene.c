@@ -246,27 +246,33 @@ void rt_draw_world(const bn_rt_asset *a, const rt_draw *d, const double *world, 
         }
 }
 
+/* world[i] = world[parent] * local(i) when the parent is done (else the
+ * local matrix: a root); marks i done. */
+static void world_of_node(const bn_rt_asset *a, double t, int animate, int i, char *done, double *world)
+{
+    bn_mat4d l = node_local_at(a, i, t, animate), w;
+    int p = a->nodes[i].parent;
+    if (p >= 0 && done && done[p]) {
+        bn_mat4d pm;
+        mat4_from_array(world + (size_t)p * 16, &pm);
+        w = bn_mat4_muld(pm, l);
+    } else {
+        w = l;
+    }
+    for (int c = 0; c < 4; c++)
+        for (int r = 0; r < 4; r++)
+            world[(size_t)i * 16 + (size_t)(c * 4 + r)] = w.m[c][r];
+    if (done)
+        done[i] = 1;
+}
+
 static void world_at(const bn_rt_asset *a, double t, int animate, double *world)
 {
     /* order lists the scene's nodes parents first; nodes outside the scene
      * are computed after, by walking up (rare: only for queries). */
     char *done = calloc((size_t)a->node_count + 1, 1);
     for (int k = 0; k < a->order_count; k++) {
-        int i = a->order[k];
-        bn_mat4d l = node_local_at(a, i, t, animate), w;
-        int p = a->nodes[i].parent;
-        if (p >= 0 && done && done[p]) {
-            bn_mat4d pm;
-            mat4_from_array(world + (size_t)p * 16, &pm);
-            w = bn_mat4_muld(pm, l);
-        } else {
-            w = l;
-        }
-        for (int c = 0; c < 4; c++)
-            for (int r = 0; r < 4; r++)
-                world[(size_t)i * 16 + (size_t)(c * 4 + r)] = w.m[c][r];
-        if (done)
-            done[i] = 1;
+        world_of_node(a, t, animate, a->order[k], done, world);
     }
     /* the rest: walk up from each to a node already done (or a root),
      * keeping the path, then compute it downwards: each node once */
@@ -289,21 +295,8 @@ static void world_at(const bn_rt_asset *a, double t, int animate, double *world)
         int np = 0;
         for (int n = i; n >= 0 && !done[n] && np < a->node_count; n = a->nodes[n].parent)
             path[np++] = n;
-        while (np > 0) {
-            int n = path[--np], p = a->nodes[n].parent;
-            bn_mat4d l = node_local_at(a, n, t, animate), w;
-            if (p >= 0 && done[p]) {
-                bn_mat4d pm;
-                mat4_from_array(world + (size_t)p * 16, &pm);
-                w = bn_mat4_muld(pm, l);
-            } else {
-                w = l;
-            }
-            for (int c = 0; c < 4; c++)
-                for (int r = 0; r < 4; r++)
-                    world[(size_t)n * 16 + (size_t)(c * 4 + r)] = w.m[c][r];
-            done[n] = 1;
-        }
+        while (np > 0)
+            world_of_node(a, t, animate, path[--np], done, world);
     }
     free(path);
     free(done);
