@@ -170,40 +170,52 @@ static void probe_fault(void *user, bn_diag_id id, const char *msg)
     vld_issue(f->v, id, f->at, "resource %d%s%s", f->resource, sep, msg);
 }
 
-/* Rules 30, 32, 33 (bn_probe_check.h, shared with the runtime loader). */
+/* Rules 30, 32, 33 (bn_probe_check.h, shared with the runtime loader). Each
+ * resource is decoded once, however many probes name it, and checked
+ * against each of them (linear in probes + resources; an unreferenced
+ * resource is still read). */
 static void check_probe_images(vctx *v)
 {
     const bn_json *probes = bn_json_get(vld_ext_of(v->doc), "probes");
-    for (size_t p = 0; p < v->root.probe_count; p++) {
-        const bn_ext_probe *pr = &v->root.probes[p];
-        const bn_json *pj = bn_json_at(probes, p);
-        for (int which = 0; which < 2; which++) {
-            int r = which == 0 ? pr->radiance : (pr->has_specular ? pr->specular.resource : -1);
+    const size_t nr = v->root.resource_count, np = v->root.probe_count;
+    /* the (probe, chain) pairs of every resource, as a list per resource */
+    size_t *head = bn_calloc_array(nr ? nr : 1, sizeof *head), *next = bn_calloc_array(2 * np + 1, sizeof *next);
+    if (!head || !next) {
+        free(head);
+        free(next);
+        return;
+    }
+    for (size_t r = 0; r < nr; r++)
+        head[r] = SIZE_MAX;
+    for (size_t k = 2 * np; k-- > 0;) {
+        const bn_ext_probe *pr = &v->root.probes[k / 2];
+        int r = k % 2 == 0 ? pr->radiance : (pr->has_specular ? pr->specular.resource : -1);
+        if (r < 0 || (size_t)r >= nr)
+            continue;
+        next[k] = head[r];
+        head[r] = k;
+    }
+    for (size_t r = 0; r < nr; r++) {
+        bn_cube_chain c;
+        if (read_resource(v, r, &c, NULL) != 0)
+            continue;
+        for (size_t k = head[r]; k != SIZE_MAX; k = next[k]) {
+            const bn_ext_probe *pr = &v->root.probes[k / 2];
+            const int which = (int)(k % 2);
             int want_size = which == 0 ? pr->size : pr->specular.size;
             int want_levels = which == 0 ? pr->levels : pr->specular.levels;
-            if (r < 0 || (size_t)r >= v->root.resource_count || !want_size || !want_levels)
+            if (!want_size || !want_levels)
                 continue;
-            bn_cube_chain c;
-            if (read_resource(v, (size_t)r, &c, NULL) != 0)
-                continue;
+            const bn_json *pj = bn_json_at(probes, k / 2);
             const bn_json *at = which == 0 ? bn_json_get(pj, "radiance") : bn_json_get(bn_json_get(pj, "specular"), "resource");
             bn_probe_chain_want want = {want_size, want_levels, which == 0, pr->far_distance};
-            probe_fault_ctx fc = {v, at, r};
+            probe_fault_ctx fc = {v, at, (int)r};
             bn_probe_chain_check(&c, &want, 0, probe_fault, &fc);
-            bn_cube_chain_free(&c);
         }
+        bn_cube_chain_free(&c);
     }
-    /* resources are parsed once each above; unreferenced ones are still read */
-    for (size_t r = 0; r < v->root.resource_count; r++) {
-        int used = 0;
-        for (size_t p = 0; p < v->root.probe_count; p++)
-            used |= v->root.probes[p].radiance == (int)r || (v->root.probes[p].has_specular && v->root.probes[p].specular.resource == (int)r);
-        if (!used) {
-            bn_cube_chain c;
-            if (read_resource(v, r, &c, NULL) == 0)
-                bn_cube_chain_free(&c);
-        }
-    }
+    free(head);
+    free(next);
 }
 
 static int subtree_has_mesh(vctx *v, size_t n, int depth)
