@@ -125,4 +125,13 @@ def huge_cases(ctx):
         files["huge.exr"] = exr_header_only(face)
         out.append(H.Case(CLS, "huge_face_%d" % face, files, main="baked.gltf", expect="refuse",
                           declared="face %d: %.1e B" % (face, face * face * 6 * 16.0)))
+    # 41 probes naming one EXR pair: decoded once per command (the runtime's cache by file
+    # identity, the validator's per resource), not 41 times
+    doc = json.loads(baked["baked.gltf"])
+    ext = doc["extensions"]["BURNISH_metals"]
+    ext["probes"] = [dict(ext["probes"][0]) for _ in range(41)]
+    files = dict(baked)
+    files["baked.gltf"] = json.dumps(doc).encode()
+    out.append(H.Case(CLS, "probes_41_share_one_exr", files, main="baked.gltf", expect="accept",
+                      declared="41 probes, 1 EXR"))
     return out
