@@ -463,6 +463,32 @@ bn_result bn_exr_check_chunk_table(exr_const_context_t ctx, int part, const src 
     if (chunks < 1 || (size_t)chunks > s->size / 8)
         return bn_error_set(err, BN_ERR_PARSE, "%s: %s: %d chunks cannot fit in %zu bytes", name, where, (int)chunks,
                             s->size);
+    /* Every scanline chunk's stored bytes inside the file, before a decoder
+     * allocates them: OpenEXR's C++ API (the DWA and B44-FLOAT path) allocates
+     * a chunk's declared size before reading it, so a 772-byte file declaring
+     * 2 GB chunks drove it to 2 GB (found by fuzz_exr). */
+    exr_storage_t st;
+    if (EXR(exr_get_storage(ctx, part, &st)) != EXR_ERR_SUCCESS || st != EXR_STORAGE_SCANLINE)
+        return BN_OK;
+    int32_t lines = 0;
+    exr_attr_box2i_t dw;
+    if (EXR(exr_get_scanlines_per_chunk(ctx, part, &lines)) != EXR_ERR_SUCCESS || lines < 1 ||
+        EXR(exr_get_data_window(ctx, part, &dw)) != EXR_ERR_SUCCESS)
+        return bn_error_set(err, BN_ERR_PARSE, "%s: %s: no scanline layout", name, where);
+    for (int32_t k = 0; k < chunks; k++) {
+        const int64_t y = (int64_t)dw.min.y + (int64_t)k * lines;
+        if (y > dw.max.y)
+            break;
+        exr_chunk_info_t ci;
+        rv = EXR(exr_read_scanline_chunk_info(ctx, part, (int)y, &ci));
+        if (rv != EXR_ERR_SUCCESS)
+            return bn_exr_read_fail(err, s, rv, name, where);
+        if (ci.data_offset > s->size || ci.packed_size > s->size - ci.data_offset)
+            return bn_error_set(err, BN_ERR_PARSE,
+                                "%s: %s: chunk %d declares %llu bytes at offset %llu, past the end of the %zu-byte file",
+                                name, where, (int)k, (unsigned long long)ci.packed_size,
+                                (unsigned long long)ci.data_offset, s->size);
+    }
     return BN_OK;
 }
 
