@@ -463,6 +463,16 @@ bn_result bn_exr_check_chunk_table(exr_const_context_t ctx, int part, const src 
     if (chunks < 1 || (size_t)chunks > s->size / 8)
         return bn_error_set(err, BN_ERR_PARSE, "%s: %s: %d chunks cannot fit in %zu bytes", name, where, (int)chunks,
                             s->size);
+    return BN_OK;
+}
+
+bn_result bn_exr_check_chunks_fit(exr_const_context_t ctx, int part, const src *s, const char *name, const char *where,
+                                  bn_error *err)
+{
+    int32_t chunks = 0;
+    exr_result_t rv = EXR(exr_get_chunk_count(ctx, part, &chunks));
+    if (rv != EXR_ERR_SUCCESS)
+        return bn_exr_read_fail(err, s, rv, name, where);
     /* Every scanline chunk's stored bytes inside the file, before a decoder
      * allocates them: OpenEXR's C++ API (the DWA and B44-FLOAT path) allocates
      * a chunk's declared size before reading it, so a 772-byte file declaring
@@ -735,6 +745,8 @@ static bn_result read_rgb(src *s, const char *name, void *out_, void *info, bn_e
         else
             r = bn_exr_check_ratio_of(bytes, codec_max_ratio(comp), s, name, where, err);
     }
+    if (r == BN_OK)
+        r = bn_exr_check_chunks_fit(ctx, 0, s, name, where, err);
     if (r == BN_OK) {
         /* the RGB floats it decodes into, against the budget */
         const uint64_t need = bn_budget_image_bytes((uint64_t)w, (uint64_t)h, 3, sizeof(float)),

@@ -349,6 +349,8 @@ static bn_result read_chain(src *s, const char *name, void *out_, void *info_, b
     }
     if (r == BN_OK)
         r = bn_exr_check_ratio(decoded, s, name, err);
+    for (int i = 0; r == BN_OK && i < n; i++)
+        r = bn_exr_check_chunks_fit(ctx, i, s, name, "level", err);
     if (r == BN_OK) {
         /* the floats the chain decodes into (6 faces x s^2 x RGB[+distance]
          * per level), against the budget, before any pixel is allocated */

@@ -103,6 +103,10 @@ bn_result bn_exr_check_chunk_table(exr_const_context_t ctx, int part, const src 
                                    const char *where, bn_error *err);
 /* Decoded bytes may not exceed what the stored bytes can expand to. */
 bn_result bn_exr_check_ratio(size_t decoded, const src *s, const char *name, bn_error *err);
+/* Every scanline chunk of the part stores its bytes inside the file (offset
+ * and declared size), before a decoder allocates them. */
+bn_result bn_exr_check_chunks_fit(exr_const_context_t ctx, int part, const src *s, const char *name, const char *where,
+                                  bn_error *err);
 /* The same with a codec's ratio; messages read "name: where: ..." (where may be ""). */
 bn_result bn_exr_check_ratio_of(size_t decoded, size_t ratio, const src *s, const char *name, const char *where,
                                 bn_error *err);
