@@ -206,6 +206,8 @@ void decode_meshopt(const json &root, const std::vector<std::string> &buf_token,
     /* written only after every view decoded: a source range may lie in a
      * buffer that is also a target */
     for (Decoded &d : out) {
+        if (d.bytes.empty()) /* a view of count 0: nothing to write (memcpy of NULL is undefined) */
+            continue;
         std::vector<unsigned char> &b = ctx->res[buf_token[d.target_buffer]].bytes;
         std::memcpy(b.data() + d.target_offset, d.bytes.data(), d.bytes.size());
     }
