@@ -87,6 +87,10 @@ struct Fail {
 
 [[noreturn]] inline void fail(bn_result code, const std::string &msg) { throw Fail{code, msg}; }
 
+/* T * R * S (column-major) from glTF's translation, rotation quaternion
+ * (x, y, z, w) and scale (gltf_pose.cpp). */
+void trs_matrix(const double t[3], const double q[4], const double s[3], double out[16]);
+
 template <class F> bn_result guard(bn_error *err, F &&body)
 {
     try {

@@ -14,20 +14,6 @@
 
 namespace bn_gltf_internal {
 
-namespace {
-
-/* out = a * b (column-major; out may not alias a or b). */
-void mat_mul(const double *a, const double *b, double *out)
-{
-    for (int c = 0; c < 4; c++)
-        for (int r = 0; r < 4; r++) {
-            double s = 0;
-            for (int k = 0; k < 4; k++)
-                s += a[k * 4 + r] * b[c * 4 + k];
-            out[c * 4 + r] = s;
-        }
-}
-
 /* T * R * S: translation t, unit quaternion q = (x, y, z, w), scale s. */
 void trs_matrix(const double t[3], const double q[4], const double s[3], double out[16])
 {
@@ -44,6 +30,20 @@ void trs_matrix(const double t[3], const double q[4], const double s[3], double 
     out[13] = t[1];
     out[14] = t[2];
     out[15] = 1;
+}
+
+namespace {
+
+/* out = a * b (column-major; out may not alias a or b). */
+void mat_mul(const double *a, const double *b, double *out)
+{
+    for (int c = 0; c < 4; c++)
+        for (int r = 0; r < 4; r++) {
+            double s = 0;
+            for (int k = 0; k < 4; k++)
+                s += a[k * 4 + r] * b[c * 4 + k];
+            out[c * 4 + r] = s;
+        }
 }
 
 /* The normal matrix of m's upper 3x3: its cofactor matrix (= det * inverse
@@ -466,14 +466,9 @@ std::vector<double> rest_world(const bn_gltf_doc *doc)
         while (!stack.empty()) {
             const size_t n = stack.back();
             stack.pop_back();
-            const bn_gltf_node &v = doc->v_nodes[n];
-            double local[16];
-            if (v.has_matrix)
-                std::memcpy(local, v.matrix, sizeof local);
-            else
-                trs_matrix(v.translation, v.rotation, v.scale, local);
+            const double *local = doc->v_nodes[n].local;
             if (parent[n] == -1)
-                std::memcpy(&world[n * 16], local, sizeof local);
+                std::memcpy(&world[n * 16], local, 16 * sizeof *local);
             else
                 mat_mul(&world[size_t(parent[n]) * 16], local, &world[n * 16]);
             for (int c : m.nodes[n].children)

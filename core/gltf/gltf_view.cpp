@@ -416,6 +416,10 @@ void build_views(bn_gltf_doc *doc)
         }
         for (int k = 0; k < 4; k++)
             v.rotation[k] = n.rotation.size() == 4 ? n.rotation[size_t(k)] : (k == 3 ? 1.0 : 0.0);
+        if (v.has_matrix)
+            std::memcpy(v.local, v.matrix, sizeof v.local);
+        else
+            trs_matrix(v.translation, v.rotation, v.scale, v.local);
         v.weights = n.weights.empty() ? nullptr : n.weights.data();
         v.weight_count = n.weights.size();
         node_instancing(doc, ni, &v);

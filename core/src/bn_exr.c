@@ -452,27 +452,35 @@ bn_result bn_exr_decode_scanlines(exr_const_context_t ctx, int part, const plane
     return BN_OK;
 }
 
-/* The chunk offset table (8 bytes a chunk) must fit in the data. */
+/* The part's chunk count, its offset table (8 bytes a chunk) fitting in the data. */
+static bn_result chunk_count(exr_const_context_t ctx, int part, const src *s, const char *name, const char *where,
+                             int32_t *chunks, bn_error *err)
+{
+    *chunks = 0;
+    exr_result_t rv = EXR(exr_get_chunk_count(ctx, part, chunks));
+    if (rv != EXR_ERR_SUCCESS)
+        return bn_exr_read_fail(err, s, rv, name, where);
+    if (*chunks < 1 || (size_t)*chunks > s->size / 8)
+        return bn_error_set(err, BN_ERR_PARSE, "%s: %s: %d chunks cannot fit in %zu bytes", name, where, (int)*chunks,
+                            s->size);
+    return BN_OK;
+}
+
 bn_result bn_exr_check_chunk_table(exr_const_context_t ctx, int part, const src *s, const char *name, const char *where,
                                    bn_error *err)
 {
-    int32_t chunks = 0;
-    exr_result_t rv = EXR(exr_get_chunk_count(ctx, part, &chunks));
-    if (rv != EXR_ERR_SUCCESS)
-        return bn_exr_read_fail(err, s, rv, name, where);
-    if (chunks < 1 || (size_t)chunks > s->size / 8)
-        return bn_error_set(err, BN_ERR_PARSE, "%s: %s: %d chunks cannot fit in %zu bytes", name, where, (int)chunks,
-                            s->size);
-    return BN_OK;
+    int32_t chunks;
+    return chunk_count(ctx, part, s, name, where, &chunks, err);
 }
 
 bn_result bn_exr_check_chunks_fit(exr_const_context_t ctx, int part, const src *s, const char *name, const char *where,
                                   bn_error *err)
 {
-    int32_t chunks = 0;
-    exr_result_t rv = EXR(exr_get_chunk_count(ctx, part, &chunks));
-    if (rv != EXR_ERR_SUCCESS)
-        return bn_exr_read_fail(err, s, rv, name, where);
+    int32_t chunks;
+    bn_result br = chunk_count(ctx, part, s, name, where, &chunks, err);
+    if (br != BN_OK)
+        return br;
+    exr_result_t rv;
     /* Every scanline chunk's stored bytes inside the file, before a decoder
      * allocates them: OpenEXR's C++ API (the DWA and B44-FLOAT path) allocates
      * a chunk's declared size before reading it, so a 772-byte file declaring

@@ -34,13 +34,10 @@ static void gltf_warn(void *user, const char *msg)
 bn_mat4d scn_node_local(const bn_gltf_node *n)
 {
     bn_mat4d m;
-    if (n->has_matrix) {
-        for (int c = 0; c < 4; c++)
-            for (int r = 0; r < 4; r++)
-                m.m[c][r] = n->matrix[c * 4 + r];
-        return m;
-    }
-    return bn_mat4_trsd(n->translation, n->rotation, n->scale);
+    for (int c = 0; c < 4; c++)
+        for (int r = 0; r < 4; r++)
+            m.m[c][r] = n->local[c * 4 + r];
+    return m;
 }
 
 /* The default scene's nodes, parents first, into lv->in_scene and

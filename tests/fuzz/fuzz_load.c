@@ -176,17 +176,14 @@ static void read_accessors(const bn_gltf_doc *doc, const bn_gltf_view *v)
     }
 }
 
-/* The node's local matrix (column-major), as the scene and runtime build it. */
+/* The node's local matrix (the view's, as the scene uses it). */
 static bn_mat4d node_local(const bn_gltf_node *n)
 {
     bn_mat4d m;
-    if (n->has_matrix) {
-        for (int c = 0; c < 4; c++)
-            for (int r = 0; r < 4; r++)
-                m.m[c][r] = n->matrix[c * 4 + r];
-        return m;
-    }
-    return bn_mat4_trsd(n->translation, n->rotation, n->scale);
+    for (int c = 0; c < 4; c++)
+        for (int r = 0; r < 4; r++)
+            m.m[c][r] = n->local[c * 4 + r];
+    return m;
 }
 
 /* Rest-pose world matrices of the default scene (node_count x 16 doubles);

@@ -854,35 +854,24 @@ static void check_huge_claims(void)
 }
 
 /* Inputs that once crashed or misbehaved under the fuzzer: no crash, no leak. */
+static void read_regression(void *user, const char *name, const unsigned char *bytes, size_t len)
+{
+    (void)user;
+    bn_cube_chain c;
+    bn_error err = {0, ""};
+    bn_result r = bn_exr_read_cube_chain_mem(bytes, len, name, &c, NULL, &err);
+    CHECK(r == BN_OK || err.msg[0] != '\0');
+    bn_cube_chain_free(&c);
+}
+
 static void check_fuzz_regressions(void)
 {
     const char *dir = BN_TEST_SOURCE_DIR "/fuzz/regressions/exr";
-    DIR *d = opendir(dir);
-    if (!d) {
+    int files = bn_test_for_each_file(dir, read_regression, NULL, NULL);
+    if (files < 0)
         printf("no fuzz regression folder %s\n", dir);
-        return;
-    }
-    int files = 0;
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL) {
-        if (e->d_name[0] == '.')
-            continue;
-        char path[2048];
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        size_t n = 0;
-        unsigned char *buf = bn_test_read_file(path, &n);
-        if (!buf)
-            continue;
-        bn_cube_chain c;
-        bn_error err = {0, ""};
-        bn_result r = bn_exr_read_cube_chain_mem(buf, n, e->d_name, &c, NULL, &err);
-        CHECK(r == BN_OK || err.msg[0] != '\0');
-        bn_cube_chain_free(&c);
-        free(buf);
-        files++;
-    }
-    closedir(d);
-    printf("fuzz regressions: %d inputs\n", files);
+    else
+        printf("fuzz regressions: %d inputs\n", files);
 }
 
 static void check_rgb_round_trip(void)

@@ -25,37 +25,23 @@ typedef int (*body_fn)(const uint8_t *data, size_t size);
 
 /* Each file of regressions/<target>/ through body, from an allocation of
  * exactly its size (a read past the input is caught). Returns the count. */
+static void run_one(void *user, const char *name, const unsigned char *bytes, size_t len)
+{
+    (void)name;
+    (*(body_fn *)user)(bytes, len);
+}
+
 static int run_folder(const char *target, body_fn body)
 {
     char dir[1024];
     snprintf(dir, sizeof dir, "%s/fuzz/regressions/%s", BN_TEST_SOURCE_DIR, target);
-    DIR *d = opendir(dir);
-    if (!d) {
+    int unreadable = 0;
+    int files = bn_test_for_each_file(dir, run_one, &body, &unreadable);
+    if (files < 0) {
         printf("%s: no regression folder %s\n", target, dir);
         return 0;
     }
-    int files = 0;
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL) {
-        if (e->d_name[0] == '.')
-            continue;
-        char path[2048];
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        size_t n = 0;
-        unsigned char *buf = bn_test_read_file(path, &n);
-        CHECK_MSG(buf != NULL, "%s cannot be read", path);
-        if (!buf)
-            continue;
-        uint8_t *exact = malloc(n ? n : 1);
-        if (exact) {
-            memcpy(exact, buf, n);
-            body(exact, n);
-            free(exact);
-        }
-        free(buf);
-        files++;
-    }
-    closedir(d);
+    CHECK_MSG(unreadable == 0, "%s: %d regression inputs cannot be read", dir, unreadable);
     printf("%s: %d regression inputs\n", target, files);
     return files;
 }

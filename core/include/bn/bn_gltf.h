@@ -156,6 +156,7 @@ typedef struct bn_gltf_node {
     int has_matrix;
     double matrix[16];             /* column-major, when has_matrix */
     double translation[3], rotation[4], scale[3]; /* TRS (defaults 0; 0,0,0,1; 1) */
+    double local[16];              /* the local matrix, column-major: `matrix`, or T * R * S */
     const double *weights;         /* node.weights (overrides the mesh's), NULL when absent */
     size_t weight_count;
     /* EXT_mesh_gpu_instancing: instance_count > 0 when the node has it; the
