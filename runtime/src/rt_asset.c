@@ -220,7 +220,8 @@ bn_result bn_rt_asset_load(bn_rt_context *ctx, const bn_rt_asset_desc *desc, bn_
         opt.warn = gltf_warn;
         opt.warn_user = &L;
         /* only a file that `burnish validate` passes is loaded (docs/conventions.md §4) */
-        bn_validate_options vo = {.allow_outside_uris = desc->allow_outside_uris, .core_only = desc->fallback};
+        bn_validate_options vo = {.allow_outside_uris = desc->allow_outside_uris, .core_only = desc->fallback,
+                                  .max_memory = desc->max_memory};
         r = bn_validate_gate(desc->path, &vo, err);
         if (r == BN_OK)
             r = bn_gltf_load(desc->path, &opt, &L.doc, err);

@@ -763,7 +763,7 @@ bn_result scn_level_load(const scn_load_desc *d, scn_level *lv, bn_error *err)
     lo.warn = gltf_warn;
     lo.warn_user = (void *)d;
     /* only a file that `burnish validate` passes is loaded (docs/conventions.md §4) */
-    bn_validate_options vo = {.allow_outside_uris = d->allow_outside_uris};
+    bn_validate_options vo = {.allow_outside_uris = d->allow_outside_uris, .max_memory = d->max_memory};
     bn_result r = bn_validate_gate(d->input, &vo, err);
     if (r != BN_OK)
         return r;

@@ -145,6 +145,16 @@ def cases(ctx):
                        "--max-memory", "1M"], expect=H.REFUSE, verdict=True),
         H.Run("render", ["render", "{main}", "-o", "{out}/f.png", "--size", "32x32", "-q", "--max-memory", "1M"],
               expect=H.REFUSE, verdict=True)]))
+    # raising the budget reaches the validator gate of bake and render too: a PNG header of
+    # 16384^2 (2 GiB decoded with its copy; its one tiny IDAT does not decode, so nothing is
+    # allocated) is refused by default and accepted by every command with --max-memory 4G
+    big = textured(png(16384, 16384), "file")
+    out.append(H.Case(CLS, "flag_4G_raises_png_16384", big, declared="2.1e9 B RGBA8 + copy", runs=[
+        H.Run("validate", ["validate", "--max-memory", "4G", "{main}"], expect=(H.OK,), verdict=True),
+        H.Run("bake", ["bake", "{main}", "-o", "{out}/b.gltf", "--probe-size", "16", "--vpl-paths", "2000", "-q",
+                       "--max-memory", "4G"], expect=(H.OK,), verdict=True),
+        H.Run("render", ["render", "{main}", "-o", "{out}/f.png", "--size", "32x32", "-q", "--max-memory", "4G"],
+              expect=(H.OK,), verdict=True)]))
     out.append(H.Case(CLS, "flag_4G_accepts", files, declared="1.2e6 B", runs=[
         H.Run("validate", ["validate", "--max-memory", "4G", "{main}"], expect=(H.OK,), verdict=True),
         H.Run("render", ["render", "{main}", "-o", "{out}/f.png", "--size", "32x32", "-q", "--max-memory", "4G"],

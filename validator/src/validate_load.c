@@ -96,6 +96,7 @@ void vld_check_load(vctx *v, const void *data, size_t size)
     lo.allow_outside_uris = v->opt->allow_outside_uris;
     lo.skip_images = 1;
     lo.max_file_bytes = v->opt->max_file_bytes;
+    lo.max_memory = v->opt->max_memory; /* the budget the caller raised (--max-memory) */
     lo.allow_unsupported_required = 1; /* UNSUPPORTED_EXTENSION reports it */
     lo.skip_bounds_check = 1;          /* COORDINATE_RANGE reports it, below */
     bn_gltf_doc *doc = NULL;
